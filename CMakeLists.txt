@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.20)
+project(dem VERSION 0.1.0 LANGUAGES CXX)
+
+# Terramechanics DEM engine: soft-sphere particles, plane walls and mesh tools.
+option(DEM_WITH_BULLET "Build the optional Bullet coupling library (dem::bullet)" ON)
+option(DEM_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL})
+option(DEM_BUILD_TOOLS "Build the command-line programs in tools/" ${PROJECT_IS_TOP_LEVEL})
+option(DEM_NATIVE "Tune for this machine's CPU (-march=native); off for binaries that travel" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(DemDependencies)
+
+add_subdirectory(engine)
+if(DEM_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(DEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

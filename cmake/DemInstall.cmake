@@ -1,0 +1,25 @@
+# Installs the engine library, its public headers and a CMake package so that an outside
+# project can `find_package(dem)` and link `dem::engine` (and `dem::bullet`).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(DEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dem)
+set(_dem_targets dem_engine)
+if(TARGET dem_bullet)
+  list(APPEND _dem_targets dem_bullet)
+endif()
+install(TARGETS ${_dem_targets} EXPORT demTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/include/dem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TARGET dem_bullet)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/coupling/bullet/include/dem
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+install(EXPORT demTargets NAMESPACE dem:: DESTINATION ${DEM_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/demConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/demConfig.cmake INSTALL_DESTINATION ${DEM_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/demConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/demConfig.cmake ${PROJECT_BINARY_DIR}/demConfigVersion.cmake
+  DESTINATION ${DEM_CMAKE_DIR})

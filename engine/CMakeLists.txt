@@ -1,0 +1,44 @@
+# The engine library. Each folder holds one layer; sources are listed explicitly.
+set(DEM_ENGINE_SOURCES
+  state/particle_state.cpp
+  model/material_table.cpp
+  model/size_distribution.cpp
+  model/model.cpp
+  neighbor/cell_grid.cpp
+  neighbor/neighbor_list.cpp
+  neighbor/spatial_sort.cpp
+  contact/pair_forces.cpp
+  contact/wall_forces.cpp
+  integrate/verlet.cpp
+  integrate/time_step.cpp
+  world/world.cpp
+  prepare/falling_bed.cpp
+  analysis/packing.cpp
+  analysis/energy.cpp
+)
+include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tool/sources.cmake)
+
+add_library(dem_engine ${DEM_ENGINE_SOURCES})
+add_library(dem::engine ALIAS dem_engine)
+set_target_properties(dem_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME dem_engine
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(dem_engine
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+          $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_engine
+  PUBLIC  Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE yaml-cpp assimp::assimp fcl)
+# Reproducible arithmetic: no FMA contraction, so vector and scalar paths (and thread splits)
+# give bit-identical results (Box2D does the same).
+target_compile_options(dem_engine PRIVATE -ffp-contract=off -Wall -Wextra)
+if(DEM_NATIVE)
+  target_compile_options(dem_engine PRIVATE -march=native)
+endif()
+
+if(DEM_WITH_BULLET AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/bullet/CMakeLists.txt)
+  add_subdirectory(coupling/bullet)
+endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/../cmake/DemInstall.cmake)

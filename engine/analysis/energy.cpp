@@ -1,0 +1,70 @@
+// World::stats(): energies, contact counts and overlaps, computed on request (the step itself
+// measures nothing). Sums run on one thread in id order, so they depend neither on the
+// thread count nor on the particles' slot order.
+#include <algorithm>
+#include <cmath>
+
+#include "contact/wall_forces.hpp"
+#include "dem/world.hpp"
+#include "world/world_core.hpp"
+
+namespace dem {
+
+WorldStats World::stats() const {
+  const WorldCore& c = *core_;
+  const ParticleState& p = c.particles;
+  const Model& m = c.model();
+  WorldStats s;
+  s.time = c.time;
+  s.step = c.step;
+  s.particles = p.size();
+  // per-particle terms summed in id order: independent of slot order and thread count
+  std::vector<int32_t> byId(c.nextId, -1);
+  for (std::size_t i = 0; i < p.size(); ++i) byId[p.id[i]] = int32_t(i);
+  for (int32_t i : byId) {
+    if (i < 0) continue;
+    const double mass = 1.0 / p.invMass[i];
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    s.kineticTranslational += 0.5 * mass * v2;
+    s.kineticRotational += 0.5 / p.invInertia[i] *
+                           (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+    if (m.effects.gravity)
+      s.potentialGravity -= mass * (m.gravity.x() * p.x[i] + m.gravity.y() * p.y[i] +
+                                    m.gravity.z() * p.z[i]);
+    s.maxSpeed = std::max(s.maxSpeed, std::sqrt(v2));
+  }
+  // particle pairs, in list order (ordered by owner slot, then partner id)
+  if (c.listValid) {
+    const NeighborList& nl = c.list;
+    const int nm = int(c.table.size());
+    for (std::size_t k = 0; k < nl.pairs(); ++k) {
+      const int32_t i = nl.owner[k], j = nl.partner[k];
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const double ov = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (ov <= 0.0) continue;
+      ++s.contacts;
+      s.elasticContact += 0.5 * c.tableView().rows[p.material[i] * nm + p.material[j]].kn * ov * ov;
+      s.maxOverlap = std::max(s.maxOverlap, ov);
+      s.maxOverlapRelative =
+          std::max(s.maxOverlapRelative, ov / (2.0 * std::min(p.radius[i], p.radius[j])));
+    }
+    if (const WallContacts* w = c.findEffect<WallContacts>()) {
+      for (std::size_t k = 0; k < w->slot.size(); ++k) {
+        const int32_t i = w->slot[k];
+        const Wall& wl = m.walls[w->wall[k]];
+        const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
+                            (p.y[i] - wl.point.y()) * wl.normal.y() +
+                            (p.z[i] - wl.point.z()) * wl.normal.z();
+        const double ov = p.radius[i] - dist;
+        if (ov <= 0.0) continue;
+        ++s.wallContacts;
+        s.elasticContact += 0.5 * c.tableView().rows[p.material[i] * nm + wl.material].kn * ov * ov;
+        s.maxOverlap = std::max(s.maxOverlap, ov);
+        s.maxOverlapRelative = std::max(s.maxOverlapRelative, ov / (2.0 * p.radius[i]));
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace dem

@@ -1,0 +1,146 @@
+#pragma once
+// The contact law of Kobayakawa et al. (2018) §1, for one contact, shared by particle-particle,
+// particle-wall and particle-tool contacts so that all three obey exactly the same law.
+//
+// Conventions (paper §1): n points from the other body to particle i; overlap > 0 when the
+// bodies touch; v is the velocity of i's contact point relative to the other body's;
+// dw = w_i - w_j. The lever arm of i is its radius (|R_ij| = r_i, Eq. 6).
+// Damping (Eqs. 9-10) uses the reduced mass m_i m_j / (m_i + m_j) for a particle pair and
+// m_i for a wall or tool contact: that is the mass of the two-body oscillator whose
+// restitution must equal e.
+#include <cmath>
+
+#include "dem/material.hpp"
+
+namespace dem {
+
+struct ContactGeometry {
+  double nx, ny, nz;     // unit normal, from the other body to i
+  double overlap;        // m, > 0
+  double vx, vy, vz;     // relative velocity at the contact, m/s
+  double dwx, dwy, dwz;  // relative angular velocity w_i - w_j, rad/s (rolling only)
+  double sqrtMass;       // sqrt of the damping mass, sqrt(kg)
+  double rollRadius;     // r_i r_j / (r_i + r_j) for pairs, r_i for walls and tools
+};
+
+// What the law returns: the force on i (normal + tangential), and the two torque
+// directions per unit lever arm, ut = -n x F_t and ur = -n x F_r, from which
+// T_i = r_i (ut + ur) and, for a particle partner, T_j = r_j (ut - ur) (Eq. 6).
+struct ContactForce {
+  double fx, fy, fz;
+  double utx, uty, utz;
+  double urx, ury, urz;
+};
+
+namespace detail {
+
+// Rotates an accumulated displacement into the current tangent plane, keeping its length,
+// so the history follows the pair as it rotates (the spring neither grows nor shrinks).
+inline void rotateIntoPlane(double& hx, double& hy, double& hz, double nx, double ny,
+                            double nz) {
+  const double h2 = hx * hx + hy * hy + hz * hz;
+  if (h2 == 0.0) return;
+  const double hn = hx * nx + hy * ny + hz * nz;
+  hx -= hn * nx;
+  hy -= hn * ny;
+  hz -= hn * nz;
+  const double p2 = hx * hx + hy * hy + hz * hz;
+  if (p2 > 0.0) {
+    const double s = std::sqrt(h2 / p2);
+    hx *= s;
+    hy *= s;
+    hz *= s;
+  }
+}
+
+// A spring-dashpot-slider in the tangent plane, shared by Eqs. (3)-(4) and (7)-(8):
+// F = -k h - eta u; if |F| > mu |F_n| then F = -mu |F_n| u/|u| and the spring is set
+// back to the value consistent with the slip, h = -(F + eta u)/k.
+inline void springDashpotSlider(double& hx, double& hy, double& hz, double ux, double uy,
+                                double uz, double k, double eta, double limit, double dt,
+                                double& Fx, double& Fy, double& Fz) {
+  hx += ux * dt;
+  hy += uy * dt;
+  hz += uz * dt;
+  Fx = -k * hx - eta * ux;
+  Fy = -k * hy - eta * uy;
+  Fz = -k * hz - eta * uz;
+  const double F2 = Fx * Fx + Fy * Fy + Fz * Fz;
+  if (F2 > limit * limit) {
+    const double u2 = ux * ux + uy * uy + uz * uz;
+    double s;
+    if (u2 > 0.0) {  // Eq. (4): opposite to the sliding velocity
+      s = -limit / std::sqrt(u2);
+      Fx = s * ux;
+      Fy = s * uy;
+      Fz = s * uz;
+    } else {  // at rest but over the limit: keep the spring's direction
+      s = limit / std::sqrt(F2);
+      Fx *= s;
+      Fy *= s;
+      Fz *= s;
+    }
+    const double ik = 1.0 / k;
+    hx = -(Fx + eta * ux) * ik;
+    hy = -(Fy + eta * uy) * ik;
+    hz = -(Fz + eta * uz) * ik;
+  }
+}
+
+}  // namespace detail
+
+// One contact. ht/hr are the tangential and rolling histories (3 doubles each), read and
+// updated in place; they are ignored (may be null) when the sub-model is compiled out.
+template <bool kFriction, bool kRolling>
+inline ContactForce contactLaw(const PairParams& pp, double dt, const ContactGeometry& g,
+                               double* ht, double* hr) {
+  ContactForce out{};
+  const double nx = g.nx, ny = g.ny, nz = g.nz;
+  // normal spring-dashpot, Eq. (2): F_n = -k_n delta_n - eta_n v_n, delta_n = -overlap n
+  const double vn = g.vx * nx + g.vy * ny + g.vz * nz;
+  const double etaN = pp.dampN * g.sqrtMass;  // Eq. (9)
+  const double fn = pp.kn * g.overlap - etaN * vn;               // along n
+  out.fx = fn * nx;
+  out.fy = fn * ny;
+  out.fz = fn * nz;
+  const double fnAbs = std::fabs(fn);
+
+  if constexpr (kFriction || kRolling) {
+    const double etaT = pp.dampT * g.sqrtMass;  // Eq. (10), eta_r = eta_t
+    if constexpr (kFriction) {
+      // tangential spring-dashpot with history, Eq. (3), and Coulomb slider, Eq. (4)
+      const double vtx = g.vx - vn * nx, vty = g.vy - vn * ny, vtz = g.vz - vn * nz;
+      detail::rotateIntoPlane(ht[0], ht[1], ht[2], nx, ny, nz);
+      double Ftx, Fty, Ftz;
+      detail::springDashpotSlider(ht[0], ht[1], ht[2], vtx, vty, vtz, pp.kt, etaT,
+                                  pp.muS * fnAbs, dt, Ftx, Fty, Ftz);
+      out.fx += Ftx;
+      out.fy += Fty;
+      out.fz += Ftz;
+      // ut = -n x F_t
+      out.utx = -(ny * Ftz - nz * Fty);
+      out.uty = -(nz * Ftx - nx * Ftz);
+      out.utz = -(nx * Fty - ny * Ftx);
+    }
+    if constexpr (kRolling) {
+      // Iwashita-Oda rolling resistance, Eqs. (7)-(8), with k_r = k_t and eta_r = eta_t.
+      // Rolling velocity v_r = r_roll (n x dw): the contact-point velocity that relative
+      // rotation alone would produce, with the reduced radius (objective for unequal sizes).
+      const double a = g.rollRadius;
+      const double vrx = a * (ny * g.dwz - nz * g.dwy);
+      const double vry = a * (nz * g.dwx - nx * g.dwz);
+      const double vrz = a * (nx * g.dwy - ny * g.dwx);
+      detail::rotateIntoPlane(hr[0], hr[1], hr[2], nx, ny, nz);
+      double Frx, Fry, Frz;
+      detail::springDashpotSlider(hr[0], hr[1], hr[2], vrx, vry, vrz, pp.kt, etaT,
+                                  pp.muR * fnAbs, dt, Frx, Fry, Frz);
+      // F_r makes no net force, only the torque R_ij x F_r (Eq. 6); ur = -n x F_r
+      out.urx = -(ny * Frz - nz * Fry);
+      out.ury = -(nz * Frx - nx * Frz);
+      out.urz = -(nx * Fry - ny * Frx);
+    }
+  }
+  return out;
+}
+
+}  // namespace dem

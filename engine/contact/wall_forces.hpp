@@ -1,0 +1,40 @@
+#pragma once
+// Plane walls with the same contact law as particle pairs (contact_law.hpp). Candidates
+// (particles within r + skin of a wall) are collected at each neighbour rebuild; their
+// tangential and rolling history is carried across rebuilds by (particle id, wall).
+#include <string>
+#include <vector>
+
+#include "dem/effect.hpp"
+#include "dem/model.hpp"
+
+namespace dem {
+
+class WallContacts : public Effect {
+ public:
+  explicit WallContacts(const Model& model);
+  std::string name() const override { return "walls"; }
+  uint32_t phases() const override { return kPhaseRebuild | kPhaseForces; }
+  void onRebuild(WorldCore& w) override;
+  void addForces(WorldCore& w) override;
+  std::string saveState() const override;
+  bool restoreState(const std::string& bytes) override;
+
+  std::size_t touching(const WorldCore& w) const;  // candidates in contact now
+
+  // candidate arrays (public for the kernels and diagnostics)
+  std::vector<int32_t> slot;   // particle slot
+  std::vector<int64_t> pid;    // particle id
+  std::vector<int32_t> wall;   // wall index
+  std::vector<double> hist;    // width doubles per candidate
+  std::vector<double> fx, fy, fz, tx, ty, tz;  // per-candidate force and torque on the particle
+
+  using Kernel = void (*)(WallContacts&, WorldCore&);
+
+ private:
+  std::vector<Wall> walls_;
+  int width_ = 0;
+  Kernel kernel_ = nullptr;
+};
+
+}  // namespace dem

@@ -1,0 +1,110 @@
+#pragma once
+// The compiled scene: everything that does not change while a World runs. Built once (from
+// YAML by loadModel, or in code) and shared by any number of Worlds (MuJoCo's mjModel).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/error.hpp"
+#include "dem/material.hpp"
+#include "dem/math.hpp"
+#include "dem/size_distribution.hpp"
+
+namespace dem {
+
+// The scene's optional physics. Only what is listed runs (see effect.hpp).
+struct EffectSet {
+  bool gravity = false;
+  bool rotation = false;   // integrate angular velocity; torques from contacts
+  bool friction = false;   // tangential spring-dashpot with Coulomb slider, Eqs. (3)-(4)
+  bool rolling = false;    // Iwashita-Oda rolling resistance, Eqs. (7)-(8); needs rotation
+  bool walls = false;      // plane walls
+  bool tools = false;      // mesh tools
+};
+
+// A half-space wall: particles live on the side the normal points to.
+struct Wall {
+  std::string name;
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  // unit, into the domain
+  int material = -1;
+};
+
+// The falling method (paper §3): random non-overlapping positions, random velocities, fall
+// and settle under gravity with packing friction, then switch to the run friction and relax.
+struct FallingBedSpec {
+  int64_t count = 0;
+  Aabb region;                    // where particles are inserted
+  SizeDistribution sizes;
+  int material = -1;
+  uint64_t seed = 1;
+  double initialSpeed = 0.0;      // m/s, random direction, uniform magnitude in [0, this]
+  double muS0 = 0.0, muR0 = 0.0;  // friction during packing (sets phi_0)
+  double settleTime = 0.0;        // s of falling with packing friction before the switch
+  double relaxKinetic = 0.0;      // J per particle: relaxation ends below this
+  double maxRelaxTime = 0.0;      // s, relaxation gives up (and says so) after this
+};
+
+// A bed read from a plain particle file: columns x y z radius [vx vy vz] [material].
+struct FileBedSpec {
+  std::string path;
+  int material = -1;  // used when the file has no material column
+  double density = 0.0;
+};
+
+struct BedSpec {
+  enum class Source { None, Falling, File };
+  Source source = Source::None;
+  FallingBedSpec falling;
+  FileBedSpec file;
+};
+
+struct TimeStepSpec {
+  double dt = 0.0;                     // s; 0 means: use fractionOfContactTime
+  double fractionOfContactTime = 0.0;  // dt = fraction * smallest contact time
+};
+
+struct NeighborSpec {
+  double skin = 0.0;      // m; 0 means: skinFraction * smallest diameter
+  double skinFraction = 0.2;
+  int sortEvery = 20;     // re-sort particles along a Morton curve every N rebuilds (0: never)
+};
+
+struct OutputSpec {
+  std::string directory;         // empty: no files
+  double vtuInterval = 0.0;      // s between .vtu snapshots; 0: none
+  double seriesInterval = 0.0;   // s between rows of series.csv; 0: none
+  double checkpointInterval = 0.0;  // s between checkpoints; 0: only at the end
+  double progressInterval = 2.0;    // wall-clock s between progress lines; 0: silent
+};
+
+struct RunSpec {
+  double duration = 0.0;  // s of simulated time after bed preparation
+};
+
+struct Model {
+  std::string sourceFile;  // for messages
+  std::string name;
+  MaterialTable materials;
+  EffectSet effects;
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  Aabb container;          // the box the walls were made from (informational)
+  std::vector<Wall> walls;
+  BedSpec bed;
+  TimeStepSpec timeStep;
+  NeighborSpec neighbor;
+  OutputSpec output;
+  RunSpec run;
+
+  // Checks consistency (pair rows for every material pair that can touch, rolling needs
+  // rotation, positive stiffness, ...). Loaders call it; code-built models should too.
+  Status validate() const;
+};
+
+// Reads a scene from YAML. Errors name the file, line, key and what was expected.
+Result<std::shared_ptr<const Model>> loadModel(const std::string& path);
+Result<std::shared_ptr<const Model>> loadModelFromString(const std::string& yaml,
+                                                         const std::string& name = "<string>");
+
+}  // namespace dem

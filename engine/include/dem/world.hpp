@@ -1,0 +1,95 @@
+#pragma once
+// The simulation state and its step. A World is built from a Model (shared, immutable), owns
+// its particles, contacts and effects, and is stepped by the host: no globals, any number of
+// Worlds per process, results independent of the OpenMP thread count.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dem/effect.hpp"
+#include "dem/error.hpp"
+#include "dem/math.hpp"
+#include "dem/model.hpp"
+#include "dem/particle_state.hpp"
+
+namespace dem {
+
+class WorldCore;
+
+// Instantaneous diagnostics (computed on request; the step itself measures nothing).
+struct WorldStats {
+  double time = 0.0;
+  int64_t step = 0;
+  std::size_t particles = 0;
+  double kineticTranslational = 0.0;  // J
+  double kineticRotational = 0.0;     // J
+  double potentialGravity = 0.0;      // J, m g . x summed (relative to the origin)
+  double elasticContact = 0.0;        // J, normal springs (1/2 k_n delta^2)
+  std::size_t contacts = 0;           // touching particle pairs
+  std::size_t wallContacts = 0;
+  double maxOverlap = 0.0;            // m
+  double maxOverlapRelative = 0.0;    // max overlap / (diameter of the smaller particle)
+  double maxSpeed = 0.0;              // m/s
+};
+
+class World {
+ public:
+  // The World keeps the model alive. Effects the model lists (gravity, walls, ...) are
+  // created here; tools and analyses the host adds come through addEffect.
+  explicit World(std::shared_ptr<const Model> model);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  const Model& model() const;
+
+  // Adds a particle of a material from the model's table; returns its id. Velocity in m/s.
+  int64_t addParticle(const Vec3& position, double radius, int material,
+                      const Vec3& velocity = Vec3::Zero());
+  std::size_t particleCount() const;
+  // Read-only view of the particle arrays, in the engine's current slot order (it changes
+  // when particles are re-sorted; use id[] to follow a particle). Valid until the next call
+  // that steps or adds particles.
+  const ParticleState& particles() const;
+
+  // Resolves the time step from the model (seconds, or a fraction of the contact time) for
+  // the particles present. Refuses a step above the stability limit, stating the limit.
+  Status resolveTimeStep();
+  // Sets the step in seconds, with the same check.
+  Status setTimeStep(double dt);
+  double dt() const;
+  double contactTime() const;      // shortest binary contact duration, s
+  double stableStepLimit() const;  // largest step accepted, s
+
+  // Advances n steps. Resolves the time step first if needed. Returns an error (and stops)
+  // when the state is no longer finite.
+  Status step(int64_t n = 1);
+  double time() const;
+  int64_t stepCount() const;
+
+  // Friction of every particle-particle and particle-wall/tool row (bed preparation uses
+  // this to switch from packing friction mu_s0, mu_r0 to the run's mu_s, mu_r).
+  void setFriction(double muS, double muR);
+  // Restores the model's friction.
+  void restoreFriction();
+
+  WorldStats stats() const;
+
+  // Binary checkpoint, written atomically (temporary file, then rename). A World loaded from
+  // it continues bit-identically.
+  Status saveCheckpoint(const std::string& path) const;
+  static Result<World> loadCheckpoint(std::shared_ptr<const Model> model,
+                                      const std::string& path);
+
+  // Registers an effect for the phases it declares. Effects run in the order added.
+  void addEffect(std::unique_ptr<Effect> effect);
+
+  // Engine internals for effects and tools inside the engine.
+  WorldCore& core();
+  const WorldCore& core() const;
+
+ private:
+  std::unique_ptr<WorldCore> core_;
+};
+
+}  // namespace dem

@@ -1,0 +1,19 @@
+#pragma once
+// Velocity Verlet (kick-drift-kick), symplectic for translation and rotation:
+//   v += dt/2 F/m; x += dt v; (forces at the new positions) v += dt/2 F/m.
+// Velocity-dependent forces (dashpots, history increments) see the half-step velocity, as
+// in LAMMPS. Spheres need no orientation, so rotation integrates only w.
+#include "dem/math.hpp"
+#include "dem/particle_state.hpp"
+
+namespace dem {
+
+using KickKernel = void (*)(ParticleState&, double halfDt, const Vec3& gravity);
+
+// The half-kick for a scene: gravity and rotation compiled in or out.
+KickKernel selectKick(bool gravity, bool rotation);
+
+// x += dt v.
+void drift(ParticleState& p, double dt);
+
+}  // namespace dem

@@ -1,0 +1,183 @@
+// Binary checkpoints: World::saveCheckpoint / World::loadCheckpoint.
+//
+// Layout (little-endian, native doubles): magic "DEMCKPT1", format version, a fingerprint of
+// the model's effects and materials, step/time/dt/skin counters, every particle array, the
+// active friction of each pair row, the particle-pair history of touching pairs keyed by
+// (owner id, partner id), each effect's own state by name, and an FNV-1a checksum of all of it.
+// A run continued from a checkpoint is bit-identical to one that never stopped: forces are
+// stored, and history is keyed by ids, so the list rebuilt on load changes nothing.
+#include <cstring>
+
+#include "dem/world.hpp"
+#include "io/binary_io.hpp"
+#include "world/world_core.hpp"
+
+namespace dem {
+
+namespace {
+
+constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '1'};
+constexpr uint32_t kVersion = 1;
+
+uint64_t modelFingerprint(const Model& m) {
+  io::ByteWriter w;
+  const EffectSet& e = m.effects;
+  w.put<uint8_t>(e.gravity);
+  w.put<uint8_t>(e.rotation);
+  w.put<uint8_t>(e.friction);
+  w.put<uint8_t>(e.rolling);
+  w.put<uint8_t>(e.walls);
+  w.put<uint8_t>(e.tools);
+  w.put<uint64_t>(m.materials.size());
+  for (std::size_t i = 0; i < m.materials.size(); ++i) w.putString(m.materials.material(int(i)).name);
+  w.put<uint64_t>(m.walls.size());
+  return io::fnv1a64(w.bytes.data(), w.bytes.size());
+}
+
+template <class F>
+void forEachParticleArray(ParticleState& s, F&& f) {
+  f(s.x); f(s.y); f(s.z);
+  f(s.vx); f(s.vy); f(s.vz);
+  f(s.wx); f(s.wy); f(s.wz);
+  f(s.fx); f(s.fy); f(s.fz);
+  f(s.tx); f(s.ty); f(s.tz);
+  f(s.radius); f(s.invMass); f(s.invInertia);
+  f(s.material); f(s.id);
+}
+
+}  // namespace
+
+Status World::saveCheckpoint(const std::string& path) const {
+  const WorldCore& c = *core_;
+  io::ByteWriter w;
+  w.append(kMagic, sizeof kMagic);
+  w.put(kVersion);
+  w.put(modelFingerprint(c.model()));
+  w.put(c.step);
+  w.put(c.time);
+  w.put(c.dt);
+  w.put(c.skin);
+  w.put(c.nextId);
+  w.put(c.list.builds);
+  w.put<uint8_t>(c.forcesValid);
+  forEachParticleArray(const_cast<ParticleState&>(c.particles), [&](auto& a) { w.putVector(a); });
+  // active friction per pair row
+  const std::size_t nm = c.table.size();
+  w.put<uint64_t>(nm);
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b) {
+      w.put(c.table.pair(int(a), int(b)).muS);
+      w.put(c.table.pair(int(a), int(b)).muR);
+    }
+  // pair history of pairs that carry any (touching pairs)
+  const int hw = c.history.width;
+  w.put<int32_t>(hw);
+  std::vector<int64_t> own, par;
+  std::vector<double> h;
+  if (hw > 0 && c.history.data.size() == c.list.pairs() * hw)
+    for (std::size_t k = 0; k < c.list.pairs(); ++k) {
+      bool any = false;
+      for (int q = 0; q < hw; ++q) any |= c.history.data[k * hw + q] != 0.0;
+      if (!any) continue;
+      own.push_back(c.list.ownerId[k]);
+      par.push_back(c.list.partnerId[k]);
+      h.insert(h.end(), c.history.data.begin() + k * hw, c.history.data.begin() + (k + 1) * hw);
+    }
+  w.putVector(own);
+  w.putVector(par);
+  w.putVector(h);
+  // effects' own state
+  w.put<uint64_t>(c.effects().size());
+  for (const auto& e : c.effects()) {
+    w.putString(e->name());
+    w.putString(e->saveState());
+  }
+  const uint64_t sum = io::fnv1a64(w.bytes.data(), w.bytes.size());
+  w.put(sum);
+  return io::writeFileAtomic(path, w.bytes);
+}
+
+Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const std::string& path) {
+  auto file = io::readFile(path);
+  if (!file) return file.error();
+  const std::string& b = *file;
+  auto bad = [&](const std::string& why) { return Error{path + ": not a usable checkpoint: " + why}; };
+  if (b.size() < sizeof kMagic + sizeof(uint64_t) || std::memcmp(b.data(), kMagic, 7) != 0)
+    return bad("no checkpoint header (wrong file type)");
+  if (b[7] != kMagic[7]) return bad("written by another checkpoint format");
+  uint64_t sum;
+  std::memcpy(&sum, b.data() + b.size() - sizeof sum, sizeof sum);
+  if (io::fnv1a64(b.data(), b.size() - sizeof sum) != sum)
+    return bad("checksum mismatch (truncated or corrupted)");
+  io::ByteReader r(b.data() + sizeof kMagic, b.size() - sizeof kMagic - sizeof sum);
+  uint32_t version = 0;
+  uint64_t fp = 0;
+  if (!r.get(version) || version != kVersion)
+    return bad("format version " + std::to_string(version) + ", this engine reads " +
+               std::to_string(kVersion));
+  if (!r.get(fp) || fp != modelFingerprint(*model))
+    return bad("written for a scene with other effects, materials or walls");
+  World world(model);
+  WorldCore& c = *world.core_;
+  uint8_t forcesValid = 0;
+  const uint64_t kMax = uint64_t(1) << 40;
+  bool ok = r.get(c.step) && r.get(c.time) && r.get(c.dt) && r.get(c.skin) && r.get(c.nextId) &&
+            r.get(c.list.builds) && r.get(forcesValid);
+  forEachParticleArray(c.particles, [&](auto& a) { ok = ok && r.getVector(a, kMax); });
+  if (!ok) return bad("truncated particle data");
+  const std::size_t n = c.particles.size();
+  bool sizes = true;
+  forEachParticleArray(c.particles, [&](auto& a) { sizes = sizes && a.size() == n; });
+  if (!sizes) return bad("particle arrays of different lengths");
+  for (std::size_t i = 0; i < n; ++i)
+    if (c.particles.id[i] < 0 || c.particles.id[i] >= c.nextId ||
+        c.particles.material[i] < 0 || c.particles.material[i] >= int(c.table.size()))
+      return bad("particle " + std::to_string(i) + " has an invalid id or material");
+  uint64_t nm;
+  if (!r.get(nm) || nm != c.table.size()) return bad("pair table of another size");
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t bb = 0; bb < nm; ++bb) {
+      PairParams& p = c.table.pairMutable(int(a), int(bb));
+      if (!r.get(p.muS) || !r.get(p.muR)) return bad("truncated pair table");
+    }
+  int32_t hw;
+  std::vector<int64_t> own, par;
+  std::vector<double> h;
+  if (!r.get(hw) || hw != c.history.width) return bad("contact history of another width");
+  if (!r.getVector(own, kMax) || !r.getVector(par, kMax) || !r.getVector(h, kMax) ||
+      par.size() != own.size() || h.size() != own.size() * std::size_t(hw))
+    return bad("truncated contact history");
+  // an "old list" made of the saved pairs, grouped by owner id, which rebuild() carries from
+  NeighborList saved;
+  saved.ownerId = own;
+  saved.partnerId = par;
+  saved.rowStart.push_back(0);
+  for (std::size_t k = 1; k <= own.size(); ++k)
+    if (k == own.size() || own[k] != own[k - 1]) saved.rowStart.push_back(int32_t(k));
+  if (own.empty()) saved.rowStart.assign(1, 0);
+  for (std::size_t k = 0; k < own.size(); ++k)
+    if (own[k] < 0 || own[k] >= c.nextId || par[k] < 0 || par[k] >= c.nextId)
+      return bad("contact history names an unknown particle");
+  saved.builds = c.list.builds;
+  c.list = std::move(saved);
+  c.history.data = std::move(h);
+  uint64_t ne;
+  if (!r.get(ne) || ne != c.effects().size())
+    return bad("saved with other effects (tools, analysis) than this world has; add them "
+               "before loading");
+  for (std::size_t k = 0; k < ne; ++k) {
+    std::string name, state;
+    if (!r.getString(name, 1 << 20) || !r.getString(state, kMax)) return bad("truncated effect state");
+    if (name != c.effects()[k]->name())
+      return bad("effect " + std::to_string(k) + " is '" + name + "' in the file, '" +
+                 c.effects()[k]->name() + "' here");
+    if (!c.effects()[k]->restoreState(state)) return bad("effect '" + name + "' state unreadable");
+  }
+  if (r.remaining() != 0) return bad("trailing bytes");
+  c.limits = computeTimeStepLimits(c.model(), c.table, c.particles);
+  c.rebuild();
+  c.forcesValid = forcesValid != 0;
+  return world;
+}
+
+}  // namespace dem

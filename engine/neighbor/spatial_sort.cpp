@@ -1,0 +1,37 @@
+#include "neighbor/spatial_sort.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace dem {
+
+namespace {
+// Spreads the low 21 bits of v so two zero bits separate each (3-D Morton interleave).
+inline uint64_t spread3(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+}  // namespace
+
+std::vector<int32_t> mortonOrder(const ParticleState& p, const CellGrid& grid) {
+  const std::size_t n = p.size();
+  std::vector<uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const uint64_t cx = grid.coord(p.x[i], 0), cy = grid.coord(p.y[i], 1),
+                   cz = grid.coord(p.z[i], 2);
+    key[i] = spread3(cx) | spread3(cy) << 1 | spread3(cz) << 2;
+  }
+  std::vector<int32_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+    return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b];
+  });
+  return order;
+}
+
+}  // namespace dem

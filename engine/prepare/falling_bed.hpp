@@ -1,0 +1,36 @@
+#pragma once
+// Bed preparation by the falling method (Kobayakawa et al. 2018 §3): particles at random
+// non-overlapping positions in a region, random initial velocities, fall and settle under
+// gravity with the packing friction (mu_s0, mu_r0, which set phi_0), then the run friction
+// (mu_s, mu_r) is switched on and the bed relaxes until its kinetic energy per particle is
+// below a threshold.
+#include <functional>
+#include <string>
+
+#include "dem/error.hpp"
+#include "dem/model.hpp"
+#include "dem/world.hpp"
+
+namespace dem {
+
+struct BedReport {
+  int64_t particles = 0;
+  double settleTime = 0.0;   // s simulated with packing friction
+  double relaxTime = 0.0;    // s simulated with run friction
+  bool settled = false;      // kinetic energy fell below the threshold in both phases
+  double kineticPerParticle = 0.0;  // J, at the end
+};
+
+// Called every few hundred steps: phase name, simulated time in the phase, its limit, and
+// kinetic energy per particle. Used for progress bars.
+using BedProgress = std::function<void(const char* phase, double t, double tMax, double ke)>;
+
+// Inserts spec.count particles at random, non-overlapping positions in spec.region (random
+// sequential addition; an error says so when the region is too small to hold them).
+Status insertRandomParticles(World& w, const FallingBedSpec& spec);
+
+// Inserts, settles and relaxes; the world ends at rest with the model's friction.
+Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
+                                    const BedProgress& progress = {});
+
+}  // namespace dem

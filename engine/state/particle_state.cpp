@@ -1,0 +1,62 @@
+#include "dem/particle_state.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace dem {
+
+namespace {
+template <class F>
+void forEachArray(ParticleState& s, F&& f) {
+  f(s.x); f(s.y); f(s.z);
+  f(s.vx); f(s.vy); f(s.vz);
+  f(s.wx); f(s.wy); f(s.wz);
+  f(s.fx); f(s.fy); f(s.fz);
+  f(s.tx); f(s.ty); f(s.tz);
+  f(s.radius); f(s.invMass); f(s.invInertia);
+  f(s.material); f(s.id);
+}
+}  // namespace
+
+std::size_t ParticleState::add(int64_t pid, double px, double py, double pz, double r,
+                               double density, int32_t mat) {
+  const std::size_t k = size();
+  resize(k + 1);
+  x[k] = px;
+  y[k] = py;
+  z[k] = pz;
+  radius[k] = r;
+  // solid sphere: m = 4/3 pi r^3 rho, I = 2/5 m r^2
+  const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * density;
+  invMass[k] = 1.0 / m;
+  invInertia[k] = 1.0 / (0.4 * m * r * r);
+  material[k] = mat;
+  id[k] = pid;
+  return k;
+}
+
+void ParticleState::resize(std::size_t n) {
+  forEachArray(*this, [n](auto& a) { a.resize(n, 0); });
+}
+
+void ParticleState::permute(const std::vector<int32_t>& order) {
+  forEachArray(*this, [&order](auto& a) {
+    auto copy = a;
+    for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
+  });
+}
+
+void ParticleState::removeIf(const std::vector<char>& remove) {
+  forEachArray(*this, [&remove](auto& a) {
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (!remove[k]) a[w++] = a[k];
+    a.resize(w);
+  });
+}
+
+std::size_t ParticleState::bytesPerParticle() const {
+  return 18 * sizeof(double) + sizeof(int32_t) + sizeof(int64_t);
+}
+
+}  // namespace dem

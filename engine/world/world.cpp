@@ -1,0 +1,193 @@
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "contact/wall_forces.hpp"
+#include "dem/world.hpp"
+#include "neighbor/spatial_sort.hpp"
+#include "world/world_core.hpp"
+
+namespace dem {
+
+// ---------------------------------------------------------------- WorldCore
+
+WorldCore::WorldCore(std::shared_ptr<const Model> model)
+    : table(model->materials), model_(std::move(model)) {
+  const EffectSet& e = model_->effects;
+  kernel_ = selectPairKernel(e);
+  kick_ = selectKick(e.gravity, e.rotation);
+  history.width = kernel_.historyWidth;
+  // effects the model lists, in a fixed order; unlisted ones are never constructed
+  if (e.walls && !model_->walls.empty()) addEffect(std::make_unique<WallContacts>(*model_));
+}
+
+void WorldCore::addEffect(std::unique_ptr<Effect> e) {
+  const uint32_t ph = e->phases();
+  if (ph & kPhaseBeginStep) onBegin_.push_back(e.get());
+  if (ph & kPhaseRebuild) onRebuild_.push_back(e.get());
+  if (ph & kPhaseForces) onForces_.push_back(e.get());
+  if (ph & kPhaseEndOfStep) onEnd_.push_back(e.get());
+  effects_.push_back(std::move(e));
+  listValid = false;  // a new effect needs its candidates
+}
+
+void WorldCore::rebuild() {
+  const double cutoff = 2.0 * [&] {
+    double r = 0.0;
+    for (double v : particles.radius) r = std::max(r, v);
+    return r;
+  }() + skin;
+  grid.build(particles, cutoff);
+  // re-sort along the Morton curve every sortEvery builds, for cache locality
+  const int every = model_->neighbor.sortEvery;
+  if (every > 0 && list.builds % every == 0 && particles.size() > 1) {
+    particles.permute(mortonOrder(particles, grid));
+    grid.build(particles, cutoff);
+  }
+  NeighborList fresh;
+  fresh.builds = list.builds;
+  fresh.build(particles, grid, skin);
+  history.carry(list, fresh, nextId);
+  list = std::move(fresh);
+  resizePairBuffer(pairBuffer, list.pairs(), model_->effects.rotation);
+  slotOfId.assign(nextId, -1);
+  for (std::size_t i = 0; i < particles.size(); ++i) slotOfId[particles.id[i]] = int32_t(i);
+  for (Effect* e : onRebuild_) e->onRebuild(*this);
+  listValid = true;
+}
+
+void WorldCore::computeForces() {
+  if (!listValid) rebuild();
+  PairKernelArgs args{&particles, &list, &history, &pairBuffer, tableView(), dt};
+  kernel_.compute(args);
+  kernel_.gather(args);  // overwrites forces and torques with the pair sums
+  for (Effect* e : onForces_) e->addForces(*this);
+  forcesValid = true;
+}
+
+Status WorldCore::stepOnce() {
+  if (!forcesValid) computeForces();
+  for (Effect* e : onBegin_) e->beginStep(*this);
+  const double h = 0.5 * dt;
+  kick_(particles, h, model_->gravity);
+  drift(particles, dt);
+  // displacement criterion: rebuild once any particle has moved half the skin
+  const double half = 0.5 * skin;
+  if (list.maxDisplacement2(particles) > half * half) listValid = false;
+  computeForces();
+  kick_(particles, h, model_->gravity);
+  time += dt;
+  ++step;
+  for (Effect* e : onEnd_) e->endOfStep(*this);
+  return {};
+}
+
+// ---------------------------------------------------------------- World
+
+World::World(std::shared_ptr<const Model> model)
+    : core_(std::make_unique<WorldCore>(std::move(model))) {}
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+const Model& World::model() const { return core_->model(); }
+WorldCore& World::core() { return *core_; }
+const WorldCore& World::core() const { return *core_; }
+
+int64_t World::addParticle(const Vec3& x, double radius, int material, const Vec3& v) {
+  WorldCore& c = *core_;
+  const int64_t pid = c.nextId++;
+  const std::size_t k = c.particles.add(pid, x.x(), x.y(), x.z(), radius,
+                                        c.table.material(material).density, material);
+  c.particles.vx[k] = v.x();
+  c.particles.vy[k] = v.y();
+  c.particles.vz[k] = v.z();
+  c.invalidate();
+  c.limits.valid = false;
+  return pid;
+}
+
+std::size_t World::particleCount() const { return core_->particles.size(); }
+const ParticleState& World::particles() const { return core_->particles; }
+
+Status World::resolveTimeStep() {
+  WorldCore& c = *core_;
+  const Model& m = c.model();
+  c.limits = computeTimeStepLimits(m, c.table, c.particles);
+  if (!c.limits.valid)
+    return Error{m.sourceFile + ": time_step: no particle contact to size the step by (add "
+                                "particles and pair rows first)"};
+  const double dt = m.timeStep.dt > 0.0 ? m.timeStep.dt
+                                        : m.timeStep.fractionOfContactTime * c.limits.contactTime;
+  return setTimeStep(dt);
+}
+
+Status World::setTimeStep(double dt) {
+  WorldCore& c = *core_;
+  if (!c.limits.valid) c.limits = computeTimeStepLimits(c.model(), c.table, c.particles);
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    return Error{c.model().sourceFile + ": time_step: the step must be a positive number of "
+                                        "seconds"};
+  if (c.limits.valid && dt > c.limits.stableLimit) {
+    std::ostringstream s;
+    s << c.model().sourceFile << ": time_step: dt = " << dt
+      << " s is above the stability limit " << c.limits.stableLimit
+      << " s (1/omega of the stiffest contact; the shortest contact lasts "
+      << c.limits.contactTime << " s, so dt <= " << c.limits.stableLimit / c.limits.contactTime
+      << " of the contact time)";
+    return Error{s.str()};
+  }
+  c.dt = dt;
+  if (c.skin == 0.0) {  // the skin: in metres, or a fraction of the smallest diameter
+    double dMin = 1e300;
+    for (double r : c.particles.radius) dMin = std::min(dMin, 2.0 * r);
+    const NeighborSpec& n = c.model().neighbor;
+    c.skin = n.skin > 0.0 ? n.skin : n.skinFraction * (dMin < 1e300 ? dMin : 0.0);
+  }
+  c.forcesValid = false;  // dashpots and history increments depend on dt
+  return {};
+}
+
+double World::dt() const { return core_->dt; }
+double World::contactTime() const { return core_->limits.contactTime; }
+double World::stableStepLimit() const { return core_->limits.stableLimit; }
+double World::time() const { return core_->time; }
+int64_t World::stepCount() const { return core_->step; }
+
+Status World::step(int64_t n) {
+  WorldCore& c = *core_;
+  if (c.dt == 0.0) {
+    Status s = resolveTimeStep();
+    if (!s) return s;
+  }
+  for (int64_t k = 0; k < n; ++k) {
+    Status s = c.stepOnce();
+    if (!s) return s;
+  }
+  return {};
+}
+
+void World::setFriction(double muS, double muR) {
+  WorldCore& c = *core_;
+  const int n = int(c.table.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      PairParams& p = c.table.pairMutable(a, b);
+      p.muS = muS;
+      p.muR = muR;
+    }
+}
+
+void World::restoreFriction() {
+  WorldCore& c = *core_;
+  const int n = int(c.table.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      c.table.pairMutable(a, b).muS = c.model().materials.pair(a, b).muS;
+      c.table.pairMutable(a, b).muR = c.model().materials.pair(a, b).muR;
+    }
+}
+
+void World::addEffect(std::unique_ptr<Effect> effect) { core_->addEffect(std::move(effect)); }
+
+}  // namespace dem

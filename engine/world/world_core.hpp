@@ -1,0 +1,73 @@
+#pragma once
+// The World's implementation, visible to effects inside the engine (walls, tools, analysis).
+#include <memory>
+#include <vector>
+
+#include "contact/pair_forces.hpp"
+#include "dem/effect.hpp"
+#include "dem/model.hpp"
+#include "dem/particle_state.hpp"
+#include "dem/world.hpp"
+#include "integrate/time_step.hpp"
+#include "integrate/verlet.hpp"
+#include "neighbor/cell_grid.hpp"
+#include "neighbor/neighbor_list.hpp"
+
+namespace dem {
+
+class WorldCore {
+ public:
+  explicit WorldCore(std::shared_ptr<const Model> model);
+
+  const Model& model() const { return *model_; }
+  std::shared_ptr<const Model> modelPtr() const { return model_; }
+
+  // state
+  ParticleState particles;
+  MaterialTable table;  // the model's table; friction may be switched during preparation
+  CellGrid grid;
+  NeighborList list;
+  PairHistory history;
+  PairForceBuffer pairBuffer;
+  double dt = 0.0;
+  double time = 0.0;
+  int64_t step = 0;
+  int64_t nextId = 0;
+  double skin = 0.0;
+  TimeStepLimits limits;
+  bool forcesValid = false;  // particle forces belong to the current positions
+  bool listValid = false;
+
+  // one step of velocity Verlet
+  Status stepOnce();
+  // neighbour list, history carry, spatial sort, effects' onRebuild
+  void rebuild();
+  // pair forces + effects' addForces, for the current positions
+  void computeForces();
+  PairTableView tableView() const {
+    return {&table.pair(0, 0), int(table.size())};
+  }
+  void invalidate() { forcesValid = listValid = false; }
+
+  void addEffect(std::unique_ptr<Effect> e);
+  const std::vector<std::unique_ptr<Effect>>& effects() const { return effects_; }
+  template <class T>
+  T* findEffect() const {
+    for (auto& e : effects_)
+      if (auto* t = dynamic_cast<T*>(e.get())) return t;
+    return nullptr;
+  }
+
+  // Effects' own per-rebuild data that must carry across a sort use this map:
+  // slotOfId[id] = current slot. Valid after rebuild().
+  std::vector<int32_t> slotOfId;
+
+ private:
+  std::shared_ptr<const Model> model_;
+  PairKernelChoice kernel_;
+  KickKernel kick_;
+  std::vector<std::unique_ptr<Effect>> effects_;
+  std::vector<Effect*> onBegin_, onRebuild_, onForces_, onEnd_;
+};
+
+}  // namespace dem

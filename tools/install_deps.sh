@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs every build dependency from Debian's packages on a fresh machine (Debian 12).
+# Idempotent: packages already present are skipped by apt.
+set -euo pipefail
+pkgs=(build-essential cmake libeigen3-dev libyaml-cpp-dev catch2 libassimp-dev libfcl-dev
+      libbullet-dev libomp-dev python3 python3-matplotlib python3-numpy)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all packages present"
+  exit 0
+fi
+echo "install_deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
