@@ -18,6 +18,8 @@ set(DEM_ENGINE_SOURCES
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tool/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/output/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/run/sources.cmake)
 
 add_library(dem_engine ${DEM_ENGINE_SOURCES})
 add_library(dem::engine ALIAS dem_engine)

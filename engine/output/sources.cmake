@@ -1,0 +1,3 @@
+# engine/output: snapshot and series writers. Listed explicitly.
+list(APPEND DEM_ENGINE_SOURCES
+)

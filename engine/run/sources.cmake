@@ -1,0 +1,3 @@
+# engine/run: scene runner (prepare, run, outputs, resume) and progress. Listed explicitly.
+list(APPEND DEM_ENGINE_SOURCES
+)

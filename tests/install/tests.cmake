@@ -1,0 +1,10 @@
+# Installs the engine into a scratch prefix, then configures, builds and runs an outside
+# project that finds it with find_package(dem) and links dem::engine.
+add_test(NAME "install: an outside project builds against the installed engine"
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
+set_tests_properties("install: an outside project builds against the installed engine"
+  PROPERTIES TIMEOUT 600)
