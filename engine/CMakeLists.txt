@@ -15,6 +15,7 @@ set(DEM_ENGINE_SOURCES
   prepare/falling_bed.cpp
   analysis/packing.cpp
   analysis/energy.cpp
+  analysis/drag_series.cpp
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tool/sources.cmake)

@@ -1,0 +1,1 @@
+dem_add_test(drag_series_test analysis/drag_series_test.cpp)
