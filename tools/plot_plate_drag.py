@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""Plots of the plate-drag outputs (matplotlib). The engine writes data; this draws it.
+
+    plot_plate_drag.py run RUN_DIR      drag.png (F_D against X, inset: first 10 mm or the
+                                        scene's yield distance) and surface.png (profile
+                                        before and after)
+    plot_plate_drag.py sweep SWEEP_DIR  Figs. 3, 5, 6 of Kobayakawa et al. (2018) from sweep.csv
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(row for row in f if not row.startswith("#")))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+
+
+def plot_run(d):
+    s = read_csv(os.path.join(d, "drag.csv"))
+    summ = json.load(open(os.path.join(d, "summary.json")))
+    X = [x * 1e3 for x in s["X_m"]]
+    F = s["Fx_N"]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(X, F, lw=0.8, color="k")
+    a, b = summ["steady_window_m"]
+    ax.axvspan(a * 1e3, b * 1e3, color="tab:blue", alpha=0.12, label="steady window")
+    ax.axhline(summ["mean_drag_N"], color="tab:blue", lw=1, label="<F_D> = %.3g N" % summ["mean_drag_N"])
+    ax.set_xlabel("X (mm)")
+    ax.set_ylabel("F_D (N)")
+    ax.set_title("phi_0 = %.3f, Z = %.2f" % (summ["phi0"], summ["Z"]))
+    ax.legend(loc="lower right", fontsize=8)
+    y = summ.get("yield_distance_m", 0.010) * 1e3
+    ins = ax.inset_axes([0.08, 0.55, 0.35, 0.38])
+    k = [i for i, x in enumerate(X) if x <= y * 1.05]
+    ins.plot([X[i] for i in k], [F[i] for i in k], color="k", lw=0.8, marker=".", ms=3)
+    ins.axhline(summ["fmax_N"], color="tab:red", lw=0.8)
+    ins.set_title("first %.3g mm: F_max/F_D = %.2f" % (y, summ["fmax_over_f10"]), fontsize=7)
+    ins.tick_params(labelsize=6)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "drag.png"), dpi=120)
+    plt.close(fig)
+
+    p0 = read_csv(os.path.join(d, "surface_before.csv"))
+    p1 = read_csv(os.path.join(d, "surface_after.csv"))
+    fig, ax = plt.subplots(figsize=(7, 3))
+    ax.plot([x * 1e3 for x in p0["x_m"]], [h * 1e3 for h in p0["h_m"]], label="before")
+    ax.plot([x * 1e3 for x in p1["x_m"]], [h * 1e3 for h in p1["h_m"]], label="after")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("surface height (mm)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "surface.png"), dpi=120)
+    plt.close(fig)
+
+
+def plot_sweep(d):
+    s = read_csv(os.path.join(d, "sweep.csv"))
+    fit = json.load(open(os.path.join(d, "sweep_fit.json")))
+    phi0 = s["phi0"]
+    dphi = [f - p for f, p in zip(s["phi_f_mean"], phi0)]
+    lo, hi = min(phi0), max(phi0)
+    xs = [lo - 0.005, hi + 0.005]
+
+    fig, ax = plt.subplots(figsize=(5, 4))  # Fig. 3
+    ax.plot(phi0, dphi, "o")
+    ax.plot(xs, [fit["dphi_fit"]["a"] + fit["dphi_fit"]["b"] * x for x in xs], "--")
+    ax.axhline(0, color="gray", lw=0.5)
+    ax.axvline(fit["phi_c"], color="tab:red", lw=0.8)
+    ax.set_xlabel("phi_0")
+    ax.set_ylabel("phi_f - phi_0")
+    ax.set_title("phi_c = %.4f +- %.4f" % (fit["phi_c"], fit["phi_c_err"]))
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig3_phi_f.png"), dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(5, 4))  # Fig. 5
+    ax.plot(phi0, s["mean_drag_N"], "o", label="<F_D>")
+    ax.plot(xs, [fit["drag_fit"]["a"] + fit["drag_fit"]["b"] * x for x in xs], "--")
+    ax.set_xlabel("phi_0")
+    ax.set_ylabel("<F_D> (N)")
+    ax2 = ax.twinx()
+    ax2.plot(phi0, s["Z"], "s", color="tab:orange", label="Z")
+    ax2.set_ylabel("Z")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig5_drag_Z.png"), dpi=120)
+    plt.close(fig)
+
+    fig, axs = plt.subplots(1, 2, figsize=(8, 3.5))  # Fig. 6
+    x = [p - fit["phi_c"] for p in phi0]
+    axs[0].plot(x, s["sigma_over_mean"], "o")
+    axs[0].set_xlabel("phi_0 - phi_c")
+    axs[0].set_ylabel("sigma_F / <F_D>")
+    axs[1].plot(x, s["fmax_over_f10"], "o")
+    axs[1].axhline(1, color="gray", lw=0.5)
+    axs[1].set_xlabel("phi_0 - phi_c")
+    axs[1].set_ylabel("F_max / F_D(10 mm)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig6_yield.png"), dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] not in ("run", "sweep"):
+        sys.exit(__doc__)
+    (plot_run if sys.argv[1] == "run" else plot_sweep)(sys.argv[2])
