@@ -98,6 +98,11 @@ Status World::saveCheckpoint(const std::string& path) const {
 }
 
 Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const std::string& path) {
+  return loadCheckpoint(std::move(model), path, {});
+}
+
+Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const std::string& path,
+                                    const std::function<void(World&)>& addEffects) {
   auto file = io::readFile(path);
   if (!file) return file.error();
   const std::string& b = *file;
@@ -161,6 +166,8 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
   saved.builds = c.list.builds;
   c.list = std::move(saved);
   c.history.data = std::move(h);
+  // host effects first, so their saved state has somewhere to go
+  if (addEffects) addEffects(world);
   uint64_t ne;
   if (!r.get(ne) || ne != c.effects().size())
     return bad("saved with other effects (tools, analysis) than this world has; add them "

@@ -1,6 +1,8 @@
 #include "neighbor/neighbor_list.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace dem {
@@ -84,12 +86,15 @@ double NeighborList::maxDisplacement2(const ParticleState& p) const {
   const int64_t n = int64_t(p.size());
   if (int64_t(refX.size()) != n) return 1e300;
   double m = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : m)
+  int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
+#pragma omp parallel for schedule(static) reduction(max : m) reduction(| : bad)
   for (int64_t i = 0; i < n; ++i) {
     const double dx = p.x[i] - refX[i], dy = p.y[i] - refY[i], dz = p.z[i] - refZ[i];
-    m = std::max(m, dx * dx + dy * dy + dz * dz);
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    bad |= !std::isfinite(d2);
+    m = std::max(m, d2);
   }
-  return m;
+  return bad ? std::numeric_limits<double>::quiet_NaN() : m;
 }
 
 void PairHistory::carry(const NeighborList& oldList, const NeighborList& newList,

@@ -31,7 +31,7 @@ struct NeighborList {
   std::size_t pairs() const { return owner.size(); }
   // Rebuilds from the grid: every pair closer than r_i + r_j + skin.
   void build(const ParticleState& p, const CellGrid& grid, double skin);
-  // Largest squared displacement since the last build.
+  // Largest squared displacement since the last build; NaN when a position is not finite.
   double maxDisplacement2(const ParticleState& p) const;
 };
 

@@ -1,5 +1,6 @@
 #include "prepare/falling_bed.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -112,9 +113,14 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
                          spec.relaxKinetic, progress);
   if (!a) return a.error();
   rep.settleTime = a->first;
-  // switch to the run friction and relax
+  // switch to the run friction and relax. The bed is quiet at the switch, so relaxation
+  // lasts at least the time a grain that loses support needs to fall one largest diameter,
+  // sqrt(2 d / g); otherwise the first check would end it before any contact could slip.
   w.restoreFriction();
-  auto b = runUntilQuiet(w, "relax", 0.0, spec.maxRelaxTime, spec.relaxKinetic, progress);
+  const double g = w.model().effects.gravity ? w.model().gravity.norm() : 0.0;
+  const double minRelax =
+      std::min(spec.maxRelaxTime, g > 0.0 ? std::sqrt(2.0 * spec.sizes.maxDiameter() / g) : 0.0);
+  auto b = runUntilQuiet(w, "relax", minRelax, spec.maxRelaxTime, spec.relaxKinetic, progress);
   if (!b) return b.error();
   rep.relaxTime = b->first;
   rep.settled = a->second && b->second;

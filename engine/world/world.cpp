@@ -73,7 +73,16 @@ Status WorldCore::stepOnce() {
   drift(particles, dt);
   // displacement criterion: rebuild once any particle has moved half the skin
   const double half = 0.5 * skin;
-  if (list.maxDisplacement2(particles) > half * half) listValid = false;
+  const double moved2 = list.maxDisplacement2(particles);
+  if (std::isnan(moved2)) {  // stop before binning non-finite positions into the grid
+    std::ostringstream s;
+    s << model_->sourceFile << ": the particle state is no longer finite at step " << step
+      << " (t = " << time << " s); the time step " << dt
+      << " s may be too large for the contacts that formed";
+    forcesValid = false;
+    return Error{s.str()};
+  }
+  if (moved2 > half * half) listValid = false;
   computeForces();
   kick_(particles, h, model_->gravity);
   time += dt;

@@ -3,6 +3,7 @@
 // its particles, contacts and effects, and is stepped by the host: no globals, any number of
 // Worlds per process, results independent of the OpenMP thread count.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -80,6 +81,12 @@ class World {
   Status saveCheckpoint(const std::string& path) const;
   static Result<World> loadCheckpoint(std::shared_ptr<const Model> model,
                                       const std::string& path);
+  // The same, for a world that had host effects (tools, output) when it was saved:
+  // addEffects receives the world being loaded and adds them, in the order they were added
+  // before saving, just before their saved state is restored.
+  static Result<World> loadCheckpoint(std::shared_ptr<const Model> model,
+                                      const std::string& path,
+                                      const std::function<void(World&)>& addEffects);
 
   // Registers an effect for the phases it declares. Effects run in the order added.
   void addEffect(std::unique_ptr<Effect> effect);

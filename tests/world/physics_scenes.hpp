@@ -1,0 +1,70 @@
+#pragma once
+// Helpers shared by the physics tests: code-built models (no YAML), a box of walls, lookup of
+// particles by id (slots are re-sorted), and bitwise comparison of particle arrays by id.
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "dem/model.hpp"
+#include "dem/world.hpp"
+
+namespace dem::test {
+
+inline PairParams pairParams(double kn, double kt, double e, double muS = 0.0,
+                             double muR = 0.0) {
+  PairParams p;
+  p.kn = kn;
+  p.kt = kt;
+  p.e = e;
+  p.muS = muS;
+  p.muR = muR;
+  return p;
+}
+
+// Six inward-facing walls on the faces of box, all of one material.
+inline void addBoxWalls(Model& m, const Aabb& box, int material) {
+  const char* names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s) {
+      Wall w;
+      w.name = names[2 * a + s];
+      w.point = s == 0 ? box.lo : box.hi;
+      w.normal = Vec3::Zero();
+      w.normal[a] = s == 0 ? 1.0 : -1.0;
+      w.material = material;
+      m.walls.push_back(w);
+    }
+  m.container = box;
+}
+
+// Slot of the particle with this id (linear search: tests only).
+inline std::size_t slotOf(const ParticleState& p, int64_t id) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] == id) return i;
+  return std::size_t(-1);
+}
+
+// Every per-particle array reordered by id, concatenated as raw bytes: two states are bit
+// identical (whatever their slot order) exactly when these buffers are memcmp-equal.
+inline std::vector<unsigned char> bytesById(const ParticleState& p) {
+  std::vector<std::size_t> byId(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) byId[std::size_t(p.id[i])] = i;
+  std::vector<unsigned char> out;
+  auto put = [&](const auto& a) {
+    for (std::size_t k : byId) {
+      const unsigned char* b = reinterpret_cast<const unsigned char*>(&a[k]);
+      out.insert(out.end(), b, b + sizeof(a[k]));
+    }
+  };
+  put(p.x); put(p.y); put(p.z);
+  put(p.vx); put(p.vy); put(p.vz);
+  put(p.wx); put(p.wy); put(p.wz);
+  put(p.fx); put(p.fy); put(p.fz);
+  put(p.tx); put(p.ty); put(p.tz);
+  put(p.radius); put(p.invMass); put(p.invInertia);
+  put(p.material); put(p.id);
+  return out;
+}
+
+}  // namespace dem::test

@@ -1,0 +1,140 @@
+// Reproducibility of a settling box with every effect on (gravity, rotation, friction,
+// rolling, walls):
+//  - 1 and 2 OpenMP threads give bit-identical particle arrays (memcmp, slot order included);
+//  - 2N steps equal N steps + saveCheckpoint + loadCheckpoint + N steps, bit for bit.
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "dem/world.hpp"
+#include "world/physics_scenes.hpp"
+#include "world/world_core.hpp"
+
+using namespace dem;
+
+namespace {
+
+// 2000 spheres (d = 0.9-1.1 mm) on a jittered lattice (spacing 1.12 mm) with random velocities and spins,
+// falling onto the floor of a 13 x 13 mm box and onto each other.
+std::shared_ptr<const Model> settlingModel() {
+  auto m = std::make_shared<Model>();
+  const int g = m->materials.add({"glass", 2610});
+  const int wm = m->materials.add({"wall", 0.0});
+  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  EffectSet& e = m->effects;
+  e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
+  Aabb box;
+  box.lo = Vec3::Zero();
+  box.hi = Vec3(13e-3, 13e-3, 40e-3);
+  test::addBoxWalls(*m, box, wm);
+  // strong gravity so the column collapses into a dense, contact-rich bed within the test
+  m->gravity = Vec3(0, 0, -500.0);
+  m->timeStep.fractionOfContactTime = 0.05;
+  m->neighbor.sortEvery = 3;  // re-sort often so slot order really changes
+  return m;
+}
+
+void fill(World& w) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.55)) * 1.12e-3 +
+                       0.005e-3 * Vec3(u(rng), u(rng), u(rng));
+        const int64_t id = w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0,
+                                         0.1 * Vec3(u(rng), u(rng), u(rng)));
+        ParticleState& p = w.core().particles;
+        p.wx[id] = 200 * u(rng);  // no sort yet: slot == id
+        p.wy[id] = 200 * u(rng);
+        p.wz[id] = 200 * u(rng);
+      }
+}
+
+std::vector<unsigned char> rawBytes(const ParticleState& p) {
+  std::vector<unsigned char> out;
+  auto put = [&](const auto& a) {
+    const unsigned char* b = reinterpret_cast<const unsigned char*>(a.data());
+    out.insert(out.end(), b, b + a.size() * sizeof(a[0]));
+  };
+  put(p.x); put(p.y); put(p.z);
+  put(p.vx); put(p.vy); put(p.vz);
+  put(p.wx); put(p.wy); put(p.wz);
+  put(p.fx); put(p.fy); put(p.fz);
+  put(p.tx); put(p.ty); put(p.tz);
+  put(p.id);
+  return out;
+}
+
+constexpr int64_t kSteps = 3000;
+
+}  // namespace
+
+TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world][determinism]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    REQUIRE(omp_get_max_threads() == threads);
+    World w(m);
+    fill(w);
+    REQUIRE(w.resolveTimeStep().ok());
+    REQUIRE(w.step(kSteps).ok());
+    return w;
+  };
+  World one = run(1);
+  World two = run(2);
+  omp_set_num_threads(saved);
+  const WorldStats s = one.stats();
+  std::printf("determinism: %zu particles, %lld steps, %zu contacts, %zu wall contacts, "
+              "%lld list builds\n",
+              s.particles, (long long)s.step, s.contacts, s.wallContacts,
+              (long long)one.core().list.builds);
+  REQUIRE(s.contacts > 300);  // a real granular scene, not a dilute gas
+  REQUIRE(s.wallContacts > 50);
+  REQUIRE(one.core().list.builds > 3);
+  const auto a = rawBytes(one.particles()), b = rawBytes(two.particles());
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
+  // contact history too
+  CHECK(one.core().history.data == two.core().history.data);
+}
+
+TEST_CASE("2N steps equal N steps, a checkpoint save and load, and N steps, bit for bit",
+          "[world][restart]") {
+  auto m = settlingModel();
+  const std::filesystem::path dir = std::filesystem::path(DEM_BINARY_DIR) / "tests" / "tmp";
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "restart_identity.ckpt").string();
+
+  World straight(m);
+  fill(straight);
+  REQUIRE(straight.resolveTimeStep().ok());
+  REQUIRE(straight.step(kSteps).ok());
+  REQUIRE(straight.saveCheckpoint(file).ok());
+  // the saved state has tangential and rolling history, at pairs and at walls
+  bool pairHistory = false;
+  for (double v : straight.core().history.data) pairHistory |= v != 0.0;
+  REQUIRE(pairHistory);
+  REQUIRE(straight.stats().wallContacts > 0);
+  REQUIRE(straight.step(kSteps).ok());
+
+  Result<World> loaded = World::loadCheckpoint(m, file);
+  REQUIRE(loaded.ok());
+  World& resumed = *loaded;
+  CHECK(resumed.stepCount() == kSteps);
+  REQUIRE(resumed.step(kSteps).ok());
+
+  CHECK(resumed.stepCount() == straight.stepCount());
+  CHECK(resumed.time() == straight.time());
+  CHECK(resumed.dt() == straight.dt());
+  // compared by id: the load-time rebuild may sort particles at another step
+  CHECK(test::bytesById(resumed.particles()) == test::bytesById(straight.particles()));
+  std::filesystem::remove(file);
+}
