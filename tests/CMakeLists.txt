@@ -9,10 +9,12 @@ function(dem_add_test name)
   target_compile_options(${name} PRIVATE -ffp-contract=off)
   target_compile_definitions(${name} PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              DEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 600)
+  # passive waiting: on 2 shared cores, spinning OpenMP threads slow small tests many times
+  catch_discover_tests(${name} TEST_PREFIX "${name}: "
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
 
-foreach(area contact integrate neighbor world prepare analysis io tool coupling cli install)
+foreach(area contact integrate neighbor world prepare analysis io output run tool coupling cli install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
   endif()

@@ -1,3 +1,4 @@
+#include "core/parallel.hpp"
 #include "contact/pair_forces.hpp"
 
 #include <cmath>
@@ -21,7 +22,7 @@ void computePairs(PairKernelArgs& a) {
   const int32_t* own = nl.owner.data();
   const int32_t* par = nl.partner.data();
   const double dt = a.dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np > kParallelMin)
   for (int64_t k = 0; k < np; ++k) {
     const int32_t i = own[k], j = par[k];
     const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
@@ -93,7 +94,7 @@ void gatherPairs(PairKernelArgs& a) {
   const NeighborList& nl = *a.list;
   const PairForceBuffer& b = *a.buffer;
   const int64_t n = int64_t(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t i = 0; i < n; ++i) {
     double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
     for (int32_t q = nl.inStart[i]; q < nl.inStart[i + 1]; ++q) {

@@ -1,3 +1,4 @@
+#include "core/parallel.hpp"
 #include "contact/wall_forces.hpp"
 
 #include <algorithm>
@@ -20,7 +21,7 @@ void wallKernel(WallContacts& c, WorldCore& w) {
   const int64_t n = int64_t(c.slot.size());
   const double dt = w.dt;
   // forces per candidate, in parallel, each into its own slot
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t k = 0; k < n; ++k) {
     const int32_t i = c.slot[k];
     const Wall& wl = walls[c.wall[k]];

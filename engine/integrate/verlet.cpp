@@ -1,3 +1,4 @@
+#include "core/parallel.hpp"
 #include "integrate/verlet.hpp"
 
 namespace dem {
@@ -8,7 +9,7 @@ template <bool kGravity, bool kRotation>
 void halfKick(ParticleState& p, double h, const Vec3& g) {
   const int64_t n = int64_t(p.size());
   const double gx = g.x(), gy = g.y(), gz = g.z();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t i = 0; i < n; ++i) {
     const double s = h * p.invMass[i];
     p.vx[i] += s * p.fx[i];
@@ -39,7 +40,7 @@ KickKernel selectKick(bool gravity, bool rotation) {
 
 void drift(ParticleState& p, double dt) {
   const int64_t n = int64_t(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t i = 0; i < n; ++i) {
     p.x[i] += dt * p.vx[i];
     p.y[i] += dt * p.vy[i];

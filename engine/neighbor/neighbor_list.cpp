@@ -1,3 +1,4 @@
+#include "core/parallel.hpp"
 #include "neighbor/neighbor_list.hpp"
 
 #include <algorithm>
@@ -34,7 +35,7 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   const int64_t n = int64_t(p.size());
   rowStart.assign(n + 1, 0);
   // pass 1: count each owner's partners (partner id greater than owner id)
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t i = 0; i < n; ++i) {
     int32_t c = 0;
     forEachNearby(grid, p, i, [&](int32_t j) {
@@ -49,7 +50,7 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   ownerId.resize(np);
   partnerId.resize(np);
   // pass 2: fill and sort each row by partner id
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t i = 0; i < n; ++i) {
     int32_t w = rowStart[i];
     forEachNearby(grid, p, i, [&](int32_t j) {
@@ -72,7 +73,7 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
     std::vector<int32_t> fill(inStart.begin(), inStart.end() - 1);
     for (int64_t k = 0; k < np; ++k) inPair[fill[partner[k]]++] = int32_t(k);
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t i = 0; i < n; ++i)
     std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
               [&](int32_t a, int32_t b) { return ownerId[a] < ownerId[b]; });
@@ -87,7 +88,7 @@ double NeighborList::maxDisplacement2(const ParticleState& p) const {
   if (int64_t(refX.size()) != n) return 1e300;
   double m = 0.0;
   int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
-#pragma omp parallel for schedule(static) reduction(max : m) reduction(| : bad)
+#pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(max : m) reduction(| : bad)
   for (int64_t i = 0; i < n; ++i) {
     const double dx = p.x[i] - refX[i], dy = p.y[i] - refY[i], dz = p.z[i] - refZ[i];
     const double d2 = dx * dx + dy * dy + dz * dz;
@@ -109,7 +110,7 @@ void PairHistory::carry(const NeighborList& oldList, const NeighborList& newList
       if (oldList.rowStart[r + 1] > oldList.rowStart[r])
         rowOfId[oldList.ownerId[oldList.rowStart[r]]] = int32_t(r);
     const int64_t np = int64_t(newList.pairs());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np > kParallelMin)
     for (int64_t k = 0; k < np; ++k) {
       const int32_t r = rowOfId[newList.ownerId[k]];
       if (r < 0) continue;
