@@ -2,4 +2,7 @@
 list(APPEND DEM_ENGINE_SOURCES
   io/binary_io.cpp
   io/checkpoint.cpp
+  io/yaml_reader.cpp
+  io/scene_loader.cpp
+  io/particle_file.cpp
 )

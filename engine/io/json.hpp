@@ -1,0 +1,71 @@
+#pragma once
+// Small JSON for the engine's summaries: flat objects, one "key": value per line, numbers
+// that round-trip (%.17g), arrays of numbers. And a reader for files this writer wrote (not a
+// general JSON parser).
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace dem::io {
+
+class JsonWriter {
+ public:
+  void number(const char* key, double v) { field(key, num(v)); }
+  void integer(const char* key, int64_t v) { field(key, std::to_string(v)); }
+  void boolean(const char* key, bool v) { field(key, v ? "true" : "false"); }
+  void string(const char* key, const std::string& v) {
+    std::string q = "\"";
+    for (char c : v) {
+      if (c == '"' || c == '\\') q += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) q += c;
+    }
+    field(key, q + "\"");
+  }
+  void numbers(const char* key, const std::vector<double>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+    field(key, s + "]");
+  }
+  // A nested object written by another JsonWriter.
+  void object(const char* key, const JsonWriter& w) { field(key, w.inlineText()); }
+  std::string text() const { return "{\n" + body_ + "\n}\n"; }
+  std::string inlineText() const {
+    std::string s = body_;
+    for (char& c : s)
+      if (c == '\n') c = ' ';
+    return "{" + s + "}";
+  }
+
+ private:
+  static std::string num(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", std::isfinite(v) ? v : 0.0);
+    return b;
+  }
+  void field(const char* key, const std::string& v) {
+    if (!body_.empty()) body_ += ",\n";
+    body_ += std::string("  \"") + key + "\": " + v;
+  }
+  std::string body_;
+};
+
+// The raw text of a top-level value of a file JsonWriter wrote.
+inline bool jsonValue(const std::string& text, const std::string& key, std::string& out) {
+  const std::string k = "\"" + key + "\": ";
+  const std::size_t at = text.find(k);
+  if (at == std::string::npos) return false;
+  const std::size_t b = at + k.size();
+  const std::size_t e = text[b] == '[' ? text.find(']', b) + 1 : text.find_first_of(",\n}", b);
+  out = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
+  if (out.size() >= 2 && out.front() == '"') out = out.substr(1, out.size() - 2);
+  return true;
+}
+inline double jsonNumber(const std::string& text, const std::string& key, double fallback = 0.0) {
+  std::string v;
+  return jsonValue(text, key, v) ? std::strtod(v.c_str(), nullptr) : fallback;
+}
+
+}  // namespace dem::io
