@@ -12,6 +12,7 @@ set(DEM_ENGINE_SOURCES
   integrate/verlet.cpp
   integrate/time_step.cpp
   world/world.cpp
+  world/particle_edit.cpp
   prepare/falling_bed.cpp
   analysis/packing.cpp
   analysis/energy.cpp
@@ -21,6 +22,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tool/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/output/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/run/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/study/sources.cmake)
 
 add_library(dem_engine ${DEM_ENGINE_SOURCES})
 add_library(dem::engine ALIAS dem_engine)

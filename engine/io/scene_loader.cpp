@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "dem/model.hpp"
@@ -251,8 +252,18 @@ void readFallingBed(Model& m, const YamlValue& at, const YamlValue& effectsAt,
   region.allowKeys({"lo", "lo_mm", "hi", "hi_mm"});
   s.region.lo = region.lengthVec3("lo");
   s.region.hi = checkedHi(region, s.region.lo, region.lengthVec3("hi"));
-  if (haveContainer && !(m.container.contains(s.region.lo) && m.container.contains(s.region.hi)))
-    regionAt.failExpected("a region inside the container (container lo, hi are the bounds)");
+  if (haveContainer) {
+    // inside the container; above its top only when the top is open (particles pour in)
+    const bool openTop = std::none_of(m.walls.begin(), m.walls.end(),
+                                      [](const Wall& w) { return w.name == "z+"; });
+    Aabb box = m.container;
+    if (openTop) box.hi.z() = std::numeric_limits<double>::infinity();
+    if (!(box.contains(s.region.lo) && box.contains(s.region.hi)))
+      regionAt.failExpected(openTop ? "a region inside the container's footprint and above its "
+                                      "floor (container lo, hi are the bounds; the top is open)"
+                                    : "a region inside the container (container lo, hi are "
+                                      "the bounds)");
+  }
   s.sizes = readSizes(f);
   for (int c = 0; c < 3; ++c)
     if (s.region.size()[c] < s.sizes.maxDiameter())

@@ -1,3 +1,10 @@
 # engine/tool: rigid mesh tools and particle-mesh contact. Listed explicitly.
 list(APPEND DEM_ENGINE_SOURCES
+  tool/tool_mesh.cpp
+  tool/mesh_loader.cpp
+  tool/mesh_contact.cpp
+  tool/tool_motion.cpp
+  tool/tool_effect.cpp
+  tool/tool_api.cpp
+  tool/tool_config.cpp
 )

@@ -10,6 +10,7 @@
 #include "dem/material.hpp"
 #include "dem/math.hpp"
 #include "dem/size_distribution.hpp"
+#include "dem/tool.hpp"
 
 namespace dem {
 
@@ -91,6 +92,7 @@ struct Model {
   Vec3 gravity = Vec3(0, 0, -9.81);
   Aabb container;          // the box the walls were made from (informational)
   std::vector<Wall> walls;
+  std::vector<ToolSpec> tools;  // mesh tools (dem/tool.hpp); added to a World by addModelTools
   BedSpec bed;
   TimeStepSpec timeStep;
   NeighborSpec neighbor;

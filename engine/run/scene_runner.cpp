@@ -1,0 +1,517 @@
+#include "run/scene_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include <omp.h>
+
+#include "analysis/packing.hpp"
+#include "integrate/time_step.hpp"
+#include "io/binary_io.hpp"
+#include "io/json.hpp"
+#include "io/particle_file.hpp"
+#include "output/output_effect.hpp"
+#include "prepare/falling_bed.hpp"
+#include "run/progress.hpp"
+#include "world/world_core.hpp"
+
+namespace dem {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kBedJson = "bed.json";
+constexpr const char* kSummary = "summary.json";
+constexpr const char* kFinalCheckpoint = "final.ckpt";
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+using io::JsonWriter;
+using io::jsonNumber;
+using io::jsonValue;
+
+// ------------------------------------------------------------------ bed identity
+
+// A fingerprint of everything that shapes the prepared bed: bed spec, materials and pairs,
+// walls, gravity, effects, time step and neighbour settings. A bed.ckpt is reused only for
+// the same fingerprint.
+std::string bedFingerprint(const Model& m) {
+  io::ByteWriter w;
+  auto vec = [&](const Vec3& v) { w.put(v.x()); w.put(v.y()); w.put(v.z()); };
+  const BedSpec& b = m.bed;
+  w.put<int32_t>(int32_t(b.source));
+  const FallingBedSpec& f = b.falling;
+  w.put(f.count);
+  vec(f.region.lo);
+  vec(f.region.hi);
+  w.put<int32_t>(int32_t(f.sizes.kind));
+  w.put(f.sizes.dMin);
+  w.put(f.sizes.dMax);
+  w.putVector(f.sizes.tableD);
+  w.putVector(f.sizes.tableF);
+  w.put(f.material);
+  w.put(f.seed);
+  w.put(f.initialSpeed);
+  w.put(f.muS0);
+  w.put(f.muR0);
+  w.put(f.settleTime);
+  w.put(f.relaxKinetic);
+  w.put(f.maxRelaxTime);
+  w.putString(b.file.path);
+  w.put(b.file.material);
+  w.put(b.file.density);
+  const int nm = int(m.materials.size());
+  for (int a = 0; a < nm; ++a) {
+    w.putString(m.materials.material(a).name);
+    w.put(m.materials.material(a).density);
+    for (int c = 0; c < nm; ++c) {
+      const PairParams& p = m.materials.pair(a, c);
+      w.put(p.kn); w.put(p.kt); w.put(p.e); w.put(p.muS); w.put(p.muR);
+      w.put<uint8_t>(p.defined);
+    }
+  }
+  for (const Wall& wl : m.walls) {
+    vec(wl.point);
+    vec(wl.normal);
+    w.put(wl.material);
+  }
+  vec(m.gravity);
+  const EffectSet& e = m.effects;
+  for (bool on : {e.gravity, e.rotation, e.friction, e.rolling, e.walls, e.tools})
+    w.put<uint8_t>(on);
+  w.put(m.timeStep.dt);
+  w.put(m.timeStep.fractionOfContactTime);
+  w.put(m.neighbor.skin);
+  w.put(m.neighbor.skinFraction);
+  w.put(m.neighbor.sortEvery);
+  char hex[20];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(io::fnv1a64(w.bytes.data(), w.bytes.size())));
+  return hex;
+}
+
+// The footprint phi_0 is measured over: the container's, or (when the scene gives none) the
+// particles' bounding box with the floor at the lowest particle bottom.
+Aabb packingFootprint(const Model& m, const ParticleState& p) {
+  if (m.container.size().x() > 0.0 && m.container.size().y() > 0.0) return m.container;
+  Aabb a;
+  a.lo = Vec3::Constant(1e300);
+  a.hi = Vec3::Constant(-1e300);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    a.lo = a.lo.cwiseMin(Vec3(p.x[i] - p.radius[i], p.y[i] - p.radius[i], p.z[i] - p.radius[i]));
+    a.hi = a.hi.cwiseMax(Vec3(p.x[i] + p.radius[i], p.y[i] + p.radius[i], p.z[i] + p.radius[i]));
+  }
+  return a;
+}
+
+// ------------------------------------------------------------------ the runner's steps
+
+struct Notes {
+  bool quiet;
+  void operator()(const std::string& s) const {
+    if (!quiet) std::fprintf(stderr, "dem: %s\n", s.c_str());
+  }
+};
+
+// Prepares the bed in a fresh world (falling method or particle file), measures its packing,
+// and saves bed.ckpt and bed.json.
+Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& bedPath,
+                  const std::string& bedJson, Progress& progress, RunReport& rep) {
+  World w(model);
+  const Model& m = *model;
+  BedReport bed;
+  if (m.bed.source == BedSpec::Source::Falling) {
+    std::string phase;
+    auto onProgress = [&](const char* ph, double t, double tMax, double ke) {
+      if (phase != ph) {
+        phase = ph;
+        progress.startPhase(ph, tMax);
+      }
+      progress.update(w.stepCount(), t, ke, "KE/particle J");
+    };
+    auto r = prepareFallingBed(w, m.bed.falling, onProgress);
+    progress.finishPhase();
+    if (!r) return r.error();
+    bed = *r;
+  } else if (m.bed.source == BedSpec::Source::File) {
+    auto added = io::addParticlesFromFile(w, m.bed.file);
+    if (!added) return added.error();
+    Status ts = w.resolveTimeStep();
+    if (!ts) return ts;
+    bed.particles = int64_t(w.particleCount());
+    bed.settled = true;
+  } else {
+    return Error{m.sourceFile + ": bed: the scene gives no bed (method 'falling' or a file)"};
+  }
+  // phi_0 and Z over the footprint, columns about two mean diameters wide
+  const ParticleState& p = w.particles();
+  double dMean = 0.0;
+  for (double r : p.radius) dMean += 2.0 * r;
+  dMean /= double(std::max<std::size_t>(1, p.size()));
+  const PackingStats pk = measurePacking(w, packingFootprint(m, p), 2.0 * dMean);
+  rep.phi0 = pk.phi;
+  rep.coordination = pk.coordination;
+  rep.surface = pk.surface;
+  rep.settleTime = bed.settleTime;
+  rep.relaxTime = bed.relaxTime;
+  rep.bedSettled = bed.settled;
+  rep.prepareSteps = w.stepCount();
+  Status s = w.saveCheckpoint(bedPath);
+  if (!s) return s;
+  JsonWriter j;
+  j.string("bed_fingerprint", bedFingerprint(m));
+  j.string("source", m.bed.source == BedSpec::Source::Falling ? "falling" : "file");
+  j.integer("particles", int64_t(w.particleCount()));
+  j.number("settle_time_s", bed.settleTime);
+  j.number("relax_time_s", bed.relaxTime);
+  j.boolean("settled", bed.settled);
+  j.number("kinetic_per_particle_J", bed.kineticPerParticle);
+  j.number("phi0", pk.phi);
+  j.number("Z", pk.coordination);
+  j.integer("contacts", int64_t(pk.contacts));
+  j.number("surface_m", pk.surface);
+  j.number("time_s", w.time());
+  j.integer("step", w.stepCount());
+  return io::writeFileAtomic(bedJson, j.text());
+}
+
+// Reads bed.json into the report; false when it is missing or belongs to another bed.
+bool readBedJson(const std::string& path, const Model& m, RunReport& rep) {
+  auto text = io::readFile(path);
+  if (!text) return false;
+  std::string fp, settled;
+  if (!jsonValue(*text, "bed_fingerprint", fp) || fp != bedFingerprint(m)) return false;
+  rep.phi0 = jsonNumber(*text, "phi0");
+  rep.coordination = jsonNumber(*text, "Z");
+  rep.surface = jsonNumber(*text, "surface_m");
+  rep.settleTime = jsonNumber(*text, "settle_time_s");
+  rep.relaxTime = jsonNumber(*text, "relax_time_s");
+  rep.bedSettled = jsonValue(*text, "settled", settled) && settled == "true";
+  return true;
+}
+
+Status writeSummary(const std::string& path, const Model& m, const RunReport& r, int threads) {
+  JsonWriter j;
+  j.string("scene", m.name);
+  j.string("source_file", m.sourceFile);
+  j.integer("particles", r.particles);
+  j.number("dt_s", r.dt);
+  j.integer("steps", r.steps);
+  j.number("duration_s", m.run.duration);
+  j.number("end_time_s", r.endTime);
+  j.number("phi0", r.phi0);
+  j.number("Z", r.coordination);
+  j.number("surface_m", r.surface);
+  j.number("contact_time_s", r.contactTime);
+  j.number("stable_step_limit_s", r.stableStepLimit);
+  j.number("dt_over_contact_time", r.contactTime > 0.0 ? r.dt / r.contactTime : 0.0);
+  j.number("wall_time_s", r.wallTime);
+  j.integer("prepare_steps", r.prepareSteps);
+  j.number("prepare_wall_time_s", r.prepareWallTime);
+  j.number("particle_steps_per_s", r.particleStepsPerSecond);
+  j.number("settle_time_s", r.settleTime);
+  j.number("relax_time_s", r.relaxTime);
+  j.boolean("bed_settled", r.bedSettled);
+  j.boolean("bed_reused", r.bedReused);
+  j.integer("resumed_from_step", r.resumedFromStep);
+  j.integer("threads", threads);
+  return io::writeFileAtomic(path, j.text());
+}
+
+}  // namespace
+
+Result<World> loadRunCheckpoint(std::shared_ptr<const Model> model, const std::string& path) {
+  const OutputSpec spec = model->output;
+  return World::loadCheckpoint(model, path, [&](World& w) {
+    w.addEffect(std::make_unique<output::OutputEffect>(std::string(), spec));
+  });
+}
+
+namespace {
+
+// The prepared bed at bedPath: reused when bed.json says it fits the scene, else prepared.
+Status prepareOrReuseBed(const std::shared_ptr<const Model>& model, const std::string& bedPath,
+                         const std::string& bedJson, const RunOptions& opt, Progress& progress,
+                         RunReport& rep) {
+  const Notes note{opt.quiet};
+  const bool reuse = opt.reuseBed && fs::exists(bedPath) && readBedJson(bedJson, *model, rep);
+  rep.bedReused = reuse;
+  if (reuse) {
+    note("reusing the bed " + bedPath);
+    return {};
+  }
+  if (fs::exists(bedPath)) note(bedPath + " is for another bed; preparing a new one");
+  const Clock::time_point p0 = Clock::now();
+  Status s = prepareBed(model, bedPath, bedJson, progress, rep);
+  rep.prepareWallTime = secondsSince(p0);
+  return s;
+}
+
+}  // namespace
+
+Result<RunReport> ensureBed(std::shared_ptr<const Model> model, const RunOptions& opt) {
+  RunReport rep;
+  rep.outDir = !opt.outDir.empty() ? opt.outDir : model->output.directory;
+  if (rep.outDir.empty())
+    return Error{model->sourceFile + ": output.directory: no folder for the bed"};
+  std::error_code ec;
+  fs::create_directories(rep.outDir, ec);
+  if (ec) return Error{rep.outDir + ": cannot create the folder (" + ec.message() + ")"};
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const std::string bedPath = !opt.bedCheckpoint.empty()
+                                  ? opt.bedCheckpoint
+                                  : (fs::path(rep.outDir) / "bed.ckpt").string();
+  const std::string bedJson = fs::path(bedPath).replace_extension(".json").string();
+  Progress progress(model->output.progressInterval, opt.quiet);
+  if (Status s = prepareOrReuseBed(model, bedPath, bedJson, opt, progress, rep); !s)
+    return s.error();
+  return rep;
+}
+
+Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions& opt) {
+  const Clock::time_point t0 = Clock::now();
+  if (!model) return Error{"run: no model"};
+  const Model& m = *model;
+  if (Status v = m.validate(); !v) return v.error();
+  const Notes note{opt.quiet};
+  RunReport rep;
+  rep.outDir = !opt.outDir.empty() ? opt.outDir : m.output.directory;
+  if (rep.outDir.empty())
+    return Error{m.sourceFile + ": output.directory: no output folder (give one in the scene "
+                                "or with --out)"};
+  if (!(m.run.duration >= 0.0))
+    return Error{m.sourceFile + ": run.duration: must be >= 0 s (0: prepare the bed only)"};
+  std::error_code ec;
+  fs::create_directories(rep.outDir, ec);
+  if (ec) return Error{rep.outDir + ": cannot create the output folder (" + ec.message() + ")"};
+  auto in = [&](const char* f) { return (fs::path(rep.outDir) / f).string(); };
+  const std::string summaryPath = in(kSummary), runCkpt = in(output::kRunCheckpoint);
+  const std::string bedPath = !opt.bedCheckpoint.empty() ? opt.bedCheckpoint : in("bed.ckpt");
+  const std::string bedJson = fs::path(bedPath).replace_extension(".json").string();
+
+  // a finished run is never replaced without --overwrite
+  if (fs::exists(summaryPath)) {
+    if (!opt.overwrite) {
+      if (opt.resume) {
+        note(summaryPath + " exists: the run is finished, nothing to do");
+        rep.alreadyFinished = rep.finished = true;
+        return rep;
+      }
+      return Error{summaryPath + ": the folder holds a finished run; pass --overwrite to "
+                                 "replace it (or --resume to keep it)"};
+    }
+    fs::remove(summaryPath, ec);
+  }
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  Progress progress(m.output.progressInterval, opt.quiet);
+
+  // the run world: continued from run.ckpt, or started from the (prepared or reused) bed
+  std::unique_ptr<World> world;
+  output::OutputEffect* out = nullptr;
+  const bool resume = opt.resume && !opt.overwrite && fs::exists(runCkpt);
+  if (resume) {
+    if (!readBedJson(bedJson, m, rep))
+      return Error{bedJson + ": missing or written for another bed; the scene changed since "
+                             "the run started (pass --overwrite to start again)"};
+    auto loaded = World::loadCheckpoint(model, runCkpt, [&](World& w) {
+      auto e = std::make_unique<output::OutputEffect>(rep.outDir, m.output);
+      out = e.get();
+      w.addEffect(std::move(e));
+    });
+    if (!loaded) return loaded.error();
+    world = std::make_unique<World>(std::move(*loaded));
+    rep.resumed = true;
+    rep.resumedFromStep = world->stepCount();
+    rep.bedReused = true;
+    note("resuming " + runCkpt + " at step " + std::to_string(rep.resumedFromStep));
+  } else {
+    // a fresh start: no stale run checkpoint may be resumed later
+    fs::remove(runCkpt, ec);
+    fs::remove(in(kFinalCheckpoint), ec);
+    // and no snapshots of an earlier, longer run left beside the new ones
+    for (const auto& f : fs::directory_iterator(rep.outDir, ec)) {
+      const std::string n = f.path().filename().string();
+      if (n.size() == 20 && n.rfind("particles_", 0) == 0 && n.substr(16) == ".vtu")
+        fs::remove(f.path(), ec);
+    }
+    if (Status s = prepareOrReuseBed(model, bedPath, bedJson, opt, progress, rep); !s)
+      return s.error();
+    // both paths start from the saved bed, so a reused bed runs exactly as a fresh one
+    auto loaded = World::loadCheckpoint(model, bedPath);
+    if (!loaded) return loaded.error();
+    world = std::make_unique<World>(std::move(*loaded));
+    auto e = std::make_unique<output::OutputEffect>(rep.outDir, m.output);
+    out = e.get();
+    world->addEffect(std::move(e));
+  }
+  World& w = *world;
+  if (!(w.dt() > 0.0)) {
+    if (Status s = w.resolveTimeStep(); !s) return s.error();
+  }
+  rep.particles = int64_t(w.particleCount());
+  rep.dt = w.dt();
+  {
+    const TimeStepLimits lim = computeTimeStepLimits(m, w.core().table, w.particles());
+    rep.contactTime = lim.contactTime;
+    rep.stableStepLimit = lim.stableLimit;
+  }
+
+  // the run phase: a whole number of steps from the run's first step
+  rep.steps = std::llround(m.run.duration / rep.dt);
+  int64_t start = resume ? out->startStep() : w.stepCount();
+  const int64_t endStep = start + rep.steps;
+  if (resume) {
+    if (Status s = out->resume(w, endStep); !s) return s.error();
+  } else {
+    if (Status s = out->begin(w, endStep); !s) return s.error();
+  }
+  rep.runStartStep = start;
+  const int64_t stopStep =
+      opt.stopAfter >= 0.0 ? std::min<int64_t>(endStep, start + std::llround(opt.stopAfter / rep.dt))
+                           : endStep;
+  const Clock::time_point runStart = Clock::now();
+  const int64_t firstStep = w.stepCount();
+  progress.startPhase("run", double(rep.steps) * rep.dt);
+  constexpr int64_t kChunk = 50;  // steps between checks of errors and the clock
+  while (w.stepCount() < stopStep) {
+    const int64_t n = std::min(kChunk, stopStep - w.stepCount());
+    if (Status s = w.step(n); !s) return s.error();
+    if (!out->status()) return out->status().error();
+    progress.update(w.stepCount(), double(w.stepCount() - start) * rep.dt);
+  }
+  progress.finishPhase();
+  const double runWall = secondsSince(runStart);
+  rep.stepsThisProcess = w.stepCount() - firstStep;
+  rep.endTime = w.time();
+  if (rep.stepsThisProcess > 0 && runWall > 0.0)
+    rep.particleStepsPerSecond = double(rep.particles) * double(rep.stepsThisProcess) / runWall;
+  else if (rep.prepareSteps > 0 && rep.prepareWallTime > 0.0)
+    rep.particleStepsPerSecond =
+        double(rep.particles) * double(rep.prepareSteps) / rep.prepareWallTime;
+  if (w.stepCount() < endStep) {  // stopped early on request: leave it resumable
+    rep.wallTime = secondsSince(t0);
+    note("stopped at step " + std::to_string(w.stepCount()) + " of " + std::to_string(endStep));
+    return rep;
+  }
+
+  // the end: last snapshot and row, final checkpoint, then the summary that marks it done
+  if (Status s = out->finish(); !s) return s.error();
+  if (Status s = w.saveCheckpoint(in(kFinalCheckpoint)); !s) return s.error();
+  rep.wallTime = secondsSince(t0);
+  rep.finished = true;
+  if (Status s = writeSummary(summaryPath, m, rep, threads); !s) return s.error();
+  return rep;
+}
+
+// ------------------------------------------------------------------ before a run
+
+Result<CostEstimate> estimateCost(const Model& m) {
+  CostEstimate c;
+  ParticleState probe;
+  const FallingBedSpec& f = m.bed.falling;
+  if (m.bed.source == BedSpec::Source::Falling) {
+    c.particles = f.count;
+    if (f.material < 0 || f.material >= int(m.materials.size()))
+      return Error{m.sourceFile + ": bed.material: not a material of the scene"};
+    // the smallest particle sets the shortest contact
+    probe.add(0, 0, 0, 0, 0.5 * f.sizes.minDiameter(), m.materials.material(f.material).density,
+              f.material);
+  } else if (m.bed.source == BedSpec::Source::File) {
+    return c;  // particles and sizes are unknown until the file is read
+  } else {
+    return Error{m.sourceFile + ": bed: the scene gives no bed"};
+  }
+  const TimeStepLimits lim = computeTimeStepLimits(m, m.materials, probe);
+  if (!lim.valid) return Error{m.sourceFile + ": time_step: cannot size the step (no pair row?)"};
+  c.contactTime = lim.contactTime;
+  c.stableStepLimit = lim.stableLimit;
+  c.dt = m.timeStep.dt > 0.0 ? m.timeStep.dt : m.timeStep.fractionOfContactTime * lim.contactTime;
+  if (!(c.dt > 0.0)) return Error{m.sourceFile + ": time_step: no step"};
+  c.runSteps = std::llround(m.run.duration / c.dt);
+  c.prepareStepsMax =
+      std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime) / c.dt);
+  // particles, plus about 8 list pairs per particle (half list with skin) of owner/partner
+  // slots and ids (24 B), history (up to 6 doubles) and the pair force buffer (9 doubles)
+  const double perPair = 24.0 + 6 * 8.0 + 9 * 8.0;
+  c.memoryBytes = double(c.particles) * (double(probe.bytesPerParticle()) + 8.0 * perPair + 16.0);
+  return c;
+}
+
+std::vector<std::string> nonDefaultSettings(const Model& m) {
+  std::vector<std::string> out;
+  const Model d;
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  auto vec = [&](const Vec3& v) { return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")"; };
+  auto add = [&](const std::string& k, const std::string& v) { out.push_back(k + " = " + v); };
+  if (!m.name.empty()) add("name", m.name);
+  std::string eff;
+  const EffectSet& e = m.effects;
+  for (auto [on, nm] : {std::pair{e.gravity, "gravity"}, {e.rotation, "rotation"},
+                        {e.friction, "friction"}, {e.rolling, "rolling"}, {e.walls, "walls"},
+                        {e.tools, "tools"}})
+    if (on) eff += (eff.empty() ? "" : " ") + std::string(nm);
+  if (!eff.empty()) add("effects", eff);
+  if (e.gravity && m.gravity != d.gravity) add("gravity", vec(m.gravity) + " m/s^2");
+  for (std::size_t a = 0; a < m.materials.size(); ++a)
+    add("material " + m.materials.material(int(a)).name,
+        "density " + num(m.materials.material(int(a)).density) + " kg/m^3");
+  for (std::size_t a = 0; a < m.materials.size(); ++a)
+    for (std::size_t b = a; b < m.materials.size(); ++b) {
+      const PairParams& p = m.materials.pair(int(a), int(b));
+      if (!p.defined) continue;
+      add("pair " + m.materials.material(int(a)).name + "-" + m.materials.material(int(b)).name,
+          "kn " + num(p.kn) + " N/m, kt " + num(p.kt) + " N/m, e " + num(p.e) + ", mu_s " +
+              num(p.muS) + ", mu_r " + num(p.muR));
+    }
+  if (m.container.size() != d.container.size())
+    add("container", vec(m.container.lo) + " - " + vec(m.container.hi) + " m");
+  for (const Wall& w : m.walls) add("wall " + w.name, "point " + vec(w.point) + ", normal " + vec(w.normal));
+  if (m.bed.source == BedSpec::Source::Falling) {
+    const FallingBedSpec& f = m.bed.falling;
+    add("bed", "falling, " + std::to_string(f.count) + " particles, d " +
+                   num(f.sizes.minDiameter()) + "-" + num(f.sizes.maxDiameter()) + " m, seed " +
+                   std::to_string(f.seed));
+    add("bed.region", vec(f.region.lo) + " - " + vec(f.region.hi) + " m");
+    if (f.initialSpeed != 0.0) add("bed.initial_speed", num(f.initialSpeed) + " m/s");
+    add("bed.packing_friction", "mu_s0 " + num(f.muS0) + ", mu_r0 " + num(f.muR0));
+    add("bed.settle", num(f.settleTime) + " s, relax until " + num(f.relaxKinetic) +
+                          " J/particle or " + num(f.maxRelaxTime) + " s");
+  } else if (m.bed.source == BedSpec::Source::File) {
+    add("bed", "file " + m.bed.file.path);
+  }
+  if (m.timeStep.dt > 0.0) add("time_step.dt", num(m.timeStep.dt) + " s");
+  if (m.timeStep.fractionOfContactTime > 0.0)
+    add("time_step.fraction_of_contact_time", num(m.timeStep.fractionOfContactTime));
+  if (m.neighbor.skin != d.neighbor.skin) add("neighbor.skin", num(m.neighbor.skin) + " m");
+  if (m.neighbor.skinFraction != d.neighbor.skinFraction)
+    add("neighbor.skin_fraction", num(m.neighbor.skinFraction));
+  if (m.neighbor.sortEvery != d.neighbor.sortEvery)
+    add("neighbor.sort_every", std::to_string(m.neighbor.sortEvery));
+  const OutputSpec& o = m.output;
+  if (!o.directory.empty()) add("output.directory", o.directory);
+  if (o.vtuInterval != d.output.vtuInterval) add("output.vtu_interval", num(o.vtuInterval) + " s");
+  if (o.seriesInterval != d.output.seriesInterval)
+    add("output.series_interval", num(o.seriesInterval) + " s");
+  if (o.checkpointInterval != d.output.checkpointInterval)
+    add("output.checkpoint_interval", num(o.checkpointInterval) + " s");
+  if (o.progressInterval != d.output.progressInterval)
+    add("output.progress_interval", num(o.progressInterval) + " s");
+  add("run.duration", num(m.run.duration) + " s");
+  return out;
+}
+
+}  // namespace dem

@@ -1,0 +1,476 @@
+#include "study/plate_drag.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "analysis/drag_series.hpp"
+#include "analysis/packing.hpp"
+#include "dem/tool.hpp"
+#include "dem/world.hpp"
+#include "io/binary_io.hpp"
+#include "io/json.hpp"
+#include "run/progress.hpp"
+#include "run/scene_runner.hpp"
+#include "tool/tool_mesh.hpp"
+#include "world/particle_edit.hpp"
+
+namespace dem {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const ToolSpec& plateSpec(const Model& m, const std::string& name) {
+  for (const ToolSpec& t : m.tools)
+    if (t.name == name) return t;
+  return m.tools.front();  // loadPlateDragConfig checked the name
+}
+
+// The scene for one packing: the model with the packing's friction and seed.
+std::shared_ptr<const Model> withPacking(const Model& m, const Packing* k) {
+  auto out = std::make_shared<Model>(m);
+  if (k) {
+    out->bed.falling.muS0 = k->muS0;
+    out->bed.falling.muR0 = k->muR0;
+    out->bed.falling.seed = k->seed;
+  }
+  return out;
+}
+
+// The bed's scene: the same model without its tools (the bed is prepared without the plate
+// and saved once, so every tool variant is dragged through the same packing), and no
+// snapshots or series during preparation.
+std::shared_ptr<const Model> bedModel(const Model& m) {
+  auto out = std::make_shared<Model>(m);
+  out->tools.clear();
+  out->output.vtuInterval = 0.0;
+  out->output.seriesInterval = 0.0;
+  return out;
+}
+
+// The tool's axis-aligned bounds in the world at a pose.
+Aabb worldBounds(const Aabb& local, const Vec3& x, const Quat& q) {
+  Aabb b;
+  b.lo = Vec3::Constant(1e300);
+  b.hi = Vec3::Constant(-1e300);
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 p(c & 1 ? local.hi.x() : local.lo.x(), c & 2 ? local.hi.y() : local.lo.y(),
+                 c & 4 ? local.hi.z() : local.lo.z());
+    const Vec3 w = x + q * p;
+    b.lo = b.lo.cwiseMin(w);
+    b.hi = b.hi.cwiseMax(w);
+  }
+  return b;
+}
+
+// Free surface along x in the band |y - yc| <= halfWidth: the mean over y-columns of the top
+// of the highest particle, per x bin.
+struct Profile {
+  std::vector<double> x, h;
+};
+Profile surfaceProfile(const ParticleState& p, const Aabb& container, double yc, double halfWidth,
+                       double bin) {
+  Aabb band = container;
+  band.lo.y() = yc - halfWidth;
+  band.hi.y() = yc + halfWidth;
+  const int nx = std::max(1, int(std::round((band.hi.x() - band.lo.x()) / bin)));
+  const int ny = std::max(1, int(std::round(2.0 * halfWidth / bin)));
+  const SurfaceMap m = measureSurface(p, band, nx, ny);
+  Profile out;
+  for (int i = 0; i < nx; ++i) {
+    double s = 0.0;
+    for (int j = 0; j < ny; ++j) s += m.height[std::size_t(j) * nx + i];
+    out.x.push_back(band.lo.x() + (i + 0.5) * (band.hi.x() - band.lo.x()) / nx);
+    out.h.push_back(s / ny);
+  }
+  return out;
+}
+
+std::string profileCsv(const Profile& p) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "x_m,h_m\n";
+  for (std::size_t i = 0; i < p.x.size(); ++i) s << p.x[i] << ',' << p.h[i] << '\n';
+  return s.str();
+}
+
+bool readProfile(const std::string& path, Profile& p) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  while (std::getline(in, line)) {
+    double x, h;
+    if (std::sscanf(line.c_str(), "%lf,%lf", &x, &h) != 2) return false;
+    p.x.push_back(x);
+    p.h.push_back(h);
+  }
+  return !p.x.empty();
+}
+
+std::string dragCsv(const std::vector<DragSample>& s) {
+  std::ostringstream o;
+  o.precision(12);
+  o << "t_s,X_m,Fx_N,Fy_N,Fz_N\n";
+  for (const DragSample& d : s) o << d.t << ',' << d.X << ',' << d.fx << ',' << d.fy << ',' << d.fz << '\n';
+  return o.str();
+}
+
+bool readDragCsv(const std::string& path, std::vector<DragSample>& out) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  while (std::getline(in, line)) {
+    DragSample d;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf", &d.t, &d.X, &d.fx, &d.fy, &d.fz) != 5)
+      return false;
+    out.push_back(d);
+  }
+  return true;
+}
+
+// The drag's own state beside its checkpoint: where the plate started, what the insertion
+// removed, the window of the averager in progress.
+struct DragState {
+  double x0 = 0.0, y0 = 0.0, z0 = 0.0, tStart = 0.0;
+  int64_t removed = 0;
+  DragAverager::Partial partial;
+};
+
+std::string stateJson(const DragState& s) {
+  io::JsonWriter j;
+  j.number("x0_m", s.x0);
+  j.number("y0_m", s.y0);
+  j.number("z0_m", s.z0);
+  j.number("t_start_s", s.tStart);
+  j.integer("removed", s.removed);
+  j.numbers("partial", {s.partial.t0, s.partial.tw, s.partial.ts, s.partial.xw, s.partial.fx,
+                        s.partial.fy, s.partial.fz, s.partial.open ? 1.0 : 0.0});
+  return j.text();
+}
+
+bool readState(const std::string& path, DragState& s) {
+  auto t = io::readFile(path);
+  if (!t) return false;
+  s.x0 = io::jsonNumber(*t, "x0_m");
+  s.y0 = io::jsonNumber(*t, "y0_m");
+  s.z0 = io::jsonNumber(*t, "z0_m");
+  s.tStart = io::jsonNumber(*t, "t_start_s");
+  s.removed = int64_t(io::jsonNumber(*t, "removed"));
+  std::string v;
+  if (!io::jsonValue(*t, "partial", v)) return false;
+  double a[8];
+  if (std::sscanf(v.c_str(), "[%lf, %lf, %lf, %lf, %lf, %lf, %lf, %lf]", &a[0], &a[1], &a[2],
+                  &a[3], &a[4], &a[5], &a[6], &a[7]) != 8)
+    return false;
+  s.partial = {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7] != 0.0};
+  return true;
+}
+
+double meanDiameter(const ParticleState& p) {
+  double s = 0.0;
+  for (double r : p.radius) s += 2.0 * r;
+  return p.size() ? s / double(p.size()) : 0.0;
+}
+
+}  // namespace
+
+Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDragOptions& opt,
+                                     const Packing* packing) {
+  const auto t0 = Clock::now();
+  const PlateDragSpec& d = cfg.drag;
+  auto model = withPacking(*cfg.model, packing);
+  const Model& m = *model;
+  PlateDragResult res;
+  res.outDir = opt.outDir.empty() ? m.output.directory : opt.outDir;
+  if (res.outDir.empty()) return Error{cfg.file + ": output.directory: no output folder (give one or --out)"};
+  std::error_code ec;
+  fs::create_directories(res.outDir, ec);
+  if (ec) return Error{res.outDir + ": cannot create the output folder (" + ec.message() + ")"};
+  auto in = [&](const char* f) { return (fs::path(res.outDir) / f).string(); };
+  const std::string summaryPath = in("summary.json"), ckpt = in("drag.ckpt"),
+                    statePath = in("drag_state.json");
+  if (fs::exists(summaryPath) && !opt.overwrite) {
+    if (!opt.resume)
+      return Error{summaryPath + ": the folder holds a finished run; pass --overwrite to replace it"};
+    res.alreadyFinished = true;
+    auto t = io::readFile(summaryPath);
+    if (t) {
+      res.phi0 = io::jsonNumber(*t, "phi0");
+      res.Z = io::jsonNumber(*t, "Z");
+      res.meanDrag = io::jsonNumber(*t, "mean_drag_N");
+      res.sigmaOverMean = io::jsonNumber(*t, "sigma_over_mean");
+      res.fmaxOverF10 = io::jsonNumber(*t, "fmax_over_f10");
+      for (std::size_t k = 0; k < d.phiRanges.size(); ++k)
+        res.phiF.push_back(io::jsonNumber(*t, "phi_f_" + std::to_string(k)));
+      res.particles = int64_t(io::jsonNumber(*t, "particles"));
+    }
+    return res;
+  }
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+
+  // 1. the bed, prepared once without the plate and reused
+  RunOptions bo;
+  bo.outDir = in("bed");
+  bo.quiet = opt.quiet;
+  bo.threads = opt.threads;
+  auto bed = ensureBed(bedModel(m), bo);
+  if (!bed) return bed.error();
+  res.phi0 = bed->phi0;
+  res.Z = bed->coordination;
+
+  // the plate's geometry in its own frame, for placing it and for the insertion
+  const ToolSpec& spec0 = plateSpec(m, d.tool);
+  std::vector<Vec3> codeVerts;
+  for (const Vec3& v : spec0.meshData.vertices) codeVerts.push_back(v * spec0.scale);
+  Result<ToolMesh> mesh = spec0.mesh.empty()
+                              ? buildToolMesh(codeVerts, spec0.meshData.triangles, "<code>")
+                              : loadToolMesh(spec0.mesh, spec0.scale);
+  if (!mesh) return mesh.error();
+  const Aabb local = mesh->bounds;
+
+  Progress progress(m.output.progressInterval, opt.quiet);
+  std::unique_ptr<World> world;
+  DragState st;
+  DragAverager avg(d.averageRate);
+  Profile before;
+  ToolSpec spec = spec0;
+  // the paper's ramp after a rest of relaxTime (the motion clock starts when the tool is added)
+  spec.motion.kind = ToolMotionSpec::Kind::Ramp;
+  spec.motion.velocity = Vec3(d.speed, 0, 0);
+  spec.motion.accelTime = d.rampTime;
+  spec.motion.delay = d.relaxTime;
+  auto addPlate = [&](World& w) -> Status {
+    auto id = addTool(w, spec);
+    return id ? Status{} : Status(id.error());
+  };
+  const bool resume = opt.resume && !opt.overwrite && fs::exists(ckpt) && fs::exists(statePath);
+  if (resume) {
+    if (!readState(statePath, st) || !readProfile(in("surface_before.csv"), before) ||
+        !readDragCsv(in("drag.csv"), avg.samples()))
+      return Error{res.outDir + ": drag.ckpt has no readable drag_state.json, surface_before.csv or drag.csv beside it; pass --overwrite to start again"};
+    avg.partial() = st.partial;
+    spec.position = Vec3(st.x0, st.y0, st.z0);  // the plate as it was added
+    Status added;
+    auto loaded = World::loadCheckpoint(model, ckpt, [&](World& w) { added = addPlate(w); });
+    if (!added) return added.error();
+    if (!loaded) return loaded.error();
+    world = std::make_unique<World>(std::move(*loaded));
+    res.removedForInsertion = st.removed;
+    if (!opt.quiet) std::fprintf(stderr, "dem: resuming %s at step %lld\n", ckpt.c_str(), (long long)world->stepCount());
+  } else {
+    fs::remove(ckpt, ec);
+    auto loaded = World::loadCheckpoint(model, bed->outDir + "/bed.ckpt");
+    if (!loaded) return loaded.error();
+    world = std::make_unique<World>(std::move(*loaded));
+    const ParticleState& p = world->particles();
+    // 2. place the plate: its lowest point d below the measured free surface
+    const Aabb lb = worldBounds(local, Vec3::Zero(), spec.orientation);
+    spec.position.z() = bed->surface - d.depth - lb.lo.z();
+    st.x0 = spec.position.x();
+    st.y0 = spec.position.y();
+    st.z0 = spec.position.z();
+    const Aabb wb = worldBounds(local, spec.position, spec.orientation);
+    const double bin = d.profileBin > 0.0 ? d.profileBin : 2.0 * meanDiameter(p);
+    before = surfaceProfile(p, m.container, 0.5 * (wb.lo.y() + wb.hi.y()),
+                            0.5 * (wb.hi.y() - wb.lo.y()), bin);
+    // 3. insert it: particles the plate's box would cut are removed (the paper's plate
+    //    stood in the container while the bed was made; this leaves the same packing
+    //    around it, minus the particles in its volume)
+    std::vector<int64_t> cut;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double r = p.radius[i];
+      if (p.x[i] > wb.lo.x() - r && p.x[i] < wb.hi.x() + r && p.y[i] > wb.lo.y() - r &&
+          p.y[i] < wb.hi.y() + r && p.z[i] > wb.lo.z() - r && p.z[i] < wb.hi.z() + r)
+        cut.push_back(p.id[i]);
+    }
+    st.removed = int64_t(removeParticles(*world, cut));
+    res.removedForInsertion = st.removed;
+    // 4. the plate rests for relaxTime, then ramps (spec.motion)
+    Status a = addPlate(*world);
+    if (!a) return a.error();
+    st.tStart = world->time() + d.relaxTime;
+    Status w1 = io::writeFileAtomic(in("surface_before.csv"), profileCsv(before));
+    if (!w1) return w1.error();
+  }
+  World& w = *world;
+  const ToolId plate = findTool(w, d.tool);
+  if (!plate.valid()) return Error{cfg.file + ": plate_drag.tool: the tool was not added"};
+  const double dt = w.dt() > 0.0 ? w.dt() : 0.0;
+  res.particles = int64_t(w.particleCount());
+  res.dt = dt;
+  // total drag time: ramp distance V t_a / 2, the rest at V
+  const double rampDist = 0.5 * d.speed * d.rampTime;
+  const double dragTime = d.rampTime + std::max(0.0, d.distance - rampDist) / d.speed;
+  const double tEnd = st.tStart + dragTime;
+
+  auto checkpoint = [&]() -> Status {
+    st.partial = avg.partial();
+    if (Status s = io::writeFileAtomic(in("drag.csv"), dragCsv(avg.samples())); !s) return s;
+    if (Status s = io::writeFileAtomic(statePath, stateJson(st)); !s) return s;
+    return w.saveCheckpoint(ckpt);
+  };
+
+  // 5. drag, the force on the plate every step, averaged at the configured rate
+  progress.startPhase("drag", tEnd - (st.tStart - d.relaxTime));
+  const int64_t stepsStart = w.stepCount();
+  const double ckEvery = d.checkpointInterval;
+  double nextCk = ckEvery > 0.0 ? w.time() + ckEvery : 1e300;
+  const auto tRun = Clock::now();
+  while (w.time() < tEnd - 0.5 * w.dt()) {
+    Status s = w.step(1);
+    if (!s) {
+      checkpoint();
+      return s.error();
+    }
+    if (w.time() > st.tStart + 1e-12) {
+      const ToolWrench f = toolWrench(w, plate);
+      const double X = toolPose(w, plate).position.x() - st.x0;
+      // drag = the force resisting the motion: minus the x force the particles put on the plate
+      avg.add(w.time() - st.tStart, w.dt(), X, -f.world.force.x(), -f.world.force.y(),
+              -f.world.force.z());
+    }
+    if (w.time() >= nextCk) {
+      if (Status c = checkpoint(); !c) return c.error();
+      nextCk += ckEvery;
+    }
+    progress.update(w.stepCount(), w.time() - (st.tStart - d.relaxTime));
+  }
+  progress.finishPhase();
+  const double runSeconds = std::chrono::duration<double>(Clock::now() - tRun).count();
+  res.steps = w.stepCount() - stepsStart;
+
+  // 6. the measures
+  const DragSummary sum = summarizeDrag(avg.samples(), d.steadyFrom, d.steadyTo, d.yieldDistance);
+  res.meanDrag = sum.meanDrag;
+  res.sigmaDrag = sum.sigmaDrag;
+  res.sigmaOverMean = sum.sigmaOverMean;
+  res.fmax = sum.fmax;
+  res.f10 = sum.f10;
+  res.fmaxOverF10 = sum.fmaxOverF10;
+  const ParticleState& p = w.particles();
+  const Aabb wb0 = worldBounds(local, Vec3(st.x0, st.y0, st.z0), spec.orientation);
+  const double bin = before.x.size() > 1 ? before.x[1] - before.x[0] : 2.0 * meanDiameter(p);
+  const Profile after = surfaceProfile(p, m.container, 0.5 * (wb0.lo.y() + wb0.hi.y()),
+                                       0.5 * (wb0.hi.y() - wb0.lo.y()), bin);
+  for (const auto& r : d.phiRanges) {
+    double dh = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < after.x.size() && i < before.x.size(); ++i) {
+      const double rel = after.x[i] - st.x0;
+      if (rel >= r[0] && rel <= r[1]) {
+        dh += after.h[i] - before.h[i];
+        ++n;
+      }
+    }
+    res.phiF.push_back(n ? volumeFractionAfterDrag(res.phi0, d.depth, dh / n) : 0.0);
+  }
+  res.wallTime = std::chrono::duration<double>(Clock::now() - t0).count();
+  res.particleStepsPerSecond =
+      runSeconds > 0.0 ? double(res.particles) * double(res.steps) / runSeconds : 0.0;
+
+  // 7. outputs; summary.json last
+  if (Status s = io::writeFileAtomic(in("drag.csv"), dragCsv(avg.samples())); !s) return s.error();
+  if (Status s = io::writeFileAtomic(in("surface_after.csv"), profileCsv(after)); !s) return s.error();
+  io::JsonWriter j;
+  j.integer("particles", res.particles);
+  j.number("dt_s", res.dt);
+  j.integer("steps", res.steps);
+  j.number("phi0", res.phi0);
+  j.number("Z", res.Z);
+  j.number("mean_drag_N", res.meanDrag);
+  j.number("sigma_drag_N", res.sigmaDrag);
+  j.number("sigma_over_mean", res.sigmaOverMean);
+  j.number("fmax_N", res.fmax);
+  j.number("f10_N", res.f10);
+  j.number("fmax_over_f10", res.fmaxOverF10);
+  j.numbers("steady_window_m", {d.steadyFrom, d.steadyTo});
+  j.numbers("phi_f", res.phiF);
+  for (std::size_t k = 0; k < res.phiF.size(); ++k)
+    j.number(("phi_f_" + std::to_string(k)).c_str(), res.phiF[k]);
+  j.number("wall_time_s", res.wallTime);
+  j.number("particle_steps_per_s", res.particleStepsPerSecond);
+  j.number("yield_distance_m", d.yieldDistance);
+  j.number("tip_depth_m", d.depth);
+  j.number("speed_m_per_s", d.speed);
+  j.number("mu_s0", m.bed.falling.muS0);
+  j.number("mu_r0", m.bed.falling.muR0);
+  j.integer("removed_for_insertion", res.removedForInsertion);
+  j.integer("steady_samples", sum.steadySamples);
+  std::vector<double> ranges;
+  for (const auto& r : d.phiRanges) ranges.insert(ranges.end(), {r[0], r[1]});
+  j.numbers("phi_f_ranges_m", ranges);
+  if (Status s = io::writeFileAtomic(summaryPath, j.text()); !s) return s.error();
+  fs::remove(ckpt, ec);
+  fs::remove(statePath, ec);
+  return res;
+}
+
+Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDragOptions& opt) {
+  SweepResult out;
+  if (cfg.sweep.empty()) return Error{cfg.file + ": sweep.packings: the scene lists no packings to sweep"};
+  const std::string dir = opt.outDir.empty() ? cfg.model->output.directory : opt.outDir;
+  for (std::size_t k = 0; k < cfg.sweep.size(); ++k) {
+    PlateDragOptions o = opt;
+    o.outDir = (fs::path(dir) / ("packing_" + std::to_string(k))).string();
+    if (!opt.quiet)
+      std::fprintf(stderr, "dem: packing %zu of %zu (mu_s0 %g, mu_r0 %g)\n", k + 1,
+                   cfg.sweep.size(), cfg.sweep[k].muS0, cfg.sweep[k].muR0);
+    auto r = runPlateDrag(cfg, o, &cfg.sweep[k]);
+    if (!r) return r.error();
+    out.runs.push_back(*r);
+  }
+  // Figs. 3, 5, 6: phi_f - phi_0, <F_D> and Z against phi_0, with their fitted lines
+  std::vector<double> phi0, dphi, drag, Z;
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "packing,mu_s0,mu_r0,seed,phi0,Z,mean_drag_N,sigma_over_mean,fmax_over_f10";
+  for (std::size_t k = 0; k < cfg.drag.phiRanges.size(); ++k) csv << ",phi_f_" << k;
+  csv << ",phi_f_mean\n";
+  for (std::size_t k = 0; k < out.runs.size(); ++k) {
+    const PlateDragResult& r = out.runs[k];
+    double mean = 0.0;
+    for (double f : r.phiF) mean += f;
+    mean /= std::max<std::size_t>(1, r.phiF.size());
+    phi0.push_back(r.phi0);
+    dphi.push_back(mean - r.phi0);
+    drag.push_back(r.meanDrag);
+    Z.push_back(r.Z);
+    csv << k << ',' << cfg.sweep[k].muS0 << ',' << cfg.sweep[k].muR0 << ',' << cfg.sweep[k].seed
+        << ',' << r.phi0 << ',' << r.Z << ',' << r.meanDrag << ',' << r.sigmaOverMean << ','
+        << r.fmaxOverF10;
+    for (double f : r.phiF) csv << ',' << f;
+    csv << ',' << mean << '\n';
+  }
+  const LineFit fd = fitLine(phi0, dphi), ff = fitLine(phi0, drag), fz = fitLine(phi0, Z);
+  out.phiC = fd.zero;
+  out.phiCErr = fd.sZero;
+  auto fitJson = [](const LineFit& f) {
+    io::JsonWriter j;
+    j.number("a", f.a);
+    j.number("b", f.b);
+    j.number("a_err", f.sa);
+    j.number("b_err", f.sb);
+    j.integer("n", f.n);
+    return j;
+  };
+  io::JsonWriter j;
+  j.number("phi_c", fd.zero);
+  j.number("phi_c_err", fd.sZero);
+  j.object("dphi_fit", fitJson(fd));
+  j.object("drag_fit", fitJson(ff));
+  j.object("Z_fit", fitJson(fz));
+  if (Status s = io::writeFileAtomic((fs::path(dir) / "sweep.csv").string(), csv.str()); !s) return s.error();
+  if (Status s = io::writeFileAtomic((fs::path(dir) / "sweep_fit.json").string(), j.text()); !s) return s.error();
+  return out;
+}
+
+}  // namespace dem

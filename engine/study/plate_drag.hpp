@@ -1,0 +1,103 @@
+#pragma once
+// The plate-drag experiment of Kobayakawa et al. (2018), end to end: a bed prepared by the
+// falling method (once per packing, saved and reused), a tool (the plate) inserted with its
+// lower tip at a depth below the measured free surface, the paper's ramp to constant speed,
+// the drag force averaged at 200 Hz, and the paper's measures (§4): <F_D>, sigma_F, F_max over
+// the initial-yield window and F_D at its end, phi_0, Z, phi_f from the trough. A sweep runs a
+// list of packings and fits phi_c (Figs. 3, 5, 6).
+//
+// Output folder of one run:
+//   bed/            the prepared bed (bed.ckpt, bed.json), see run/scene_runner.hpp
+//   drag.csv        t_s, X_m, Fx_N, Fy_N, Fz_N at the averaging rate
+//   surface_before.csv, surface_after.csv   x_m, h_m: free surface along x in the plate's band
+//   drag.ckpt       periodic checkpoint of the drag (resume)
+//   summary.json    written last: its presence marks a finished run (keys: see docs)
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/error.hpp"
+#include "dem/model.hpp"
+
+namespace dem {
+
+struct PlateDragSpec {
+  std::string tool;             // name of the tool in the scene's tools: list
+  double depth = 0.0;           // m, lower tip below the measured free surface
+  double speed = 0.0;           // m/s, final drag speed V (+x)
+  double rampTime = 0.0;        // s, uniform acceleration from rest to V
+  double distance = 0.0;        // m, total plate displacement
+  double relaxTime = 0.0;       // s, rest after inserting the plate, before the drag
+  double steadyFrom = 0.0, steadyTo = 0.0;  // m of X: the steady window
+  double yieldDistance = 0.0;   // m: F_max over X in [0, this], and F_D at this X
+  double averageRate = 200.0;   // Hz
+  std::vector<std::array<double, 2>> phiRanges;  // m, x ranges behind the start, for phi_f
+  double profileBin = 0.0;      // m, x bin of the surface profile (0: two mean diameters)
+  double checkpointInterval = 0.0;  // s of drag between checkpoints (0: none)
+};
+
+struct Packing {
+  double muS0 = 0.0, muR0 = 0.0;
+  uint64_t seed = 1;
+};
+
+struct PlateDragConfig {
+  std::string file;
+  std::shared_ptr<const Model> model;
+  PlateDragSpec drag;
+  std::vector<Packing> sweep;   // empty: the model's own packing only
+};
+
+// Reads a scene YAML with its plate_drag: (and optional sweep:) section.
+Result<PlateDragConfig> loadPlateDragConfig(const std::string& path);
+
+struct PlateDragOptions {
+  std::string outDir;
+  bool resume = true;      // reuse the bed, continue from drag.ckpt, keep a finished summary
+  bool overwrite = false;  // redo a finished run
+  int threads = 0;
+  bool quiet = false;
+};
+
+struct PlateDragResult {
+  std::string outDir;
+  bool alreadyFinished = false;
+  int64_t particles = 0;
+  double dt = 0.0;
+  int64_t steps = 0;        // drag steps (insertion relax included)
+  double phi0 = 0.0, Z = 0.0;
+  double meanDrag = 0.0, sigmaDrag = 0.0, sigmaOverMean = 0.0;
+  double fmax = 0.0, f10 = 0.0, fmaxOverF10 = 0.0;
+  std::vector<double> phiF;  // one per x range
+  double wallTime = 0.0, particleStepsPerSecond = 0.0;
+  int64_t removedForInsertion = 0;
+};
+
+// One drag of one packing (the model's, or `packing` when given).
+Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDragOptions& opt,
+                                     const Packing* packing = nullptr);
+
+struct SweepResult {
+  std::vector<PlateDragResult> runs;
+  double phiC = 0.0, phiCErr = 0.0;
+};
+
+// Every packing of cfg.sweep, each in <outDir>/packing_<k>, then sweep.csv and sweep_fit.json.
+Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDragOptions& opt);
+
+// Cost of the scene before running: particles, steps, memory, projected wall time at the
+// measured speed of this machine (a short calibration run of the scene's own contact model).
+struct PlateDragEstimate {
+  int64_t particles = 0;
+  double dt = 0.0;
+  int64_t prepareSteps = 0, dragSteps = 0;
+  double particleSteps = 0.0;
+  double memoryBytes = 0.0;
+  double measuredParticleStepsPerSecond = 0.0;
+  double projectedSeconds = 0.0;
+};
+Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads);
+
+}  // namespace dem

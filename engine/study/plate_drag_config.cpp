@@ -1,0 +1,99 @@
+// The plate_drag: and sweep: sections of a scene file (docs/config.md, "Plate drag").
+// The rest of the file is the scene, read by loadModel.
+#include <fstream>
+#include <sstream>
+
+#include "dem/tool.hpp"
+#include "io/binary_io.hpp"
+#include "io/yaml_reader.hpp"
+#include "study/plate_drag.hpp"
+
+namespace dem {
+
+namespace {
+
+using io::Range;
+using io::YamlMap;
+using io::YamlValue;
+
+// A pair [a, b] of lengths under `key` or `key_mm`.
+std::array<double, 2> lengthPair(const YamlValue& v, double divisor) {
+  const std::vector<YamlValue> l = v.asList(2, "a list [from, to]");
+  if (l.size() != 2) v.failExpected("a list [from, to] of two lengths");
+  std::array<double, 2> out{l[0].asScaled(divisor, Range::nonNegative("m")),
+                            l[1].asScaled(divisor, Range::nonNegative("m"))};
+  if (!(out[1] > out[0])) v.fail("expected from < to");
+  return out;
+}
+
+void parseDrag(const YamlMap& d, PlateDragSpec& s) {
+  d.allowKeys({"tool", "depth", "depth_mm", "speed", "ramp_time", "distance", "distance_mm",
+               "relax_time", "steady_window", "steady_window_mm", "yield_distance",
+               "yield_distance_mm", "average_rate", "phi_f_ranges", "phi_f_ranges_mm",
+               "profile_bin", "profile_bin_mm", "checkpoint_interval"});
+  s.tool = d.string("tool");
+  s.depth = d.length("depth", Range::positive("m"));
+  s.speed = d.number("speed", Range::positive("m/s"));
+  s.rampTime = d.number("ramp_time", Range::nonNegative("s"));
+  s.distance = d.length("distance", Range::positive("m"));
+  s.relaxTime = d.number("relax_time", 0.0, Range::nonNegative("s"));
+  double div = 1.0;
+  auto w = d.findLength("steady_window", div);
+  if (!w) d.fail("missing required key 'steady_window' (expected [from, to] in m, or steady_window_mm)");
+  const auto win = lengthPair(*w, div);
+  if (win[1] > s.distance * (1 + 1e-12))
+    w->fail("the steady window ends beyond the drag distance " + std::to_string(s.distance) + " m");
+  s.steadyFrom = win[0];
+  s.steadyTo = win[1];
+  s.yieldDistance = d.length("yield_distance", Range::positive("m"));
+  if (s.yieldDistance > s.distance) d.fail("yield_distance: beyond the drag distance");
+  s.averageRate = d.number("average_rate", 200.0, Range::positive("Hz"));
+  auto r = d.findLength("phi_f_ranges", div);
+  if (!r) d.fail("missing required key 'phi_f_ranges' (expected a list of [from, to] in m, or phi_f_ranges_mm)");
+  for (const YamlValue& e : r->asList(1, "a list of [from, to] x ranges"))
+    s.phiRanges.push_back(lengthPair(e, div));
+  if (auto b = d.optLength("profile_bin", Range::positive("m"))) s.profileBin = *b;
+  s.checkpointInterval = d.number("checkpoint_interval", 0.0, Range::nonNegative("s"));
+}
+
+void parseSweep(const YamlMap& sw, std::vector<Packing>& out) {
+  sw.allowKeys({"packings"});
+  for (const YamlValue& e : sw.require("packings", "a list of {mu_s0, mu_r0, seed}").asList(1)) {
+    const YamlMap p = e.asMap();
+    p.allowKeys({"mu_s0", "mu_r0", "seed"});
+    Packing k;
+    k.muS0 = p.number("mu_s0", Range::nonNegative());
+    k.muR0 = p.number("mu_r0", Range::nonNegative());
+    k.seed = uint64_t(p.integer("seed", 1, Range::atLeast(0)));
+    out.push_back(k);
+  }
+}
+
+}  // namespace
+
+Result<PlateDragConfig> loadPlateDragConfig(const std::string& path) {
+  PlateDragConfig cfg;
+  cfg.file = path;
+  auto model = loadModel(path);
+  if (!model) return model.error();
+  cfg.model = *model;
+  auto text = io::readFile(path);
+  if (!text) return text.error();
+  try {
+    const YamlMap root = io::parseYaml(*text, path).asMap();
+    parseDrag(root.require("plate_drag", "the plate-drag section").asMap(), cfg.drag);
+    if (auto sw = root.find("sweep")) parseSweep(sw->asMap(), cfg.sweep);
+    bool found = false;
+    for (const ToolSpec& t : cfg.model->tools) found |= t.name == cfg.drag.tool;
+    if (!found)
+      root.require("plate_drag", "").asMap().require("tool", "").fail(
+          "no tool named '" + cfg.drag.tool + "' in the scene's tools: list");
+    if (!cfg.model->effects.tools)
+      root.value().fail("plate_drag: the scene's effects must list 'tools'");
+  } catch (const ErrorException& e) {
+    return Error{e.what()};
+  }
+  return cfg;
+}
+
+}  // namespace dem

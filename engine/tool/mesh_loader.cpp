@@ -1,0 +1,58 @@
+// Mesh files through assimp 5.2 (the only file that includes assimp). assimp does no unit
+// conversion and keeps an STL's per-facet normals apart, so DropNormals comes before
+// JoinIdenticalVertices (else a box keeps 24 vertices and has no edge adjacency);
+// PreTransformVertices flattens multi-object files into the root frame.
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tool/tool_mesh.hpp"
+
+namespace dem {
+
+Result<ToolMesh> loadToolMesh(const std::string& path, double scale) {
+  if (!(scale > 0.0)) return Error{path + ": mesh scale must be > 0 (mesh units to metres)"};
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return Error{path + ": cannot open the mesh file (missing or not a file)"};
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Error{path + ": cannot open the mesh file (unreadable)"};
+  }
+  Assimp::Importer imp;
+  // points and lines are removed by the importer; we count what is left over
+  const unsigned flags = aiProcess_Triangulate | aiProcess_DropNormals |
+                         aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices;
+  const aiScene* s = imp.ReadFile(path, flags);
+  if (!s) {
+    std::string why = imp.GetErrorString();
+    if (why.empty()) why = "unknown reason";
+    return Error{path + ": cannot read the mesh (" + why +
+                 "); expected a mesh format assimp reads (STL, OBJ, PLY, ...)"};
+  }
+  std::vector<Vec3> v;
+  std::vector<std::array<int32_t, 3>> t;
+  std::size_t nonTri = 0;
+  for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
+    const aiMesh* m = s->mMeshes[mi];
+    const int32_t base = int32_t(v.size());
+    for (unsigned k = 0; k < m->mNumVertices; ++k)
+      v.emplace_back(scale * double(m->mVertices[k].x), scale * double(m->mVertices[k].y),
+                     scale * double(m->mVertices[k].z));
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) {
+        ++nonTri;
+        continue;
+      }
+      t.push_back({base + int32_t(face.mIndices[0]), base + int32_t(face.mIndices[1]),
+                   base + int32_t(face.mIndices[2])});
+    }
+  }
+  return buildToolMesh(v, t, path, nonTri);
+}
+
+}  // namespace dem

@@ -1,0 +1,245 @@
+// The public tool API (dem/tool.hpp): thin functions over the World's ToolEffects.
+#include <filesystem>
+#include <set>
+
+#include "dem/tool.hpp"
+#include "dem/world.hpp"
+#include "io/binary_io.hpp"
+#include "tool/tool_effect.hpp"
+#include "world/world_core.hpp"
+
+namespace dem {
+
+namespace {
+
+// the tools of a world, in the order they were added
+std::vector<ToolEffect*> toolsOf(const World& w) {
+  std::vector<ToolEffect*> out;
+  for (const auto& e : w.core().effects())
+    if (auto* t = dynamic_cast<ToolEffect*>(e.get())) out.push_back(t);
+  return out;
+}
+
+ToolEffect* toolAt(const World& w, ToolId id) {
+  if (id.index < 0) return nullptr;
+  const auto all = toolsOf(w);
+  return id.index < int32_t(all.size()) ? all[id.index] : nullptr;
+}
+
+Error noTool(ToolId id) {
+  return Error{"tool id " + std::to_string(id.index) + ": no such tool in this world"};
+}
+
+}  // namespace
+
+Result<ToolId> addTool(World& world, const ToolSpec& specIn) {
+  WorldCore& core = world.core();
+  const MaterialTable& mt = core.table;
+  ToolSpec spec = specIn;
+  const int index = int(toolsOf(world).size());
+  if (spec.name.empty()) spec.name = "tool" + std::to_string(index);
+  const std::string who = "tool '" + spec.name + "'";
+  for (ToolEffect* t : toolsOf(world))
+    if (t->spec().name == spec.name) return Error{who + ": a tool of that name exists already"};
+  if (spec.material < 0 || spec.material >= int(mt.size()))
+    return Error{who + ": material index " + std::to_string(spec.material) +
+                 " is not in the material table"};
+  if (mt.material(spec.material).density > 0.0)
+    return Error{who + ": material '" + mt.material(spec.material).name +
+                 "' has a density (a particle material); a tool's material has none"};
+  for (int a = 0; a < int(mt.size()); ++a)
+    if (mt.material(a).density > 0.0 && !mt.pair(a, spec.material).defined)
+      return Error{who + ": no pair row (" + mt.material(a).name + ", " +
+                   mt.material(spec.material).name + "); every particle material needs one"};
+  if (!(spec.scale > 0.0)) return Error{who + ": scale must be > 0 (mesh units to metres)"};
+  if (!(spec.orientation.norm() > 0.0)) return Error{who + ": orientation quaternion is zero"};
+  const ToolMotionSpec& mo = spec.motion;
+  if (mo.delay < 0.0) return Error{who + ": motion delay must be >= 0 s"};
+  if (mo.kind == ToolMotionSpec::Kind::Ramp && !(mo.accelTime >= 0.0))
+    return Error{who + ": ramp accel_time must be >= 0 s"};
+  if (mo.kind == ToolMotionSpec::Kind::Waypoints) {
+    if (mo.waypoints.empty()) return Error{who + ": a waypoint motion needs at least one waypoint"};
+    for (std::size_t k = 1; k < mo.waypoints.size(); ++k)
+      if (!(mo.waypoints[k].time > mo.waypoints[k - 1].time))
+        return Error{who + ": waypoint times must increase strictly (waypoint " +
+                     std::to_string(k) + ")"};
+  }
+  if (!(spec.report.rate >= 0.0)) return Error{who + ": report rate must be >= 0 Hz"};
+  // the mesh
+  Result<ToolMesh> mesh = [&]() -> Result<ToolMesh> {
+    if (!spec.mesh.empty()) return loadToolMesh(spec.mesh, spec.scale);
+    std::vector<Vec3> v = spec.meshData.vertices;
+    for (Vec3& p : v) p *= spec.scale;
+    return buildToolMesh(v, spec.meshData.triangles, who + " (mesh given in code)");
+  }();
+  if (!mesh) return mesh.error();
+  if (spec.sides == ToolSpec::Sides::Solid && !mesh->closed)
+    return Error{(spec.mesh.empty() ? who : spec.mesh) +
+                 ": sides: solid needs a closed, consistently wound mesh; this one is open (" +
+                 std::to_string(mesh->report.boundaryEdges) + " boundary, " +
+                 std::to_string(mesh->report.nonManifoldEdges) + " non-manifold edges)"};
+  auto shared = std::make_shared<const ToolMesh>(std::move(*mesh));
+  core.addEffect(std::make_unique<ToolEffect>(core, spec, shared));
+  ToolEffect* t = toolAt(world, ToolId{index});
+  if (Status s = t->csvStatus(); !s) return s.error();
+  return ToolId{index};
+}
+
+Status addModelTools(World& world) {
+  const Model& m = world.model();
+  for (const ToolSpec& s0 : m.tools) {
+    ToolSpec s = s0;
+    // a relative CSV goes to the run's output folder when there is one
+    if (!s.report.csv.empty() && !m.output.directory.empty() &&
+        std::filesystem::path(s.report.csv).is_relative())
+      s.report.csv = (std::filesystem::path(m.output.directory) / s.report.csv).string();
+    Result<ToolId> r = addTool(world, s);
+    if (!r) return Error{(m.sourceFile.empty() ? std::string() : m.sourceFile + ": tools: ") +
+                         r.error().message};
+  }
+  return {};
+}
+
+int toolCount(const World& world) { return int(toolsOf(world).size()); }
+
+ToolId findTool(const World& world, const std::string& name) {
+  const auto all = toolsOf(world);
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (all[k]->spec().name == name) return ToolId{int32_t(k)};
+  return {};
+}
+
+const ToolSpec* toolSpec(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? &t->spec() : nullptr;
+}
+
+std::string toolMeshReport(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  if (!t) return {};
+  return t->mesh().source + ": " + t->mesh().report.text() +
+         (t->solid() ? "treated as a solid\n" : "treated as a two-sided shell\n");
+}
+
+std::size_t toolTriangleCount(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->mesh().triangles() : 0;
+}
+
+ToolPose toolPose(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->pose() : ToolPose{};
+}
+
+Status setToolPose(World& world, ToolId id, const ToolPose& pose) {
+  ToolEffect* t = toolAt(world, id);
+  if (!t) return noTool(id);
+  if (!(pose.orientation.norm() > 0.0)) return Error{"setToolPose: zero orientation quaternion"};
+  t->setPose(world.core(), pose);
+  return {};
+}
+
+Status setToolTarget(World& world, ToolId id, const Vec3& x, const Quat& q, int64_t steps) {
+  ToolEffect* t = toolAt(world, id);
+  if (!t) return noTool(id);
+  if (steps < 1) return Error{"setToolTarget: steps must be >= 1"};
+  if (!(q.norm() > 0.0)) return Error{"setToolTarget: zero orientation quaternion"};
+  t->setTarget(world.core(), x, q, steps);
+  return {};
+}
+
+ToolWrench toolWrench(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->wrench() : ToolWrench{};
+}
+
+ToolWrench toolMeanWrench(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->meanWrench() : ToolWrench{};
+}
+
+void resetToolMean(World& world, ToolId id) {
+  if (ToolEffect* t = toolAt(world, id)) t->resetMean();
+}
+
+Status stepToolTo(World& world, ToolId id, const Vec3& x, const Quat& q, int64_t steps,
+                  ToolWrench* mean) {
+  if (Status s = setToolTarget(world, id, x, q, steps); !s) return s;
+  if (Status s = world.step(steps); !s) return s;
+  if (mean) *mean = toolMeanWrench(world, id);
+  return {};
+}
+
+std::vector<ToolContactInfo> toolContacts(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->contacts() : std::vector<ToolContactInfo>{};
+}
+
+std::vector<TriangleLoad> toolTriangleLoads(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->triangleLoads() : std::vector<TriangleLoad>{};
+}
+
+Status writeToolVtu(const World& world, ToolId id, const std::string& path) {
+  const ToolEffect* t = toolAt(world, id);
+  if (!t) return noTool(id);
+  const ToolMesh& m = t->mesh();
+  const std::vector<TriangleLoad> loads = t->triangleLoads();
+  const Mat3 R = t->rot;
+  const Vec3 X = t->pose().position;
+  std::string s;
+  s.reserve(200 + m.v.size() * 60 + m.tri.size() * 120);
+  char b[160];
+  s += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+       "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n";
+  std::snprintf(b, sizeof b, "<Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n", m.v.size(),
+                m.tri.size());
+  s += b;
+  s += "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const Vec3& p0 : m.v) {
+    const Vec3 p = X + R * p0;
+    std::snprintf(b, sizeof b, "%.10g %.10g %.10g\n", p.x(), p.y(), p.z());
+    s += b;
+  }
+  s += "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" "
+       "format=\"ascii\">\n";
+  for (const auto& tr : m.tri) {
+    std::snprintf(b, sizeof b, "%d %d %d\n", tr[0], tr[1], tr[2]);
+    s += b;
+  }
+  s += "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t k = 0; k < m.tri.size(); ++k) s += std::to_string(3 * (k + 1)) + "\n";
+  s += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t k = 0; k < m.tri.size(); ++k) s += "5\n";
+  s += "</DataArray>\n</Cells>\n<CellData>\n";
+  s += "<DataArray type=\"Float64\" Name=\"normal_load_N\" format=\"ascii\">\n";
+  for (const TriangleLoad& l : loads) {
+    std::snprintf(b, sizeof b, "%.10g\n", l.normal);
+    s += b;
+  }
+  s += "</DataArray>\n<DataArray type=\"Float64\" Name=\"shear_load_N\" format=\"ascii\">\n";
+  for (const TriangleLoad& l : loads) {
+    std::snprintf(b, sizeof b, "%.10g\n", l.shear);
+    s += b;
+  }
+  s += "</DataArray>\n<DataArray type=\"Float64\" Name=\"force_N\" NumberOfComponents=\"3\" "
+       "format=\"ascii\">\n";
+  for (const TriangleLoad& l : loads) {
+    std::snprintf(b, sizeof b, "%.10g %.10g %.10g\n", l.force.x(), l.force.y(), l.force.z());
+    s += b;
+  }
+  s += "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  return io::writeFileAtomic(path, s);
+}
+
+double toolSafeSpeed(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->safeSpeed(world.core()) : 0.0;
+}
+
+std::vector<std::string> toolWarnings(const World& world, ToolId id) {
+  const ToolEffect* t = toolAt(world, id);
+  return t ? t->warnings() : std::vector<std::string>{};
+}
+
+}  // namespace dem

@@ -1,0 +1,129 @@
+#pragma once
+// One rigid mesh tool as an Effect (effect.hpp), registered for four phases:
+//  - beginStep: move the tool to its pose at the end of the step (prescribed or host-driven),
+//    invalidate the neighbour list when it moved more than skin/2 since its last cull, and
+//    warn once when it moves too fast for the particles (tunnelling);
+//  - onRebuild: cull candidate particles (within r + skin of the mesh, in the tool frame,
+//    through the tool's triangle grid), each with its candidate triangles, and carry the
+//    contact records (history, side) by particle id;
+//  - addForces: per candidate, the contacts of mesh_contact.hpp, matched to the previous
+//    step's contacts of that particle (nearest contact point, in the tool frame, within r:
+//    so history follows a contact sliding from one triangle to the next), the contact law of
+//    contact_law.hpp for each, summed per particle in parallel into buffers, then added to
+//    the particles and to the tool's wrench in ascending particle id (thread-count
+//    independent, and independent of when the list was rebuilt);
+//  - endOfStep: the step's wrench, the impulse-consistent means, the CSV rows.
+// Histories are stored in the tool frame, so they turn with the tool.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/effect.hpp"
+#include "dem/tool.hpp"
+#include "tool/tool_mesh.hpp"
+
+namespace dem {
+
+class WorldCore;
+
+class ToolEffect : public Effect {
+ public:
+  static constexpr int kSlots = 6;  // contacts one particle may have with one tool
+
+  ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMesh> mesh);
+  ~ToolEffect() override;
+
+  std::string name() const override { return "tool:" + spec_.name; }
+  uint32_t phases() const override {
+    return kPhaseBeginStep | kPhaseRebuild | kPhaseForces | kPhaseEndOfStep;
+  }
+  void beginStep(WorldCore& w) override;
+  void onRebuild(WorldCore& w) override;
+  void addForces(WorldCore& w) override;
+  void endOfStep(WorldCore& w) override;
+  std::string saveState() const override;
+  bool restoreState(const std::string& bytes) override;
+
+  // host interface (dem/tool.hpp)
+  const ToolSpec& spec() const { return spec_; }
+  const ToolMesh& mesh() const { return *mesh_; }
+  bool solid() const { return solid_; }
+  const ToolPose& pose() const { return pose_; }
+  void setPose(WorldCore& w, const ToolPose& p);
+  void setTarget(WorldCore& w, const Vec3& x, const Quat& q, int64_t steps);
+  ToolWrench wrench() const;
+  ToolWrench meanWrench() const;
+  void resetMean();
+  std::vector<ToolContactInfo> contacts() const;
+  std::vector<TriangleLoad> triangleLoads() const;
+  double safeSpeed(const WorldCore& w) const;
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  std::size_t candidates() const { return slot.size(); }
+  Status csvStatus() const { return csvError_.empty() ? Status{} : Status(Error{csvError_}); }
+
+  // candidates (public for the kernels)
+  std::vector<int32_t> slot;
+  std::vector<int64_t> pid;
+  std::vector<uint8_t> deep;                 // may be wholly inside a solid
+  std::vector<int32_t> triStart, tris;       // CSR: candidate triangles
+  std::vector<int32_t> allTris;              // 0..n-1, for deep candidates
+  // contact records, kSlots per candidate
+  std::vector<int32_t> count;
+  std::vector<double> cq, cn, cf, cover, hist;  // tool-frame point, world normal, force on
+                                                // the particle, overlap, tool-frame history
+  std::vector<int32_t> ctri;
+  std::vector<int8_t> cside, cfeat;
+  // per-candidate results
+  std::vector<double> fx, fy, fz, tx, ty, tz, gx, gy, gz;  // g: torque on the tool
+  int width = 0;                             // history doubles per contact
+  Mat3 rot = Mat3::Identity();               // tool to world
+  Vec3 refPoint = Vec3::Zero();              // report point, world
+  using Kernel = void (*)(ToolEffect&, WorldCore&);
+
+ private:
+  enum class Drive : uint8_t { Prescribed, Twist, Target };
+  void updateFrame();
+  void checkSpeed(const WorldCore& w);
+  void writeCsvRow(double time);
+
+  ToolSpec spec_;
+  std::shared_ptr<const ToolMesh> mesh_;
+  bool solid_ = false;
+  Kernel kernel_ = nullptr;
+  TriangleGrid grid_;
+
+  // motion
+  ToolPose start_;       // spec pose
+  ToolPose pose_;
+  double t0_ = 0.0;      // motion clock origin (world time)
+  Drive drive_ = Drive::Prescribed;
+  ToolPose set_;         // Twist: pose set at time setTime_
+  double setTime_ = 0.0;
+  Vec3 fromX_ = Vec3::Zero(), toX_ = Vec3::Zero();
+  Quat fromQ_ = Quat::Identity(), toQ_ = Quat::Identity();
+  int64_t targetSteps_ = 0, targetDone_ = 0;
+  Vec3 cullX_ = Vec3::Zero();
+  Quat cullQ_ = Quat::Identity();
+  double cullReach_ = 0.0;
+
+  // particles seen at the last cull, for the tunnelling check
+  double rMin_ = 0.0, mMin_ = 0.0, knMax_ = 0.0;
+  bool warned_ = false;
+  std::vector<std::string> warnings_;
+
+  // wrench: last step, at the start of this step, and accumulators (world, tool frame)
+  double lastTime_ = 0.0;
+  Vec3 lastF_ = Vec3::Zero(), lastT_ = Vec3::Zero(), lastFt_ = Vec3::Zero(), lastTt_ = Vec3::Zero();
+  Vec3 startF_ = Vec3::Zero(), startT_ = Vec3::Zero(), startFt_ = Vec3::Zero(), startTt_ = Vec3::Zero();
+  Vec3 meanI_[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  double meanTime_ = 0.0;
+  Vec3 csvI_[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  double csvTime_ = 0.0;
+  int64_t csvSteps_ = 0;
+  std::FILE* csv_ = nullptr;
+  uint64_t csvBytes_ = 0;
+  std::string csvError_;
+};
+
+}  // namespace dem

@@ -1,0 +1,2 @@
+dem_add_test(output_vtu_writer_test output/vtu_writer_test.cpp)
+dem_add_test(output_effect_test output/output_effect_test.cpp)

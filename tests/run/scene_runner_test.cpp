@@ -1,0 +1,238 @@
+// The scene runner takes a code-built scene from an empty box to a finished run with all its
+// files, and a run interrupted after its checkpoints and resumed ends bit-identical to one
+// that never stopped.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "dem/world.hpp"
+#include "io/binary_io.hpp"
+#include "output/output_effect.hpp"
+#include "run/progress.hpp"
+#include "run/scene_runner.hpp"
+
+using namespace dem;
+namespace fs = std::filesystem;
+
+namespace {
+
+// 200 glass beads of 1 mm poured into a 6 x 6 mm box; soft springs keep the step large
+std::shared_ptr<Model> tinyBox(double duration) {
+  auto m = std::make_shared<Model>();
+  m->name = "tiny_box";
+  m->sourceFile = "<tiny_box>";
+  const int g = m->materials.add({"glass", 2500});
+  const int s = m->materials.add({"steel", 0});
+  PairParams pp;
+  pp.kn = 100;
+  pp.kt = 80;
+  pp.e = 0.5;
+  pp.muS = 0.4;
+  pp.muR = 0.1;
+  m->materials.setPair(g, g, pp);
+  m->materials.setPair(g, s, pp);
+  m->effects.gravity = m->effects.rotation = m->effects.friction = m->effects.rolling = true;
+  m->effects.walls = true;
+  const double L = 6e-3;
+  m->container.lo = Vec3(0, 0, 0);
+  m->container.hi = Vec3(L, L, 14e-3);
+  m->walls = {{"floor", Vec3(0, 0, 0), Vec3(0, 0, 1), s},  {"x0", Vec3(0, 0, 0), Vec3(1, 0, 0), s},
+              {"x1", Vec3(L, 0, 0), Vec3(-1, 0, 0), s},    {"y0", Vec3(0, 0, 0), Vec3(0, 1, 0), s},
+              {"y1", Vec3(0, L, 0), Vec3(0, -1, 0), s}};
+  m->bed.source = BedSpec::Source::Falling;
+  FallingBedSpec& f = m->bed.falling;
+  f.count = 200;
+  f.region.lo = Vec3(0, 0, 0);
+  f.region.hi = Vec3(L, L, 14e-3);
+  f.sizes.kind = SizeDistribution::Kind::Uniform;
+  f.sizes.dMin = 0.9e-3;
+  f.sizes.dMax = 1.1e-3;
+  f.material = g;
+  f.seed = 7;
+  f.initialSpeed = 0.01;
+  f.muS0 = 0.1;
+  f.muR0 = 0.0;
+  f.settleTime = 0.06;
+  f.relaxKinetic = 1e-12;
+  f.maxRelaxTime = 0.02;
+  m->timeStep.fractionOfContactTime = 0.1;
+  m->output.vtuInterval = 5e-3;
+  m->output.seriesInterval = 1e-3;
+  m->output.checkpointInterval = 5e-3;
+  m->output.progressInterval = 0.0;
+  m->run.duration = duration;
+  REQUIRE(m->validate().ok());
+  return m;
+}
+
+std::string freshDir(const std::string& name) {
+  const fs::path d = fs::path(DEM_BINARY_DIR) / "test-output" / name;
+  fs::remove_all(d);
+  return d.string();
+}
+
+std::string file(const std::string& dir, const std::string& f) {
+  auto r = io::readFile((fs::path(dir) / f).string());
+  return r ? *r : std::string("<missing " + f + ">");
+}
+
+}  // namespace
+
+TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bit", "[run]") {
+  const auto model = tinyBox(0.02);
+  const std::string a = freshDir("runner_a"), b = freshDir("runner_b");
+  RunOptions opt;
+  opt.quiet = true;
+  opt.outDir = a;
+  opt.threads = 1;
+  auto ra = runScene(model, opt);
+  REQUIRE(ra.ok());
+  CHECK(ra->finished);
+  CHECK_FALSE(ra->bedReused);
+  CHECK(ra->particles == 200);
+  // the step is the configured fraction of the contact time, below the stability limit
+  CHECK(ra->dt == Approx(0.1 * ra->contactTime).epsilon(1e-12));
+  CHECK(ra->dt < ra->stableStepLimit);
+  CHECK(ra->steps == std::llround(0.02 / ra->dt));
+  // a poured bed of frictional beads: loose random packing, a few contacts per bead
+  CHECK(ra->phi0 > 0.45);
+  CHECK(ra->phi0 < 0.68);
+  CHECK(ra->coordination > 2.5);
+  CHECK(ra->coordination < 7.0);
+  CHECK(ra->settleTime >= 0.06);
+  for (const char* f : {"bed.ckpt", "bed.json", "run.ckpt", "final.ckpt", "summary.json",
+                        "series.csv", "particles.pvd", "particles_000000.vtu",
+                        "particles_000004.vtu"})
+    CHECK(fs::exists(fs::path(a) / f));
+  // the first series row is the bed at rest on the floor, touching
+  {
+    const std::string series = file(a, "series.csv");
+    const std::size_t row = series.find('\n') + 1;
+    std::vector<double> f;
+    for (std::size_t at = row; f.size() < 9; ++at) {
+      f.push_back(std::strtod(series.c_str() + at, nullptr));
+      at = series.find_first_of(",\n", at);
+    }
+    CHECK(f[4] > 1.5 * 200 / 2);  // contacts: Z > 1.5
+    CHECK(f[5] > 0);              // wall contacts
+    CHECK(f[7] < 0.02);           // overlaps stay below 2% of d
+  }
+  const std::string summary = file(a, "summary.json");
+  for (const char* k : {"\"particles\": 200", "\"dt_s\"", "\"steps\"", "\"phi0\"", "\"Z\"",
+                        "\"contact_time_s\"", "\"stable_step_limit_s\"", "\"wall_time_s\"",
+                        "\"particle_steps_per_s\"", "\"settle_time_s\"", "\"relax_time_s\""})
+    CHECK(summary.find(k) != std::string::npos);
+
+  // a finished run is kept: an error without --overwrite, nothing to do with --resume
+  CHECK_FALSE(runScene(model, opt).ok());
+  RunOptions again = opt;
+  again.resume = true;
+  auto rr = runScene(model, again);
+  REQUIRE(rr.ok());
+  CHECK(rr->alreadyFinished);
+
+  // interrupted at 12 ms (checkpoints at 5 and 10 ms), on the same bed and on 2 threads,
+  // then resumed
+  RunOptions ob = opt;
+  ob.outDir = b;
+  ob.bedCheckpoint = (fs::path(a) / "bed.ckpt").string();
+  ob.stopAfter = 0.012;
+  ob.threads = 2;  // results do not depend on the thread count either
+  auto rb = runScene(model, ob);
+  REQUIRE(rb.ok());
+  CHECK_FALSE(rb->finished);
+  CHECK(rb->bedReused);
+  CHECK_FALSE(fs::exists(fs::path(b) / "summary.json"));
+  ob.stopAfter = -1.0;
+  ob.resume = true;
+  auto rc = runScene(model, ob);
+  REQUIRE(rc.ok());
+  CHECK(rc->finished);
+  CHECK(rc->resumed);
+  // it lost the 2 ms after the last checkpoint, no more
+  const int64_t every = output::stepsPerInterval(5e-3, ra->dt);
+  CHECK(rc->resumedFromStep == ra->runStartStep + 2 * every);
+
+  auto fa = loadRunCheckpoint(model, (fs::path(a) / "final.ckpt").string());
+  auto fb = loadRunCheckpoint(model, (fs::path(b) / "final.ckpt").string());
+  REQUIRE(fa.ok());
+  REQUIRE(fb.ok());
+  CHECK(fa->stepCount() == fb->stepCount());
+  CHECK(fa->time() == fb->time());
+  const ParticleState &pa = fa->particles(), &pb = fb->particles();
+  REQUIRE(pa.size() == pb.size());
+  CHECK(pa.id == pb.id);
+  CHECK(pa.x == pb.x);
+  CHECK(pa.y == pb.y);
+  CHECK(pa.z == pb.z);
+  CHECK(pa.vx == pb.vx);
+  CHECK(pa.vz == pb.vz);
+  CHECK(pa.wy == pb.wy);
+  CHECK(pa.fz == pb.fz);
+  // and the files it wrote are the same as if it had never stopped
+  CHECK(file(a, "series.csv") == file(b, "series.csv"));
+  CHECK(file(a, "particles.pvd") == file(b, "particles.pvd"));
+  CHECK(file(a, "particles_000004.vtu") == file(b, "particles_000004.vtu"));
+  // the bed settled under gravity: the run barely moves it
+  CHECK(fa->stats().maxSpeed < 0.05);
+
+  // --overwrite replaces the finished run: same bed reused, stale snapshots removed, and the
+  // same result again
+  { std::ofstream((fs::path(a) / "particles_000099.vtu").string()) << "stale"; }
+  const std::string finalA = file(a, "final.ckpt");
+  RunOptions ow = opt;
+  ow.overwrite = true;
+  auto ro = runScene(model, ow);
+  REQUIRE(ro.ok());
+  CHECK(ro->finished);
+  CHECK(ro->bedReused);
+  CHECK_FALSE(fs::exists(fs::path(a) / "particles_000099.vtu"));
+  CHECK(file(a, "final.ckpt") == finalA);
+}
+
+TEST_CASE("a scene without an output folder or bed is refused with a message", "[run]") {
+  auto m = std::make_shared<Model>(*tinyBox(0.01));
+  RunOptions opt;
+  opt.quiet = true;
+  auto r = runScene(m, opt);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().message.find("output") != std::string::npos);
+  m->bed.source = BedSpec::Source::None;
+  opt.outDir = freshDir("runner_nobed");
+  r = runScene(m, opt);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().message.find("bed") != std::string::npos);
+}
+
+TEST_CASE("the cost estimate sizes the step like the world does", "[run]") {
+  const auto m = tinyBox(0.02);
+  auto c = estimateCost(*m);
+  REQUIRE(c.ok());
+  CHECK(c->particles == 200);
+  World w(m);
+  w.addParticle(Vec3(1e-3, 1e-3, 1e-3), 0.45e-3, 0);  // the smallest bead
+  REQUIRE(w.resolveTimeStep().ok());
+  CHECK(c->dt == Approx(w.dt()).epsilon(1e-12));
+  CHECK(c->runSteps == std::llround(0.02 / w.dt()));
+  CHECK(c->memoryBytes > 200 * 150.0);
+  const auto lines = nonDefaultSettings(*m);
+  bool duration = false, bed = false;
+  for (const auto& l : lines) {
+    duration |= l.rfind("run.duration = 0.02 s", 0) == 0;
+    bed |= l.rfind("bed = falling, 200 particles", 0) == 0;
+  }
+  CHECK(duration);
+  CHECK(bed);
+}
+
+TEST_CASE("a progress line shows phase, bar, step, time, rate and ETA", "[run]") {
+  const std::string l = Progress::formatLine("run", 1200, 0.5, 2.0, 3000.0, 125.0, 8);
+  CHECK(l.find("[##......]") != std::string::npos);
+  CHECK(l.find("25.0%") != std::string::npos);
+  CHECK(l.find("step 1200") != std::string::npos);
+  CHECK(l.find("t 0.5/2 s") != std::string::npos);
+  CHECK(l.find("3e+03 steps/s") != std::string::npos);
+  CHECK(l.find("ETA 2m05s") != std::string::npos);
+}

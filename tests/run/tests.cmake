@@ -1,0 +1,1 @@
+dem_add_test(run_scene_runner_test run/scene_runner_test.cpp)

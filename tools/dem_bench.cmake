@@ -1,0 +1,1 @@
+dem_add_tool(dem_bench dem_bench.cpp)

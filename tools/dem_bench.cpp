@@ -1,0 +1,814 @@
+// dem_bench: the core benchmark (issue 2, "Benchmark"). Worlds are built in code, no YAML.
+//
+// Scene: the bed of the LIGGGHTS reference in the issue, glass-like spheres of diameter
+// uniform in 5.25-6.6 mm, density 2500 kg/m^3, k_n 1e5 N/m, k_t = k_n/4, e 0.9, mu_s 0.3,
+// mu_r 0.03, dt 2.5e-6 s, an open-top box (floor and four side walls) under gravity.
+//
+// Beds:
+//  rest   : a settled bed. One tile of 2500 particles (60 x 60 mm footprint) is settled once
+//           by the falling method (cached on disk) and copied side by side, so a 1e6 bed
+//           costs only memory. Copies meet where the tile's side walls were; the seams
+//           overlap by at most twice the tiny wall overlap, so the bed stays at rest.
+//  settle : the same particles on a loose jittered lattice (spacing 1.1 d_max, phi ~ 0.35)
+//           with random velocities up to 1 m/s, under gravity: collisions and frequent
+//           neighbour rebuilds, the regime of bed preparation.
+// Variants (the optional effects, each removed in turn):
+//  full = gravity + walls + friction + rolling + rotation, norolling, norotation (friction
+//  only, no spin), nofriction (normal contact only).
+//
+// Modes (each prints CSV rows to --csv, appending, header when the file is new):
+//  speed   : particle-steps/s for the variants x thread counts, interleaved repeats, medians
+//            and per-repeat ratios measured in the same run.
+//  memory  : bytes per particle from vector capacities, and the process peak RSS (VmHWM).
+//  phases  : time per phase of the step (neighbour build, pair compute, gather, walls,
+//            integration), each run on its own.
+//  run     : just steps (for perf record).
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "contact/pair_forces.hpp"
+#include "contact/wall_forces.hpp"
+#include "dem/world.hpp"
+#include "integrate/verlet.hpp"
+#include "neighbor/spatial_sort.hpp"
+#include "world/world_core.hpp"
+
+using namespace dem;
+
+namespace {
+
+// ---------------------------------------------------------------- scene constants
+
+constexpr double kDMin = 5.25e-3, kDMax = 6.6e-3;  // m, diameters uniform in this range
+constexpr double kDensity = 2500.0;                 // kg/m^3
+constexpr double kKn = 1e5, kKt = 0.25e5;           // N/m
+constexpr double kE = 0.9, kMuS = 0.3, kMuR = 0.03;
+constexpr double kDt = 2.5e-6;                      // s
+constexpr double kTile = 0.06;                      // m, tile footprint edge
+constexpr int kTileCount = 2500;                    // particles per tile
+constexpr uint64_t kSeed = 20240611;
+
+struct Variant {
+  std::string name;
+  bool friction, rolling, rotation;
+};
+
+const std::vector<Variant> kVariants = {
+    {"full", true, true, true},
+    {"norolling", true, false, true},
+    {"norotation", true, false, false},
+    {"nofriction", false, false, false},
+};
+
+const Variant& variantByName(const std::string& n) {
+  for (const Variant& v : kVariants)
+    if (v.name == n) return v;
+  std::fprintf(stderr, "dem_bench: unknown variant '%s' (full, norolling, norotation, "
+                       "nofriction)\n", n.c_str());
+  std::exit(2);
+}
+
+// ---------------------------------------------------------------- model in code
+
+std::shared_ptr<Model> makeModel(const Variant& v, const Aabb& box, double e, double dt) {
+  auto m = std::make_shared<Model>();
+  m->name = "bench";
+  m->sourceFile = "<dem_bench>";
+  const int glass = m->materials.add({"glass", kDensity});
+  const int steel = m->materials.add({"wall", 0.0});
+  PairParams pp;
+  pp.kn = kKn;
+  pp.kt = kKt;
+  pp.e = e;
+  pp.muS = kMuS;
+  pp.muR = kMuR;
+  m->materials.setPair(glass, glass, pp);
+  m->materials.setPair(glass, steel, pp);
+  m->effects.gravity = true;
+  m->effects.walls = true;
+  m->effects.friction = v.friction;
+  m->effects.rolling = v.rolling;
+  m->effects.rotation = v.rotation;
+  m->container = box;
+  // open-top box: floor and four sides, normals into the domain
+  m->walls = {{"floor", box.lo, Vec3::UnitZ(), steel},
+              {"x-", box.lo, Vec3::UnitX(), steel},
+              {"x+", box.hi, -Vec3::UnitX(), steel},
+              {"y-", box.lo, Vec3::UnitY(), steel},
+              {"y+", box.hi, -Vec3::UnitY(), steel}};
+  m->timeStep.dt = dt;
+  const Status s = m->validate();
+  if (!s) {
+    std::fprintf(stderr, "dem_bench: %s\n", s.error().message.c_str());
+    std::exit(1);
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------- bed geometry
+
+struct Sphere {
+  double x, y, z, r, vx, vy, vz;
+};
+
+// Adds drag -gamma m v (and -gamma I w) to speed up the relaxation of the prepared tile only.
+class ViscousDrag : public Effect {
+ public:
+  explicit ViscousDrag(double gamma) : gamma_(gamma) {}
+  std::string name() const override { return "drag"; }
+  uint32_t phases() const override { return kPhaseForces; }
+  void addForces(WorldCore& w) override {
+    ParticleState& p = w.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double m = gamma_ / p.invMass[i], I = gamma_ / p.invInertia[i];
+      p.fx[i] -= m * p.vx[i];
+      p.fy[i] -= m * p.vy[i];
+      p.fz[i] -= m * p.vz[i];
+      p.tx[i] -= I * p.wx[i];
+      p.ty[i] -= I * p.wy[i];
+      p.tz[i] -= I * p.wz[i];
+    }
+  }
+
+ private:
+  double gamma_;
+};
+
+// A jittered lattice of n spheres filling the footprint [0, lx] x [0, ly] from z = 0 up,
+// with random velocities of magnitude uniform in [0, speed].
+std::vector<Sphere> looseLattice(int64_t n, double lx, double ly, double spacing, double speed,
+                                 uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> g01(0.0, 1.0);
+  const int nx = std::max(1, int((lx - kDMax) / spacing) + 1);
+  const int ny = std::max(1, int((ly - kDMax) / spacing) + 1);
+  const double jitter = 0.5 * (spacing - kDMax);
+  std::vector<Sphere> out;
+  out.reserve(n);
+  for (int64_t k = 0; k < n; ++k) {
+    const int64_t layer = k / (int64_t(nx) * ny), in = k % (int64_t(nx) * ny);
+    const int ix = int(in % nx), iy = int(in / nx);
+    Sphere s;
+    s.r = 0.5 * (kDMin + (kDMax - kDMin) * u01(rng));
+    s.x = 0.5 * kDMax + ix * spacing + jitter * (2 * u01(rng) - 1) + 0.5 * (spacing - kDMax);
+    s.y = 0.5 * kDMax + iy * spacing + jitter * (2 * u01(rng) - 1) + 0.5 * (spacing - kDMax);
+    s.z = 0.5 * kDMax + layer * spacing + jitter * (2 * u01(rng) - 1) + 0.5 * (spacing - kDMax);
+    double dx = g01(rng), dy = g01(rng), dz = g01(rng);
+    const double l = std::sqrt(dx * dx + dy * dy + dz * dz), v = speed * u01(rng) / l;
+    s.vx = dx * v;
+    s.vy = dy * v;
+    s.vz = dz * v;
+    out.push_back(s);
+  }
+  return out;
+}
+
+double kineticPerParticle(const World& w) {
+  const WorldStats s = w.stats();
+  return (s.kineticTranslational + s.kineticRotational) / double(std::max<std::size_t>(1, s.particles));
+}
+
+// A settled tile: spheres in id order and the contact history that holds them at rest.
+// Static friction is part of the equilibrium: a copy of the positions with zero history would
+// slide by about mu F_n / k_t ~ 2e-7 m, as much as the overlaps, and ring for thousands of
+// steps with e = 0.9. So the tangential and rolling springs are copied with the positions.
+struct TileHistory {
+  int64_t a, b;   // particle ids (a < b), or particle id and wall index (b) for walls
+  double h[6];    // tangential (0-2) and rolling (3-5) springs of the full model
+};
+struct Tile {
+  std::vector<Sphere> spheres;
+  std::vector<TileHistory> pairs, walls;
+};
+
+// The falling method with strong damping (e 0.3 plus drag) and a large step, run once and
+// cached; later runs read it back.
+Tile settledTile(const std::string& cacheDir) {
+  const std::string path = cacheDir + "/tile_v2_" + std::to_string(kTileCount) + "_" +
+                           std::to_string(kSeed) + ".txt";
+  Tile t;
+  if (std::ifstream in(path); in) {
+    std::string tag;
+    while (in >> tag) {
+      if (tag == "p") {
+        Sphere s{};
+        in >> s.x >> s.y >> s.z >> s.r;
+        t.spheres.push_back(s);
+      } else {
+        TileHistory h;
+        in >> h.a >> h.b;
+        for (double& v : h.h) in >> v;
+        (tag == "h" ? t.pairs : t.walls).push_back(h);
+      }
+    }
+    if (t.spheres.size() == std::size_t(kTileCount)) return t;
+    t = Tile{};
+  }
+  std::fprintf(stderr, "dem_bench: settling the %d-particle tile once (cached in %s)\n",
+               kTileCount, path.c_str());
+  const auto t0 = std::chrono::steady_clock::now();
+  const Aabb box{Vec3(0, 0, 0), Vec3(kTile, kTile, 1.0)};
+  auto model = makeModel(kVariants[0], box, 0.3, kDt);
+  World w(model);
+  for (const Sphere& s : looseLattice(kTileCount, kTile, kTile, 1.05 * kDMax, 0.2, kSeed))
+    w.addParticle(Vec3(s.x, s.y, s.z), s.r, 0, Vec3(s.vx, s.vy, s.vz));
+  w.addEffect(std::make_unique<ViscousDrag>(6.0));
+  // half the stability limit: the prepared state is what matters, not its trajectory
+  if (!w.resolveTimeStep() || !w.setTimeStep(0.5 * w.stableStepLimit())) {
+    std::fprintf(stderr, "dem_bench: tile time step refused\n");
+    std::exit(1);
+  }
+  // rest: weight times diameter is ~1e-5 J per particle; stop 1e5 times below that
+  const double threshold = 1e-10;
+  double ke = 0.0;
+  while (w.time() < 3.0) {
+    if (!w.step(1000)) {
+      std::fprintf(stderr, "dem_bench: tile preparation diverged\n");
+      std::exit(1);
+    }
+    ke = kineticPerParticle(w);
+    if (w.time() > 0.3 && ke < threshold) break;
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::fprintf(stderr, "dem_bench: tile settled in %.3f s simulated, %.1f s wall, KE/particle %.2e J\n",
+               w.time(), secs, ke);
+  // positions in id order, histories keyed by ids
+  const WorldCore& c = w.core();
+  const ParticleState& p = c.particles;
+  t.spheres.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    t.spheres[p.id[i]] = {p.x[i], p.y[i], p.z[i], p.radius[i], 0, 0, 0};
+  const int hw = c.history.width;  // 6 for the full model
+  for (std::size_t k = 0; k < c.list.pairs(); ++k) {
+    TileHistory h{c.list.ownerId[k], c.list.partnerId[k], {}};
+    bool any = false;
+    for (int q = 0; q < hw; ++q) any |= (h.h[q] = c.history.data[k * hw + q]) != 0.0;
+    if (any) t.pairs.push_back(h);
+  }
+  if (const WallContacts* wc = c.findEffect<WallContacts>())
+    for (std::size_t k = 0; k < wc->slot.size(); ++k) {
+      TileHistory h{wc->pid[k], wc->wall[k], {}};
+      bool any = false;
+      for (int q = 0; q < hw; ++q) any |= (h.h[q] = wc->hist[k * hw + q]) != 0.0;
+      if (any) t.walls.push_back(h);
+    }
+  std::ofstream o(path + ".tmp");
+  o.precision(17);
+  for (const Sphere& s : t.spheres) o << "p " << s.x << ' ' << s.y << ' ' << s.z << ' ' << s.r << '\n';
+  for (auto* list : {&t.pairs, &t.walls})
+    for (const TileHistory& h : *list) {
+      o << (list == &t.pairs ? "h " : "w ") << h.a << ' ' << h.b;
+      for (double v : h.h) o << ' ' << v;
+      o << '\n';
+    }
+  o.close();
+  std::rename((path + ".tmp").c_str(), path.c_str());
+  return t;
+}
+
+// Tiles per side for n particles (n a multiple of the tile), as square as possible.
+void tileLayout(int64_t n, int& nx, int& ny) {
+  if (n % kTileCount != 0) {
+    std::fprintf(stderr, "dem_bench: a rest bed needs a multiple of %d particles\n", kTileCount);
+    std::exit(2);
+  }
+  const int64_t t = n / kTileCount;
+  nx = int(std::sqrt(double(t)));
+  while (t % nx != 0) --nx;
+  ny = int(t / nx);
+  std::swap(nx, ny);  // nx >= ny
+}
+
+// Copies are mirrored across every seam, so that each particle that leant on a side wall
+// of the tile meets its own image there: the seam carries the lateral pressure the wall
+// carried (plain translated copies lose it, and the bed collapses into the seams).
+bool mirrorX(int tx) { return tx % 2 == 1; }
+bool mirrorY(int ty) { return ty % 2 == 1; }
+
+struct Bed {
+  Aabb box;
+  std::vector<Sphere> spheres;  // in the order of their ids in the World
+  int nx = 1, ny = 1;           // tiles (rest beds)
+  std::shared_ptr<Tile> tile;   // rest beds: the history to copy into every tile
+};
+
+Bed makeBed(const std::string& kind, int64_t n, const std::string& cacheDir) {
+  Bed b;
+  if (kind == "rest") {
+    tileLayout(n, b.nx, b.ny);
+    b.tile = std::make_shared<Tile>(settledTile(cacheDir));
+    b.spheres.reserve(n);
+    for (int ty = 0; ty < b.ny; ++ty)
+      for (int tx = 0; tx < b.nx; ++tx)
+        for (const Sphere& s : b.tile->spheres)  // odd copies mirrored (see mirrorX/Y)
+          b.spheres.push_back({tx * kTile + (mirrorX(tx) ? kTile - s.x : s.x),
+                               ty * kTile + (mirrorY(ty) ? kTile - s.y : s.y), s.z, s.r, 0, 0, 0});
+  } else if (kind == "settle") {
+    // the same footprint as the rest bed of this size (or the nearest square one)
+    if (n % kTileCount == 0) {
+      tileLayout(n, b.nx, b.ny);
+    } else {
+      b.nx = b.ny = std::max(1, int(std::lround(std::sqrt(double(n) / kTileCount))));
+    }
+    b.spheres = looseLattice(n, b.nx * kTile, b.ny * kTile, 1.1 * kDMax, 1.0, kSeed + 1);
+  } else {
+    std::fprintf(stderr, "dem_bench: unknown bed '%s' (rest, settle)\n", kind.c_str());
+    std::exit(2);
+  }
+  double zTop = 0.0;
+  for (const Sphere& s : b.spheres) zTop = std::max(zTop, s.z + s.r);
+  b.box = {Vec3(0, 0, 0), Vec3(b.nx * kTile, b.ny * kTile, zTop + 0.05)};
+  return b;
+}
+
+// The springs are displacements in the tangent plane (polar vectors, the rolling one too:
+// v_r = a n x dw), so a mirror image flips their mirrored component.
+void copySprings(const double* from, bool mx, bool my, double* to, int width) {
+  for (int q = 0; q < width; ++q) {
+    const int axis = q % 3;
+    to[q] = ((axis == 0 && mx) || (axis == 1 && my)) ? -from[q] : from[q];
+  }
+}
+
+// Copies the tile's springs into every copy of it: pairs inside one copy, and wall contacts
+// with the floor, and with a side wall where the copy sits at that side of the box.
+void copyTileHistory(World& world, const Bed& bed) {
+  WorldCore& c = world.core();
+  const int hw = c.history.width;
+  if (hw == 0 || !bed.tile) return;
+  c.rebuild();  // the list the history belongs to; the first step keeps it
+  // the tile's springs are the full model's, tangential 0-2 and rolling 3-5; a model with
+  // friction but no rolling (width 3) takes the tangential ones
+  std::map<std::pair<int64_t, int64_t>, const double*> pairs, walls;
+  for (const TileHistory& h : bed.tile->pairs) pairs[{h.a, h.b}] = h.h;
+  for (const TileHistory& h : bed.tile->walls) walls[{h.a, h.b}] = h.h;
+  const int64_t T = kTileCount;
+  for (std::size_t k = 0; k < c.list.pairs(); ++k) {
+    const int64_t a = c.list.ownerId[k], b = c.list.partnerId[k];
+    if (a / T != b / T) continue;  // across a seam: no history
+    auto it = pairs.find({a % T, b % T});
+    if (it == pairs.end()) continue;
+    const int64_t tile = a / T;
+    copySprings(it->second, mirrorX(int(tile % bed.nx)), mirrorY(int(tile / bed.nx)),
+                &c.history.data[k * hw], hw);
+  }
+  WallContacts* wc = c.findEffect<WallContacts>();
+  if (!wc) return;
+  for (std::size_t k = 0; k < wc->slot.size(); ++k) {
+    const int64_t id = wc->pid[k], tile = id / T;
+    const int tx = int(tile % bed.nx), ty = int(tile / bed.nx), wall = wc->wall[k];
+    // walls: 0 floor, 1 x-, 2 x+, 3 y-, 4 y+ (makeModel)
+    const bool outer = wall == 0 || (wall == 1 && tx == 0) || (wall == 2 && tx == bed.nx - 1) ||
+                       (wall == 3 && ty == 0) || (wall == 4 && ty == bed.ny - 1);
+    if (!outer) continue;
+    // a mirrored copy's x- side was the tile's x+ wall
+    int tileWall = wall;
+    if (mirrorX(tx) && (wall == 1 || wall == 2)) tileWall = 3 - wall;
+    if (mirrorY(ty) && (wall == 3 || wall == 4)) tileWall = 7 - wall;
+    auto it = walls.find({id % T, tileWall});
+    if (it == walls.end()) continue;
+    copySprings(it->second, mirrorX(tx), mirrorY(ty), &wc->hist[k * hw], hw);
+  }
+}
+
+std::unique_ptr<World> makeWorld(const Bed& bed, const Variant& v) {
+  auto w = std::make_unique<World>(makeModel(v, bed.box, kE, kDt));
+  for (const Sphere& s : bed.spheres)
+    w->addParticle(Vec3(s.x, s.y, s.z), s.r, 0, Vec3(s.vx, s.vy, s.vz));
+  const Status st = w->resolveTimeStep();
+  if (!st) {
+    std::fprintf(stderr, "dem_bench: %s\n", st.error().message.c_str());
+    std::exit(1);
+  }
+  copyTileHistory(*w, bed);
+  return w;
+}
+
+// ---------------------------------------------------------------- measuring
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// kB from /proc/self/status
+long procStatusKb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(in, line))
+    if (line.rfind(k, 0) == 0) return std::atol(line.c_str() + k.size());
+  return -1;
+}
+
+// 1-minute load average: other work on a shared machine shows up here
+double loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double l = NAN;
+  in >> l;
+  return l;
+}
+
+template <class V>
+std::size_t bytesOf(const V& v) {
+  return v.capacity() * sizeof(typename V::value_type);
+}
+
+struct Memory {
+  std::size_t particles = 0, list = 0, history = 0, buffer = 0, grid = 0, walls = 0, other = 0;
+  std::size_t total() const { return particles + list + history + buffer + grid + walls + other; }
+};
+
+Memory measureMemory(const World& w) {
+  const WorldCore& c = w.core();
+  Memory m;
+  const ParticleState& p = c.particles;
+  for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy,
+                  &p.fz, &p.tx, &p.ty, &p.tz, &p.radius, &p.invMass, &p.invInertia})
+    m.particles += bytesOf(*v);
+  m.particles += bytesOf(p.material) + bytesOf(p.id);
+  const NeighborList& l = c.list;
+  m.list = bytesOf(l.owner) + bytesOf(l.partner) + bytesOf(l.ownerId) + bytesOf(l.partnerId) +
+           bytesOf(l.rowStart) + bytesOf(l.inStart) + bytesOf(l.inPair) + bytesOf(l.refX) +
+           bytesOf(l.refY) + bytesOf(l.refZ);
+  m.history = bytesOf(c.history.data);
+  const PairForceBuffer& b = c.pairBuffer;
+  for (auto* v : {&b.fx, &b.fy, &b.fz, &b.utx, &b.uty, &b.utz, &b.urx, &b.ury, &b.urz})
+    m.buffer += bytesOf(*v);
+  m.grid = bytesOf(c.grid.cellStart) + bytesOf(c.grid.cellItems) + bytesOf(c.grid.cellOf);
+  if (const WallContacts* wc = c.findEffect<WallContacts>()) {
+    m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);
+    for (auto* v : {&wc->fx, &wc->fy, &wc->fz, &wc->tx, &wc->ty, &wc->tz}) m.walls += bytesOf(*v);
+  }
+  m.other = bytesOf(c.slotOfId);
+  return m;
+}
+
+struct Args {
+  std::map<std::string, std::string> kv;
+  std::string get(const std::string& k, const std::string& def) const {
+    auto it = kv.find(k);
+    return it == kv.end() ? def : it->second;
+  }
+  int64_t num(const std::string& k, int64_t def) const {
+    auto it = kv.find(k);
+    return it == kv.end() ? def : std::atoll(it->second.c_str());
+  }
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');)
+    if (!t.empty()) out.push_back(t);
+  return out;
+}
+
+// Appends rows to a CSV file, writing the header when the file is new or empty.
+void appendCsv(const std::string& path, const std::string& header,
+               const std::vector<std::string>& rows) {
+  bool fresh = true;
+  if (std::ifstream in(path); in) fresh = in.peek() == std::ifstream::traits_type::eof();
+  std::ofstream o(path, std::ios::app);
+  if (fresh) o << header << '\n';
+  for (const std::string& r : rows) o << r << '\n';
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void stepOrDie(World& w, int64_t n) {
+  const Status s = w.step(n);
+  if (!s) {
+    std::fprintf(stderr, "dem_bench: %s\n", s.error().message.c_str());
+    std::exit(1);
+  }
+}
+
+double pairsPerParticle(const World& w) {
+  return double(w.core().list.pairs()) / double(w.particleCount());
+}
+
+// ---------------------------------------------------------------- mode: speed
+
+int runSpeed(const Args& a) {
+  const std::string bedKind = a.get("bed", "rest");
+  const int64_t n = a.num("n", 10000);
+  const int reps = int(a.num("reps", 5));
+  const int64_t steps = a.num("steps", 100);
+  const int64_t warmup = a.num("warmup", 20);
+  std::vector<std::string> vnames = split(a.get("variants", "full,norolling,norotation,nofriction"));
+  std::vector<int> threads;
+  for (const std::string& t : split(a.get("threads", "1,2"))) threads.push_back(std::atoi(t.c_str()));
+  const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
+  // at rest, one World per variant serves every thread count; while settling, each thread
+  // count gets its own World so that every timed block covers the same trajectory (runs are
+  // bit-identical across thread counts)
+  const bool shared = bedKind == "rest";
+  struct Cell {
+    const Variant* v;
+    int threads;
+    World* w;
+    std::vector<double> secs;  // per repeat, s per step
+    int64_t builds0 = 0, builds = 0;
+  };
+  std::vector<std::unique_ptr<World>> worlds;
+  std::vector<Cell> cells;
+  for (const std::string& vn : vnames) {
+    const Variant& v = variantByName(vn);
+    World* shareW = nullptr;
+    for (int t : threads) {
+      if (!shared || !shareW) {
+        worlds.push_back(makeWorld(bed, v));
+        shareW = worlds.back().get();
+        omp_set_num_threads(t);
+        stepOrDie(*shareW, warmup);
+      }
+      cells.push_back({&v, t, shareW, {}, shareW->core().list.builds, 0});
+    }
+  }
+  // interleaved: every repeat times every (variant, threads) once
+  for (int r = 0; r < reps; ++r)
+    for (Cell& c : cells) {
+      omp_set_num_threads(c.threads);
+      const int64_t b0 = c.w->core().list.builds;
+      const double t0 = now();
+      stepOrDie(*c.w, steps);
+      c.secs.push_back((now() - t0) / double(steps));
+      c.builds += c.w->core().list.builds - b0;
+    }
+  const double load = loadAverage();
+  // per-repeat ratios, medians: against the full model at the same thread count, and 1 vs 2
+  auto find = [&](const std::string& vn, int t) -> const Cell* {
+    for (const Cell& c : cells)
+      if (c.v->name == vn && c.threads == t) return &c;
+    return nullptr;
+  };
+  std::vector<std::string> rows;
+  for (const Cell& c : cells) {
+    const Cell* full = find("full", c.threads);
+    const Cell* one = find(c.v->name, 1);
+    std::vector<double> rf, r1;
+    for (int r = 0; r < reps; ++r) {
+      if (full) rf.push_back(full->secs[r] / c.secs[r]);
+      if (one) r1.push_back(one->secs[r] / c.secs[r]);
+    }
+    // on a shared machine noise only adds time: the best repeat is the uncontended speed
+    auto best = [](const Cell* x) { return *std::min_element(x->secs.begin(), x->secs.end()); };
+    const double med = median(c.secs);
+    const WorldStats s = c.w->stats();
+    std::ostringstream row;
+    row << bedKind << ',' << n << ',' << c.v->name << ',' << c.threads << ',' << reps << ','
+        << steps << ',' << fmt("%.6e", med) << ','
+        << fmt("%.6e", *std::min_element(c.secs.begin(), c.secs.end())) << ','
+        << fmt("%.4e", double(n) / med) << ',' << fmt("%.2f", med / double(n) * 1e9) << ','
+        << fmt("%.3f", pairsPerParticle(*c.w)) << ','
+        << fmt("%.3f", 2.0 * double(s.contacts) / double(n)) << ','
+        << fmt("%.2f", 1000.0 * double(c.builds) / double(steps * reps)) << ','
+        << fmt("%.3f", full ? median(rf) : NAN) << ',' << fmt("%.3f", one ? median(r1) : NAN)
+        << ',' << fmt("%.2f", load) << ',' << fmt("%.4e", double(n) / best(&c)) << ','
+        << fmt("%.3f", full ? best(full) / best(&c) : NAN) << ','
+        << fmt("%.3f", one ? best(one) / best(&c) : NAN);
+    rows.push_back(row.str());
+    std::fprintf(stderr, "%-6s n=%-8lld %-10s threads=%d  median %.3e best %.3e particle-steps/s"
+                         "  pairs/p %.2f  vs full %.3f (best %.3f)  vs 1 thread %.3f (best %.3f)\n",
+                 bedKind.c_str(), (long long)n, c.v->name.c_str(), c.threads, double(n) / med,
+                 double(n) / best(&c), pairsPerParticle(*c.w), full ? median(rf) : NAN,
+                 full ? best(full) / best(&c) : NAN, one ? median(r1) : NAN,
+                 one ? best(one) / best(&c) : NAN);
+  }
+  appendCsv(a.get("csv", "speed.csv"),
+            "bed,n,variant,threads,reps,steps_per_rep,median_s_per_step,min_s_per_step,"
+            "particle_steps_per_s,ns_per_particle_step,pairs_per_particle,"
+            "contacts_per_particle,rebuilds_per_1000_steps,speed_vs_full,speedup_vs_1_thread,"
+            "load_average,best_particle_steps_per_s,best_speed_vs_full,best_speedup_vs_1_thread",
+            rows);
+  return 0;
+}
+
+// ---------------------------------------------------------------- mode: memory
+
+int runMemory(const Args& a) {
+  const std::string bedKind = a.get("bed", "rest");
+  const int64_t n = a.num("n", 10000);
+  const long rss0 = procStatusKb("VmRSS");
+  std::unique_ptr<World> w;
+  {
+    const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
+    w = makeWorld(bed, variantByName(a.get("variant", "full")));
+  }
+  omp_set_num_threads(int(a.num("threads", 2)));
+  stepOrDie(*w, a.num("steps", 50));
+  const Memory m = measureMemory(*w);
+  const long hwm = procStatusKb("VmHWM");
+  const double dn = double(n);
+  std::ostringstream row;
+  row << bedKind << ',' << n << ',' << a.get("variant", "full") << ','
+      << fmt("%.3f", pairsPerParticle(*w)) << ',' << fmt("%.1f", m.particles / dn) << ','
+      << fmt("%.1f", m.list / dn) << ',' << fmt("%.1f", m.history / dn) << ','
+      << fmt("%.1f", m.buffer / dn) << ',' << fmt("%.1f", m.grid / dn) << ','
+      << fmt("%.1f", m.walls / dn) << ',' << fmt("%.1f", m.other / dn) << ','
+      << fmt("%.1f", m.total() / dn) << ',' << fmt("%.1f", (m.total() - m.history) / dn) << ','
+      << hwm << ',' << fmt("%.1f", (hwm - rss0) * 1024.0 / dn);
+  std::fprintf(stderr, "memory n=%lld: %s\n", (long long)n, row.str().c_str());
+  appendCsv(a.get("csv", "memory.csv"),
+            "bed,n,variant,pairs_per_particle,state_B,neighbor_list_B,history_B,pair_buffer_B,"
+            "cell_grid_B,walls_B,other_B,total_B,total_without_history_B,vmhwm_kB,"
+            "peak_rss_B_per_particle",
+            {row.str()});
+  return 0;
+}
+
+// ---------------------------------------------------------------- mode: phases
+
+// Times each part of the step on its own, on a copy of the bed used for nothing else
+// (repeated pair passes add u dt to the history; at rest u ~ 0, so the state barely moves).
+int runPhases(const Args& a) {
+  const std::string bedKind = a.get("bed", "rest");
+  const int64_t n = a.num("n", 15000);
+  const int reps = int(a.num("reps", 5));
+  const int64_t steps = a.num("steps", 100);
+  const Variant& v = variantByName(a.get("variant", "full"));
+  std::vector<int> threads;
+  for (const std::string& t : split(a.get("threads", "1,2"))) threads.push_back(std::atoi(t.c_str()));
+  const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
+  std::unique_ptr<World> world = makeWorld(bed, v);
+  World& w = *world;
+  WorldCore& c = w.core();
+  omp_set_num_threads(threads.front());
+  stepOrDie(w, 20);
+  const PairKernelChoice kernel = selectPairKernel(c.model().effects);
+  const KickKernel kick = selectKick(c.model().effects.gravity, c.model().effects.rotation);
+  WallContacts* walls = c.findEffect<WallContacts>();
+  double rmax = 0.0;
+  for (double r : c.particles.radius) rmax = std::max(rmax, r);
+  const double cutoff = 2.0 * rmax + c.skin;
+  const Vec3 g = c.model().gravity;
+  // what each phase does, per call
+  std::vector<std::pair<std::string, std::function<void()>>> phases = {
+      {"step_total", [&] { stepOrDie(w, 1); }},
+      {"pair_compute", [&] {
+         PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
+         kernel.compute(args);
+       }},
+      {"pair_gather", [&] {
+         PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
+         kernel.gather(args);
+       }},
+      {"walls", [&] { walls->addForces(c); }},
+      {"integrate", [&] {  // two half-kicks, the drift and the displacement check of one step
+         kick(c.particles, 0.0, g);
+         drift(c.particles, 0.0);
+         kick(c.particles, 0.0, g);
+         volatile double d = c.list.maxDisplacement2(c.particles);
+         (void)d;
+       }},
+      {"rebuild_total", [&] { c.rebuild(); }},
+      {"rebuild_grid", [&] { c.grid.build(c.particles, cutoff); }},
+      {"rebuild_list", [&] {
+         NeighborList fresh;
+         fresh.build(c.particles, c.grid, c.skin);
+       }},
+      {"rebuild_morton", [&] { volatile auto o = mortonOrder(c.particles, c.grid).size(); (void)o; }},
+      {"rebuild_walls", [&] { walls->onRebuild(c); }},
+  };
+  // the integration runs with zero step so positions stay put; its cost does not depend on dt
+  std::map<std::pair<std::string, int>, std::vector<double>> secs;
+  for (int r = 0; r < reps; ++r)
+    for (int t : threads) {
+      omp_set_num_threads(t);
+      for (auto& [name, f] : phases) {
+        const bool rebuild = name.rfind("rebuild", 0) == 0;
+        const int64_t calls = rebuild ? std::max<int64_t>(1, steps / 20) : steps;
+        const double t0 = now();
+        for (int64_t k = 0; k < calls; ++k) f();
+        secs[{name, t}].push_back((now() - t0) / double(calls));
+      }
+    }
+  // rebuilds per step, from an ordinary run
+  const int64_t b0 = c.list.builds, s0 = w.stepCount();
+  omp_set_num_threads(threads.front());
+  stepOrDie(w, steps);
+  const double buildsPerStep = double(c.list.builds - b0) / double(w.stepCount() - s0);
+  std::vector<std::string> rows;
+  for (int t : threads) {
+    const double total = median(secs[{"step_total", t}]);
+    for (auto& [name, f] : phases) {
+      const double s = median(secs[{name, t}]);
+      std::ostringstream row;
+      row << bedKind << ',' << n << ',' << v.name << ',' << t << ',' << name << ','
+          << fmt("%.4e", s) << ',' << fmt("%.3f", s / double(n) * 1e9) << ','
+          << fmt("%.3f", s / total) << ','
+          << fmt("%.3f", s / double(c.list.pairs()) * 1e9) << ','
+          << fmt("%.5f", buildsPerStep);
+      rows.push_back(row.str());
+      std::fprintf(stderr, "phases n=%lld threads=%d %-15s %.3e s/call  %.2f ns/particle  "
+                           "%.1f%% of a step\n",
+                   (long long)n, t, name.c_str(), s, s / double(n) * 1e9, 100.0 * s / total);
+    }
+  }
+  appendCsv(a.get("csv", "phases.csv"),
+            "bed,n,variant,threads,phase,median_s_per_call,ns_per_particle,fraction_of_step,"
+            "ns_per_pair,rebuilds_per_step",
+            rows);
+  return 0;
+}
+
+// ---------------------------------------------------------------- mode: run (for perf)
+
+int runPlain(const Args& a) {
+  const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."));
+  std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
+  omp_set_num_threads(int(a.num("threads", 1)));
+  stepOrDie(*w, 20);
+  const int64_t steps = a.num("steps", 1000);
+  const double t0 = now();
+  stepOrDie(*w, steps);
+  const double dt = now() - t0;
+  std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %lld rebuilds in all\n",
+               (long long)steps, double(w->particleCount()) * steps / dt,
+               (long long)w->core().list.builds);
+  return 0;
+}
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: dem_bench speed|memory|phases|run|tile [--bed rest|settle] [--n N]\n"
+               "  [--variants full,norolling,norotation,nofriction] [--variant full]\n"
+               "  [--threads 1,2] [--reps R] [--steps S] [--warmup W] [--csv file]\n"
+               "  [--cache dir]   (rest beds need N a multiple of %d)\n",
+               kTileCount);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage();
+    return 2;
+  }
+  Args a;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    std::string k = argv[i];
+    if (k.rfind("--", 0) != 0) {
+      usage();
+      return 2;
+    }
+    a.kv[k.substr(2)] = argv[i + 1];
+  }
+  if ((argc - 2) % 2 != 0) {
+    usage();
+    return 2;
+  }
+  const std::string mode = argv[1];
+  if (mode == "speed") return runSpeed(a);
+  if (mode == "memory") return runMemory(a);
+  if (mode == "phases") return runPhases(a);
+  if (mode == "run") return runPlain(a);
+  if (mode == "watch") {  // contacts and kinetic energy of a bed over time (diagnostics)
+    const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 2500), a.get("cache", "."));
+    std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
+    for (int64_t k = 0, every = a.num("every", 100); k <= a.num("steps", 1000); k += every) {
+      if (k > 0) stepOrDie(*w, every);
+      const WorldStats s = w->stats();
+      std::fprintf(stderr, "step %6lld  Z %.3f  wall contacts %zu  KE/particle %.3e J  "
+                           "max overlap %.3e m  max speed %.3e m/s\n",
+                   (long long)w->stepCount(), 2.0 * double(s.contacts) / double(s.particles),
+                   s.wallContacts, (s.kineticTranslational + s.kineticRotational) / double(s.particles),
+                   s.maxOverlap, s.maxSpeed);
+    }
+    return 0;
+  }
+  if (mode == "tile") {
+    const Tile t = settledTile(a.get("cache", "."));
+    std::fprintf(stderr, "tile: %zu particles, %zu pair and %zu wall springs\n",
+                 t.spheres.size(), t.pairs.size(), t.walls.size());
+    return 0;
+  }
+  usage();
+  return 2;
+}

@@ -1,0 +1,121 @@
+// dem_plate_drag: the plate-drag benchmark of Kobayakawa et al. (2018) from a YAML scene.
+//
+//   dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] [--threads N]
+//                  [--overwrite] [--no-resume] [--no-plots] [--quiet]
+//
+// Prints the scene's cost estimate, then prepares the bed (once; reused later), drags the
+// plate and writes drag.csv, surface profiles, summary.json and plots into the output folder.
+// --sweep runs every packing of the scene's sweep: section and fits phi_c. --estimate stops
+// after the estimate. An interrupted run resumes from its last checkpoint when started again.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "study/plate_drag.hpp"
+
+namespace {
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] "
+               "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet]\n");
+  return 2;
+}
+
+// The plots come from matplotlib through tools/plot_plate_drag.py; a missing matplotlib costs
+// the pictures, never the data.
+void plot(const char* argv0, const char* what, const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path exe = fs::weakly_canonical(fs::path(argv0));
+  for (const fs::path& p : {exe.parent_path() / "plot_plate_drag.py",
+                            exe.parent_path().parent_path().parent_path() / "tools/plot_plate_drag.py",
+                            fs::path("tools/plot_plate_drag.py")}) {
+    if (!fs::exists(p)) continue;
+    const std::string cmd = "python3 '" + p.string() + "' " + what + " '" + dir + "'";
+    if (std::system(cmd.c_str()) != 0)
+      std::fprintf(stderr, "dem_plate_drag: plotting failed (is python3-matplotlib installed?); "
+                           "the data files are complete\n");
+    return;
+  }
+  std::fprintf(stderr, "dem_plate_drag: tools/plot_plate_drag.py not found; no plots\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage();
+  std::string scene, out;
+  bool sweep = false, estimateOnly = false, plots = true;
+  dem::PlateDragOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--sweep") sweep = true;
+    else if (a == "--estimate") estimateOnly = true;
+    else if (a == "--threads" && i + 1 < argc) opt.threads = std::atoi(argv[++i]);
+    else if (a == "--overwrite") opt.overwrite = true;
+    else if (a == "--no-resume") opt.resume = false;
+    else if (a == "--no-plots") plots = false;
+    else if (a == "--quiet") opt.quiet = true;
+    else if (!a.empty() && a[0] != '-' && scene.empty()) scene = a;
+    else {
+      std::fprintf(stderr, "dem_plate_drag: unknown argument '%s'\n", a.c_str());
+      return usage();
+    }
+  }
+  if (scene.empty()) return usage();
+  auto cfg = dem::loadPlateDragConfig(scene);
+  if (!cfg) {
+    std::fprintf(stderr, "dem_plate_drag: %s\n", cfg.error().message.c_str());
+    return 1;
+  }
+  opt.outDir = out;
+  auto est = dem::estimatePlateDrag(*cfg, opt.threads);
+  if (!est) {
+    std::fprintf(stderr, "dem_plate_drag: %s\n", est.error().message.c_str());
+    return 1;
+  }
+  const dem::PlateDragEstimate& e = *est;
+  std::printf("scene        %s\n", scene.c_str());
+  std::printf("particles    %lld\n", (long long)e.particles);
+  std::printf("time step    %.4g s\n", e.dt);
+  std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
+              (long long)e.prepareSteps, (long long)e.dragSteps,
+              cfg->sweep.empty() || !sweep ? "" : " (per packing)");
+  std::printf("memory       about %.3g MB\n", e.memoryBytes / 1e6);
+  std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
+              e.measuredParticleStepsPerSecond);
+  const double runs = sweep ? double(std::max<std::size_t>(1, cfg->sweep.size())) : 1.0;
+  const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
+  std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
+  std::fflush(stdout);
+  if (estimateOnly) return 0;
+
+  if (sweep) {
+    auto r = dem::runPlateDragSweep(*cfg, opt);
+    if (!r) {
+      std::fprintf(stderr, "dem_plate_drag: %s\n", r.error().message.c_str());
+      return 1;
+    }
+    const std::string dir = out.empty() ? cfg->model->output.directory : out;
+    std::printf("phi_c        %.4f +- %.4f (%zu packings)\n", r->phiC, r->phiCErr, r->runs.size());
+    if (plots) {
+      for (std::size_t k = 0; k < r->runs.size(); ++k) plot(argv[0], "run", r->runs[k].outDir);
+      plot(argv[0], "sweep", dir);
+    }
+    return 0;
+  }
+  auto r = dem::runPlateDrag(*cfg, opt);
+  if (!r) {
+    std::fprintf(stderr, "dem_plate_drag: %s\n", r.error().message.c_str());
+    return 1;
+  }
+  std::printf("phi_0 %.4f  Z %.2f  <F_D> %.4g N  sigma/<F_D> %.3f  F_max/F_D(yield) %.3f\n",
+              r->phi0, r->Z, r->meanDrag, r->sigmaOverMean, r->fmaxOverF10);
+  std::printf("output       %s (%.1f s, %.3g particle-steps/s)\n", r->outDir.c_str(), r->wallTime,
+              r->particleStepsPerSecond);
+  if (plots) plot(argv[0], "run", r->outDir);
+  return 0;
+}

@@ -1,0 +1,1 @@
+dem_add_tool(dem_run dem_run.cpp)

@@ -1,0 +1,134 @@
+// dem_run: runs one scene file. Prepares (or reuses) the bed, runs the scene's duration with
+// its outputs and leaves final.ckpt and summary.json in the output folder.
+//
+//   dem_run SCENE.yaml [--out DIR] [--resume] [--overwrite] [--threads N] [--quiet]
+//
+// Exit status 0 on success, 1 on any error (the message goes to stderr), 2 on bad usage.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "dem/model.hpp"
+#include "run/scene_runner.hpp"
+
+namespace {
+
+void usage(std::FILE* f) {
+  std::fprintf(f,
+               "usage: dem_run SCENE.yaml [--out DIR] [--resume] [--overwrite] [--threads N] "
+               "[--quiet]\n"
+               "  --out DIR      output folder (default: the scene's output.directory)\n"
+               "  --resume       continue from DIR/run.ckpt; a finished run is left as it is\n"
+               "  --overwrite    replace a finished run in DIR\n"
+               "  --threads N    OpenMP threads (results do not depend on N)\n"
+               "  --quiet        no settings, estimate or progress on stderr\n");
+}
+
+std::string bytes(double b) {
+  char s[32];
+  if (b >= 1e9)
+    std::snprintf(s, sizeof s, "%.2f GB", b / 1e9);
+  else
+    std::snprintf(s, sizeof s, "%.1f MB", b / 1e6);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scene;
+  dem::RunOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* flag) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "dem_run: %s needs a value\n", flag);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--out") {
+      opt.outDir = value("--out");
+    } else if (a == "--resume") {
+      opt.resume = true;
+    } else if (a == "--overwrite") {
+      opt.overwrite = true;
+    } else if (a == "--threads") {
+      const char* v = value("--threads");
+      char* end = nullptr;
+      const long n = std::strtol(v, &end, 10);
+      if (*v == '\0' || *end != '\0' || n < 1 || n > 4096) {
+        std::fprintf(stderr, "dem_run: --threads: expected a whole number >= 1, got '%s'\n", v);
+        return 2;
+      }
+      opt.threads = int(n);
+    } else if (a == "--quiet") {
+      opt.quiet = true;
+    } else if (a == "-h" || a == "--help") {
+      usage(stdout);
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "dem_run: unknown option '%s'\n", a.c_str());
+      usage(stderr);
+      return 2;
+    } else if (scene.empty()) {
+      scene = a;
+    } else {
+      std::fprintf(stderr, "dem_run: more than one scene file ('%s', '%s')\n", scene.c_str(),
+                   a.c_str());
+      return 2;
+    }
+  }
+  if (scene.empty()) {
+    usage(stderr);
+    return 2;
+  }
+
+  auto model = dem::loadModel(scene);
+  if (!model) {
+    std::fprintf(stderr, "dem_run: %s\n", model.error().message.c_str());
+    return 1;
+  }
+  const dem::Model& m = **model;
+  if (!opt.quiet) {
+    // what this scene changes, and what it will cost, before any time is spent
+    std::fprintf(stderr, "dem_run: scene %s\n", scene.c_str());
+    for (const std::string& line : dem::nonDefaultSettings(m))
+      std::fprintf(stderr, "  %s\n", line.c_str());
+    auto cost = dem::estimateCost(m);
+    if (!cost) {
+      std::fprintf(stderr, "dem_run: %s\n", cost.error().message.c_str());
+      return 1;
+    }
+    if (cost->particles > 0)
+      std::fprintf(stderr,
+                   "estimate: %lld particles, dt %.4g s (%.3g of the contact time %.4g s; "
+                   "stability limit %.4g s), %lld run steps + up to %lld preparation steps, "
+                   "about %s\n",
+                   static_cast<long long>(cost->particles), cost->dt,
+                   cost->dt / cost->contactTime, cost->contactTime, cost->stableStepLimit,
+                   static_cast<long long>(cost->runSteps),
+                   static_cast<long long>(cost->prepareStepsMax),
+                   bytes(cost->memoryBytes).c_str());
+    else
+      std::fprintf(stderr, "estimate: particles and step follow from the bed file\n");
+  }
+
+  auto report = dem::runScene(*model, opt);
+  if (!report) {
+    std::fprintf(stderr, "dem_run: %s\n", report.error().message.c_str());
+    return 1;
+  }
+  const dem::RunReport& r = *report;
+  if (r.alreadyFinished) {
+    std::printf("%s: finished earlier (summary.json kept)\n", r.outDir.c_str());
+    return 0;
+  }
+  std::printf("%s: %lld particles, phi0 %.4f, Z %.2f, %lld steps of %.4g s, %.1f s wall, "
+              "%.3g particle-steps/s%s\n",
+              r.outDir.c_str(), static_cast<long long>(r.particles), r.phi0, r.coordination,
+              static_cast<long long>(r.steps), r.dt, r.wallTime, r.particleStepsPerSecond,
+              r.resumed ? " (resumed)" : "");
+  return 0;
+}
