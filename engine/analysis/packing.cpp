@@ -32,6 +32,18 @@ SurfaceMap measureSurface(const ParticleState& p, const Aabb& f, int nx, int ny)
   return m;
 }
 
+namespace {
+
+// Volume of a sphere (centre height zc, radius r) between the planes z = a and z = b.
+double sliceVolume(double zc, double r, double a, double b) {
+  const double lo = std::max(a, zc - r) - zc, hi = std::min(b, zc + r) - zc;
+  if (hi <= lo) return 0.0;
+  // pi * integral of (r^2 - u^2) du from lo to hi
+  return std::numbers::pi * (r * r * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3.0);
+}
+
+}  // namespace
+
 PackingStats measurePacking(const World& w, const Aabb& f, double column) {
   const ParticleState& p = w.particles();
   PackingStats s;
@@ -39,14 +51,24 @@ PackingStats measurePacking(const World& w, const Aabb& f, double column) {
   const int ny = std::max(1, int(std::round((f.hi.y() - f.lo.y()) / column)));
   const SurfaceMap m = measureSurface(p, f, nx, ny);
   s.surface = m.mean();
-  double vol = 0.0;
+  // the interior slab, one column in from the sides, floor and surface
+  const double x0 = f.lo.x() + column, x1 = f.hi.x() - column;
+  const double y0 = f.lo.y() + column, y1 = f.hi.y() - column;
+  const double z0 = f.lo.z() + column, z1 = s.surface - column;
+  double vol = 0.0, slab = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.x[i] < f.lo.x() || p.x[i] > f.hi.x() || p.y[i] < f.lo.y() || p.y[i] > f.hi.y())
       continue;
-    vol += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
+    const double r = p.radius[i];
+    vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    // lateral cut by centre (unbiased on average), vertical cut exact
+    if (p.x[i] >= x0 && p.x[i] < x1 && p.y[i] >= y0 && p.y[i] < y1)
+      slab += sliceVolume(p.z[i], r, z0, z1);
   }
   const double bulk = (f.hi.x() - f.lo.x()) * (f.hi.y() - f.lo.y()) * (s.surface - f.lo.z());
-  s.phi = bulk > 0.0 ? vol / bulk : 0.0;
+  s.phiUnderSurface = bulk > 0.0 ? vol / bulk : 0.0;
+  const double slabVol = (x1 - x0) * (y1 - y0) * (z1 - z0);
+  s.phi = (x1 > x0 && y1 > y0 && z1 > z0) ? slab / slabVol : s.phiUnderSurface;
   const WorldStats st = w.stats();
   s.contacts = st.contacts;
   s.coordination = p.size() ? 2.0 * double(st.contacts) / double(p.size()) : 0.0;

@@ -20,14 +20,23 @@ struct SurfaceMap {
 SurfaceMap measureSurface(const ParticleState& p, const Aabb& footprint, int nx, int ny);
 
 struct PackingStats {
-  double phi = 0.0;          // particle volume / bulk volume under the mean free surface
+  // Bulk volume fraction: the particle volume in the bed's interior slab (the footprint inset
+  // by one column from its sides, from one column above the floor to one column below the
+  // mean free surface; spheres cut by the slab's planes count their exact part) over the
+  // slab's volume. Free of the wall, floor and rough-surface layers, which in a scaled bed
+  // only a few tens of diameters deep would otherwise bias phi low by several percent.
+  double phi = 0.0;
+  // Particle volume over the whole bed volume under the mean free surface (the simple
+  // definition; biased low by the surface roughness, about r / bed depth).
+  double phiUnderSurface = 0.0;
   double surface = 0.0;      // mean free-surface height, m
   double coordination = 0.0;  // Z: particle-particle contacts per particle (2 C / N)
   std::size_t contacts = 0;
 };
 
-// phi from the bed volume between the floor (footprint.lo.z) and the mean free surface over
-// the footprint, using columns about `column` wide; Z from the touching pairs.
+// phi and phiUnderSurface over the footprint (floor at footprint.lo.z), with surface columns
+// and slab margins about `column` wide (two mean diameters is a good choice); Z from the
+// touching particle pairs.
 PackingStats measurePacking(const World& w, const Aabb& footprint, double column);
 
 }  // namespace dem

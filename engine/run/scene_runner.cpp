@@ -176,6 +176,7 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
   j.boolean("settled", bed.settled);
   j.number("kinetic_per_particle_J", bed.kineticPerParticle);
   j.number("phi0", pk.phi);
+  j.number("phi0_under_surface", pk.phiUnderSurface);
   j.number("Z", pk.coordination);
   j.integer("contacts", int64_t(pk.contacts));
   j.number("surface_m", pk.surface);

@@ -66,18 +66,14 @@ Bed prepare(double muS0) {
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   REQUIRE(rep.ok());
-  // phi_0 over the whole footprint, and over the footprint less two diameters at each side
-  // wall (the paper's 540 x 240 mm box has no wall layer to speak of; this 15 d box has)
-  const PackingStats whole = measurePacking(w, kBox, 2e-3);
-  Aabb inner = kBox;
-  inner.lo += Vec3(4e-3, 4e-3, 0);
-  inner.hi -= Vec3(4e-3, 4e-3, 0);
-  const PackingStats ps = measurePacking(w, inner, 2e-3);
-  std::printf("bed mu_s0=%.2f: phi_0=%.4f (whole footprint %.4f) Z=%.3f surface=%.2f mm "
-              "settle=%.3f s relax=%.3f s settled=%d KE/particle=%.2e J, %lld steps, %.1f s "
-              "wall-clock\n",
-              muS0, ps.phi, whole.phi, ps.coordination, ps.surface * 1e3, rep->settleTime,
-              rep->relaxTime, int(rep->settled), rep->kineticPerParticle,
+  // phi_0 of the bed's interior (measurePacking insets its slab one column from the walls,
+  // floor and surface), and the whole-bed value under the rough surface for comparison
+  const PackingStats ps = measurePacking(w, kBox, 2e-3);
+  std::printf("bed mu_s0=%.2f: phi_0=%.4f (whole bed under the surface %.4f) Z=%.3f "
+              "surface=%.2f mm settle=%.3f s relax=%.3f s settled=%d KE/particle=%.2e J, %lld "
+              "steps, %.1f s wall-clock\n",
+              muS0, ps.phi, ps.phiUnderSurface, ps.coordination, ps.surface * 1e3,
+              rep->settleTime, rep->relaxTime, int(rep->settled), rep->kineticPerParticle,
               (long long)w.stepCount(), secs);
   return {ps, *rep, secs};
 }

@@ -1,0 +1,104 @@
+// The plate-drag benchmark end to end through its command-line program, on a tiny scene:
+// every output file exists and holds finite, plausible values; a finished run is kept.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "io/binary_io.hpp"
+#include "io/json.hpp"
+
+namespace fs = std::filesystem;
+using dem::io::jsonNumber;
+using dem::io::jsonValue;
+
+namespace {
+
+const std::string kScene = std::string(DEM_SOURCE_DIR) + "/tests/cli/tiny_plate_drag.yaml";
+
+int run(const std::string& args, const std::string& log) {
+  const std::string cmd = std::string(DEM_PLATE_DRAG_EXE) + " " + kScene + " " + args +
+                          " --threads 2 --no-plots > " + log + " 2>&1";
+  return std::system(cmd.c_str());
+}
+
+std::string slurp(const std::string& p) {
+  auto t = dem::io::readFile(p);
+  REQUIRE(t.ok());
+  return *t;
+}
+
+int csvRows(const std::string& p) {
+  std::ifstream in(p);
+  std::string line;
+  int n = -1;  // header
+  while (std::getline(in, line))
+    if (!line.empty()) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag]") {
+  const fs::path out = fs::path(DEM_BINARY_DIR) / "cli_plate_drag_out";
+  fs::remove_all(out);
+  const std::string log = (out.string() + ".log");
+  REQUIRE(run("--sweep --out " + out.string(), log) == 0);
+
+  for (int k = 0; k < 2; ++k) {
+    const fs::path d = out / ("packing_" + std::to_string(k));
+    INFO(d.string());
+    for (const char* f : {"summary.json", "drag.csv", "surface_before.csv", "surface_after.csv",
+                          "bed/bed.ckpt", "bed/bed.json"})
+      CHECK(fs::exists(d / f));
+    CHECK_FALSE(fs::exists(d / "drag.ckpt"));  // removed once the run finished
+    const std::string s = slurp((d / "summary.json").string());
+    // the output contract's keys, all present and finite
+    for (const char* key : {"particles", "dt_s", "steps", "phi0", "Z", "mean_drag_N",
+                            "sigma_drag_N", "sigma_over_mean", "fmax_N", "f10_N",
+                            "fmax_over_f10", "steady_window_m", "phi_f", "wall_time_s",
+                            "particle_steps_per_s"}) {
+      std::string v;
+      INFO(key);
+      REQUIRE(jsonValue(s, key, v));
+      CHECK(v.find("nan") == std::string::npos);
+    }
+    CHECK(jsonNumber(s, "particles") > 800);
+    CHECK(jsonNumber(s, "dt_s") > 0.0);
+    CHECK(jsonNumber(s, "mean_drag_N") > 0.0);  // the bed resists the plate
+    CHECK(jsonNumber(s, "phi0") > 0.55);
+    CHECK(jsonNumber(s, "phi0") < 0.65);
+    CHECK(jsonNumber(s, "Z") > 3.0);
+    CHECK(jsonNumber(s, "fmax_N") >= jsonNumber(s, "f10_N"));
+    CHECK(jsonNumber(s, "particle_steps_per_s") > 0.0);
+    for (int r = 0; r < 3; ++r) {
+      const double pf = jsonNumber(s, "phi_f_" + std::to_string(r));
+      CHECK(pf > 0.4);
+      CHECK(pf < 0.8);
+    }
+    // 24 mm at 0.2 m/s with a 0.02 s ramp is 0.13 s: about 52 rows at 400 Hz
+    CHECK(csvRows((d / "drag.csv").string()) > 40);
+    CHECK(csvRows((d / "surface_after.csv").string()) > 5);
+  }
+  // the low-friction packing is the denser one
+  const double phiDense = jsonNumber(slurp((out / "packing_0/summary.json").string()), "phi0");
+  const double phiLoose = jsonNumber(slurp((out / "packing_1/summary.json").string()), "phi0");
+  CHECK(phiDense > phiLoose);
+  CHECK(csvRows((out / "sweep.csv").string()) == 2);
+  const std::string fit = slurp((out / "sweep_fit.json").string());
+  std::string v;
+  CHECK(jsonValue(fit, "phi_c", v));
+
+  // a second call keeps the finished results untouched and returns at once
+  const std::string before = slurp((out / "packing_0/summary.json").string());
+  REQUIRE(run("--sweep --out " + out.string(), log + "2") == 0);
+  CHECK(slurp((out / "packing_0/summary.json").string()) == before);
+
+  // the estimate runs without touching the outputs
+  REQUIRE(run("--estimate --out " + out.string(), log + "3") == 0);
+  CHECK(slurp(log + "3").find("projected") != std::string::npos);
+}
