@@ -31,7 +31,7 @@ double seconds(Clock::time_point a, Clock::time_point b) {
 constexpr double kR = 4e-4;
 
 // A simple-cubic lattice bed of touching spheres (at rest, no forces), 125 x 40 x 20 per 1e5,
-// without the spheres the tool would overlap at its start pose (so nothing explodes).
+// without the spheres the tool would overlap or contain at its start pose (so nothing explodes).
 World bed(std::shared_ptr<Model> m, long n, const ToolMesh* tool, const Vec3& X) {
   World w(m);
   const int nz = 20, ny = 40;
@@ -51,7 +51,9 @@ World bed(std::shared_ptr<Model> m, long n, const ToolMesh* tool, const Vec3& X)
           std::sort(cand.begin(), cand.end());
           cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
           MeshHit h[64];
-          clear = cand.empty() || meshHits(*tool, c, 1.05 * kR, cand.data(), int(std::min<std::size_t>(cand.size(), 64)), h, 64) == 0;
+          clear = cand.empty() || meshHits(*tool, c, kR, cand.data(), int(std::min<std::size_t>(cand.size(), 64)), h, 64) == 0;
+          // and none inside a solid tool
+          if (clear && tool->closed && tool->bounds.contains(c)) clear = tool->windingNumber(c) < 0.5;
         }
         if (clear) w.addParticle(p, kR, 0);
       }
@@ -80,10 +82,13 @@ void run(const char* meshName, const std::string& mesh, long n, int steps, bool 
   }
   if (!w.setTimeStep(1e-6).ok()) std::exit(1);
   if (!w.step(200).ok()) std::exit(1);  // warm up: the tool reaches the particles
+  const int64_t builds0 = w.core().list.builds;
   const auto t0 = Clock::now();
   if (!w.step(steps).ok()) std::exit(1);
   const auto t1 = Clock::now();
   const double perStep = seconds(t0, t1) / steps;
+  std::printf("%-7s %lld neighbour rebuilds in %d steps\n", meshName,
+              (long long)(w.core().list.builds - builds0), steps);
   if (!withTool) {
     std::printf("%-7s %7zu particles: step %.3f ms (no tool)\n", meshName, w.particleCount(), 1e3 * perStep);
     return;
@@ -150,7 +155,7 @@ int main(int argc, char** argv) {
   const std::string dir = std::string(DEM_SOURCE_DIR) + "/meshes/";
   run("bed", "", n, steps, false, 0.0, 0.0);
   // the plate's lower tip 4 mm above the floor: 12 mm of its height in the 16 mm bed
-  run("plate", dir + "plate.stl", n, steps, true, 0.03, 0.004);
+  run("plate", dir + "plate.stl", n, steps, true, 0.03069, 0.004);  // front face 10 um from a lattice plane
   // the bucket's wrap cuts the bed twice, its lip and teeth inside it
   run("bucket", dir + "bucket.stl", n, steps, true, 0.04, 0.035);
   return 0;
