@@ -14,7 +14,8 @@
 #    (paper 0.013), still far below 1, so the drag stays quasi-static (rate-independent);
 #  - drag 90 mm; windows in the paper's proportions of the drag: steady 65-90 mm (paper
 #    260-360 of 360 mm), initial yield 0-37.5 mm = 12.5 D50 (paper 10 mm = 12.5 D50), phi_f
-#    in thirds of the first 75 mm behind the start (paper 0-100-200-300 mm).
+#    in three 20 mm ranges from 20 to 80 mm behind the start (paper 0-100-200-300 mm; the
+#    first 20 mm hold the pile the plate builds before it reaches the steady state).
 name: plate-drag-small
 materials:
   - {name: glass, density: 2610}
@@ -62,7 +63,7 @@ plate_drag:
   steady_window_mm: [65, 90]
   yield_distance_mm: 37.5
   average_rate: 200
-  phi_f_ranges_mm: [[0, 25], [25, 50], [50, 75]]
+  phi_f_ranges_mm: [[20, 40], [40, 60], [60, 80]]   # behind the start, past the first pile
   checkpoint_interval: 0.1
 sweep:
   packings:        # friction during packing sets phi_0: lower friction packs denser

@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -454,8 +455,9 @@ Memory measureMemory(const World& w) {
            bytesOf(l.refY) + bytesOf(l.refZ);
   m.history = bytesOf(c.history.data);
   const PairForceBuffer& b = c.pairBuffer;
-  for (auto* v : {&b.fx, &b.fy, &b.fz, &b.utx, &b.uty, &b.utz, &b.urx, &b.ury, &b.urz})
+  for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tox, &b.toy, &b.toz, &b.tpx, &b.tpy, &b.tpz})
     m.buffer += bytesOf(*v);
+  m.buffer += bytesOf(b.posOf) + bytesOf(b.touching);
   m.grid = bytesOf(c.grid.cellStart) + bytesOf(c.grid.cellItems) + bytesOf(c.grid.cellOf);
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);
@@ -755,9 +757,36 @@ int runPlain(const Args& a) {
   return 0;
 }
 
+// ---------------------------------------------------------------- mode: hash
+
+// A checksum of the state in id order (positions, velocities, spins, forces, torques): two
+// builds or kernels that claim identical results must print the same value.
+int runHash(const Args& a) {
+  const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."));
+  std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
+  omp_set_num_threads(int(a.num("threads", 1)));
+  stepOrDie(*w, a.num("steps", 200));
+  const ParticleState& p = w->particles();
+  std::vector<int32_t> slot(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) slot[p.id[i]] = int32_t(i);
+  uint64_t h = 1469598103934665603ULL;
+  auto mix = [&h](double v) {
+    uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    for (int q = 0; q < 8; ++q) h = (h ^ ((b >> (8 * q)) & 0xff)) * 1099511628211ULL;
+  };
+  for (int32_t i : slot)
+    for (const std::vector<double>* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy,
+                                         &p.wz, &p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
+      mix((*v)[i]);
+  std::printf("%016llx  (%zu particles, %lld steps, %lld rebuilds)\n", (unsigned long long)h,
+              p.size(), (long long)w->stepCount(), (long long)w->core().list.builds);
+  return 0;
+}
+
 void usage() {
   std::fprintf(stderr,
-               "usage: dem_bench speed|memory|phases|run|tile [--bed rest|settle] [--n N]\n"
+               "usage: dem_bench speed|memory|phases|run|hash|tile [--bed rest|settle] [--n N]\n"
                "  [--variants full,norolling,norotation,nofriction] [--variant full]\n"
                "  [--threads 1,2] [--reps R] [--steps S] [--warmup W] [--csv file]\n"
                "  [--cache dir]   (rest beds need N a multiple of %d)\n",
@@ -789,6 +818,7 @@ int main(int argc, char** argv) {
   if (mode == "memory") return runMemory(a);
   if (mode == "phases") return runPhases(a);
   if (mode == "run") return runPlain(a);
+  if (mode == "hash") return runHash(a);
   if (mode == "watch") {  // contacts and kinetic energy of a bed over time (diagnostics)
     const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 2500), a.get("cache", "."));
     std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));

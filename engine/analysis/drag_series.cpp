@@ -107,8 +107,8 @@ LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y) {
   return f;
 }
 
-double volumeFractionAfterDrag(double phi0, double tipDepth, double dh) {
-  return phi0 * tipDepth / (tipDepth + dh);
+double volumeFractionAfterDrag(double phi0, double sweptArea, double areaChange) {
+  return phi0 * sweptArea / (sweptArea + areaChange);
 }
 
 }  // namespace dem

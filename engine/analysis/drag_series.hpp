@@ -61,11 +61,11 @@ struct LineFit {
 };
 LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y);
 
-// The bulk volume fraction after the drag from the surface change of the trough behind the
-// plate (paper §4). The layer the plate swept, of depth d = plate tip depth below the initial
-// surface, holds the same particle volume before and after: phi_f (d + dh) = phi_0 d, so
-// phi_f = phi_0 d / (d + dh), with dh the mean change of surface height over the x range
-// (negative: the surface fell, the layer compacted).
-double volumeFractionAfterDrag(double phi0, double tipDepth, double meanSurfaceChange);
+// The bulk volume fraction after the drag from the surface change behind the plate (paper §4).
+// The swept cross-section, of area A (plate width x tip depth below the initial surface),
+// holds the same particle volume before and after, and its bulk volume changes by dA (the
+// mean surface change times the width it was measured over): phi_f (A + dA) = phi_0 A.
+// Negative dA: the surface fell, the material compacted.
+double volumeFractionAfterDrag(double phi0, double sweptArea, double areaChange);
 
 }  // namespace dem

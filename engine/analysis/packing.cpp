@@ -32,17 +32,12 @@ SurfaceMap measureSurface(const ParticleState& p, const Aabb& f, int nx, int ny)
   return m;
 }
 
-namespace {
-
-// Volume of a sphere (centre height zc, radius r) between the planes z = a and z = b.
-double sliceVolume(double zc, double r, double a, double b) {
+double sphereSliceVolume(double zc, double r, double a, double b) {
   const double lo = std::max(a, zc - r) - zc, hi = std::min(b, zc + r) - zc;
   if (hi <= lo) return 0.0;
   // pi * integral of (r^2 - u^2) du from lo to hi
   return std::numbers::pi * (r * r * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3.0);
 }
-
-}  // namespace
 
 PackingStats measurePacking(const World& w, const Aabb& f, double column) {
   const ParticleState& p = w.particles();
@@ -63,7 +58,7 @@ PackingStats measurePacking(const World& w, const Aabb& f, double column) {
     vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
     // lateral cut by centre (unbiased on average), vertical cut exact
     if (p.x[i] >= x0 && p.x[i] < x1 && p.y[i] >= y0 && p.y[i] < y1)
-      slab += sliceVolume(p.z[i], r, z0, z1);
+      slab += sphereSliceVolume(p.z[i], r, z0, z1);
   }
   const double bulk = (f.hi.x() - f.lo.x()) * (f.hi.y() - f.lo.y()) * (s.surface - f.lo.z());
   s.phiUnderSurface = bulk > 0.0 ? vol / bulk : 0.0;

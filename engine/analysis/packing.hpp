@@ -34,6 +34,9 @@ struct PackingStats {
   std::size_t contacts = 0;
 };
 
+// Volume of a sphere (centre height zc, radius r) between the planes z = a and z = b.
+double sphereSliceVolume(double zc, double r, double a, double b);
+
 // phi and phiUnderSurface over the footprint (floor at footprint.lo.z), with surface columns
 // and slab margins about `column` wide (two mean diameters is a good choice); Z from the
 // touching particle pairs.

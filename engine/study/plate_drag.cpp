@@ -72,34 +72,42 @@ Aabb worldBounds(const Aabb& local, const Vec3& x, const Quat& q) {
   return b;
 }
 
-// Free surface along x in the band |y - yc| <= halfWidth: the mean over y-columns of the top
-// of the highest particle, per x bin.
+// Free surface along x: per x bin, the mean over y-columns of the top of the highest particle,
+// in the plate's band |y - yc| <= halfWidth (h, the trough) and over the container's whole
+// width (hFull, which also sees the berms the plate pushed aside).
 struct Profile {
-  std::vector<double> x, h;
+  std::vector<double> x, h, hFull;
 };
+std::vector<double> meanOverY(const ParticleState& p, const Aabb& box, int nx, double bin) {
+  const int ny = std::max(1, int(std::round((box.hi.y() - box.lo.y()) / bin)));
+  const SurfaceMap m = measureSurface(p, box, nx, ny);
+  std::vector<double> h(nx, 0.0);
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) h[i] += m.height[std::size_t(j) * nx + i];
+    h[i] /= ny;
+  }
+  return h;
+}
 Profile surfaceProfile(const ParticleState& p, const Aabb& container, double yc, double halfWidth,
                        double bin) {
   Aabb band = container;
   band.lo.y() = yc - halfWidth;
   band.hi.y() = yc + halfWidth;
   const int nx = std::max(1, int(std::round((band.hi.x() - band.lo.x()) / bin)));
-  const int ny = std::max(1, int(std::round(2.0 * halfWidth / bin)));
-  const SurfaceMap m = measureSurface(p, band, nx, ny);
   Profile out;
-  for (int i = 0; i < nx; ++i) {
-    double s = 0.0;
-    for (int j = 0; j < ny; ++j) s += m.height[std::size_t(j) * nx + i];
+  for (int i = 0; i < nx; ++i)
     out.x.push_back(band.lo.x() + (i + 0.5) * (band.hi.x() - band.lo.x()) / nx);
-    out.h.push_back(s / ny);
-  }
+  out.h = meanOverY(p, band, nx, bin);
+  out.hFull = meanOverY(p, container, nx, bin);
   return out;
 }
 
 std::string profileCsv(const Profile& p) {
   std::ostringstream s;
   s.precision(10);
-  s << "x_m,h_m\n";
-  for (std::size_t i = 0; i < p.x.size(); ++i) s << p.x[i] << ',' << p.h[i] << '\n';
+  s << "x_m,h_m,h_full_width_m\n";
+  for (std::size_t i = 0; i < p.x.size(); ++i)
+    s << p.x[i] << ',' << p.h[i] << ',' << p.hFull[i] << '\n';
   return s.str();
 }
 
@@ -108,10 +116,11 @@ bool readProfile(const std::string& path, Profile& p) {
   std::string line;
   if (!std::getline(in, line)) return false;
   while (std::getline(in, line)) {
-    double x, h;
-    if (std::sscanf(line.c_str(), "%lf,%lf", &x, &h) != 2) return false;
+    double x, h, hf;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &h, &hf) != 3) return false;
     p.x.push_back(x);
     p.h.push_back(h);
+    p.hFull.push_back(hf);
   }
   return !p.x.empty();
 }
@@ -361,17 +370,22 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   const double bin = before.x.size() > 1 ? before.x[1] - before.x[0] : 2.0 * meanDiameter(p);
   const Profile after = surfaceProfile(p, m.container, 0.5 * (wb0.lo.y() + wb0.hi.y()),
                                        0.5 * (wb0.hi.y() - wb0.lo.y()), bin);
+  // phi_f from the surface change (paper §4). The cross-section the plate swept, w x d (plate
+  // width, tip depth), keeps its particles: its bulk volume changes by W dh_W per unit length,
+  // where dh_W is the mean surface change over the container's whole width W (the trough and
+  // the berms beside it). So phi_f (w d + W dh_W) = phi_0 w d. Averaged over each x range.
+  const double w0 = wb0.hi.y() - wb0.lo.y(), W = m.container.hi.y() - m.container.lo.y();
   for (const auto& r : d.phiRanges) {
     double dh = 0.0;
     int n = 0;
     for (std::size_t i = 0; i < after.x.size() && i < before.x.size(); ++i) {
       const double rel = after.x[i] - st.x0;
       if (rel >= r[0] && rel <= r[1]) {
-        dh += after.h[i] - before.h[i];
+        dh += after.hFull[i] - before.hFull[i];
         ++n;
       }
     }
-    res.phiF.push_back(n ? volumeFractionAfterDrag(res.phi0, d.depth, dh / n) : 0.0);
+    res.phiF.push_back(n ? volumeFractionAfterDrag(res.phi0, w0 * d.depth, W * dh / n) : 0.0);
   }
   res.wallTime = std::chrono::duration<double>(Clock::now() - t0).count();
   res.particleStepsPerSecond =

@@ -67,7 +67,7 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
       REQUIRE(jsonValue(s, key, v));
       CHECK(v.find("nan") == std::string::npos);
     }
-    CHECK(jsonNumber(s, "particles") > 800);
+    CHECK(jsonNumber(s, "particles") > 1300);
     CHECK(jsonNumber(s, "dt_s") > 0.0);
     CHECK(jsonNumber(s, "mean_drag_N") > 0.0);  // the bed resists the plate
     CHECK(jsonNumber(s, "phi0") > 0.55);
@@ -75,11 +75,9 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
     CHECK(jsonNumber(s, "Z") > 3.0);
     CHECK(jsonNumber(s, "fmax_N") >= jsonNumber(s, "f10_N"));
     CHECK(jsonNumber(s, "particle_steps_per_s") > 0.0);
-    for (int r = 0; r < 3; ++r) {
-      const double pf = jsonNumber(s, "phi_f_" + std::to_string(r));
-      CHECK(pf > 0.4);
-      CHECK(pf < 0.8);
-    }
+    // phi_f must be a number; its value means little here: a 24 mm drag never reaches the
+    // steady state whose mass balance phi_f rests on (the pile in front is still growing)
+    for (int r = 0; r < 3; ++r) CHECK(std::isfinite(jsonNumber(s, "phi_f_" + std::to_string(r))));
     // 24 mm at 0.2 m/s with a 0.02 s ramp is 0.13 s: about 52 rows at 400 Hz
     CHECK(csvRows((d / "drag.csv").string()) > 40);
     CHECK(csvRows((d / "surface_after.csv").string()) > 5);

@@ -1,4 +1,4 @@
-# A tiny plate drag for the CLI test: about 900 particles of 3 mm, a short drag. Seconds.
+# A tiny plate drag for the CLI test: 1400 particles of 3 mm, a short drag. Seconds.
 name: tiny-plate-drag
 materials:
   - {name: glass, density: 2610}
@@ -16,8 +16,8 @@ container:
   material: wall
 bed:
   falling:
-    count: 900
-    region: {lo_mm: [0, 0, 2], hi_mm: [60, 27, 70]}
+    count: 1400
+    region: {lo_mm: [0, 0, 2], hi_mm: [60, 27, 90]}
     sizes: {uniform: {d_min_mm: 2.8, d_max_mm: 3.2}}
     material: glass
     seed: 3
@@ -37,7 +37,7 @@ time_step: {fraction_of_contact_time: 0.15}
 output: {directory: out/tiny-plate-drag, progress_interval: 0}
 plate_drag:
   tool: plate
-  depth_mm: 9
+  depth_mm: 12
   speed: 0.2
   ramp_time: 0.02
   distance_mm: 24
@@ -45,9 +45,10 @@ plate_drag:
   steady_window_mm: [14, 24]
   yield_distance_mm: 9
   average_rate: 400
-  phi_f_ranges_mm: [[0, 4], [4, 8], [8, 12]]
+  phi_f_ranges_mm: [[0, 6], [6, 12], [12, 18]]
+  profile_bin_mm: 2
   checkpoint_interval: 0.02
 sweep:
   packings:
-    - {mu_s0: 0.0, mu_r0: 0.0}
+    - {mu_s0: 0.05, mu_r0: 0.005}
     - {mu_s0: 0.5, mu_r0: 0.1}

@@ -270,7 +270,7 @@ TEST_CASE("a falling bed is checked against the container and its sizes", "[io]"
   const std::string bed = R"(bed:
   falling:
     count: 10
-    region: {lo: [0, 0, 0], hi: [0.05, 0.03, 0.05]}
+    region: {lo: [0, 0, 0], hi: [0.06, 0.03, 0.05]}
     sizes: {uniform: {d_min_mm: 1.8, d_max_mm: 2.2}}
     material: glass
     seed: 1
@@ -281,10 +281,11 @@ TEST_CASE("a falling bed is checked against the container and its sizes", "[io]"
     relax_kinetic: 1.0e-9
     max_relax_time: 1.0
 )";
-  // the region's top (0.05 m) is above the container's (0.04 m); the bed starts on line 15
+  // the region reaches x = 0.06 m, past the container's 0.05 m; the bed starts on line 15.
+  // (Its top, 0.05 m, may be above the container's 0.04 m: the top is open, particles pour in.)
   CHECK_ERROR(kBase + bed, "scene.yaml:18: bed.falling.region: expected a region "
-                                       "inside the container");
-  const std::string inside = edit("  hi: [0.05, 0.03, 0.04]", "  hi: [0.05, 0.03, 0.05]") + bed;
+                                       "inside the container's footprint");
+  const std::string inside = edit("  hi: [0.05, 0.03, 0.04]", "  hi: [0.06, 0.03, 0.04]") + bed;
   auto ok = loadModelFromString(inside, "scene.yaml");
   INFO((ok.ok() ? std::string() : ok.error().message));
   REQUIRE(ok.ok());

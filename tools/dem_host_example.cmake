@@ -1,0 +1,1 @@
+dem_add_tool(dem_host_example dem_host_example.cpp)
