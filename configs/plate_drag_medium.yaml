@@ -59,6 +59,7 @@ plate_drag:
   average_rate: 200
   phi_f_ranges_mm: [[0, 36], [36, 72], [72, 108]]
   checkpoint_interval: 0.05
+  fields: {rate: 50, section_every: 10, spacing_d50: 1, width_d50: 1, phi_radius_d50: 4}   # docs/fields.md
 sweep:
   packings:
     - {mu_s0: 0.0,  mu_r0: 0.0}

@@ -65,6 +65,7 @@ plate_drag:
   average_rate: 200
   phi_f_ranges_mm: [[20, 40], [40, 60], [60, 80]]   # behind the start, past the first pile
   checkpoint_interval: 0.1
+  fields: {rate: 50, section_every: 10, spacing_d50: 1, width_d50: 1, phi_radius_d50: 4}   # docs/fields.md
 sweep:
   packings:        # friction during packing sets phi_0: lower friction packs denser
     - {mu_s0: 0.0,  mu_r0: 0.0}

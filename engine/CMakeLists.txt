@@ -17,6 +17,12 @@ set(DEM_ENGINE_SOURCES
   analysis/packing.cpp
   analysis/energy.cpp
   analysis/drag_series.cpp
+  analysis/watchdog.cpp
+  analysis/domain_guard.cpp
+  prepare/overlap_relax.cpp
+  analysis/fields.cpp
+  analysis/fields_probe.cpp
+  analysis/shear_band.cpp
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tool/sources.cmake)
@@ -36,8 +42,9 @@ target_link_libraries(dem_engine
   PUBLIC  Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE yaml-cpp assimp::assimp fcl)
 # Reproducible arithmetic: no FMA contraction, so vector and scalar paths (and thread splits)
-# give bit-identical results (Box2D does the same).
-target_compile_options(dem_engine PRIVATE -ffp-contract=off -Wall -Wextra)
+# give bit-identical results (Box2D does the same). No errno from sqrt: the branch it needs
+# keeps the contact loop from vectorising, and results are the same without it.
+target_compile_options(dem_engine PRIVATE -ffp-contract=off -fno-math-errno -Wall -Wextra)
 if(DEM_NATIVE)
   target_compile_options(dem_engine PRIVATE -march=native)
 endif()

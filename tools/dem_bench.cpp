@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -406,6 +407,12 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -748,12 +755,15 @@ int runPlain(const Args& a) {
   omp_set_num_threads(int(a.num("threads", 1)));
   stepOrDie(*w, 20);
   const int64_t steps = a.num("steps", 1000);
-  const double t0 = now();
+  const double t0 = now(), c0 = cpuSeconds();
   stepOrDie(*w, steps);
-  const double dt = now() - t0;
-  std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %lld rebuilds in all\n",
+  const double dt = now() - t0, dc = cpuSeconds() - c0;
+  // CPU time of the process (all its threads): on a shared machine, time spent descheduled
+  // is not counted, so one-thread numbers are steadier than by the clock on the wall
+  std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %.3e per CPU-second, "
+                       "%lld rebuilds in all\n",
                (long long)steps, double(w->particleCount()) * steps / dt,
-               (long long)w->core().list.builds);
+               double(w->particleCount()) * steps / dc, (long long)w->core().list.builds);
   return 0;
 }
 

@@ -33,7 +33,9 @@ void plot(const char* argv0, const char* what, const std::string& dir) {
                             exe.parent_path().parent_path().parent_path() / "tools/plot_plate_drag.py",
                             fs::path("tools/plot_plate_drag.py")}) {
     if (!fs::exists(p)) continue;
-    const std::string cmd = "python3 '" + p.string() + "' " + what + " '" + dir + "'";
+    // Debian's python3 (with python3-matplotlib) before whatever python3 is first on PATH
+    const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = py + " '" + p.string() + "' " + what + " '" + dir + "'";
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "dem_plate_drag: plotting failed (is python3-matplotlib installed?); "
                            "the data files are complete\n");

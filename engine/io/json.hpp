@@ -40,9 +40,11 @@ class JsonWriter {
   }
 
  private:
+  // Non-finite numbers (a shear band not found) are JSON null, never a made-up 0.
   static std::string num(double v) {
+    if (!std::isfinite(v)) return "null";
     char b[40];
-    std::snprintf(b, sizeof b, "%.17g", std::isfinite(v) ? v : 0.0);
+    std::snprintf(b, sizeof b, "%.17g", v);
     return b;
   }
   void field(const char* key, const std::string& v) {

@@ -261,6 +261,25 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     auto id = addTool(w, spec);
     return id ? Status{} : Status(id.error());
   };
+  // the field probe, when the scene asks for it, follows the plate from the drag's start
+  FieldProbe* probe = nullptr;
+  auto addProbe = [&](World& w) -> Status {
+    if (!d.fields) return {};
+    FieldSpec f = *d.fields;
+    f.tool = d.tool;
+    f.speed = d.speed;
+    f.startTime = st.tStart;
+    f.surface = bed->surface;
+    if (f.windowTo < f.windowFrom) {
+      f.windowFrom = d.steadyFrom;
+      f.windowTo = d.steadyTo;
+    }
+    auto p = makeFieldProbe(f, in("fields"));
+    if (!p) return p.error();
+    probe = p->get();
+    w.addEffect(std::move(*p));
+    return {};
+  };
   const bool resume = opt.resume && !opt.overwrite && fs::exists(ckpt) && fs::exists(statePath);
   if (resume) {
     if (!readState(statePath, st) || !readProfile(in("surface_before.csv"), before) ||
@@ -269,7 +288,10 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     avg.partial() = st.partial;
     spec.position = Vec3(st.x0, st.y0, st.z0);  // the plate as it was added
     Status added;
-    auto loaded = World::loadCheckpoint(model, ckpt, [&](World& w) { added = addPlate(w); });
+    auto loaded = World::loadCheckpoint(model, ckpt, [&](World& w) {
+      added = addPlate(w);
+      if (added) added = addProbe(w);
+    });
     if (!added) return added.error();
     if (!loaded) return loaded.error();
     world = std::make_unique<World>(std::move(*loaded));
@@ -307,6 +329,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     Status a = addPlate(*world);
     if (!a) return a.error();
     st.tStart = world->time() + d.relaxTime;
+    if (Status pr = addProbe(*world); !pr) return pr.error();
     Status w1 = io::writeFileAtomic(in("surface_before.csv"), profileCsv(before));
     if (!w1) return w1.error();
   }
@@ -354,6 +377,8 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     progress.update(w.stepCount(), w.time() - (st.tStart - d.relaxTime));
   }
   progress.finishPhase();
+  if (probe)
+    if (Status f = probe->finish(); !f) return f.error();
   const double runSeconds = std::chrono::duration<double>(Clock::now() - tRun).count();
   res.steps = w.stepCount() - stepsStart;
 
@@ -419,6 +444,15 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   j.number("mu_r0", m.bed.falling.muR0);
   j.integer("removed_for_insertion", res.removedForInsertion);
   j.integer("steady_samples", sum.steadySamples);
+  if (probe) {  // the window-averaged shear band (analysis/shear_band.hpp); NaN: none found
+    const ShearBand& b = probe->windowBand();
+    j.boolean("shear_band_found", b.found);
+    j.number("shear_band_position_m", b.position);
+    j.number("shear_band_fwhm_m", b.fwhm);
+    j.number("shear_band_fwhm_d50", b.fwhmD50);
+    j.number("shear_band_phi_local", b.phiBand);
+    j.number("flow_region_extent_m", b.flowExtent);
+  }
   std::vector<double> ranges;
   for (const auto& r : d.phiRanges) ranges.insert(ranges.end(), {r[0], r[1]});
   j.numbers("phi_f_ranges_m", ranges);

@@ -14,11 +14,13 @@
 //   summary.json    written last: its presence marks a finished run (keys: see docs)
 #include <array>
 #include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "dem/error.hpp"
+#include "analysis/fields_probe.hpp"
 #include "dem/model.hpp"
 
 namespace dem {
@@ -36,6 +38,8 @@ struct PlateDragSpec {
   std::vector<std::array<double, 2>> phiRanges;  // m, x ranges behind the start, for phi_f
   double profileBin = 0.0;      // m, x bin of the surface profile (0: two mean diameters)
   double checkpointInterval = 0.0;  // s of drag between checkpoints (0: none)
+  // Continuum fields during the drag (analysis/fields_probe.hpp); absent: no probe, no cost.
+  std::optional<FieldSpec> fields;
 };
 
 struct Packing {

@@ -26,11 +26,39 @@ std::array<double, 2> lengthPair(const YamlValue& v, double divisor) {
   return out;
 }
 
+// plate_drag.fields: the field probe (docs/fields.md). Lengths in D50 unless the key says mm.
+FieldSpec parseFields(const YamlMap& f) {
+  f.allowKeys({"rate", "section_every", "spacing_d50", "kernel", "width_d50", "phi_radius_d50",
+               "band_from_d50", "flow_threshold", "window", "window_mm"});
+  FieldSpec s;
+  s.rate = f.number("rate", s.rate, Range::positive("Hz"));
+  s.sectionEvery = int(f.integer("section_every", s.sectionEvery, Range::atLeast(0)));
+  s.spacing = f.number("spacing_d50", s.spacing, Range::positive("D50"));
+  if (auto k = f.find("kernel")) {
+    const std::string v = k->asString();
+    if (v == "gaussian") s.kernel = CgKernel::Gaussian;
+    else if (v == "lucy") s.kernel = CgKernel::Lucy;
+    else k->failExpected("gaussian or lucy");
+  }
+  s.width = f.number("width_d50", s.width, Range::positive("D50"));
+  s.phiRadius = f.number("phi_radius_d50", s.phiRadius, Range::positive("D50"));
+  s.bandFrom = f.number("band_from_d50", s.bandFrom, Range::nonNegative("D50"));
+  s.flowThreshold = f.number("flow_threshold", s.flowThreshold, Range::between(0.0, 1.0, true, true));
+  double div = 1.0;
+  if (auto w = f.findLength("window", div)) {
+    const auto win = lengthPair(*w, div);
+    s.windowFrom = win[0];
+    s.windowTo = win[1];
+  }
+  if (Status v = validateFieldSpec(s); !v) f.fail(v.error().message);
+  return s;
+}
+
 void parseDrag(const YamlMap& d, PlateDragSpec& s) {
   d.allowKeys({"tool", "depth", "depth_mm", "speed", "ramp_time", "distance", "distance_mm",
                "relax_time", "steady_window", "steady_window_mm", "yield_distance",
                "yield_distance_mm", "average_rate", "phi_f_ranges", "phi_f_ranges_mm",
-               "profile_bin", "profile_bin_mm", "checkpoint_interval"});
+               "profile_bin", "profile_bin_mm", "checkpoint_interval", "fields"});
   s.tool = d.string("tool");
   s.depth = d.length("depth", Range::positive("m"));
   s.speed = d.number("speed", Range::positive("m/s"));
@@ -54,6 +82,7 @@ void parseDrag(const YamlMap& d, PlateDragSpec& s) {
     s.phiRanges.push_back(lengthPair(e, div));
   if (auto b = d.optLength("profile_bin", Range::positive("m"))) s.profileBin = *b;
   s.checkpointInterval = d.number("checkpoint_interval", 0.0, Range::nonNegative("s"));
+  if (auto f = d.find("fields")) s.fields = parseFields(f->asMap());
 }
 
 void parseSweep(const YamlMap& sw, std::vector<Packing>& out) {

@@ -56,16 +56,21 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
                           "bed/bed.ckpt", "bed/bed.json"})
       CHECK(fs::exists(d / f));
     CHECK_FALSE(fs::exists(d / "drag.ckpt"));  // removed once the run finished
+    // the field probe the scene asks for (docs/fields.md)
+    for (const char* f : {"fields/centreline.csv", "fields/bands.csv", "fields/shear_band.json",
+                          "fields/sections_xz.pvd"})
+      CHECK(fs::exists(d / f));
     const std::string s = slurp((d / "summary.json").string());
     // the output contract's keys, all present and finite
     for (const char* key : {"particles", "dt_s", "steps", "phi0", "Z", "mean_drag_N",
                             "sigma_drag_N", "sigma_over_mean", "fmax_N", "f10_N",
                             "fmax_over_f10", "steady_window_m", "phi_f", "wall_time_s",
-                            "particle_steps_per_s"}) {
+                            "particle_steps_per_s", "shear_band_found"}) {
       std::string v;
       INFO(key);
       REQUIRE(jsonValue(s, key, v));
       CHECK(v.find("nan") == std::string::npos);
+      CHECK(v != "null");
     }
     CHECK(jsonNumber(s, "particles") > 1300);
     CHECK(jsonNumber(s, "dt_s") > 0.0);

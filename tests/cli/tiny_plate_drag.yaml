@@ -48,6 +48,7 @@ plate_drag:
   phi_f_ranges_mm: [[0, 6], [6, 12], [12, 18]]
   profile_bin_mm: 2
   checkpoint_interval: 0.02
+  fields: {rate: 200, section_every: 5}
 sweep:
   packings:
     - {mu_s0: 0.05, mu_r0: 0.005}
