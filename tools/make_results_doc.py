@@ -51,13 +51,13 @@ def sweep_section(name, d, figdir):
     fit = load_json(os.path.join(d, "sweep_fit.json"))
     r = rows(os.path.join(d, "sweep.csv"))
     out = ["## %s: packing sweep (`%s`)" % (name, d), ""]
-    out.append("| mu_s0 | mu_r0 | phi_0 | Z | <F_D> (N) | sigma/<F_D> | F_max/F_D(yield) | phi_f - phi_0 |")
+    out.append("| mu_s0 | mu_r0 | phi_0 | Z | <F_D> (N) | sigma/<F_D> | F_max/F_D(yield) | phi_f - phi_0 (last range) |")
     out.append("|---|---|---|---|---|---|---|---|")
     for x in r:
         out.append("| %s | %s | %.4f | %.2f | %.4g | %.3f | %.3f | %+.4f |" % (
             x["mu_s0"], x["mu_r0"], float(x["phi0"]), float(x["Z"]), float(x["mean_drag_N"]),
             float(x["sigma_over_mean"]), float(x["fmax_over_f10"]),
-            float(x["phi_f_mean"]) - float(x["phi0"])))
+            float(x["phi_f_fit"]) - float(x["phi0"])))
     out.append("")
     phi = [float(x["phi0"]) for x in r]
     drag = [float(x["mean_drag_N"]) for x in r]

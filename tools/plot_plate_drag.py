@@ -65,7 +65,7 @@ def plot_sweep(d):
     s = read_csv(os.path.join(d, "sweep.csv"))
     fit = json.load(open(os.path.join(d, "sweep_fit.json")))
     phi0 = s["phi0"]
-    dphi = [f - p for f, p in zip(s["phi_f_mean"], phi0)]
+    dphi = [f - p for f, p in zip(s["phi_f_fit"], phi0)]  # the range phi_c is fitted to
     lo, hi = min(phi0), max(phi0)
     xs = [lo - 0.005, hi + 0.005]
 

@@ -482,21 +482,25 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
   csv.precision(10);
   csv << "packing,mu_s0,mu_r0,seed,phi0,Z,mean_drag_N,sigma_over_mean,fmax_over_f10";
   for (std::size_t k = 0; k < cfg.drag.phiRanges.size(); ++k) csv << ",phi_f_" << k;
-  csv << ",phi_f_mean\n";
+  csv << ",phi_f_mean,phi_f_fit\n";
   for (std::size_t k = 0; k < out.runs.size(); ++k) {
     const PlateDragResult& r = out.runs[k];
     double mean = 0.0;
     for (double f : r.phiF) mean += f;
     mean /= std::max<std::size_t>(1, r.phiF.size());
+    // phi_c is fitted to the last x range, the farthest from the start: in a scaled scene the
+    // pile the plate pushes ahead holds much of the first ranges' material, which the surface
+    // mass balance cannot see (docs/results.md)
+    const double last = r.phiF.empty() ? 0.0 : r.phiF.back();
     phi0.push_back(r.phi0);
-    dphi.push_back(mean - r.phi0);
+    dphi.push_back(last - r.phi0);
     drag.push_back(r.meanDrag);
     Z.push_back(r.Z);
     csv << k << ',' << cfg.sweep[k].muS0 << ',' << cfg.sweep[k].muR0 << ',' << cfg.sweep[k].seed
         << ',' << r.phi0 << ',' << r.Z << ',' << r.meanDrag << ',' << r.sigmaOverMean << ','
         << r.fmaxOverF10;
     for (double f : r.phiF) csv << ',' << f;
-    csv << ',' << mean << '\n';
+    csv << ',' << mean << ',' << last << '\n';
   }
   const LineFit fd = fitLine(phi0, dphi), ff = fitLine(phi0, drag), fz = fitLine(phi0, Z);
   out.phiC = fd.zero;
