@@ -34,66 +34,68 @@ struct ContactForce {
 
 namespace detail {
 
+// The law is written branch-free: each "if" of the model is a select between values that
+// are both computed, with the same operations as the branch they stand for, so results are
+// those of the branching form bit for bit, and a loop over many contacts vectorises (an
+// unselected value may be inf or NaN; it is never used).
+
 // Rotates an accumulated displacement into the current tangent plane, keeping its length,
 // so the history follows the pair as it rotates (the spring neither grows nor shrinks).
-inline void rotateIntoPlane(double& hx, double& hy, double& hz, double nx, double ny,
+// A zero spring stays as it is; a spring along n (no tangential part) is only projected.
+[[gnu::always_inline]] inline void rotateIntoPlane(double& hx, double& hy, double& hz, double nx, double ny,
                             double nz) {
   const double h2 = hx * hx + hy * hy + hz * hz;
-  if (h2 == 0.0) return;
   const double hn = hx * nx + hy * ny + hz * nz;
-  hx -= hn * nx;
-  hy -= hn * ny;
-  hz -= hn * nz;
-  const double p2 = hx * hx + hy * hy + hz * hz;
-  if (p2 > 0.0) {
-    const double s = std::sqrt(h2 / p2);
-    hx *= s;
-    hy *= s;
-    hz *= s;
-  }
+  const double px = hx - hn * nx, py = hy - hn * ny, pz = hz - hn * nz;
+  const double p2 = px * px + py * py + pz * pz;
+  const double s = std::sqrt(h2 / p2);
+  const bool keep = h2 == 0.0, scale = p2 > 0.0;
+  hx = keep ? hx : (scale ? px * s : px);
+  hy = keep ? hy : (scale ? py * s : py);
+  hz = keep ? hz : (scale ? pz * s : pz);
 }
 
 // A spring-dashpot-slider in the tangent plane, shared by Eqs. (3)-(4) and (7)-(8):
-// F = -k h - eta u; if |F| > mu |F_n| then F = -mu |F_n| u/|u| and the spring is set
-// back to the value consistent with the slip, h = -(F + eta u)/k.
-inline void springDashpotSlider(double& hx, double& hy, double& hz, double ux, double uy,
-                                double uz, double k, double eta, double limit, double dt,
-                                double& Fx, double& Fy, double& Fz) {
+// F = -k h - eta u; if |F| > mu |F_n| then F = -mu |F_n| u/|u| (Eq. 4: opposite to the
+// sliding velocity; at rest but over the limit, along the spring's force) and the spring is
+// set back to the value consistent with the slip, h = -(F + eta u)/k.
+// (Deferring the slip to a second, scalar pass does not pay: in a bed at rest many rolling
+// springs sit at their limit, so the limit is evaluated in every lane.)
+[[gnu::always_inline]] inline void springDashpotSlider(double& hx, double& hy, double& hz,
+                                                       double ux, double uy, double uz,
+                                                       double k, double eta, double limit,
+                                                       double dt, double& Fx, double& Fy,
+                                                       double& Fz) {
   hx += ux * dt;
   hy += uy * dt;
   hz += uz * dt;
-  Fx = -k * hx - eta * ux;
-  Fy = -k * hy - eta * uy;
-  Fz = -k * hz - eta * uz;
-  const double F2 = Fx * Fx + Fy * Fy + Fz * Fz;
-  if (F2 > limit * limit) {
-    const double u2 = ux * ux + uy * uy + uz * uz;
-    double s;
-    if (u2 > 0.0) {  // Eq. (4): opposite to the sliding velocity
-      s = -limit / std::sqrt(u2);
-      Fx = s * ux;
-      Fy = s * uy;
-      Fz = s * uz;
-    } else {  // at rest but over the limit: keep the spring's direction
-      s = limit / std::sqrt(F2);
-      Fx *= s;
-      Fy *= s;
-      Fz *= s;
-    }
-    const double ik = 1.0 / k;
-    hx = -(Fx + eta * ux) * ik;
-    hy = -(Fy + eta * uy) * ik;
-    hz = -(Fz + eta * uz) * ik;
-  }
+  const double ex = -k * hx - eta * ux, ey = -k * hy - eta * uy, ez = -k * hz - eta * uz;
+  const double F2 = ex * ex + ey * ey + ez * ez;
+  const double u2 = ux * ux + uy * uy + uz * uz;
+  const bool slip = F2 > limit * limit, moving = u2 > 0.0;
+  const double su = -limit / std::sqrt(u2);  // along -u
+  const double sf = limit / std::sqrt(F2);   // along the spring force
+  const double sx = moving ? su * ux : ex * sf;
+  const double sy = moving ? su * uy : ey * sf;
+  const double sz = moving ? su * uz : ez * sf;
+  const double ik = 1.0 / k;
+  Fx = slip ? sx : ex;
+  Fy = slip ? sy : ey;
+  Fz = slip ? sz : ez;
+  hx = slip ? -(sx + eta * ux) * ik : hx;
+  hy = slip ? -(sy + eta * uy) * ik : hy;
+  hz = slip ? -(sz + eta * uz) * ik : hz;
 }
 
 }  // namespace detail
 
 // One contact. ht/hr are the tangential and rolling histories (3 doubles each), read and
 // updated in place; they are ignored (may be null) when the sub-model is compiled out.
+// Always inlined: a loop over contacts vectorises only with the law inside it.
 template <bool kFriction, bool kRolling>
-inline ContactForce contactLaw(const PairParams& pp, double dt, const ContactGeometry& g,
-                               double* ht, double* hr) {
+[[gnu::always_inline]] inline ContactForce contactLaw(const PairParams& pp, double dt,
+                                                      const ContactGeometry& g, double* ht,
+                                                      double* hr) {
   ContactForce out{};
   const double nx = g.nx, ny = g.ny, nz = g.nz;
   // normal spring-dashpot, Eq. (2): F_n = -k_n delta_n - eta_n v_n, delta_n = -overlap n

@@ -1,10 +1,15 @@
 #pragma once
 // Particle-particle contact forces over the Verlet half list, in two passes:
-//  1. every pair computes its force and torque directions into its own slot (no races, so
-//     the loop is a flat parallel loop over plain arrays, free of atomics);
-//  2. every particle sums its pairs in ascending partner id (see neighbor_list.hpp).
+//  1. compute: each thread takes a fixed share of the list's pairs, picks the touching ones
+//     (distance test, indices compacted) and evaluates the contact law for those only, in one
+//     branch-free loop that vectorises; each contact's result goes to its own buffer slot
+//     (no races, no atomics), and pairs out of contact drop their history;
+//  2. gather: every particle sums its pairs in an order fixed by ids (see neighbor_list.hpp),
+//     reading a pair's slot through posOf; a pair out of contact reads the zero slot 0.
+// Where a result is stored depends on the thread count; what is summed, and in which order,
+// does not, so forces are bit-identical for any thread count.
 // The sub-models a scene uses pick one compiled kernel from the table in pair_forces.cpp;
-// a disabled sub-model costs no branch and no history memory.
+// a disabled sub-model costs no branch and no history or buffer memory.
 #include <vector>
 
 #include "dem/material.hpp"
@@ -14,10 +19,18 @@
 
 namespace dem {
 
-// Per-pair results of pass 1: force on the owner, and the torque directions per unit lever
-// arm ut, ur (contact_law.hpp). ut/ur are only allocated when rotation is on.
+// Per-contact results of pass 1, slot 0 always zero, contacts in slots 1..contacts:
+// force on the owner f, and the torque directions per unit lever arm (contact_law.hpp) as
+// the owner's to = ut + ur and the partner's tp = ut - ur (T = r to, T = r tp, Eq. 6).
+// to is allocated only with rotation, tp only with rolling (without rolling tp = to = ut).
 struct PairForceBuffer {
-  std::vector<double> fx, fy, fz, utx, uty, utz, urx, ury, urz;
+  std::vector<double> fx, fy, fz, tox, toy, toz, tpx, tpy, tpz;
+  // per list pair: its slot this step (0: not touching). Between steps posOf[k] != 0 also
+  // says the pair touched at the last evaluation (it may still carry history).
+  std::vector<int32_t> posOf;
+  // per list pair: the touching pairs, compacted within each thread's share of the list
+  std::vector<int32_t> touching;
+  std::size_t contacts = 0;  // touching pairs at the last compute
 };
 
 // Flat, read-only view of the pair table for the kernels.
@@ -46,7 +59,9 @@ struct PairKernelChoice {
 // The kernel for a scene's effects. Rolling requires rotation (Model::validate checks).
 PairKernelChoice selectPairKernel(const EffectSet& effects);
 
-// Sizes the buffer for the list (called after each rebuild).
-void resizePairBuffer(PairForceBuffer& b, std::size_t pairs, bool rotation);
+// Sizes the buffer for the list (called after each rebuild): every pair is taken to have
+// touched at the last evaluation, so that history carried into the new list is dropped the
+// first time its pair is found open.
+void resizePairBuffer(PairForceBuffer& b, std::size_t pairs);
 
 }  // namespace dem

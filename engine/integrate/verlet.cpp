@@ -1,6 +1,10 @@
 #include "core/parallel.hpp"
 #include "integrate/verlet.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace dem {
 
 namespace {
@@ -29,7 +33,72 @@ void halfKick(ParticleState& p, double h, const Vec3& g) {
   }
 }
 
+template <bool kGravity, bool kRotation>
+double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
+                 const double* const ref[3]) {
+  const int64_t n = int64_t(p.size());
+  const double gx = g.x(), gy = g.y(), gz = g.z();
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict z = p.z.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict im = p.invMass.data();
+  const double* __restrict ii = p.invInertia.data();
+  const double* __restrict rx = ref[0];
+  const double* __restrict ry = ref[1];
+  const double* __restrict rz = ref[2];
+  double m = 0.0;
+  int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
+#pragma omp parallel for simd schedule(static) if (n > kParallelMin) reduction(max : m) \
+    reduction(| : bad)
+  for (int64_t i = 0; i < n; ++i) {
+    const double s = h * im[i];
+    double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
+    if constexpr (kGravity) {
+      ux += h * gx;
+      uy += h * gy;
+      uz += h * gz;
+    }
+    vx[i] = ux;
+    vy[i] = uy;
+    vz[i] = uz;
+    if constexpr (kRotation) {
+      const double q = h * ii[i];
+      wx[i] += q * tx[i];
+      wy[i] += q * ty[i];
+      wz[i] += q * tz[i];
+    }
+    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
+    x[i] = px;
+    y[i] = py;
+    z[i] = pz;
+    const double dx = px - rx[i], dy = py - ry[i], dz = pz - rz[i];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    bad |= !(d2 <= std::numeric_limits<double>::max());  // NaN or inf
+    m = std::max(m, d2);
+  }
+  return bad ? std::numeric_limits<double>::quiet_NaN() : m;
+}
+
 }  // namespace
+
+KickDriftKernel selectKickDrift(bool gravity, bool rotation) {
+  static constexpr KickDriftKernel kTable[2][2] = {
+      {&kickDrift<false, false>, &kickDrift<false, true>},
+      {&kickDrift<true, false>, &kickDrift<true, true>}};
+  return kTable[gravity][rotation];
+}
 
 KickKernel selectKick(bool gravity, bool rotation) {
   static constexpr KickKernel kTable[2][2] = {

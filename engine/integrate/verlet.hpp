@@ -16,4 +16,12 @@ KickKernel selectKick(bool gravity, bool rotation);
 // x += dt v.
 void drift(ParticleState& p, double dt);
 
+// The first half of a step in one sweep over the particles: the half-kick, the drift, and
+// the largest squared displacement since the reference positions ref[0..2] (the neighbour
+// list's, one per particle), NaN when a position is not finite.
+// The same operations as kick then drift, so the same results bit for bit.
+using KickDriftKernel = double (*)(ParticleState&, double halfDt, double dt, const Vec3& gravity,
+                                   const double* const ref[3]);
+KickDriftKernel selectKickDrift(bool gravity, bool rotation);
+
 }  // namespace dem

@@ -47,7 +47,7 @@ class ByteReader {
     uint64_t n;
     if (!get(n) || n > maxCount || (n_ - pos_) / sizeof(T) < n) return false;
     v.resize(n);
-    std::memcpy(v.data(), d_ + pos_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), d_ + pos_, n * sizeof(T));  // data() may be null when empty
     pos_ += n * sizeof(T);
     return true;
   }

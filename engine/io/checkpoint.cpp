@@ -6,6 +6,10 @@
 // (owner id, partner id), each effect's own state by name, and an FNV-1a checksum of all of it.
 // A run continued from a checkpoint is bit-identical to one that never stopped: forces are
 // stored, and history is keyed by ids, so the list rebuilt on load changes nothing.
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "dem/world.hpp"
@@ -130,6 +134,16 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
             r.get(c.list.builds) && r.get(forcesValid);
   forEachParticleArray(c.particles, [&](auto& a) { ok = ok && r.getVector(a, kMax); });
   if (!ok) return bad("truncated particle data");
+  // counters a corrupted file could set to values that allocate gigabytes or poison the grid:
+  // the engine keeps per-id arrays (slotOfId, the history carry) of nextId entries, so ids far
+  // beyond the particles present are refused (more than 4 n and n + 1e7)
+  const int64_t nLive = int64_t(c.particles.size());
+  if (c.nextId < nLive || c.nextId > std::max<int64_t>(4 * nLive, nLive + 10000000))
+    return bad("particle id counter " + std::to_string(c.nextId) + " out of range for " +
+               std::to_string(nLive) + " particles");
+  if (!(std::isfinite(c.time) && std::isfinite(c.dt) && c.dt >= 0.0 && c.skin >= 0.0 &&
+        c.skin <= 1e3 && c.step >= 0 && c.list.builds >= 0))
+    return bad("step, time, dt or skin out of range");
   const std::size_t n = c.particles.size();
   bool sizes = true;
   forEachParticleArray(c.particles, [&](auto& a) { sizes = sizes && a.size() == n; });
@@ -138,6 +152,24 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
     if (c.particles.id[i] < 0 || c.particles.id[i] >= c.nextId ||
         c.particles.material[i] < 0 || c.particles.material[i] >= int(c.table.size()))
       return bad("particle " + std::to_string(i) + " has an invalid id or material");
+  for (std::size_t i = 0; i < n; ++i) {
+    const ParticleState& p = c.particles;
+    // bounds far outside any scene, which keep the cell grid's cell counts representable
+    constexpr double kFar = 1e6, kRMin = 1e-9, kRMax = 1e3;  // m
+    if (!(std::fabs(p.x[i]) <= kFar && std::fabs(p.y[i]) <= kFar && std::fabs(p.z[i]) <= kFar))
+      return bad("particle " + std::to_string(p.id[i]) +
+                 " has a non-finite position or one beyond 1e6 m");
+    if (!(p.radius[i] >= kRMin && p.radius[i] <= kRMax && p.invMass[i] > 0.0 &&
+          std::isfinite(p.invMass[i]) && p.invInertia[i] > 0.0 && std::isfinite(p.invInertia[i])))
+      return bad("particle " + std::to_string(p.id[i]) +
+                 " has a radius outside [1e-9, 1e3] m or a non-positive mass");
+  }
+  {
+    std::vector<int64_t> ids(c.particles.id);
+    std::sort(ids.begin(), ids.end());
+    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+      return bad("two particles share an id");
+  }
   uint64_t nm;
   if (!r.get(nm) || nm != c.table.size()) return bad("pair table of another size");
   for (std::size_t a = 0; a < nm; ++a)

@@ -77,9 +77,25 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   for (int64_t i = 0; i < n; ++i)
     std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
               [&](int32_t a, int32_t b) { return ownerId[a] < ownerId[b]; });
+  // the two lists of each particle, in summation order, in one (one loop per particle in
+  // the gather, not two: the loop's exit is a branch that mispredicts once per particle)
+  sumStart.resize(n + 1);
+  sumStart[0] = 0;
+  for (int64_t i = 0; i < n; ++i)
+    sumStart[i + 1] = sumStart[i] + (inStart[i + 1] - inStart[i]) + (rowStart[i + 1] - rowStart[i]);
+  sumEntry.resize(2 * np);
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (int64_t i = 0; i < n; ++i) {
+    int32_t w = sumStart[i];
+    for (int32_t q = inStart[i]; q < inStart[i + 1]; ++q) sumEntry[w++] = 2 * inPair[q] + 1;
+    for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) sumEntry[w++] = 2 * k;
+  }
   refX = p.x;
   refY = p.y;
   refZ = p.z;
+  material = n > 0 ? p.material[0] : -1;
+  for (int64_t i = 1; i < n && material >= 0; ++i)
+    if (p.material[i] != material) material = -1;
   ++builds;
 }
 

@@ -23,10 +23,14 @@ struct NeighborList {
   std::vector<int32_t> rowStart;  // size n+1, by owner slot
   // transpose: pairs in which each particle is the partner
   std::vector<int32_t> inStart, inPair;
+  // each particle's summation order in one list: its in-pairs (by owner id), then its own
+  // row (by partner id), as 2 k + 1 (partner side: -F) or 2 k (owner side: +F)
+  std::vector<int32_t> sumStart, sumEntry;
   // reference positions at the last build
   std::vector<double> refX, refY, refZ;
   double skin = 0.0;
   int64_t builds = 0;
+  int32_t material = -1;  // every particle's material when all share one, else -1
 
   std::size_t pairs() const { return owner.size(); }
   // Rebuilds from the grid: every pair closer than r_i + r_j + skin.

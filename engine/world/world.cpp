@@ -16,6 +16,7 @@ WorldCore::WorldCore(std::shared_ptr<const Model> model)
   const EffectSet& e = model_->effects;
   kernel_ = selectPairKernel(e);
   kick_ = selectKick(e.gravity, e.rotation);
+  kickDrift_ = selectKickDrift(e.gravity, e.rotation);
   history.width = kernel_.historyWidth;
   // effects the model lists, in a fixed order; unlisted ones are never constructed
   if (e.walls && !model_->walls.empty()) addEffect(std::make_unique<WallContacts>(*model_));
@@ -49,7 +50,7 @@ void WorldCore::rebuild() {
   fresh.build(particles, grid, skin);
   history.carry(list, fresh, nextId);
   list = std::move(fresh);
-  resizePairBuffer(pairBuffer, list.pairs(), model_->effects.rotation);
+  resizePairBuffer(pairBuffer, list.pairs());
   slotOfId.assign(nextId, -1);
   for (std::size_t i = 0; i < particles.size(); ++i) slotOfId[particles.id[i]] = int32_t(i);
   for (Effect* e : onRebuild_) e->onRebuild(*this);
@@ -69,11 +70,17 @@ Status WorldCore::stepOnce() {
   if (!forcesValid) computeForces();
   for (Effect* e : onBegin_) e->beginStep(*this);
   const double h = 0.5 * dt;
-  kick_(particles, h, model_->gravity);
-  drift(particles, dt);
+  // kick, drift and the displacement since the last build, in one sweep
+  double moved2 = 1e300;
+  if (list.refX.size() == particles.size()) {
+    const double* const ref[3] = {list.refX.data(), list.refY.data(), list.refZ.data()};
+    moved2 = kickDrift_(particles, h, dt, model_->gravity, ref);
+  } else {  // no list for these particles yet
+    kick_(particles, h, model_->gravity);
+    drift(particles, dt);
+  }
   // displacement criterion: rebuild once any particle has moved half the skin
   const double half = 0.5 * skin;
-  const double moved2 = list.maxDisplacement2(particles);
   if (std::isnan(moved2)) {  // stop before binning non-finite positions into the grid
     std::ostringstream s;
     s << model_->sourceFile << ": the particle state is no longer finite at step " << step

@@ -66,6 +66,7 @@ class WorldCore {
   std::shared_ptr<const Model> model_;
   PairKernelChoice kernel_;
   KickKernel kick_;
+  KickDriftKernel kickDrift_;
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<Effect*> onBegin_, onRebuild_, onForces_, onEnd_;
 };
