@@ -1,3 +1,4 @@
+#include "contact/one_sided.hpp"
 #include "core/parallel.hpp"
 #include "contact/wall_forces.hpp"
 
@@ -69,18 +70,7 @@ void wallKernel(WallContacts& c, WorldCore& w) {
     c.tz[k] = r * (f.utz + f.urz);
   }
   // apply in candidate order (particle slot, then wall index): deterministic
-  ParticleState& pm = w.particles;
-  for (int64_t k = 0; k < n; ++k) {
-    const int32_t i = c.slot[k];
-    pm.fx[i] += c.fx[k];
-    pm.fy[i] += c.fy[k];
-    pm.fz[i] += c.fz[k];
-    if constexpr (kRotation) {
-      pm.tx[i] += c.tx[k];
-      pm.ty[i] += c.ty[k];
-      pm.tz[i] += c.tz[k];
-    }
-  }
+  addCandidateForces<kRotation>(w.particles, c.slot, c.fx, c.fy, c.fz, c.tx, c.ty, c.tz);
 }
 
 template <bool F, bool R, bool W>

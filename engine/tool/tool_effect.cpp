@@ -1,4 +1,5 @@
 // A rigid mesh tool: motion, culling, particle-mesh contact forces, reporting (tool_effect.hpp).
+#include "contact/one_sided.hpp"
 #include "tool/tool_effect.hpp"
 
 #include <algorithm>
@@ -157,18 +158,7 @@ void toolKernel(ToolEffect& c, WorldCore& w) {
   }
   // apply in ascending particle id: one addition per particle, and a fixed order for the
   // tool's sums (non-touching candidates add exact zeros)
-  ParticleState& pm = w.particles;
-  for (int64_t k = 0; k < n; ++k) {
-    const int32_t i = c.slot[k];
-    pm.fx[i] += c.fx[k];
-    pm.fy[i] += c.fy[k];
-    pm.fz[i] += c.fz[k];
-    if constexpr (kRotation) {
-      pm.tx[i] += c.tx[k];
-      pm.ty[i] += c.ty[k];
-      pm.tz[i] += c.tz[k];
-    }
-  }
+  addCandidateForces<kRotation>(w.particles, c.slot, c.fx, c.fy, c.fz, c.tx, c.ty, c.tz);
 }
 
 template <bool F, bool R, bool W>
