@@ -26,13 +26,28 @@ Result<ToolMesh> loadToolMesh(const std::string& path, double scale) {
   // points and lines are removed by the importer; we count what is left over
   const unsigned flags = aiProcess_Triangulate | aiProcess_DropNormals |
                          aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices;
-  const aiScene* s = imp.ReadFile(path, flags);
-  if (!s) {
-    std::string why = imp.GetErrorString();
+  auto cannotRead = [&](std::string why) {
     if (why.empty()) why = "unknown reason";
     return Error{path + ": cannot read the mesh (" + why +
                  "); expected a mesh format assimp reads (STL, OBJ, PLY, ...)"};
+  };
+  // read and validate first, then check every face index ourselves, and only then run the
+  // post-processing: assimp 5.2's steps abort the process on a face that names a vertex the
+  // mesh does not have (found by fuzz/fuzz_mesh_loader; OFF files reach them unvalidated)
+  const aiScene* s = imp.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (!s) return cannotRead(imp.GetErrorString());
+  for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
+    const aiMesh* m = s->mMeshes[mi];
+    if (!m) return cannotRead("a mesh entry is empty");
+    for (unsigned f = 0; f < m->mNumFaces; ++f)
+      for (unsigned k = 0; k < m->mFaces[f].mNumIndices; ++k)
+        if (m->mFaces[f].mIndices[k] >= m->mNumVertices)
+          return cannotRead("face " + std::to_string(f) + " refers to vertex " +
+                            std::to_string(m->mFaces[f].mIndices[k]) + " of " +
+                            std::to_string(m->mNumVertices));
   }
+  s = imp.ApplyPostProcessing(flags);
+  if (!s) return cannotRead(imp.GetErrorString());
   std::vector<Vec3> v;
   std::vector<std::array<int32_t, 3>> t;
   std::size_t nonTri = 0;

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
 namespace dem {
 
@@ -151,15 +152,51 @@ Result<ToolMesh> buildToolMesh(const std::vector<Vec3>& vin,
   for (const Vec3& p : vin)
     if (!p.allFinite()) return Error{source + ": a vertex has a non-finite coordinate"};
 
-  // weld identical positions (assimp may leave per-facet copies; code-built meshes too)
+  // weld identical and near-identical positions (assimp may leave per-facet copies; code-built
+  // meshes too; exporters leave copies a rounding apart). Unwelded copies would split an edge
+  // into two open edges, and a particle on that crack would get one contact from each side:
+  // twice the stiffness. Tolerance 1e-9 of the bounding-box diagonal (far below any feature),
+  // found through a hash of cells of that size and their 26 neighbours; the first copy wins.
   std::vector<int32_t> remap(vin.size());
   {
-    std::map<std::tuple<double, double, double>, int32_t> seen;
+    Vec3 lo = vin.empty() ? Vec3::Zero() : vin[0], hi = lo;
+    for (const Vec3& p : vin) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const double tol = 1e-9 * (hi - lo).norm();
+    auto cellOf = [&](const Vec3& p, int a) {
+      return tol > 0.0 ? int64_t(std::floor((p[a] - lo[a]) / tol)) : int64_t(0);
+    };
+    struct KeyHash {
+      std::size_t operator()(const std::array<int64_t, 3>& k) const {
+        return std::size_t(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+      }
+    };
+    std::unordered_map<std::array<int64_t, 3>, int32_t, KeyHash> head;  // cell -> first vertex
+    head.reserve(vin.size());
+    std::vector<int32_t> next;  // welded vertex -> next welded vertex in its cell
     for (std::size_t i = 0; i < vin.size(); ++i) {
-      auto [it, fresh] =
-          seen.emplace(std::make_tuple(vin[i].x(), vin[i].y(), vin[i].z()), int32_t(m.v.size()));
-      if (fresh) m.v.push_back(vin[i]);
-      remap[i] = it->second;
+      const Vec3& p = vin[i];
+      const std::array<int64_t, 3> c = {cellOf(p, 0), cellOf(p, 1), cellOf(p, 2)};
+      int32_t found = -1;
+      for (int dz = -1; dz <= 1 && found < 0; ++dz)
+        for (int dy = -1; dy <= 1 && found < 0; ++dy)
+          for (int dx = -1; dx <= 1 && found < 0; ++dx) {
+            if (tol == 0.0 && (dx || dy || dz)) continue;
+            auto it = head.find({c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it == head.end()) continue;
+            for (int32_t k = it->second; k >= 0 && found < 0; k = next[k])
+              if ((m.v[k] - p).cwiseAbs().maxCoeff() <= tol) found = k;
+          }
+      if (found < 0) {
+        found = int32_t(m.v.size());
+        m.v.push_back(p);
+        auto [it, fresh] = head.emplace(c, found);
+        next.push_back(fresh ? -1 : it->second);
+        if (!fresh) it->second = found;
+      }
+      remap[i] = found;
     }
   }
   rep.weldedVertices = m.v.size();

@@ -1,0 +1,378 @@
+// Bad input: every case gives an Error value with a message naming the file (and line and key
+// where there is one) and what was expected; never a crash or an abort. Complements
+// tests/io/scene_loader_test.cpp and tests/tool/tool_mesh_test.cpp (which cover the first
+// case of each class) with the classes and shapes they do not.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "dem/model.hpp"
+#include "dem/tool.hpp"
+#include "hard/hard_scenes.hpp"
+#include "io/binary_io.hpp"
+#include "tool/tool_mesh.hpp"
+#include "tool/tool_scenes.hpp"
+
+using namespace dem;
+using namespace dem::hard;
+
+namespace {
+
+const std::string kBase = R"(name: t
+materials:
+  - {name: glass, density: 2610}
+  - {name: wall}
+interactions:
+  - {pair: [glass, glass], kn: 1.0e5, kt: 2.5e4, e: 0.9, mu_s: 0.3, mu_r: 0.03}
+  - {pair: [glass, wall], kn: 1.0e5, kt: 2.5e4, e: 0.9, mu_s: 0.3, mu_r: 0.03}
+effects: [gravity, rotation, friction, rolling, walls]
+container:
+  lo: [0, 0, 0]
+  hi: [0.05, 0.03, 0.04]
+  faces: [x-, x+, y-, y+, z-]
+  material: wall
+time_step: {dt: 1.0e-6}
+)";
+
+const std::string kFalling = R"(bed:
+  falling:
+    count: 100
+    region: {lo: [0, 0, 0], hi: [0.05, 0.03, 0.04]}
+    sizes: {uniform: {d_min_mm: 1.0, d_max_mm: 1.2}}
+    material: glass
+    seed: 1
+    initial_speed: 0.1
+    mu_s0: 0.3
+    mu_r0: 0.03
+    settle_time: 0.1
+    relax_kinetic: 1.0e-9
+    max_relax_time: 0.1
+)";
+
+std::string edit(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  s.replace(at, from.size(), to);
+  return s;
+}
+
+std::string errorOf(const std::string& yaml) {
+  auto m = loadModelFromString(yaml, "scene.yaml");
+  REQUIRE_FALSE(m.ok());
+  return m.error().message;
+}
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+#define CHECK_ERROR(yaml, part)                   \
+  do {                                            \
+    const std::string message_ = errorOf(yaml);   \
+    INFO(message_);                               \
+    CHECK(has(message_, part));                   \
+  } while (0)
+
+TEST_CASE("YAML syntax errors of other kinds name the file and line", "[hard][input][yaml]") {
+  CHECK(loadModelFromString(kBase + kFalling, "scene.yaml").ok());
+  // a tab in the indentation, an unterminated quote, a stray closing bracket
+  CHECK_ERROR(edit(kBase, "  lo: [0, 0, 0]", "\tlo: [0, 0, 0]"), "scene.yaml:");
+  CHECK_ERROR(edit(kBase, "kn: 1.0e5, kt", "kn: *stiff, kt"), "scene.yaml:6: YAML syntax error");
+  CHECK_ERROR(edit(kBase, "  hi: [0.05, 0.03, 0.04]", "  hi: [0.05, 0.03, 0.04]]"),
+              "scene.yaml:11: YAML syntax error");
+  // not a map at the top, an empty file, binary bytes
+  CHECK_ERROR("- a\n- b\n", "scene.yaml:1: expected a map");
+  CHECK_ERROR("", "scene.yaml");
+  CHECK_ERROR(std::string("\x00\x01\xff\xfe garbage", 12), "scene.yaml");
+  // the same key twice in one map is never resolved silently
+  CHECK_ERROR(edit(kBase, "name: t", "name: t\nname: u"), "name");
+}
+
+TEST_CASE("unknown keys deep in the tree name their full path and the likely key",
+          "[hard][input][yaml]") {
+  CHECK_ERROR(edit(kBase + kFalling, "    count: 100", "    cuont: 100"),
+              "scene.yaml:17: bed.falling.cuont: unknown key (did you mean 'count'?)");
+  CHECK_ERROR(edit(kBase + kFalling, "{d_min_mm: 1.0,", "{d_mni_mm: 1.0,"),
+              "bed.falling.sizes.uniform.d_mni_mm: unknown key (did you mean 'd_min_mm'?)");
+  CHECK_ERROR(edit(kBase, "  material: wall", "  material: wall\n  matrial: wall"),
+              "scene.yaml:14: container.matrial: unknown key (did you mean 'material'?)");
+}
+
+TEST_CASE("wrong types: maps, lists, booleans and fractions where they do not belong",
+          "[hard][input][yaml]") {
+  CHECK_ERROR(edit(kBase, "kn: 1.0e5, kt", "kn: {a: 1}, kt"),
+              "scene.yaml:6: interactions[0].kn: expected a number > 0 (N/m), got a map");
+  CHECK_ERROR(edit(kBase, "kn: 1.0e5, kt", "kn: true, kt"),
+              "interactions[0].kn: expected a number > 0 (N/m), got 'true'");
+  CHECK_ERROR(edit(kBase + kFalling, "count: 100", "count: 10.5"), "bed.falling.count: expected");
+  CHECK_ERROR(edit(kBase, "effects: [gravity, rotation, friction, rolling, walls]", "effects: gravity"),
+              "scene.yaml:8: effects: expected a list");
+  CHECK_ERROR(edit(kBase, "  hi: [0.05, 0.03, 0.04]", "  hi: [50mm, 30mm, 40mm]"),
+              "scene.yaml:11: container.hi");
+  CHECK_ERROR(edit(kBase, "time_step: {dt: 1.0e-6}", "time_step: {dt: 1 us}"),
+              "time_step.dt: expected a number > 0 (s), got '1 us'");
+}
+
+TEST_CASE("out-of-range values: zero, negative, non-finite and overflowing numbers",
+          "[hard][input][yaml]") {
+  CHECK_ERROR(edit(kBase, "density: 2610", "density: 0"), "materials[0].density: expected a number > 0");
+  CHECK_ERROR(edit(kBase, "density: 2610", "density: -2610"), "materials[0].density: expected a number > 0");
+  CHECK_ERROR(edit(kBase, "dt: 1.0e-6", "dt: -1.0e-6"), "time_step.dt: expected a number > 0 (s)");
+  CHECK_ERROR(edit(kBase, "kn: 1.0e5, kt", "kn: .nan, kt"), "interactions[0].kn: expected a number > 0");
+  CHECK_ERROR(edit(kBase, "kn: 1.0e5, kt", "kn: .inf, kt"), "interactions[0].kn: expected a number > 0");
+  CHECK_ERROR(edit(kBase, "kn: 1.0e5, kt", "kn: 1e400, kt"), "interactions[0].kn: expected a number > 0");
+  CHECK_ERROR(edit(kBase + kFalling, "count: 100", "count: 99999999999999999999999"),
+              "bed.falling.count: expected");
+  CHECK_ERROR(edit(kBase + kFalling, "count: 100", "count: 0"), "bed.falling.count: expected");
+  CHECK_ERROR(edit(kBase, "dt: 1.0e-6}", "fraction_of_contact_time: 1.5}"),
+              "time_step.fraction_of_contact_time: expected a number in (0, 1]");
+}
+
+TEST_CASE("inconsistent units: a length in m and in mm at once, wherever lengths are read",
+          "[hard][input][yaml]") {
+  CHECK_ERROR(edit(kBase + kFalling, "{d_min_mm: 1.0,", "{d_min_mm: 1.0, d_min: 0.001,"),
+              "inconsistent units");
+  CHECK_ERROR(edit(kBase + kFalling, "region: {lo: [0, 0, 0],", "region: {lo: [0, 0, 0], lo_mm: [0, 0, 0],"),
+              "bed.falling.region.lo_mm: inconsistent units");
+  // a length in mm where metres were surely meant (50 m box) is caught by the bed check
+  CHECK_ERROR(edit(kBase + kFalling, "sizes: {uniform: {d_min_mm: 1.0, d_max_mm: 1.2}}",
+                   "sizes: {uniform: {d_min: 1.0, d_max: 1.2}}"),
+              "bed.falling");
+}
+
+// ---------------------------------------------------------------- meshes
+
+TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-range vertices, "
+          "bad scale: all clear errors naming the file",
+          "[hard][input][mesh]") {
+  const std::string dir = scratch("bad_mesh");
+  auto errorOfMesh = [](const std::string& path, double scale = 1.0) {
+    Result<ToolMesh> m = loadToolMesh(path, scale);
+    REQUIRE_FALSE(m.ok());
+    return m.error().message;
+  };
+  {
+    const std::string p = dir + "/zero.stl";
+    std::ofstream(p).close();
+    const std::string e = errorOfMesh(p);
+    INFO(e);
+    CHECK(has(e, "zero.stl"));
+  }
+  {
+    const std::string e = errorOfMesh(dir);
+    INFO(e);
+    CHECK(has(e, "not a file"));
+  }
+  {
+    // header says 1000 triangles, the file holds 10
+    const std::string p = dir + "/truncated.stl";
+    test::writeBinaryStl(p, test::planeMesh(0, 1, 0, 1, 5, 1));
+    std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(80);
+    const uint32_t n = 1000;
+    f.write(reinterpret_cast<const char*>(&n), 4);
+    f.close();
+    const std::string e = errorOfMesh(p);
+    INFO(e);
+    CHECK(has(e, "truncated.stl"));
+    CHECK(has(e, "cannot read the mesh"));
+  }
+  {
+    const std::string p = dir + "/nan.obj";
+    std::ofstream(p) << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
+    Result<ToolMesh> m = loadToolMesh(p, 1.0);
+    // assimp may read "nan" as 0 or as NaN: either the mesh is finite or it is refused
+    if (m.ok()) {
+      for (const Vec3& v : m->v) CHECK(v.allFinite());
+    } else {
+      INFO(m.error().message);
+      CHECK(has(m.error().message, "nan.obj"));
+    }
+  }
+  {
+    const std::string p = dir + "/index.obj";
+    std::ofstream(p) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n";
+    const std::string e = errorOfMesh(p);
+    INFO(e);
+    CHECK(has(e, "index.obj"));
+  }
+  {
+    const std::string p = dir + "/ok.obj";
+    test::writeObj(p, test::planeMesh(0, 1, 0, 1, 1, 1));
+    for (double s : {0.0, -1.0, std::nan("")}) {
+      const std::string e = errorOfMesh(p, s);
+      INFO(e);
+      CHECK(has(e, "scale must be > 0"));
+    }
+  }
+  {
+    const std::string p = dir + "/garbage.stl";
+    std::ofstream(p) << "solid x\n facet normal a b c\n  outer loop\n   vertex 1 2\n";
+    const std::string e = errorOfMesh(p);
+    INFO(e);
+    CHECK(has(e, "garbage.stl"));
+  }
+}
+
+TEST_CASE("a non-manifold mesh file loads as a shell and says so",
+          "[hard][input][mesh]") {
+  // three fins on one edge
+  ToolMeshData d;
+  d.vertices = {{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0}, {0.5, 0, 1}};
+  d.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  const std::string p = scratch("bad_mesh") + "/fins.stl";
+  test::writeAsciiStl(p, d);
+  Result<ToolMesh> m = loadToolMesh(p, 1e-3);
+  REQUIRE(m.ok());
+  INFO(m->report.text());
+  CHECK(m->report.nonManifoldEdges == 1);
+  CHECK_FALSE(m->closed);
+  CHECK(has(m->report.text(), "warning: 1 non-manifold edges"));
+}
+
+TEST_CASE("a binary STL of 1e6 triangles loads within seconds", "[hard][input][mesh][large]") {
+  // a 500 x 1000 grid of quads (2 triangles each): welded to 501 x 1001 vertices
+  const std::string p = scratch("bad_mesh") + "/large.stl";
+  {
+    ToolMeshData d = test::planeMesh(0, 0.5, 0, 1.0, 500, 1000);
+    test::writeBinaryStl(p, d);
+    const auto t0 = std::chrono::steady_clock::now();
+    Result<ToolMesh> built = buildToolMesh(d.vertices, d.triangles, "code");
+    REQUIRE(built.ok());
+    std::printf("large mesh: buildToolMesh alone %.2f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<ToolMesh> m = loadToolMesh(p, 1.0);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  REQUIRE(m.ok());
+  std::printf("large mesh: %zu triangles, %zu vertices, loaded and built in %.2f s\n",
+              m->triangles(), m->v.size(), secs);
+  CHECK(m->triangles() == 1000000);
+  CHECK(m->v.size() == 501u * 1001u);
+  CHECK(secs < 20.0);
+  std::filesystem::remove(p);
+}
+
+// ---------------------------------------------------------------- checkpoints
+
+TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, another version or "
+          "scene, or inconsistent inside: a clear error, never a crash",
+          "[hard][input][checkpoint]") {
+  const std::string dir = scratch("bad_ckpt");
+  const Aabb box{Vec3::Zero(), Vec3(5e-3, 5e-3, 10e-3)};
+  auto m = beadModel(1e5, 0.5, box);
+  World w(m);
+  latticeBed(w, 4, 4, 4, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.1, 3);
+  REQUIRE(w.resolveTimeStep().ok());
+  REQUIRE(w.step(300).ok());
+  const std::string good = dir + "/good.ckpt";
+  REQUIRE(w.saveCheckpoint(good).ok());
+  const std::string bytes = io::readFile(good).value();
+  REQUIRE(World::loadCheckpoint(m, good).ok());
+  auto errorOfBytes = [&](const std::string& b) {
+    const std::string p = dir + "/bad.ckpt";
+    REQUIRE(io::writeFileAtomic(p, b).ok());
+    Result<World> r = World::loadCheckpoint(m, p);
+    REQUIRE_FALSE(r.ok());
+    return r.error().message;
+  };
+  // with the checksum recomputed, so the reader's own checks are what is tested
+  auto resum = [](std::string b) {
+    const uint64_t s = io::fnv1a64(b.data(), b.size() - 8);
+    std::memcpy(b.data() + b.size() - 8, &s, 8);
+    return b;
+  };
+  {
+    Result<World> r = World::loadCheckpoint(m, dir + "/none.ckpt");
+    REQUIRE_FALSE(r.ok());
+    CHECK(has(r.error().message, "none.ckpt: cannot open"));
+    Result<World> d = World::loadCheckpoint(m, dir);
+    REQUIRE_FALSE(d.ok());
+    INFO(d.error().message);
+  }
+  CHECK(has(errorOfBytes(""), "no checkpoint header"));
+  CHECK(has(errorOfBytes("DEMCKPT1"), "no checkpoint header"));
+  CHECK(has(errorOfBytes("solid plate\nfacet normal 0 0 1\n"), "no checkpoint header (wrong file type)"));
+  // truncated at 200 points through the file
+  for (int k = 1; k < 200; ++k) {
+    const std::string e = errorOfBytes(bytes.substr(0, bytes.size() * k / 200));
+    INFO(k << ": " << e);
+    CHECK(has(e, "bad.ckpt: not a usable checkpoint"));
+  }
+  // a flipped bit at 200 points through the file
+  for (int k = 0; k < 200; ++k) {
+    std::string b = bytes;
+    b[b.size() * k / 200] ^= 0x10;
+    const std::string e = errorOfBytes(b);
+    INFO(k << ": " << e);
+    CHECK(has(e, "not a usable checkpoint"));
+  }
+  // another format or version
+  {
+    std::string b = bytes;
+    b[7] = '2';
+    CHECK(has(errorOfBytes(b), "written by another checkpoint format"));
+    b = bytes;
+    const uint32_t v = 7;
+    std::memcpy(b.data() + 8, &v, 4);
+    CHECK(has(errorOfBytes(resum(b)), "format version 7, this engine reads 1"));
+  }
+  // another scene
+  {
+    auto other = beadModel(1e5, 0.5, Aabb{});
+    Result<World> r = World::loadCheckpoint(other, good);
+    REQUIRE_FALSE(r.ok());
+    CHECK(has(r.error().message, "written for a scene with other effects, materials or walls"));
+  }
+  // inconsistent inside, checksum valid: counters and particle values a bug or an editor could
+  // write; offsets follow the layout in checkpoint.cpp
+  {
+    const std::size_t counters = 8 + 4 + 8;  // magic, version, fingerprint
+    const std::size_t nextIdAt = counters + 4 * 8;
+    std::string b = bytes;
+    const int64_t huge = int64_t(1) << 50;
+    std::memcpy(b.data() + nextIdAt, &huge, 8);
+    CHECK(has(errorOfBytes(resum(b)), "particle id counter"));
+    b = bytes;
+    const double nan = std::nan("");
+    std::memcpy(b.data() + counters + 2 * 8, &nan, 8);  // dt
+    CHECK(has(errorOfBytes(resum(b)), "step, time, dt or skin out of range"));
+    // the first x: after the counters, builds (8) and forcesValid (1), and the array's size
+    const std::size_t x0 = nextIdAt + 8 + 8 + 1 + 8;
+    b = bytes;
+    std::memcpy(b.data() + x0, &nan, 8);
+    CHECK(has(errorOfBytes(resum(b)), "has a non-finite position"));
+  }
+}
+
+// ---------------------------------------------------------------- the CLI
+
+TEST_CASE("the CLI exits non-zero with the message for a bad scene and a missing file",
+          "[hard][input][cli]") {
+  const std::string dir = scratch("bad_cli");
+  const std::string scene = dir + "/bad.yaml";
+  std::ofstream(scene) << edit(kBase, "kn: 1.0e5, kt", "kn: stiff, kt");
+  auto run = [&](const std::string& args) {
+    const std::string out = dir + "/stderr.txt";
+    const std::string cmd = std::string(DEM_RUN_EXE) + " " + args + " --quiet > /dev/null 2> " + out;
+    const int rc = std::system(cmd.c_str());
+    std::ifstream in(out);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return std::make_pair(rc, text);
+  };
+  const auto [rc, text] = run(scene + " --out " + dir + "/out");
+  INFO(text);
+  CHECK(rc != 0);
+  CHECK(WEXITSTATUS(rc) == 1);
+  CHECK(has(text, "bad.yaml:6: interactions[0].kn: expected a number > 0 (N/m), got 'stiff'"));
+  const auto [rc2, text2] = run(dir + "/missing.yaml");
+  INFO(text2);
+  CHECK(WEXITSTATUS(rc2) == 1);
+  CHECK(has(text2, "missing.yaml"));
+}
