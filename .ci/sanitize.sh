@@ -26,6 +26,8 @@ if [ "$what" = asan ] || [ "$what" = all ]; then
   echo "sanitize: asan build $(( t1 - t0 )) s"
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  # assimp 5.2 leaks on some malformed meshes (the bad-input tests feed it some)
+  export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp"
   sel=(-E "install|cli_plate_drag")
   [ -n "${SAN_TESTS:-}" ] && sel=(-R "$SAN_TESTS")
   (cd build-asan && ctest --output-on-failure -j"$jobs" "${sel[@]}") || status=1

@@ -33,7 +33,8 @@ void CellGrid::build(const ParticleState& p, double minCell) {
   for (;;) {
     double total = 1.0;
     for (int a = 0; a < 3; ++a) {
-      dims[a] = std::max(1, int(std::floor((hi[a] - lo[a]) / cell)) + 1);
+      // clamped in double first: a runaway particle must widen cells, not overflow an int
+      dims[a] = std::max(1, int(std::min(std::floor((hi[a] - lo[a]) / cell) + 1.0, 1e9)));
       total *= dims[a];
     }
     if (total <= maxCells) break;
