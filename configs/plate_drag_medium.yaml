@@ -1,4 +1,4 @@
-# Plate drag, medium: about an hour per packing on 2 cores.
+# Plate drag, medium: one to two hours per packing on 2 cores (run --estimate for this machine).
 # Kobayakawa et al., Phys. Rev. E 98, 052907 (2018), scaled down less than the small scene;
 # docs/results.md compares both with the paper. Scaled from the paper, and why:
 #  - particles 2.5x larger (1.75-2.20 mm, uniform; paper 0.70-0.88 mm): same size ratio;
