@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs every build dependency from Debian's packages on a fresh machine (Debian 12).
-# Idempotent: packages already present are skipped by apt.
+# Idempotent: packages already present are skipped. Extra package names given as arguments
+# are installed too (tools/install_fuzz_deps.sh uses that).
 set -euo pipefail
 pkgs=(build-essential cmake libeigen3-dev libyaml-cpp-dev catch2 libassimp-dev libfcl-dev
-      libbullet-dev libomp-dev python3 python3-matplotlib python3-numpy)
+      libbullet-dev libomp-dev python3 python3-matplotlib python3-numpy "$@")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
