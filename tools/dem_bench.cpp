@@ -680,13 +680,9 @@ int runPhases(const Args& a) {
   // what each phase does, per call
   std::vector<std::pair<std::string, std::function<void()>>> phases = {
       {"step_total", [&] { stepOrDie(w, 1); }},
-      {"pair_compute", [&] {
+      {"pair_forces", [&] {  // evaluate and sum, chunk by chunk (pair_forces.hpp)
          PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
-         kernel.compute(args);
-       }},
-      {"pair_gather", [&] {
-         PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
-         kernel.gather(args);
+         kernel.forces(args);
        }},
       {"walls", [&] { walls->addForces(c); }},
       {"integrate", [&] {  // two half-kicks, the drift and the displacement check of one step

@@ -165,123 +165,170 @@ void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer
   }
 }
 
-// Pass 1. Each thread selects the touching pairs of its share of the list, then (after all
-// shares are counted and the buffer is sized) evaluates them into its block of slots.
-template <bool kFriction, bool kRolling, bool kRotation>
-void computePairs(PairKernelArgs& a) {
-  constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
-  const ParticleState& p = *a.particles;
-  const NeighborList& nl = *a.list;
-  PairForceBuffer& b = *a.buffer;
-  double* hist = a.history->data.data();
-  const int64_t np = int64_t(nl.pairs());
-  if (b.posOf.size() != std::size_t(np)) resizePairBuffer(b, std::size_t(np));
-  const bool uniform = nl.material >= 0 && nl.material < a.table.nMaterials;
-  const int maxThreads = np > kParallelMin ? omp_get_max_threads() : 1;
-  int64_t counts[256 + 1];  // thread t's first slot is 1 + counts[0] + ... + counts[t-1]
-  const int threadsCap = std::min(maxThreads, 256);
-#pragma omp parallel num_threads(threadsCap) if (np > kParallelMin)
-  {
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    const int64_t k0 = np * t / nt, k1 = np * (t + 1) / nt;
-    const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1);
-    counts[t] = count;
-#pragma omp barrier
-#pragma omp single
-    {
-      int64_t total = 0;
-      for (int q = 0; q < nt; ++q) {
-        const int64_t c = counts[q];
-        counts[q] = total;
-        total += c;
-      }
-      b.contacts = std::size_t(total);
-      const std::size_t slots = std::size_t(total) + 1;  // slot 0: the zero result
-      for (auto* v : {&b.fx, &b.fy, &b.fz}) ensureSize(*v, slots);
-      if constexpr (kRotation || kRolling)
-        for (auto* v : {&b.tox, &b.toy, &b.toz}) ensureSize(*v, slots);
-      if constexpr (kRolling)
-        for (auto* v : {&b.tpx, &b.tpy, &b.tpz}) ensureSize(*v, slots);
-      for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tox, &b.toy, &b.toz, &b.tpx, &b.tpy, &b.tpz})
-        if (!v->empty()) (*v)[0] = 0.0;
-    }  // implicit barrier: every thread sees the sizes and offsets
-    const int32_t* mine = b.touching.data() + k0;
-    const int64_t slot0 = 1 + counts[t];
-    if (uniform)
-      contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hist, a.table, a.dt, mine,
-                                                       count, slot0);
-    else
-      contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, hist, a.table, a.dt, mine,
-                                                        count, slot0);
+// Sums particle i's pair results in its fixed order (NeighborList::sumEntry): -F from the
+// pairs it is partner in (owners with smaller ids, ascending), then +F from its own row
+// (partners with larger ids, ascending); a pair out of contact reads slot 0 and adds an exact
+// zero. Torques: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
+// x - y is x + (-y) in IEEE arithmetic, so the partner side adds (-1) * F: the same sums
+// bit for bit as subtracting, without a branch on the side.
+struct GatherView {
+  const int32_t *__restrict pos, *__restrict start, *__restrict entry;
+  const double *__restrict bfx, *__restrict bfy, *__restrict bfz;
+  const double *__restrict tox, *__restrict toy, *__restrict toz;
+  const double *__restrict tpx, *__restrict tpy, *__restrict tpz;
+  double *__restrict fxo, *__restrict fyo, *__restrict fzo;
+  double *__restrict txo, *__restrict tyo, *__restrict tzo;
+  const double* __restrict rad;
+  template <bool kRolling>
+  GatherView(ParticleState& p, const NeighborList& nl, const PairForceBuffer& b,
+             std::bool_constant<kRolling>)
+      : pos(b.posOf.data()), start(nl.sumStart.data()), entry(nl.sumEntry.data()),
+        bfx(b.fx.data()), bfy(b.fy.data()), bfz(b.fz.data()), tox(b.tox.data()),
+        toy(b.toy.data()), toz(b.toz.data()),
+        // without rolling, ut - ur = ut + ur = ut
+        tpx(kRolling ? b.tpx.data() : b.tox.data()), tpy(kRolling ? b.tpy.data() : b.toy.data()),
+        tpz(kRolling ? b.tpz.data() : b.toz.data()), fxo(p.fx.data()), fyo(p.fy.data()),
+        fzo(p.fz.data()), txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()),
+        rad(p.radius.data()) {}
+};
+
+template <bool kRotation>
+[[gnu::always_inline]] inline void gatherParticle(const GatherView& v, int64_t i) {
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+  for (int32_t q = v.start[i]; q < v.start[i + 1]; ++q) {
+    const int32_t e = v.entry[q];
+    const int32_t side = e & 1;
+    const int32_t s = v.pos[e >> 1];
+    const double sg = side ? -1.0 : 1.0;
+    fx += sg * v.bfx[s];
+    fy += sg * v.bfy[s];
+    fz += sg * v.bfz[s];
+    if constexpr (kRotation) {
+      tx += (side ? v.tpx : v.tox)[s];
+      ty += (side ? v.tpy : v.toy)[s];
+      tz += (side ? v.tpz : v.toz)[s];
+    }
+  }
+  v.fxo[i] = fx;
+  v.fyo[i] = fy;
+  v.fzo[i] = fz;
+  if constexpr (kRotation) {
+    const double r = v.rad[i];
+    v.txo[i] = r * tx;
+    v.tyo[i] = r * ty;
+    v.tzo[i] = r * tz;
   }
 }
 
-// Pass 2. Particle i receives -F from the pairs it is partner in (owners with smaller ids,
-// ascending) and +F from its own row (partners with larger ids, ascending), in that order
-// (NeighborList::sumEntry); a pair out of contact reads slot 0 and adds an exact zero.
-// Torques: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
-// x - y is x + (-y) in IEEE arithmetic, so the partner side adds (-1) * F: the same sums
-// bit for bit as subtracting, without a branch on the side.
-template <bool kRolling, bool kRotation>
-void gatherPairs(PairKernelArgs& a) {
-  ParticleState& p = *a.particles;
-  const NeighborList& nl = *a.list;
-  const PairForceBuffer& b = *a.buffer;
-  const int64_t n = int64_t(p.size());
-  const int32_t* __restrict pos = b.posOf.data();
-  const int32_t* __restrict start = nl.sumStart.data();
-  const int32_t* __restrict entry = nl.sumEntry.data();
-  const double* __restrict bfx = b.fx.data();
-  const double* __restrict bfy = b.fy.data();
-  const double* __restrict bfz = b.fz.data();
-  const double* __restrict tox = b.tox.data();
-  const double* __restrict toy = b.toy.data();
-  const double* __restrict toz = b.toz.data();
-  // without rolling, ut - ur = ut + ur = ut
-  const double* __restrict tpx = kRolling ? b.tpx.data() : tox;
-  const double* __restrict tpy = kRolling ? b.tpy.data() : toy;
-  const double* __restrict tpz = kRolling ? b.tpz.data() : toz;
-  double* __restrict fxo = p.fx.data();
-  double* __restrict fyo = p.fy.data();
-  double* __restrict fzo = p.fz.data();
-  double* __restrict txo = p.tx.data();
-  double* __restrict tyo = p.ty.data();
-  double* __restrict tzo = p.tz.data();
-  const double* __restrict rad = p.radius.data();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+// Which particles can be summed right after which chunk (see the header): particle i needs
+// the chunks of all its pairs (its own row is in its own chunk, each in-pair in its owner's);
+// once the last of them is computed, by the thread that owns it, and if the first belongs to
+// that thread too, i is summed then, while its pairs' results are still in cache; otherwise
+// after the barrier.
+void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads) {
+  const int64_t n = int64_t(nl.rowStart.size()) - 1;
+  const int64_t nc = (n + kPairChunk - 1) / kPairChunk;
+  std::vector<int32_t> threadOf(std::max<int64_t>(nc, 1));
+  for (int t = 0; t < threads; ++t)
+    for (int64_t c = nc * t / threads; c < nc * (t + 1) / threads; ++c) threadOf[c] = t;
+  std::vector<int32_t> last(n);
+  b.planStart.assign(nc + 1, 0);
+  b.planDeferred.clear();
   for (int64_t i = 0; i < n; ++i) {
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    for (int32_t q = start[i]; q < start[i + 1]; ++q) {
-      const int32_t e = entry[q];
-      const int32_t side = e & 1;
-      const int32_t s = pos[e >> 1];
-      const double sg = side ? -1.0 : 1.0;
-      fx += sg * bfx[s];
-      fy += sg * bfy[s];
-      fz += sg * bfz[s];
-      if constexpr (kRotation) {
-        tx += (side ? tpx : tox)[s];
-        ty += (side ? tpy : toy)[s];
-        tz += (side ? tpz : toz)[s];
-      }
+    int32_t lo = int32_t(i / kPairChunk), hi = lo;
+    for (int32_t q = nl.sumStart[i]; q < nl.sumStart[i + 1]; ++q) {
+      const int32_t c = nl.owner[nl.sumEntry[q] >> 1] / kPairChunk;
+      lo = std::min(lo, c);
+      hi = std::max(hi, c);
     }
-    fxo[i] = fx;
-    fyo[i] = fy;
-    fzo[i] = fz;
-    if constexpr (kRotation) {
-      const double r = rad[i];
-      txo[i] = r * tx;
-      tyo[i] = r * ty;
-      tzo[i] = r * tz;
+    if (threadOf[lo] == threadOf[hi]) {
+      last[i] = hi;
+      ++b.planStart[hi + 1];
+    } else {
+      last[i] = -1;
+      b.planDeferred.push_back(int32_t(i));
     }
   }
+  for (int64_t c = 0; c < nc; ++c) b.planStart[c + 1] += b.planStart[c];
+  b.planOrder.resize(std::size_t(b.planStart[nc]));
+  std::vector<int32_t> fill(b.planStart.begin(), b.planStart.end() - 1);
+  for (int64_t i = 0; i < n; ++i)
+    if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
+  b.planThreads = threads;
+}
+
+// One step's pair forces. The particles are cut into chunks of kPairChunk slots; a chunk's
+// pairs are those its particles own (a contiguous range of the list). Each thread takes a
+// contiguous run of chunks and, chunk by chunk, selects the touching pairs, evaluates them
+// into the chunk's own slots (no count shared between threads, no barrier), and sums the
+// particles whose pairs are now all evaluated (the gather plan). The rest, particles with
+// pairs on two threads, are summed after one barrier.
+template <bool kFriction, bool kRolling, bool kRotation>
+void pairForces(PairKernelArgs& a) {
+  constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
+  ParticleState& p = *a.particles;
+  const NeighborList& nl = *a.list;
+  PairForceBuffer& b = *a.buffer;
+  double* hist = a.history->data.data();
+  const int64_t n = int64_t(p.size());
+  const int64_t np = int64_t(nl.pairs());
+  if (b.posOf.size() != std::size_t(np)) resizePairBuffer(b, std::size_t(np));
+  const bool uniform = nl.material >= 0 && nl.material < a.table.nMaterials;
+  const int64_t nc = (n + kPairChunk - 1) / kPairChunk;
+  const bool parallel = np > kParallelMin && nc > 1;
+  const int threads = parallel ? std::max(1, std::min<int>(omp_get_max_threads(), int(nc))) : 1;
+  if (b.planThreads != threads) buildGatherPlan(nl, b, threads);
+  // slot 0 is the zero result; a chunk's touching pairs go to slots 1 + its first pair's
+  // index onward, so every chunk writes its own slots whatever the thread split
+  const std::size_t slots = std::size_t(np) + 1;
+  for (auto* v : {&b.fx, &b.fy, &b.fz}) ensureSize(*v, slots);
+  if constexpr (kRotation || kRolling)
+    for (auto* v : {&b.tox, &b.toy, &b.toz}) ensureSize(*v, slots);
+  if constexpr (kRolling)
+    for (auto* v : {&b.tpx, &b.tpy, &b.tpz}) ensureSize(*v, slots);
+  for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tox, &b.toy, &b.toz, &b.tpx, &b.tpy, &b.tpz})
+    if (!v->empty()) (*v)[0] = 0.0;
+  const GatherView view(p, nl, b, std::bool_constant<kRolling>{});
+  const int32_t* rowStart = nl.rowStart.data();
+  int64_t contacts = 0;
+#pragma omp parallel num_threads(threads) if (parallel) reduction(+ : contacts)
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    const bool planned = nt == b.planThreads;  // same for every thread of the team
+    for (int64_t c = nc * t / nt; c < nc * (t + 1) / nt; ++c) {
+      const int64_t k0 = rowStart[c * kPairChunk];
+      const int64_t k1 = rowStart[std::min(n, (c + 1) * kPairChunk)];
+      const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1);
+      const int32_t* mine = b.touching.data() + k0;
+      if (uniform)
+        contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hist, a.table, a.dt, mine,
+                                                         count, k0 + 1);
+      else
+        contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, hist, a.table, a.dt, mine,
+                                                          count, k0 + 1);
+      contacts += count;
+      if (planned)
+        for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
+          gatherParticle<kRotation>(view, b.planOrder[q]);
+    }
+#pragma omp barrier
+    if (planned) {
+      const int64_t nd = int64_t(b.planDeferred.size());
+#pragma omp for schedule(static)
+      for (int64_t q = 0; q < nd; ++q) gatherParticle<kRotation>(view, b.planDeferred[q]);
+    } else {
+#pragma omp for schedule(static)
+      for (int64_t i = 0; i < n; ++i) gatherParticle<kRotation>(view, i);
+    }
+  }
+  b.contacts = std::size_t(contacts);
 }
 
 // The checked-in table of compiled kernels, indexed by (friction, rolling, rotation)
 // (LAMMPS's sub-model registry, resolved at build time).
 template <bool F, bool R, bool W>
 constexpr PairKernelChoice entry() {
-  return {&computePairs<F, R, W>, &gatherPairs<R, W>, (F ? 3 : 0) + (R ? 3 : 0)};
+  return {&pairForces<F, R, W>, (F ? 3 : 0) + (R ? 3 : 0)};
 }
 constexpr PairKernelChoice kTable[2][2][2] = {
     {{entry<false, false, false>(), entry<false, false, true>()},
@@ -300,6 +347,7 @@ void resizePairBuffer(PairForceBuffer& b, std::size_t pairs) {
   b.posOf.assign(pairs, 1);  // "touched at the last evaluation": see the header
   b.touching.resize(pairs);
   b.contacts = 0;
+  b.planThreads = 0;  // the gather plan follows the list
 }
 
 }  // namespace dem

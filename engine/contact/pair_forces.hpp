@@ -1,13 +1,20 @@
 #pragma once
-// Particle-particle contact forces over the Verlet half list, in two passes:
-//  1. compute: each thread takes a fixed share of the list's pairs, picks the touching ones
-//     (distance test, indices compacted) and evaluates the contact law for those only, in one
-//     branch-free loop that vectorises; each contact's result goes to its own buffer slot
-//     (no races, no atomics), and pairs out of contact drop their history;
-//  2. gather: every particle sums its pairs in an order fixed by ids (see neighbor_list.hpp),
-//     reading a pair's slot through posOf; a pair out of contact reads the zero slot 0.
-// Where a result is stored depends on the thread count; what is summed, and in which order,
-// does not, so forces are bit-identical for any thread count.
+// Particle-particle contact forces over the Verlet half list. Particles are cut into chunks of
+// kPairChunk slots (Morton-sorted, so a chunk is a compact region of space); a chunk's pairs
+// are the rows its particles own, a contiguous range of the list. Each thread takes a
+// contiguous run of chunks and, chunk by chunk:
+//  1. picks the touching pairs (distance test, indices compacted) and evaluates the contact
+//     law for those only, in one branch-free loop that vectorises; each contact's result goes
+//     to its own buffer slot (no races, no atomics), and pairs out of contact drop their
+//     history;
+//  2. sums, for every particle whose pairs are now all evaluated, its pairs in an order fixed
+//     by ids (see neighbor_list.hpp), reading a pair's slot through posOf; a pair out of
+//     contact reads the zero slot 0.
+// Summing right after evaluating keeps a chunk's results in cache: on a bed too large for the
+// caches, a separate gather pass read them back from memory (the step was bound by memory
+// bandwidth). Particles with pairs on two threads' chunks are summed after one barrier.
+// Where a result is stored and when it is summed depend on the thread count; what is summed,
+// and in which order, does not, so forces are bit-identical for any thread count.
 // The sub-models a scene uses pick one compiled kernel from the table in pair_forces.cpp;
 // a disabled sub-model costs no branch and no history or buffer memory.
 #include <vector>
@@ -19,7 +26,11 @@
 
 namespace dem {
 
-// Per-contact results of pass 1, slot 0 always zero, contacts in slots 1..contacts:
+// Particles per chunk: a chunk's particles, pairs, history and results fit in a core's L2.
+inline constexpr int64_t kPairChunk = 1024;
+
+// Per-contact results, slot 0 always zero; a chunk's contacts in the slots that follow
+// 1 + the index of its first pair:
 // force on the owner f, and the torque directions per unit lever arm (contact_law.hpp) as
 // the owner's to = ut + ur and the partner's tp = ut - ur (T = r to, T = r tp, Eq. 6).
 // to is allocated only with rotation, tp only with rolling (without rolling tp = to = ut).
@@ -31,6 +42,11 @@ struct PairForceBuffer {
   // per list pair: the touching pairs, compacted within each thread's share of the list
   std::vector<int32_t> touching;
   std::size_t contacts = 0;  // touching pairs at the last compute
+  // the gather plan for planThreads threads (0: none yet), rebuilt with the list: particles
+  // summed after chunk c are planOrder[planStart[c] .. planStart[c + 1]); planDeferred after
+  // the barrier
+  int planThreads = 0;
+  std::vector<int32_t> planStart, planOrder, planDeferred;
 };
 
 // Flat, read-only view of the pair table for the kernels.
@@ -51,9 +67,8 @@ struct PairKernelArgs {
 using PairKernel = void (*)(PairKernelArgs&);
 
 struct PairKernelChoice {
-  PairKernel compute;  // pass 1
-  PairKernel gather;   // pass 2: overwrites particle forces (and torques) with pair sums
-  int historyWidth;    // doubles of history per pair
+  PairKernel forces;  // overwrites particle forces (and torques) with the pair sums
+  int historyWidth;   // doubles of history per pair
 };
 
 // The kernel for a scene's effects. Rolling requires rotation (Model::validate checks).

@@ -60,8 +60,7 @@ void WorldCore::rebuild() {
 void WorldCore::computeForces() {
   if (!listValid) rebuild();
   PairKernelArgs args{&particles, &list, &history, &pairBuffer, tableView(), dt};
-  kernel_.compute(args);
-  kernel_.gather(args);  // overwrites forces and torques with the pair sums
+  kernel_.forces(args);  // overwrites forces and torques with the pair sums
   for (Effect* e : onForces_) e->addForces(*this);
   forcesValid = true;
 }

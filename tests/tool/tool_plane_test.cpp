@@ -62,8 +62,9 @@ History run(Floor kind, int steps) {
   // initial spins
   {
     ParticleState& p = world.core().particles;
+    const std::vector<Start> all = starts();
     for (std::size_t k = 0; k < p.size(); ++k) {
-      const Start& s = starts()[p.id[k]];
+      const Start& s = all[p.id[k]];
       p.wx[k] = s.w.x();
       p.wy[k] = s.w.y();
       p.wz[k] = s.w.z();
