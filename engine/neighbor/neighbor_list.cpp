@@ -1,6 +1,8 @@
 #include "core/parallel.hpp"
 #include "neighbor/neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,22 +12,17 @@ namespace dem {
 
 namespace {
 
-// Calls f(j) for every particle j in the 27 cells around particle i.
+// Calls f(k0, k1) for the ranges of cellItems that hold the particles of the 27 cells around
+// a point in cell (cx, cy, cz): the three cells of one x-row are consecutive in the grid, so
+// their items are one range (9 ranges, not 27 loops of two or three items).
 template <class F>
-inline void forEachNearby(const CellGrid& g, const ParticleState& p, std::size_t i, F&& f) {
-  const int cx = g.coord(p.x[i], 0), cy = g.coord(p.y[i], 1), cz = g.coord(p.z[i], 2);
+inline void forEachNearbyRange(const CellGrid& g, int cx, int cy, int cz, F&& f) {
+  const int x0 = std::max(0, cx - 1), x1 = std::min(g.dims[0] - 1, cx + 1);
   for (int z = std::max(0, cz - 1); z <= std::min(g.dims[2] - 1, cz + 1); ++z)
-    for (int y = std::max(0, cy - 1); y <= std::min(g.dims[1] - 1, cy + 1); ++y)
-      for (int x = std::max(0, cx - 1); x <= std::min(g.dims[0] - 1, cx + 1); ++x) {
-        const int c = (z * g.dims[1] + y) * g.dims[0] + x;
-        for (int32_t k = g.cellStart[c]; k < g.cellStart[c + 1]; ++k) f(g.cellItems[k]);
-      }
-}
-
-inline bool nearPair(const ParticleState& p, std::size_t i, std::size_t j, double skin) {
-  const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-  const double c = p.radius[i] + p.radius[j] + skin;
-  return dx * dx + dy * dy + dz * dz < c * c;
+    for (int y = std::max(0, cy - 1); y <= std::min(g.dims[1] - 1, cy + 1); ++y) {
+      const int row = (z * g.dims[1] + y) * g.dims[0];
+      f(g.cellStart[row + x0], g.cellStart[row + x1 + 1]);
+    }
 }
 
 }  // namespace
@@ -34,36 +31,67 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   skin = skinIn;
   const int64_t n = int64_t(p.size());
   rowStart.assign(n + 1, 0);
-  // pass 1: count each owner's partners (partner id greater than owner id)
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int64_t i = 0; i < n; ++i) {
-    int32_t c = 0;
-    forEachNearby(grid, p, i, [&](int32_t j) {
-      if (p.id[j] > p.id[i] && nearPair(p, i, j, skin)) ++c;
-    });
-    rowStart[i + 1] = c;
-  }
-  for (int64_t i = 0; i < n; ++i) rowStart[i + 1] += rowStart[i];
-  const int64_t np = rowStart[n];
-  owner.resize(np);
-  partner.resize(np);
-  ownerId.resize(np);
-  partnerId.resize(np);
-  // pass 2: fill and sort each row by partner id
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int64_t i = 0; i < n; ++i) {
-    int32_t w = rowStart[i];
-    forEachNearby(grid, p, i, [&](int32_t j) {
-      if (p.id[j] > p.id[i] && nearPair(p, i, j, skin)) partner[w++] = j;
-    });
-    std::sort(partner.begin() + rowStart[i], partner.begin() + rowStart[i + 1],
-              [&](int32_t a, int32_t b) { return p.id[a] < p.id[b]; });
-    for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) {
-      owner[k] = int32_t(i);
-      ownerId[k] = p.id[i];
-      partnerId[k] = p.id[partner[k]];
+  const int threads = n > kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
+  if (int(found_.size()) < threads) found_.resize(threads);
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const double* __restrict rad = p.radius.data();
+  const int64_t* __restrict id = p.id.data();
+  const int32_t* __restrict items = grid.cellItems.data();
+  // One scan of the cells per particle: each thread appends the partners (larger id, closer
+  // than r_i + r_j + skin) of its block of particles to its own buffer, row after row, each
+  // row sorted by id; after the prefix sum over row lengths, it copies its rows into place.
+  // The test is branch-free (every candidate is written, the count advances by 0 or 1): at
+  // a coin-toss rate of yes and no, branches would mispredict on every other candidate.
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    const int64_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+    std::vector<int32_t>& mine = found_[t];
+    std::size_t used = 0;
+    for (int64_t i = i0; i < i1; ++i) {
+      const int cx = grid.coord(x[i], 0), cy = grid.coord(y[i], 1), cz = grid.coord(z[i], 2);
+      std::size_t candidates = 0;
+      forEachNearbyRange(grid, cx, cy, cz, [&](int32_t k0, int32_t k1) { candidates += k1 - k0; });
+      if (used + candidates > mine.size()) mine.resize(2 * (used + candidates) + 64);
+      int32_t* __restrict out = mine.data() + used;
+      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i] + skin;
+      const int64_t idi = id[i];
+      int32_t w = 0;
+      forEachNearbyRange(grid, cx, cy, cz, [&](int32_t k0, int32_t k1) {
+        for (int32_t k = k0; k < k1; ++k) {
+          const int32_t j = items[k];
+          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+          const double c = ri + rad[j];
+          const int keep = int(id[j] > idi) & int(dx * dx + dy * dy + dz * dz < c * c);
+          out[w] = j;
+          w += keep;
+        }
+      });
+      std::sort(out, out + w, [&](int32_t a, int32_t b) { return id[a] < id[b]; });
+      rowStart[i + 1] = w;
+      used += std::size_t(w);
     }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int64_t i = 0; i < n; ++i) rowStart[i + 1] += rowStart[i];
+      const int64_t np = rowStart[n];
+      owner.resize(np);
+      partner.resize(np);
+      ownerId.resize(np);
+      partnerId.resize(np);
+    }  // implicit barrier
+    std::copy(mine.begin(), mine.begin() + used, partner.begin() + rowStart[i0]);
+    for (int64_t i = i0; i < i1; ++i)
+      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) {
+        owner[k] = int32_t(i);
+        ownerId[k] = id[i];
+        partnerId[k] = id[partner[k]];
+      }
   }
+  const int64_t np = rowStart[n];
   // transpose, each particle's in-pairs sorted by owner id
   inStart.assign(n + 1, 0);
   for (int64_t k = 0; k < np; ++k) ++inStart[partner[k] + 1];
@@ -117,10 +145,11 @@ double NeighborList::maxDisplacement2(const ParticleState& p) const {
 void PairHistory::carry(const NeighborList& oldList, const NeighborList& newList,
                         int64_t maxId) {
   const int w = width;
-  std::vector<double> fresh(newList.pairs() * w, 0.0);
+  std::vector<double>& fresh = spare;
+  fresh.assign(newList.pairs() * w, 0.0);
   if (w > 0 && !data.empty()) {
     // old rows by owner id: pairs of one owner are contiguous and sorted by partner id
-    std::vector<int32_t> rowOfId(maxId + 2, -1);
+    rowOfId.assign(maxId + 2, -1);
     const int64_t nOld = int64_t(oldList.rowStart.size()) - 1;
     for (int64_t r = 0; r < nOld; ++r)
       if (oldList.rowStart[r + 1] > oldList.rowStart[r])

@@ -37,6 +37,9 @@ struct NeighborList {
   void build(const ParticleState& p, const CellGrid& grid, double skin);
   // Largest squared displacement since the last build; NaN when a position is not finite.
   double maxDisplacement2(const ParticleState& p) const;
+
+ private:
+  std::vector<std::vector<int32_t>> found_;  // per-thread scratch of build(), reused
 };
 
 // Contact history that follows pairs across rebuilds, keyed by the pair's ids.
@@ -44,6 +47,9 @@ struct NeighborList {
 struct PairHistory {
   int width = 0;
   std::vector<double> data;  // pairs * width
+  // scratch of carry(), kept between rebuilds so its memory is reused
+  std::vector<double> spare;
+  std::vector<int32_t> rowOfId;
   // Moves history from the old list's pairs to the new list's pairs with the same ids.
   void carry(const NeighborList& oldList, const NeighborList& newList, int64_t maxId);
 };

@@ -45,10 +45,13 @@ void WorldCore::rebuild() {
     particles.permute(mortonOrder(particles, grid));
     grid.build(particles, cutoff);
   }
-  NeighborList fresh;
+  // build into the spare list's memory: fresh vectors would page-fault their way in at every
+  // rebuild (a large share of a rebuild, and worse with two threads faulting at once)
+  NeighborList fresh = std::move(spareList);
   fresh.builds = list.builds;
   fresh.build(particles, grid, skin);
   history.carry(list, fresh, nextId);
+  spareList = std::move(list);
   list = std::move(fresh);
   resizePairBuffer(pairBuffer, list.pairs());
   slotOfId.assign(nextId, -1);

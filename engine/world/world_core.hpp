@@ -27,6 +27,7 @@ class WorldCore {
   MaterialTable table;  // the model's table; friction may be switched during preparation
   CellGrid grid;
   NeighborList list;
+  NeighborList spareList;  // the list before last; its memory is reused by the next build
   PairHistory history;
   PairForceBuffer pairBuffer;
   double dt = 0.0;
