@@ -6,6 +6,7 @@
 #   bench/run_core_bench.sh            # full run, about 10 minutes on 2 cores
 #   DEM_BENCH_QUICK=1 bench/run_core_bench.sh   # 1e4 and 15000 only, about 1 minute
 #   DEM_BENCH_MACHINE=name ...         # results folder name (default: CPU model + CPU count)
+#   DEM_BENCH_BIN=build/tools/dem_bench ...   # use this binary, build nothing
 #
 # Numbers on a shared machine are noisy: every case interleaves its variants and thread
 # counts and reports medians and the best repeat (noise only adds time), with ratios
@@ -18,10 +19,16 @@ machine="${DEM_BENCH_MACHINE:-$(echo "${cpu:-unknown}" | tr 'A-Z' 'a-z' | tr -cs
 out="$root/bench/results/$machine"
 jobs="${DEM_BENCH_JOBS:-2}"
 
-# build (the benchmark build only may tune for this CPU)
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DDEM_NATIVE=ON -DDEM_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" -j"$jobs" --target dem_bench >/dev/null
-bench="$build/tools/dem_bench"
+# build (Release, tuned for this CPU), or DEM_BENCH_BIN: an already built dem_bench of a
+# Release build with DEM_NATIVE=ON (e.g. build/tools/dem_bench of tools/setup_and_test.sh)
+if [ -n "${DEM_BENCH_BIN:-}" ]; then
+  bench="$DEM_BENCH_BIN"
+  mkdir -p "$build"
+else
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DDEM_NATIVE=ON -DDEM_BUILD_TESTS=OFF >/dev/null
+  cmake --build "$build" -j"$jobs" --target dem_bench >/dev/null
+  bench="$build/tools/dem_bench"
+fi
 cache="$build/bench-cache"
 mkdir -p "$cache" "$out"
 rm -f "$out"/speed.csv "$out"/memory.csv "$out"/phases.csv
@@ -66,11 +73,11 @@ run() {
 
 quick="${DEM_BENCH_QUICK:-0}"
 # beds at rest: every variant, 1 and 2 threads, interleaved repeats
-run speed --bed rest --n 10000 --reps 15 --steps 60 --csv "$out/speed.csv"
-run speed --bed rest --n 15000 --reps 15 --steps 40 --csv "$out/speed.csv"   # the LIGGGHTS bed
+run speed --bed rest --n 10000 --reps 7 --steps 400 --csv "$out/speed.csv"
+run speed --bed rest --n 15000 --reps 7 --steps 400 --csv "$out/speed.csv"   # the LIGGGHTS bed
 if [ "$quick" = 0 ]; then
-  run speed --bed rest --n 100000 --reps 7 --steps 8 --csv "$out/speed.csv"
-  run speed --bed rest --n 1000000 --reps 5 --steps 2 --warmup 2 --csv "$out/speed.csv"
+  run speed --bed rest --n 100000 --reps 5 --steps 60 --csv "$out/speed.csv"
+  run speed --bed rest --n 1000000 --reps 3 --steps 10 --warmup 2 --csv "$out/speed.csv"
 fi
 # beds settling: the full model; each block spans neighbour rebuilds
 run speed --bed settle --n 10000 --variants full --reps 5 --steps 300 --csv "$out/speed.csv"
@@ -83,7 +90,7 @@ for n in 10000 15000 $([ "$quick" = 0 ] && echo 100000 1000000); do
   run memory --bed rest --n "$n" --steps 10 --csv "$out/memory.csv"
 done
 # where the time goes: each phase timed on its own, and a perf profile of the whole step
-run phases --bed rest --n 15000 --reps 7 --steps 40 --csv "$out/phases.csv"
+run phases --bed rest --n 15000 --reps 5 --steps 200 --csv "$out/phases.csv"
 if [ "$quick" = 0 ]; then
   run phases --bed rest --n 1000000 --reps 3 --steps 2 --csv "$out/phases.csv"
 fi
