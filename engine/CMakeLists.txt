@@ -48,6 +48,11 @@ target_compile_options(dem_engine PRIVATE -ffp-contract=off -fno-math-errno -Wal
 if(DEM_NATIVE)
   target_compile_options(dem_engine PRIVATE -march=native)
 endif()
+# Eigen aligns fixed-size types (Quaterniond, Isometry3d) to the widest vector unit it is
+# compiled for, so an engine built with -march=native and a host built without would lay out
+# the same struct differently (and crash). One alignment for everyone who links the engine
+# keeps the ABI independent of CPU flags; the hot loops use plain arrays, not Eigen.
+target_compile_definitions(dem_engine PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
 
 if(DEM_WITH_BULLET AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/bullet/CMakeLists.txt)
   add_subdirectory(coupling/bullet)

@@ -7,7 +7,7 @@ function(dem_add_tool name)
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
-foreach(prog dem_run dem_plate_drag dem_host_example dem_bench dem_bullet_examples)
+foreach(prog dem_run dem_plate_drag dem_accuracy_study dem_host_example dem_bench dem_bullet_examples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${prog}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${prog}.cmake)
   endif()

@@ -1,9 +1,12 @@
 // dem_plate_drag: the plate-drag benchmark of Kobayakawa et al. (2018) from a YAML scene.
 //
 //   dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] [--threads N]
-//                  [--overwrite] [--no-resume] [--no-plots] [--quiet]
+//                  [--overwrite] [--no-resume] [--no-plots] [--quiet] [--accuracy STUDY.csv]
 //
-// Prints the scene's cost estimate, then prepares the bed (once; reused later), drags the
+// Prints the scene's cost estimate and where its settings sit on the accuracy study's
+// results (docs/accuracy.md; the study.csv shipped in docs/accuracy_data/small/, or the one
+// --accuracy names), warning where the study measured a deviation above the noise floor or
+// did not study the value. Then prepares the bed (once; reused later), drags the
 // plate and writes drag.csv, surface profiles, summary.json and plots into the output folder.
 // --sweep runs every packing of the scene's sweep: section and fits phi_c. --estimate stops
 // after the estimate. An interrupted run resumes from its last checkpoint when started again.
@@ -13,6 +16,7 @@
 #include <filesystem>
 #include <string>
 
+#include "study/accuracy_study.hpp"
 #include "study/plate_drag.hpp"
 
 namespace {
@@ -20,7 +24,8 @@ namespace {
 int usage() {
   std::fprintf(stderr,
                "usage: dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] "
-               "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet]\n");
+               "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet] "
+               "[--accuracy STUDY.csv]\n");
   return 2;
 }
 
@@ -44,11 +49,39 @@ void plot(const char* argv0, const char* what, const std::string& dir) {
   std::fprintf(stderr, "dem_plate_drag: tools/plot_plate_drag.py not found; no plots\n");
 }
 
+// The accuracy study's results: the file --accuracy names, else the one shipped with the
+// sources (docs/accuracy_data/small/study.csv beside the build, or under the current folder).
+std::string findStudy(const char* argv0, const std::string& given) {
+  namespace fs = std::filesystem;
+  if (!given.empty()) return given;
+  const fs::path exe = fs::weakly_canonical(fs::path(argv0));
+  const fs::path rel = "docs/accuracy_data/small/study.csv";
+  for (const fs::path& p : {exe.parent_path().parent_path().parent_path() / rel, rel})
+    if (fs::exists(p)) return p.string();
+  return rel.string();
+}
+
+// Where the scene's settings sit on the study: one line each; never silent.
+void placeOnStudy(const dem::PlateDragConfig& cfg, const std::string& path) {
+  auto notes = dem::placeOnAccuracyStudy(cfg, path);
+  if (!notes) {
+    std::printf("accuracy     not placed: %s (tools/dem_accuracy_study makes the study)\n",
+                notes.error().message.c_str());
+    return;
+  }
+  bool first = true;
+  for (const dem::AccuracyNote& n : *notes) {
+    std::printf("%s %s\n", n.warning ? "WARNING     " : first ? "accuracy    " : "            ",
+                n.text.c_str());
+    first = false;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
-  std::string scene, out;
+  std::string scene, out, accuracy;
   bool sweep = false, estimateOnly = false, plots = true;
   dem::PlateDragOptions opt;
   for (int i = 1; i < argc; ++i) {
@@ -61,6 +94,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-resume") opt.resume = false;
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") opt.quiet = true;
+    else if (a == "--accuracy" && i + 1 < argc) accuracy = argv[++i];
     else if (!a.empty() && a[0] != '-' && scene.empty()) scene = a;
     else {
       std::fprintf(stderr, "dem_plate_drag: unknown argument '%s'\n", a.c_str());
@@ -81,17 +115,21 @@ int main(int argc, char** argv) {
   }
   const dem::PlateDragEstimate& e = *est;
   std::printf("scene        %s\n", scene.c_str());
-  std::printf("particles    %lld\n", (long long)e.particles);
-  std::printf("time step    %.4g s\n", e.dt);
-  std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
-              (long long)e.prepareSteps, (long long)e.dragSteps,
-              cfg->sweep.empty() || !sweep ? "" : " (per packing)");
-  std::printf("memory       about %.3g MB\n", e.memoryBytes / 1e6);
-  std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
-              e.measuredParticleStepsPerSecond);
-  const double runs = sweep ? double(std::max<std::size_t>(1, cfg->sweep.size())) : 1.0;
-  const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
-  std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
+  if (!e.available) std::printf("estimate     not available: %s\n", e.unavailableWhy.c_str());
+  if (e.available) {
+    std::printf("particles    %lld\n", (long long)e.particles);
+    std::printf("time step    %.4g s\n", e.dt);
+    std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
+                (long long)e.prepareSteps, (long long)e.dragSteps,
+                cfg->sweep.empty() || !sweep ? "" : " (per packing)");
+    std::printf("memory       about %.3g MB\n", e.memoryBytes / 1e6);
+    std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
+                e.measuredParticleStepsPerSecond);
+    const double runs = sweep ? double(std::max<std::size_t>(1, cfg->sweep.size())) : 1.0;
+    const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
+    std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
+  }
+  placeOnStudy(*cfg, findStudy(argv[0], accuracy));
   std::fflush(stdout);
   if (estimateOnly) return 0;
 

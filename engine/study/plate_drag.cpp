@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/resource.h>
+
 #include "analysis/drag_series.hpp"
 #include "analysis/packing.hpp"
 #include "dem/tool.hpp"
@@ -184,6 +186,37 @@ bool readState(const std::string& path, DragState& s) {
   return true;
 }
 
+// Peak resident memory of this process: VmHWM from /proc/self/status, else getrusage.
+double peakMemoryBytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    long long kb = 0;
+    if (std::sscanf(line.c_str(), "VmHWM: %lld kB", &kb) == 1) return double(kb) * 1024.0;
+  }
+  rusage u{};
+  return getrusage(RUSAGE_SELF, &u) == 0 ? double(u.ru_maxrss) * 1024.0 : 0.0;
+}
+
+// The prepared bed of another folder (PlateDragOptions::bedDir): its packing from bed.json.
+Result<RunReport> readBed(const std::string& dir) {
+  const std::string json = (fs::path(dir) / "bed.json").string();
+  if (!fs::exists((fs::path(dir) / "bed.ckpt")))
+    return Error{dir + ": no prepared bed (bed.ckpt) in this folder"};
+  auto t = io::readFile(json);
+  if (!t) return t.error();
+  RunReport r;
+  r.outDir = dir;
+  r.phi0 = io::jsonNumber(*t, "phi0");
+  r.coordination = io::jsonNumber(*t, "Z");
+  r.surface = io::jsonNumber(*t, "surface_m");
+  r.bedReused = true;
+  return r;
+}
+
+// steps between overlap samples during the drag
+constexpr int64_t kOverlapEvery = 50;
+
 double meanDiameter(const ParticleState& p) {
   double s = 0.0;
   for (double r : p.radius) s += 2.0 * r;
@@ -221,6 +254,12 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
       for (std::size_t k = 0; k < d.phiRanges.size(); ++k)
         res.phiF.push_back(io::jsonNumber(*t, "phi_f_" + std::to_string(k)));
       res.particles = int64_t(io::jsonNumber(*t, "particles"));
+      res.sigmaDrag = io::jsonNumber(*t, "sigma_drag_N");
+      res.wallTime = io::jsonNumber(*t, "wall_time_s");
+      res.particleStepsPerSecond = io::jsonNumber(*t, "particle_steps_per_s");
+      res.maxOverlapOverD = io::jsonNumber(*t, "max_overlap_over_d");
+      res.peakMemoryBytes = io::jsonNumber(*t, "peak_memory_bytes");
+      res.dragWallTime = io::jsonNumber(*t, "drag_wall_time_s");
     }
     return res;
   }
@@ -231,8 +270,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   bo.outDir = in("bed");
   bo.quiet = opt.quiet;
   bo.threads = opt.threads;
-  auto bed = ensureBed(bedModel(m), bo);
+  auto bed = opt.bedDir.empty() ? ensureBed(bedModel(m), bo) : readBed(opt.bedDir);
   if (!bed) return bed.error();
+  res.bedWallTime = bed->prepareWallTime;
   res.phi0 = bed->phi0;
   res.Z = bed->coordination;
 
@@ -302,6 +342,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     auto loaded = World::loadCheckpoint(model, bed->outDir + "/bed.ckpt");
     if (!loaded) return loaded.error();
     world = std::make_unique<World>(std::move(*loaded));
+    // a bed prepared at other settings: the drag's own time step (the checkpoint carries the bed's)
+    if (!opt.bedDir.empty())
+      if (Status ts = world->resolveTimeStep(); !ts) return ts.error();
     const ParticleState& p = world->particles();
     // 2. place the plate: its lowest point d below the measured free surface
     const Aabb lb = worldBounds(local, Vec3::Zero(), spec.orientation);
@@ -357,6 +400,12 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   const double ckEvery = d.checkpointInterval;
   double nextCk = ckEvery > 0.0 ? w.time() + ckEvery : 1e300;
   const auto tRun = Clock::now();
+  // the largest overlap, sampled: particle pairs and walls (World::stats) and the plate
+  double maxOverlap = 0.0;
+  auto sampleOverlap = [&]() {
+    maxOverlap = std::max(maxOverlap, w.stats().maxOverlap);
+    for (const ToolContactInfo& c : toolContacts(w, plate)) maxOverlap = std::max(maxOverlap, c.overlap);
+  };
   while (w.time() < tEnd - 0.5 * w.dt()) {
     Status s = w.step(1);
     if (!s) {
@@ -370,6 +419,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
       avg.add(w.time() - st.tStart, w.dt(), X, -f.world.force.x(), -f.world.force.y(),
               -f.world.force.z());
     }
+    if (w.stepCount() % kOverlapEvery == 0) sampleOverlap();
     if (w.time() >= nextCk) {
       if (Status c = checkpoint(); !c) return c.error();
       nextCk += ckEvery;
@@ -381,6 +431,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     if (Status f = probe->finish(); !f) return f.error();
   const double runSeconds = std::chrono::duration<double>(Clock::now() - tRun).count();
   res.steps = w.stepCount() - stepsStart;
+  res.dragWallTime = runSeconds;
+  sampleOverlap();
+  res.maxOverlapOverD = maxOverlap / std::max(1e-300, meanDiameter(w.particles()));
 
   // 6. the measures
   const DragSummary sum = summarizeDrag(avg.samples(), d.steadyFrom, d.steadyTo, d.yieldDistance);
@@ -415,6 +468,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   res.wallTime = std::chrono::duration<double>(Clock::now() - t0).count();
   res.particleStepsPerSecond =
       runSeconds > 0.0 ? double(res.particles) * double(res.steps) / runSeconds : 0.0;
+  res.peakMemoryBytes = peakMemoryBytes();
 
   // 7. outputs; summary.json last
   if (Status s = io::writeFileAtomic(in("drag.csv"), dragCsv(avg.samples())); !s) return s.error();
@@ -456,6 +510,12 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   std::vector<double> ranges;
   for (const auto& r : d.phiRanges) ranges.insert(ranges.end(), {r[0], r[1]});
   j.numbers("phi_f_ranges_m", ranges);
+  // cost and resolution (the accuracy study, docs/accuracy.md)
+  j.number("max_overlap_over_d", res.maxOverlapOverD);
+  j.number("peak_memory_bytes", res.peakMemoryBytes);
+  j.number("drag_wall_time_s", res.dragWallTime);
+  j.number("bed_wall_time_s", res.bedWallTime);
+  j.string("bed_folder", bed->outDir);
   if (Status s = io::writeFileAtomic(summaryPath, j.text()); !s) return s.error();
   fs::remove(ckpt, ec);
   fs::remove(statePath, ec);

@@ -63,6 +63,14 @@ struct PlateDragOptions {
   bool overwrite = false;  // redo a finished run
   int threads = 0;
   bool quiet = false;
+  // A folder holding a prepared bed (bed.ckpt and bed.json, as ensureBed writes them) to drag
+  // through instead of preparing or reusing <outDir>/bed. The bed is used as it is, even when
+  // it was prepared with another time step or contact stiffness (the accuracy study drags
+  // through one bed at several settings): the drag's own time step is applied after loading,
+  // and the insertion relax (relaxTime) lets the overlaps adjust to the drag's k_n. The
+  // effects must match the bed's (the checkpoint refuses others); the Verlet skin stays the
+  // bed's. Empty: the run's own bed.
+  std::string bedDir;
 };
 
 struct PlateDragResult {
@@ -77,6 +85,12 @@ struct PlateDragResult {
   std::vector<double> phiF;  // one per x range
   double wallTime = 0.0, particleStepsPerSecond = 0.0;
   int64_t removedForInsertion = 0;
+  double dragWallTime = 0.0;       // s, the drag loop alone (wallTime includes the bed)
+  double bedWallTime = 0.0;        // s, preparing the bed in this call (0: reused)
+  // Largest overlap seen during the drag (particle pairs, walls and the plate; sampled every
+  // kOverlapEvery steps) over the mean particle diameter.
+  double maxOverlapOverD = 0.0;
+  double peakMemoryBytes = 0.0;    // peak resident memory of the process (VmHWM) at the end
 };
 
 // One drag of one packing (the model's, or `packing` when given).
@@ -101,6 +115,8 @@ struct PlateDragEstimate {
   double memoryBytes = 0.0;
   double measuredParticleStepsPerSecond = 0.0;
   double projectedSeconds = 0.0;
+  bool available = true;       // false: no estimate before running (unavailableWhy says why)
+  std::string unavailableWhy;
 };
 Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads);
 

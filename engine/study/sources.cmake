@@ -3,4 +3,5 @@ list(APPEND DEM_ENGINE_SOURCES
   study/plate_drag.cpp
   study/plate_drag_config.cpp
   study/plate_drag_estimate.cpp
+  study/accuracy_study.cpp
 )

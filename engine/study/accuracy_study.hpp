@@ -1,0 +1,101 @@
+#pragma once
+// The accuracy study of the plate drag (issue 6): what each numerical setting costs and how
+// far it moves the measured forces. From a reference scene, one setting at a time is swept
+// (the time step as a fraction of the contact time, k_n, the particle size, the Verlet skin,
+// an optional effect switched off); every point is one runPlateDrag in its own folder, so an
+// interrupted study resumes and finished points are kept. The noise floor comes from repeats
+// of the reference with other bed seeds: a deviation is called an error only when it exceeds
+// `errorThreshold` times their sample standard deviation.
+//
+// Output folder of a study (docs/accuracy.md, docs/config.md "Accuracy study"):
+//   <point>/          one plate drag (summary.json, drag.csv, ...) and point.json (its
+//                     settings and the cost estimated before it ran)
+//   study.csv         one row per finished point: settings, cost, measures, deviations
+//   study.json        the reference, the noise spread of each measure, points missing
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/error.hpp"
+#include "study/plate_drag.hpp"
+
+namespace dem {
+
+// The settings a study point may change, relative to the reference.
+struct AccuracySettings {
+  double dtFraction = 0.0;    // dt / shortest contact time
+  double kn = 0.0;            // N/m, every pair row (k_t scaled with it: k_t/k_n kept)
+  double sizeScale = 1.0;     // diameters x this, count / this^3 (same bed depth)
+  double skinFraction = 0.0;  // Verlet skin / smallest diameter
+  bool rolling = true, rotation = true;
+};
+
+struct AccuracyPoint {
+  std::string name;      // folder name: "reference_seed_1", "dt_fraction_0.05", ...
+  std::string setting;   // "reference", "dt_fraction", "kn", "size_scale", "skin_fraction", "effects_off"
+  std::string value;     // as written in the CSV: a number, or "rolling" / "rotation"
+  uint64_t seed = 1;     // bed seed
+  AccuracySettings s;
+  bool reuseBed = false; // drags through the reference run's bed (dt and k_n points)
+};
+
+struct AccuracyStudy {
+  std::string file;             // the study YAML
+  std::string scenePath;        // the base scene (relative paths: to the study file's folder)
+  std::string outDir;           // relative to the current directory
+  std::vector<uint64_t> noiseSeeds;  // reference repeats; the first is the reference run
+  bool reuseBed = true;
+  bool fields = false;          // keep the scene's field probe (costly; off by default)
+  double errorThreshold = 2.0;  // in noise spreads
+  PlateDragConfig base;         // the scene, its drag overridden by the study's drag: section
+  AccuracySettings reference;
+  std::vector<AccuracyPoint> points;  // noise repeats first, then the swept points
+};
+
+// Reads a study YAML (docs/config.md, "Accuracy study"): errors name file, line and key.
+Result<AccuracyStudy> loadAccuracyStudy(const std::string& path);
+
+// The scene of one point: the base scene with the point's settings and seed.
+Result<PlateDragConfig> pointConfig(const AccuracyStudy& study, const AccuracyPoint& p);
+
+// The folder of a point, and the reference run's (the first noise repeat).
+std::string pointDir(const AccuracyStudy& study, const AccuracyPoint& p);
+const AccuracyPoint& referencePoint(const AccuracyStudy& study);
+
+// A rough cost of a point before it runs (particle-steps), for ordering; no calibration.
+double pointCost(const AccuracyStudy& study, const AccuracyPoint& p);
+
+// Runs one point in its folder: writes point.json (settings and the estimate: particles,
+// steps, memory, projected wall time at the speed measured here), then the plate drag.
+// A finished point is kept. The reference run must have finished for a point that reuses
+// its bed.
+Result<PlateDragResult> runAccuracyPoint(const AccuracyStudy& study, const AccuracyPoint& p,
+                                         int threads, bool quiet);
+
+// Reads every finished point, computes the noise spread and the deviations, and writes
+// study.csv and study.json. Points not finished are listed in study.json ("missing").
+struct AccuracySummary {
+  int finished = 0;
+  std::vector<std::string> missing;
+  int noiseRepeats = 0;
+};
+Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study);
+
+// Every point in this process, one after the other, then collectAccuracyStudy. (The
+// command-line program runs each point in its own process instead, so that the peak memory
+// of each point is its own.)
+Result<AccuracySummary> runAccuracyStudy(const AccuracyStudy& study, int threads, bool quiet);
+
+// Where a scene's settings sit on a study's results (study.csv): one line per setting, and
+// warnings where the study measured a deviation above the noise floor at or next to the
+// scene's value, or did not study it. Used by dem_plate_drag before every run.
+struct AccuracyNote {
+  std::string text;
+  bool warning = false;
+};
+Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& scene,
+                                                       const std::string& studyCsv);
+
+}  // namespace dem

@@ -1,0 +1,164 @@
+// The accuracy study end to end on a tiny scene (tests/study/tiny_study.yaml): two noise
+// repeats and two swept settings through dem_accuracy_study. Every output is there and
+// complete, the cost estimate printed before each point matches its measured wall time within
+// a factor of two, a second call keeps the finished points, and a scene is placed on the
+// study's results with a warning where it lies outside them.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/binary_io.hpp"
+#include "io/json.hpp"
+#include "study/accuracy_study.hpp"
+
+namespace fs = std::filesystem;
+using dem::io::jsonNumber;
+using dem::io::jsonValue;
+
+namespace {
+
+const std::string kStudy = std::string(DEM_SOURCE_DIR) + "/tests/study/tiny_study.yaml";
+
+std::string slurp(const std::string& p) {
+  auto t = dem::io::readFile(p);
+  REQUIRE(t.ok());
+  return *t;
+}
+
+// study.csv as maps of column -> text, one per row
+std::vector<std::map<std::string, std::string>> readCsv(const std::string& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> head;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out(1);
+    for (char c : l) {
+      if (c == ',') out.emplace_back();
+      else out.back() += c;
+    }
+    return out;
+  };
+  if (!std::getline(in, line)) return rows;
+  head = split(line);
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    REQUIRE(f.size() == head.size());
+    std::map<std::string, std::string> r;
+    for (std::size_t i = 0; i < head.size(); ++i) r[head[i]] = f[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+bool hasMatplotlib() { return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0; }
+
+}  // namespace
+
+TEST_CASE("the accuracy study runs two settings and its noise repeats end to end",
+          "[study][accuracy]") {
+  const fs::path out = fs::path(DEM_BINARY_DIR) / "study_accuracy_out";
+  fs::remove_all(out);
+  const std::string log = out.string() + ".log";
+  auto study = [&](const std::string& logFile) {
+    const std::string cmd = std::string(DEM_ACCURACY_STUDY_EXE) + " " + kStudy + " --out " +
+                            out.string() + " --jobs 2 --threads 1 > " + logFile + " 2>&1";
+    return std::system(cmd.c_str());
+  };
+  REQUIRE(study(log) == 0);
+
+  // every point's folder holds a finished drag, its estimate and its log
+  const char* points[] = {"reference_seed_1", "reference_seed_2", "dt_fraction_0.1",
+                          "skin_fraction_0.4"};
+  for (const char* p : points) {
+    const fs::path d = out / p;
+    INFO(d.string());
+    for (const char* f : {"summary.json", "point.json", "drag.csv", "log.txt"}) CHECK(fs::exists(d / f));
+    const std::string s = slurp((d / "summary.json").string());
+    // the keys the study adds to summary.json
+    CHECK(jsonNumber(s, "max_overlap_over_d") > 0.0);
+    CHECK(jsonNumber(s, "max_overlap_over_d") < 0.05);
+    CHECK(jsonNumber(s, "peak_memory_bytes") > 1e6);
+    CHECK(jsonNumber(s, "drag_wall_time_s") > 0.0);
+  }
+  // the dt point dragged through the reference bed; the skin point prepared its own
+  CHECK(fs::exists(out / "reference_seed_1/bed/bed.ckpt"));
+  CHECK_FALSE(fs::exists(out / "dt_fraction_0.1/bed"));
+  CHECK(fs::exists(out / "skin_fraction_0.4/bed/bed.ckpt"));
+
+  const auto rows = readCsv((out / "study.csv").string());
+  REQUIRE(rows.size() == 4);
+  double measured = 0.0, estimated = 0.0;
+  for (const auto& r : rows) {
+    INFO(r.at("point"));
+    for (const char* c : {"wall_s", "drag_wall_s", "estimated_s", "particle_steps_per_s",
+                          "peak_memory_bytes", "max_overlap_over_d", "mean_drag_N", "sigma_drag_N",
+                          "fmax_over_f10", "phi_f", "dev_mean_drag_N", "z_mean_drag_N",
+                          "z_sigma_drag_N", "z_fmax_over_f10", "z_phi_f"})
+      CHECK_FALSE(r.at(c).empty());
+    CHECK(std::strtod(r.at("mean_drag_N").c_str(), nullptr) > 0.0);
+    // the estimate printed before the point ran, against its measured wall time: within a
+    // factor of two over the study (below); each point within three, since on a shared
+    // machine the load can change between the calibration and the run of a point lasting
+    // a second or two
+    const double ratio = std::strtod(r.at("wall_over_estimate").c_str(), nullptr);
+    CHECK(ratio > 1.0 / 3.0);
+    CHECK(ratio < 3.0);
+    measured += std::strtod(r.at("wall_s").c_str(), nullptr);
+    estimated += std::strtod(r.at("estimated_s").c_str(), nullptr);
+    if (r.at("setting") != "reference") CHECK((r.at("error") == "0" || r.at("error") == "1"));
+  }
+  CHECK(measured > 0.5 * estimated);
+  CHECK(measured < 2.0 * estimated);
+  const std::string js = slurp((out / "study.json").string());
+  CHECK(jsonNumber(js, "noise_repeats") == 2);
+  CHECK(jsonNumber(js, "finished") == 4);
+  CHECK(jsonNumber(js, "noise_spread_mean_drag_N") > 0.0);
+  std::string missing;
+  REQUIRE(jsonValue(js, "missing", missing));
+  CHECK(missing.empty());
+  if (hasMatplotlib()) {
+    CHECK(fs::exists(out / "accuracy.png"));
+    // the generated page names every point
+    const fs::path md = out / "accuracy.md";
+    const std::string doc = "/usr/bin/python3 " + std::string(DEM_SOURCE_DIR) +
+                            "/tools/make_accuracy_doc.py --data " + out.string() + " --out " +
+                            md.string() + " > " + log + "_doc 2>&1";
+    REQUIRE(std::system(doc.c_str()) == 0);
+    const std::string text = slurp(md.string());
+    for (const char* p : points) CHECK(text.find(p) != std::string::npos);
+  }
+
+  // a second call keeps every finished point
+  const std::string before = slurp((out / "reference_seed_1/summary.json").string());
+  REQUIRE(study(log + "2") == 0);
+  CHECK(slurp((out / "reference_seed_1/summary.json").string()) == before);
+
+  // placing scenes on the study: the reference is at the reference, a stiffer k_n is outside
+  auto st = dem::loadAccuracyStudy(kStudy);
+  REQUIRE(st.ok());
+  auto at = dem::placeOnAccuracyStudy(st->base, (out / "study.csv").string());
+  REQUIRE(at.ok());
+  REQUIRE(at->size() == 6);  // header, dt, k_n, size, skin, effects
+  for (std::size_t k = 1; k < at->size(); ++k) {
+    INFO((*at)[k].text);
+    CHECK((*at)[k].text.find("not studied") == std::string::npos);
+  }
+  dem::AccuracyPoint stiff = st->points.front();
+  stiff.s.kn *= 100.0;
+  auto cfg = dem::pointConfig(*st, stiff);
+  REQUIRE(cfg.ok());
+  auto far = dem::placeOnAccuracyStudy(*cfg, (out / "study.csv").string());
+  REQUIRE(far.ok());
+  CHECK((*far)[2].warning);
+  CHECK((*far)[2].text.find("not studied") != std::string::npos);
+  // a missing study file is an error the CLI reports in one line
+  CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, (out / "none.csv").string()).ok());
+}

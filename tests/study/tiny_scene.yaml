@@ -1,0 +1,49 @@
+# A tiny plate drag for the accuracy-study test: 700 particles of 3 mm, a 15 mm drag. Seconds.
+name: tiny-accuracy
+materials:
+  - {name: glass, density: 2610}
+  - {name: wall}
+  - {name: plate}
+interactions:
+  - {pair: [glass, glass], kn: 1.0e4, kt: 2.5e3, e: 0.5, mu_s: 0.3, mu_r: 0.03}
+  - {pair: [glass, wall],  kn: 1.0e4, kt: 2.5e3, e: 0.5, mu_s: 0.3, mu_r: 0.03}
+  - {pair: [glass, plate], kn: 1.0e4, kt: 2.5e3, e: 0.5, mu_s: 0.3, mu_r: 0.03}
+effects: [gravity, rotation, friction, rolling, walls, tools]
+container:
+  lo_mm: [0, 0, 0]
+  hi_mm: [50, 27, 40]
+  faces: [x-, x+, y-, y+, z-]
+  material: wall
+bed:
+  falling:
+    count: 700
+    region: {lo_mm: [0, 0, 2], hi_mm: [50, 27, 70]}
+    sizes: {uniform: {d_min_mm: 2.8, d_max_mm: 3.2}}
+    material: glass
+    seed: 1
+    initial_speed: 0.05
+    mu_s0: 0.3
+    mu_r0: 0.03
+    settle_time: 0.1
+    relax_kinetic: 1.0e-8
+    max_relax_time: 0.15
+tools:
+  - name: plate
+    mesh: ../../meshes/plate_small.stl
+    scale: 0.001
+    material: plate
+    position_mm: [10, 13.5, 0]
+time_step: {fraction_of_contact_time: 0.2}
+output: {directory: out/tiny-accuracy, progress_interval: 0}
+plate_drag:
+  tool: plate
+  depth_mm: 8
+  speed: 0.2
+  ramp_time: 0.02
+  distance_mm: 15
+  relax_time: 0.01
+  steady_window_mm: [8, 15]
+  yield_distance_mm: 6
+  average_rate: 400
+  phi_f_ranges_mm: [[0, 5], [5, 10]]
+  profile_bin_mm: 2

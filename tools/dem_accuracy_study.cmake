@@ -1,0 +1,1 @@
+dem_add_tool(dem_accuracy_study dem_accuracy_study.cpp)

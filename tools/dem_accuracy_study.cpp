@@ -1,0 +1,208 @@
+// dem_accuracy_study: the accuracy study of the plate drag (issue 6, docs/accuracy.md).
+//
+//   dem_accuracy_study STUDY.yaml [--jobs N] [--threads N] [--out DIR] [--list] [--collect]
+//                      [--point NAME] [--no-plots] [--quiet]
+//
+// Runs every point of the study (the noise repeats first, then the swept settings from the
+// cheapest up), each in its own process and folder (<out>/<point>/, its log in log.txt), at
+// most --jobs at a time, then writes <out>/study.csv, study.json and accuracy.png. Started
+// again, it keeps the finished points and resumes the others. --list prints the points and
+// their rough cost; --collect only rewrites the tables and the plot from the points there;
+// --point runs one point in this process (what each child does).
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "study/accuracy_study.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: dem_accuracy_study STUDY.yaml [--jobs N] [--threads N] [--out DIR] "
+               "[--list] [--collect] [--point NAME] [--no-plots] [--quiet]\n");
+  return 2;
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string selfExe(const char* argv0) {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::absolute(argv0).string() : p.string();
+}
+
+// tools/plot_accuracy.py beside the program, in the source tree, or here
+void plot(const char* argv0, const std::string& dir) {
+  const fs::path exe = fs::weakly_canonical(fs::path(selfExe(argv0)));
+  for (const fs::path& p : {exe.parent_path() / "plot_accuracy.py",
+                            exe.parent_path().parent_path().parent_path() / "tools/plot_accuracy.py",
+                            fs::path("tools/plot_accuracy.py")}) {
+    if (!fs::exists(p)) continue;
+    const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    if (std::system((py + " " + quote(p.string()) + " " + quote(dir)).c_str()) != 0)
+      std::fprintf(stderr, "dem_accuracy_study: plotting failed (is python3-matplotlib "
+                           "installed?); study.csv and study.json are complete\n");
+    return;
+  }
+  std::fprintf(stderr, "dem_accuracy_study: tools/plot_accuracy.py not found; no plot\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage();
+  std::string file, out, only;
+  int jobs = 1, threads = 1;
+  bool list = false, collectOnly = false, plots = true, quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--jobs" && i + 1 < argc) jobs = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--threads" && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--point" && i + 1 < argc) only = argv[++i];
+    else if (a == "--list") list = true;
+    else if (a == "--collect") collectOnly = true;
+    else if (a == "--no-plots") plots = false;
+    else if (a == "--quiet") quiet = true;
+    else if (!a.empty() && a[0] != '-' && file.empty()) file = a;
+    else {
+      std::fprintf(stderr, "dem_accuracy_study: unknown argument '%s'\n", a.c_str());
+      return usage();
+    }
+  }
+  if (file.empty()) return usage();
+  auto loaded = dem::loadAccuracyStudy(file);
+  if (!loaded) {
+    std::fprintf(stderr, "dem_accuracy_study: %s\n", loaded.error().message.c_str());
+    return 1;
+  }
+  dem::AccuracyStudy& study = *loaded;
+  if (!out.empty()) study.outDir = out;
+
+  // one point, in this process
+  if (!only.empty()) {
+    for (const dem::AccuracyPoint& p : study.points) {
+      if (p.name != only) continue;
+      auto r = dem::runAccuracyPoint(study, p, threads, quiet);
+      if (!r) {
+        std::fprintf(stderr, "dem_accuracy_study: %s\n", r.error().message.c_str());
+        return 1;
+      }
+      return 0;
+    }
+    std::fprintf(stderr, "dem_accuracy_study: no point named '%s' (--list shows them)\n", only.c_str());
+    return 1;
+  }
+
+  // the order: noise repeats first (the reference run's bed is reused by later points), then
+  // the swept points from the cheapest up, so an interrupted study has the most points
+  std::vector<const dem::AccuracyPoint*> order;
+  std::vector<std::pair<double, const dem::AccuracyPoint*>> swept;
+  for (const dem::AccuracyPoint& p : study.points) {
+    if (p.setting == "reference") order.push_back(&p);
+    else swept.push_back({dem::pointCost(study, p), &p});
+  }
+  std::stable_sort(swept.begin(), swept.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& s : swept) order.push_back(s.second);
+  if (list) {
+    for (const dem::AccuracyPoint* p : order)
+      std::printf("%-28s %-14s %-10s seed %llu  %s  %.3g particle-steps\n", p->name.c_str(),
+                  p->setting.c_str(), p->value.c_str(), (unsigned long long)p->seed,
+                  p->reuseBed ? "reference bed" : "own bed      ", dem::pointCost(study, *p));
+    return 0;
+  }
+
+  bool failed = false;
+  if (!collectOnly) {
+    const std::string exe = selfExe(argv[0]);
+    const dem::AccuracyPoint& ref = dem::referencePoint(study);
+    const fs::path refSummary = fs::path(dem::pointDir(study, ref)) / "summary.json";
+    std::mutex mu;
+    std::vector<bool> taken(order.size(), false);
+    std::atomic<bool> refFailed{false};
+    std::size_t done = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto worker = [&]() {
+      for (;;) {
+        int pick = -1;
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          bool left = false;
+          for (std::size_t k = 0; k < order.size(); ++k) {
+            if (taken[k]) continue;
+            left = true;
+            // a point that drags through the reference bed waits for the reference run
+            if (order[k]->reuseBed && !fs::exists(refSummary) && !refFailed) continue;
+            taken[k] = true;
+            pick = int(k);
+            break;
+          }
+          if (!left) return;
+        }
+        if (pick < 0) {
+          std::this_thread::sleep_for(std::chrono::seconds(1));
+          continue;
+        }
+        const dem::AccuracyPoint& p = *order[pick];
+        const std::string dir = dem::pointDir(study, p);
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        const auto ts = std::chrono::steady_clock::now();
+        int rc = 1;
+        if (p.reuseBed && refFailed) {
+          std::fprintf(stderr, "dem_accuracy_study: %s skipped: the reference run failed\n", p.name.c_str());
+        } else {
+          const std::string cmd = quote(exe) + " " + quote(file) + " --point " + quote(p.name) +
+                                  " --threads " + std::to_string(threads) + " --out " +
+                                  quote(study.outDir) + " > " + quote(dir + "/log.txt") + " 2>&1";
+          rc = std::system(cmd.c_str());
+        }
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+        std::lock_guard<std::mutex> lock(mu);
+        ++done;
+        if (rc != 0) {
+          failed = true;
+          if (&p == &ref) refFailed = true;
+        }
+        if (!quiet || rc != 0)
+          std::fprintf(stderr, "dem_accuracy_study: [%zu/%zu] %s %s in %.0f s (%.0f s since start)%s\n",
+                       done, order.size(), p.name.c_str(), rc == 0 ? "done" : "FAILED", s,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                       rc == 0 ? "" : (", see " + dir + "/log.txt").c_str());
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+    for (std::thread& t : pool) t.join();
+  }
+
+  auto sum = dem::collectAccuracyStudy(study);
+  if (!sum) {
+    std::fprintf(stderr, "dem_accuracy_study: %s\n", sum.error().message.c_str());
+    return 1;
+  }
+  std::printf("study        %s: %d of %zu points finished, noise from %d repeats\n",
+              study.outDir.c_str(), sum->finished, study.points.size(), sum->noiseRepeats);
+  for (const std::string& m : sum->missing) std::printf("missing      %s\n", m.c_str());
+  std::printf("results      %s/study.csv, study.json\n", study.outDir.c_str());
+  std::fflush(stdout);
+  if (plots) plot(argv[0], study.outDir);
+  return failed || !sum->missing.empty() ? 1 : 0;
+}
