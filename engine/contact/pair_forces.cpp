@@ -22,7 +22,7 @@ void ensureSize(std::vector<T>& v, std::size_t n) {
   v.resize(target);
 }
 
-// Pass 1a, over one thread's share [k0, k1) of the list: the touching pairs' indices,
+// Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
 // compacted into touching[k0..k0+count); every pair's slot is reset to 0 (not touching), and
 // a pair found open that touched at the last evaluation drops its history (the contact has
 // opened). Returns the count.
@@ -107,7 +107,7 @@ template <bool kRotation>
   return g;
 }
 
-// Pass 1b: the contact law for touching pairs touching[0..count), results into buffer slots
+// Step 2 of a chunk: the contact law for touching pairs touching[0..count), results into buffer slots
 // slot0, slot0 + 1, ... The loop has no branch (contact_law.hpp) and vectorises: particle
 // data are gathered by index, results stored contiguously, history gathered and scattered.
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>

@@ -39,7 +39,7 @@ struct PairForceBuffer {
   // per list pair: its slot this step (0: not touching). Between steps posOf[k] != 0 also
   // says the pair touched at the last evaluation (it may still carry history).
   std::vector<int32_t> posOf;
-  // per list pair: the touching pairs, compacted within each thread's share of the list
+  // per list pair: the touching pairs, compacted within each chunk's range of the list
   std::vector<int32_t> touching;
   std::size_t contacts = 0;  // touching pairs at the last compute
   // the gather plan for planThreads threads (0: none yet), rebuilt with the list: particles
