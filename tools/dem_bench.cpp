@@ -464,7 +464,8 @@ Memory measureMemory(const World& w) {
   const PairForceBuffer& b = c.pairBuffer;
   for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tox, &b.toy, &b.toz, &b.tpx, &b.tpy, &b.tpz})
     m.buffer += bytesOf(*v);
-  m.buffer += bytesOf(b.posOf) + bytesOf(b.touching);
+  m.buffer += bytesOf(b.posOf) + bytesOf(b.touching) + bytesOf(b.planStart) +
+              bytesOf(b.planOrder) + bytesOf(b.planDeferred);  // and the gather plan
   m.grid = bytesOf(c.grid.cellStart) + bytesOf(c.grid.cellItems) + bytesOf(c.grid.cellOf);
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);
