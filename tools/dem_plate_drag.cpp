@@ -2,6 +2,7 @@
 //
 //   dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] [--threads N]
 //                  [--overwrite] [--no-resume] [--no-plots] [--quiet] [--accuracy STUDY.csv]
+//                  [--packings K,L,...]
 //
 // Prints the scene's cost estimate and where its settings sit on the accuracy study's
 // results (docs/accuracy.md; the study.csv shipped in docs/accuracy_data/small/, or the one
@@ -10,11 +11,14 @@
 // plate and writes drag.csv, surface profiles, summary.json and plots into the output folder.
 // --sweep runs every packing of the scene's sweep: section and fits phi_c. --estimate stops
 // after the estimate. An interrupted run resumes from its last checkpoint when started again.
+// --packings K,L runs only those packings of the sweep (to split it across processes or
+// machines) and writes no fit; a later full --sweep reads them back and fits phi_c.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "study/accuracy_study.hpp"
 #include "study/plate_drag.hpp"
@@ -25,7 +29,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] "
                "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet] "
-               "[--accuracy STUDY.csv]\n");
+               "[--accuracy STUDY.csv] [--packings K,L,...]\n");
   return 2;
 }
 
@@ -77,6 +81,22 @@ void placeOnStudy(const dem::PlateDragConfig& cfg, const std::string& path) {
   }
 }
 
+// "0,2,3" -> {0, 2, 3}; false for anything else (empty items, signs, letters).
+bool parsePackings(const std::string& text, std::vector<int>& out) {
+  out.clear();
+  std::size_t i = 0;
+  while (i <= text.size()) {
+    std::size_t j = text.find(',', i);
+    if (j == std::string::npos) j = text.size();
+    const std::string item = text.substr(i, j - i);
+    if (item.empty() || item.size() > 6 || item.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    out.push_back(std::stoi(item));
+    i = j + 1;
+  }
+  return !out.empty();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,6 +115,14 @@ int main(int argc, char** argv) {
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") opt.quiet = true;
     else if (a == "--accuracy" && i + 1 < argc) accuracy = argv[++i];
+    else if (a == "--packings" && i + 1 < argc) {
+      if (!parsePackings(argv[++i], opt.packings)) {
+        std::fprintf(stderr, "dem_plate_drag: --packings '%s': expected packing indices "
+                     "separated by commas, e.g. 0,2\n", argv[i]);
+        return 2;
+      }
+      sweep = true;
+    }
     else if (!a.empty() && a[0] != '-' && scene.empty()) scene = a;
     else {
       std::fprintf(stderr, "dem_plate_drag: unknown argument '%s'\n", a.c_str());
@@ -125,7 +153,9 @@ int main(int argc, char** argv) {
     std::printf("memory       about %.3g MB\n", e.memoryBytes / 1e6);
     std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
                 e.measuredParticleStepsPerSecond);
-    const double runs = sweep ? double(std::max<std::size_t>(1, cfg->sweep.size())) : 1.0;
+    const double runs = !sweep ? 1.0
+                        : !opt.packings.empty() ? double(opt.packings.size())
+                                                : double(std::max<std::size_t>(1, cfg->sweep.size()));
     const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
     std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
   }
@@ -140,10 +170,14 @@ int main(int argc, char** argv) {
       return 1;
     }
     const std::string dir = out.empty() ? cfg->model->output.directory : out;
-    std::printf("phi_c        %.4f +- %.4f (%zu packings)\n", r->phiC, r->phiCErr, r->runs.size());
+    if (opt.packings.empty())
+      std::printf("phi_c        %.4f +- %.4f (%zu packings)\n", r->phiC, r->phiCErr, r->runs.size());
+    else
+      std::printf("partial sweep: %zu packings done; run --sweep without --packings to fit phi_c\n",
+                  r->runs.size());
     if (plots) {
       for (std::size_t k = 0; k < r->runs.size(); ++k) plot(argv[0], "run", r->runs[k].outDir);
-      plot(argv[0], "sweep", dir);
+      if (opt.packings.empty()) plot(argv[0], "sweep", dir);
     }
     return 0;
   }

@@ -51,11 +51,19 @@ std::string Progress::formatLine(const std::string& phase, int64_t step, double 
   return b;
 }
 
+double Progress::etaSeconds(double elapsed, double t0, double t, double total) {
+  if (!(total > t)) return 0.0;
+  if (!(t > t0) || !(elapsed > 0.0)) return -1.0;  // no progress yet: unknown ("?")
+  // from the phase's mean simulated-time rate since it was first seen
+  return elapsed * (total - t) / (t - t0);
+}
+
 void Progress::update(int64_t step, double t, double extra, const char* extraName) {
   if (!enabled_) return;
   const Clock::time_point now = Clock::now();
   if (stepAtStart_ < 0) {  // the phase's first report sets the rate's origin
     stepAtStart_ = stepAtLast_ = step;
+    tAtStart_ = t;
     last_ = phaseStart_ = now;
     return;
   }
@@ -63,8 +71,7 @@ void Progress::update(int64_t step, double t, double extra, const char* extraNam
   if (since < interval_) return;
   const double elapsed = std::chrono::duration<double>(now - phaseStart_).count();
   const double rate = elapsed > 0.0 ? double(step - stepAtStart_) / elapsed : 0.0;
-  // ETA from the phase's mean simulated-time rate so far
-  const double eta = t > 0.0 && total_ > t ? elapsed * (total_ - t) / t : 0.0;
+  const double eta = etaSeconds(elapsed, tAtStart_, t, total_);
   std::string line = formatLine(phase_, step, t, total_, rate, eta);
   if (extraName && extra >= 0.0) {
     char b[64];

@@ -28,6 +28,10 @@ class Progress {
   // The text of one line (exposed for tests): bar of `width` characters.
   static std::string formatLine(const std::string& phase, int64_t step, double t, double total,
                                 double stepsPerSecond, double etaSeconds, int width = 24);
+  // Seconds left when the phase was first seen at simulated time t0, is at t after `elapsed`
+  // wall-clock seconds, and ends at total. The rate counts only this call's progress, so a
+  // run resumed halfway does not claim the first half was done in no time.
+  static double etaSeconds(double elapsed, double t0, double t, double total);
 
   bool enabled() const { return enabled_; }
 
@@ -40,6 +44,7 @@ class Progress {
   double total_ = 0.0;
   Clock::time_point phaseStart_, last_;
   int64_t stepAtStart_ = -1, stepAtLast_ = 0;
+  double tAtStart_ = 0.0;
   bool pending_ = false;  // a redrawn line without its newline
 };
 

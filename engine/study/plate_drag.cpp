@@ -526,7 +526,18 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
   SweepResult out;
   if (cfg.sweep.empty()) return Error{cfg.file + ": sweep.packings: the scene lists no packings to sweep"};
   const std::string dir = opt.outDir.empty() ? cfg.model->output.directory : opt.outDir;
-  for (std::size_t k = 0; k < cfg.sweep.size(); ++k) {
+  std::vector<std::size_t> order;
+  for (int k : opt.packings) {
+    if (k < 0 || std::size_t(k) >= cfg.sweep.size())
+      return Error{cfg.file + ": sweep.packings: packing " + std::to_string(k) +
+                   " was asked for, but the scene lists packings 0 to " +
+                   std::to_string(cfg.sweep.size() - 1)};
+    order.push_back(std::size_t(k));
+  }
+  const bool partial = !order.empty();
+  if (!partial)
+    for (std::size_t k = 0; k < cfg.sweep.size(); ++k) order.push_back(k);
+  for (std::size_t k : order) {
     PlateDragOptions o = opt;
     o.outDir = (fs::path(dir) / ("packing_" + std::to_string(k))).string();
     if (!opt.quiet)
@@ -536,6 +547,7 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
     if (!r) return r.error();
     out.runs.push_back(*r);
   }
+  if (partial) return out;  // the fit needs every packing: the full sweep writes it
   // Figs. 3, 5, 6: phi_f - phi_0, <F_D> and Z against phi_0, with their fitted lines
   std::vector<double> phi0, dphi, drag, Z;
   std::ostringstream csv;

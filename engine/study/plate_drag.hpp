@@ -71,6 +71,10 @@ struct PlateDragOptions {
   // effects must match the bed's (the checkpoint refuses others); the Verlet skin stays the
   // bed's. Empty: the run's own bed.
   std::string bedDir;
+  // Sweep only: the packings (indices into cfg.sweep) to run, in this order; empty runs them
+  // all. A partial sweep writes no fit: split a sweep across processes or machines with it,
+  // then run the full sweep, which reads the finished packings back and fits them.
+  std::vector<int> packings;
 };
 
 struct PlateDragResult {
@@ -102,7 +106,8 @@ struct SweepResult {
   double phiC = 0.0, phiCErr = 0.0;
 };
 
-// Every packing of cfg.sweep, each in <outDir>/packing_<k>, then sweep.csv and sweep_fit.json.
+// Every packing of cfg.sweep (or opt.packings), each in <outDir>/packing_<k>, then sweep.csv and
+// sweep_fit.json when all of them ran.
 Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDragOptions& opt);
 
 // Cost of the scene before running: particles, steps, memory, projected wall time at the

@@ -1,5 +1,6 @@
 // The plate-drag benchmark end to end through its command-line program, on a tiny scene:
-// every output file exists and holds finite, plausible values; a finished run is kept.
+// every output file exists and holds finite, plausible values; a finished run is kept; a sweep
+// split with --packings fits the same packings.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -47,7 +48,20 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
   const fs::path out = fs::path(DEM_BINARY_DIR) / "cli_plate_drag_out";
   fs::remove_all(out);
   const std::string log = (out.string() + ".log");
+  // a sweep split across processes: packing 1 alone first (no fit: packing 0 is missing) ...
+  REQUIRE(run("--packings 1 --out " + out.string(), log + "p") == 0);
+  CHECK(fs::exists(out / "packing_1/summary.json"));
+  CHECK_FALSE(fs::exists(out / "packing_0"));
+  CHECK_FALSE(fs::exists(out / "sweep.csv"));
+  const std::string firstHalf = slurp((out / "packing_1/summary.json").string());
+  // ... packings the scene does not list, or a list that is not one, are refused
+  CHECK(run("--packings 2 --out " + out.string(), log + "e") != 0);
+  CHECK(slurp(log + "e").find("sweep.packings: packing 2") != std::string::npos);
+  CHECK(run("--packings 0,,1 --out " + out.string(), log + "e2") != 0);
+  CHECK(slurp(log + "e2").find("--packings '0,,1'") != std::string::npos);
+  // ... then the full sweep runs packing 0, reads packing 1 back untouched and fits both
   REQUIRE(run("--sweep --out " + out.string(), log) == 0);
+  CHECK(slurp((out / "packing_1/summary.json").string()) == firstHalf);
 
   for (int k = 0; k < 2; ++k) {
     const fs::path d = out / ("packing_" + std::to_string(k));

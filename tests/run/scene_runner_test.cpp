@@ -236,3 +236,12 @@ TEST_CASE("a progress line shows phase, bar, step, time, rate and ETA", "[run]")
   CHECK(l.find("3e+03 steps/s") != std::string::npos);
   CHECK(l.find("ETA 2m05s") != std::string::npos);
 }
+
+TEST_CASE("the ETA of a resumed phase counts only this run's progress", "[run]") {
+  // from the start: 10 s for 0.25 of 1.0 -> 30 s left
+  CHECK(Progress::etaSeconds(10.0, 0.0, 0.25, 1.0) == Approx(30.0));
+  // resumed at 0.5: 10 s for 0.1 more -> 0.4 left takes 40 s (not 10 * 0.4 / 0.6)
+  CHECK(Progress::etaSeconds(10.0, 0.5, 0.6, 1.0) == Approx(40.0));
+  CHECK(Progress::etaSeconds(10.0, 0.5, 0.5, 1.0) < 0.0);  // no progress yet: unknown
+  CHECK(Progress::etaSeconds(10.0, 0.5, 1.0, 1.0) == 0.0);   // done
+}
