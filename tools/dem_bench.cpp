@@ -257,7 +257,7 @@ Tile settledTile(const std::string& cacheDir) {
     t.spheres[p.id[i]] = {p.x[i], p.y[i], p.z[i], p.radius[i], 0, 0, 0};
   const int hw = c.history.width;  // 6 for the full model
   for (std::size_t k = 0; k < c.list.pairs(); ++k) {
-    TileHistory h{c.list.ownerId[k], c.list.partnerId[k], {}};
+    TileHistory h{c.list.ownerId(k), c.list.partnerId(k), {}};
     bool any = false;
     for (int q = 0; q < hw; ++q) any |= (h.h[q] = c.history.data[k * hw + q]) != 0.0;
     if (any) t.pairs.push_back(h);
@@ -361,7 +361,7 @@ void copyTileHistory(World& world, const Bed& bed) {
   for (const TileHistory& h : bed.tile->walls) walls[{h.a, h.b}] = h.h;
   const int64_t T = kTileCount;
   for (std::size_t k = 0; k < c.list.pairs(); ++k) {
-    const int64_t a = c.list.ownerId[k], b = c.list.partnerId[k];
+    const int64_t a = c.list.ownerId(k), b = c.list.partnerId(k);
     if (a / T != b / T) continue;  // across a seam: no history
     auto it = pairs.find({a % T, b % T});
     if (it == pairs.end()) continue;
@@ -456,16 +456,10 @@ Memory measureMemory(const World& w) {
                   &p.fz, &p.tx, &p.ty, &p.tz, &p.radius, &p.invMass, &p.invInertia})
     m.particles += bytesOf(*v);
   m.particles += bytesOf(p.material) + bytesOf(p.id);
-  const NeighborList& l = c.list;
-  m.list = bytesOf(l.owner) + bytesOf(l.partner) + bytesOf(l.ownerId) + bytesOf(l.partnerId) +
-           bytesOf(l.rowStart) + bytesOf(l.inStart) + bytesOf(l.inPair) + bytesOf(l.refX) +
-           bytesOf(l.refY) + bytesOf(l.refZ);
-  m.history = bytesOf(c.history.data);
+  m.list = c.list.bytes();
+  m.history = c.history.bytes();
   const PairForceBuffer& b = c.pairBuffer;
-  for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tox, &b.toy, &b.toz, &b.tpx, &b.tpy, &b.tpz})
-    m.buffer += bytesOf(*v);
-  m.buffer += bytesOf(b.posOf) + bytesOf(b.touching) + bytesOf(b.planStart) +
-              bytesOf(b.planOrder) + bytesOf(b.planDeferred);  // and the gather plan
+  m.buffer = b.bytes();
   m.grid = bytesOf(c.grid.cellStart) + bytesOf(c.grid.cellItems) + bytesOf(c.grid.cellOf);
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);

@@ -23,12 +23,13 @@ void ensureSize(std::vector<T>& v, std::size_t n) {
 }
 
 // Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
-// compacted into touching[k0..k0+count); every pair's slot is reset to 0 (not touching), and
+// compacted into out[0..count) (the thread's scratch); every pair's slot is reset to 0 (not touching), and
 // a pair found open that touched at the last evaluation drops its history (the contact has
 // opened). Returns the count.
 template <int kW>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
-                       double* __restrict hist, int64_t k0, int64_t k1) {
+                       double* __restrict hist, int64_t k0, int64_t k1,
+                       int32_t* __restrict out) {
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const double* __restrict x = p.x.data();
@@ -36,7 +37,6 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
   int32_t* __restrict pos = b.posOf.data();
-  int32_t* __restrict out = b.touching.data() + k0;
   int64_t c = 0;
   for (int64_t k = k0; k < k1; ++k) {
     const int32_t i = own[k], j = par[k];
@@ -278,6 +278,7 @@ void pairForces(PairKernelArgs& a) {
   const bool parallel = np > kParallelMin && nc > 1;
   const int threads = parallel ? std::max(1, std::min<int>(omp_get_max_threads(), int(nc))) : 1;
   if (b.planThreads != threads) buildGatherPlan(nl, b, threads);
+  if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
   // slot 0 is the zero result; a chunk's touching pairs go to slots 1 + its first pair's
   // index onward, so every chunk writes its own slots whatever the thread split
   const std::size_t slots = std::size_t(np) + 1;
@@ -295,11 +296,13 @@ void pairForces(PairKernelArgs& a) {
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     const bool planned = nt == b.planThreads;  // same for every thread of the team
+    std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
     for (int64_t c = nc * t / nt; c < nc * (t + 1) / nt; ++c) {
       const int64_t k0 = rowStart[c * kPairChunk];
       const int64_t k1 = rowStart[std::min(n, (c + 1) * kPairChunk)];
-      const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1);
-      const int32_t* mine = b.touching.data() + k0;
+      if (scratch.size() < std::size_t(k1 - k0)) scratch.resize(std::size_t(k1 - k0));
+      const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1, scratch.data());
+      const int32_t* mine = scratch.data();
       if (uniform)
         contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hist, a.table, a.dt, mine,
                                                          count, k0 + 1);
@@ -343,9 +346,18 @@ PairKernelChoice selectPairKernel(const EffectSet& e) {
   return kTable[e.friction][e.rolling][e.rotation];
 }
 
+std::size_t PairForceBuffer::bytes() const {
+  std::size_t s = 0;
+  for (const auto* v : {&fx, &fy, &fz, &tox, &toy, &toz, &tpx, &tpy, &tpz})
+    s += v->capacity() * sizeof(double);
+  for (const auto* v : {&posOf, &planStart, &planOrder, &planDeferred})
+    s += v->capacity() * sizeof(int32_t);
+  for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
+  return s;
+}
+
 void resizePairBuffer(PairForceBuffer& b, std::size_t pairs) {
   b.posOf.assign(pairs, 1);  // "touched at the last evaluation": see the header
-  b.touching.resize(pairs);
   b.contacts = 0;
   b.planThreads = 0;  // the gather plan follows the list
 }

@@ -39,14 +39,16 @@ struct PairForceBuffer {
   // per list pair: its slot this step (0: not touching). Between steps posOf[k] != 0 also
   // says the pair touched at the last evaluation (it may still carry history).
   std::vector<int32_t> posOf;
-  // per list pair: the touching pairs, compacted within each chunk's range of the list
-  std::vector<int32_t> touching;
+  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most)
+  std::vector<std::vector<int32_t>> touching;
   std::size_t contacts = 0;  // touching pairs at the last compute
   // the gather plan for planThreads threads (0: none yet), rebuilt with the list: particles
   // summed after chunk c are planOrder[planStart[c] .. planStart[c + 1]); planDeferred after
   // the barrier
   int planThreads = 0;
   std::vector<int32_t> planStart, planOrder, planDeferred;
+  // Bytes held (vector capacities).
+  std::size_t bytes() const;
 };
 
 // Flat, read-only view of the pair table for the kernels.

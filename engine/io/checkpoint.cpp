@@ -76,17 +76,10 @@ Status World::saveCheckpoint(const std::string& path) const {
   // pair history of pairs that carry any (touching pairs)
   const int hw = c.history.width;
   w.put<int32_t>(hw);
-  std::vector<int64_t> own, par;
-  std::vector<double> h;
-  if (hw > 0 && c.history.data.size() == c.list.pairs() * hw)
-    for (std::size_t k = 0; k < c.list.pairs(); ++k) {
-      bool any = false;
-      for (int q = 0; q < hw; ++q) any |= c.history.data[k * hw + q] != 0.0;
-      if (!any) continue;
-      own.push_back(c.list.ownerId[k]);
-      par.push_back(c.list.partnerId[k]);
-      h.insert(h.end(), c.history.data.begin() + k * hw, c.history.data.begin() + (k + 1) * hw);
-    }
+  const CarriedHistory carried = c.historyByIds();
+  const std::vector<int64_t>& own = carried.ownerId;
+  const std::vector<int64_t>& par = carried.partnerId;
+  const std::vector<double>& h = carried.data;
   w.putVector(own);
   w.putVector(par);
   w.putVector(h);
@@ -184,20 +177,17 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
   if (!r.getVector(own, kMax) || !r.getVector(par, kMax) || !r.getVector(h, kMax) ||
       par.size() != own.size() || h.size() != own.size() * std::size_t(hw))
     return bad("truncated contact history");
-  // an "old list" made of the saved pairs, grouped by owner id, which rebuild() carries from
-  NeighborList saved;
-  saved.ownerId = own;
-  saved.partnerId = par;
-  saved.rowStart.push_back(0);
-  for (std::size_t k = 1; k <= own.size(); ++k)
-    if (k == own.size() || own[k] != own[k - 1]) saved.rowStart.push_back(int32_t(k));
-  if (own.empty()) saved.rowStart.assign(1, 0);
   for (std::size_t k = 0; k < own.size(); ++k)
     if (own[k] < 0 || own[k] >= c.nextId || par[k] < 0 || par[k] >= c.nextId)
       return bad("contact history names an unknown particle");
-  saved.builds = c.list.builds;
-  c.list = std::move(saved);
-  c.history.data = std::move(h);
+  // no list yet: the next rebuild attaches the saved pairs' history to its own pairs
+  NeighborList none;
+  none.builds = c.list.builds;
+  c.list = std::move(none);
+  c.history.data.clear();
+  c.pendingHistory.ownerId = std::move(own);
+  c.pendingHistory.partnerId = std::move(par);
+  c.pendingHistory.data = std::move(h);
   // host effects first, so their saved state has somewhere to go
   if (addEffects) addEffects(world);
   uint64_t ne;

@@ -32,7 +32,9 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   const int64_t n = int64_t(p.size());
   rowStart.assign(n + 1, 0);
   const int threads = n > kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
-  if (int(found_.size()) < threads) found_.resize(threads);
+  // per-thread rows of partners, freed on return (a page fault per 4 kB when the next build
+  // allocates them again costs ~1% of the build; keeping them would cost 4 bytes per pair)
+  std::vector<std::vector<int32_t>> found(static_cast<std::size_t>(threads));
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
@@ -44,16 +46,19 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   // row sorted by id; after the prefix sum over row lengths, it copies its rows into place.
   // The test is branch-free (every candidate is written, the count advances by 0 or 1): at
   // a coin-toss rate of yes and no, branches would mispredict on every other candidate.
-#pragma omp parallel num_threads(threads) if (threads > 1)
+  int64_t tested = 0;
+#pragma omp parallel num_threads(threads) if (threads > 1) reduction(+ : tested)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     const int64_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
-    std::vector<int32_t>& mine = found_[t];
+    std::vector<int32_t>& mine = found[std::size_t(t)];
+    mine.resize(std::size_t(8 * (i1 - i0) + 64));
     std::size_t used = 0;
     for (int64_t i = i0; i < i1; ++i) {
       const int cx = grid.coord(x[i], 0), cy = grid.coord(y[i], 1), cz = grid.coord(z[i], 2);
       std::size_t candidates = 0;
       forEachNearbyRange(grid, cx, cy, cz, [&](int32_t k0, int32_t k1) { candidates += k1 - k0; });
+      tested += int64_t(candidates);
       if (used + candidates > mine.size()) mine.resize(2 * (used + candidates) + 64);
       int32_t* __restrict out = mine.data() + used;
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i] + skin;
@@ -80,23 +85,19 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
       const int64_t np = rowStart[n];
       owner.resize(np);
       partner.resize(np);
-      ownerId.resize(np);
-      partnerId.resize(np);
     }  // implicit barrier
     std::copy(mine.begin(), mine.begin() + used, partner.begin() + rowStart[i0]);
+    std::vector<int32_t>().swap(mine);
     for (int64_t i = i0; i < i1; ++i)
-      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) {
-        owner[k] = int32_t(i);
-        ownerId[k] = id[i];
-        partnerId[k] = id[partner[k]];
-      }
+      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) owner[k] = int32_t(i);
   }
   const int64_t np = rowStart[n];
-  // transpose, each particle's in-pairs sorted by owner id
-  inStart.assign(n + 1, 0);
+  candidates = tested;
+  slotId = p.id;
+  // transpose (scratch): each particle's in-pairs, sorted by owner id
+  std::vector<int32_t> inStart(static_cast<std::size_t>(n) + 1, 0), inPair(static_cast<std::size_t>(np));
   for (int64_t k = 0; k < np; ++k) ++inStart[partner[k] + 1];
   for (int64_t i = 0; i < n; ++i) inStart[i + 1] += inStart[i];
-  inPair.resize(np);
   {
     std::vector<int32_t> fill(inStart.begin(), inStart.end() - 1);
     for (int64_t k = 0; k < np; ++k) inPair[fill[partner[k]]++] = int32_t(k);
@@ -104,7 +105,7 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t i = 0; i < n; ++i)
     std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
-              [&](int32_t a, int32_t b) { return ownerId[a] < ownerId[b]; });
+              [&](int32_t a, int32_t b) { return id[owner[a]] < id[owner[b]]; });
   // the two lists of each particle, in summation order, in one (one loop per particle in
   // the gather, not two: the loop's exit is a branch that mispredicts once per particle)
   sumStart.resize(n + 1);
@@ -127,6 +128,12 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   ++builds;
 }
 
+std::size_t NeighborList::bytes() const {
+  auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return b(owner) + b(partner) + b(rowStart) + b(sumStart) + b(sumEntry) + b(slotId) + b(refX) +
+         b(refY) + b(refZ);
+}
+
 double NeighborList::maxDisplacement2(const ParticleState& p) const {
   const int64_t n = int64_t(p.size());
   if (int64_t(refX.size()) != n) return 1e300;
@@ -142,32 +149,48 @@ double NeighborList::maxDisplacement2(const ParticleState& p) const {
   return bad ? std::numeric_limits<double>::quiet_NaN() : m;
 }
 
-void PairHistory::carry(const NeighborList& oldList, const NeighborList& newList,
-                        int64_t maxId) {
+void PairHistory::detach(const NeighborList& list, CarriedHistory& out) const {
   const int w = width;
-  std::vector<double>& fresh = spare;
-  fresh.assign(newList.pairs() * w, 0.0);
-  if (w > 0 && !data.empty()) {
-    // old rows by owner id: pairs of one owner are contiguous and sorted by partner id
-    rowOfId.assign(maxId + 2, -1);
-    const int64_t nOld = int64_t(oldList.rowStart.size()) - 1;
-    for (int64_t r = 0; r < nOld; ++r)
-      if (oldList.rowStart[r + 1] > oldList.rowStart[r])
-        rowOfId[oldList.ownerId[oldList.rowStart[r]]] = int32_t(r);
-    const int64_t np = int64_t(newList.pairs());
-#pragma omp parallel for schedule(static) if (np > kParallelMin)
-    for (int64_t k = 0; k < np; ++k) {
-      const int32_t r = rowOfId[newList.ownerId[k]];
-      if (r < 0) continue;
-      const int64_t* b = oldList.partnerId.data() + oldList.rowStart[r];
-      const int64_t* e = oldList.partnerId.data() + oldList.rowStart[r + 1];
-      const int64_t* it = std::lower_bound(b, e, newList.partnerId[k]);
-      if (it == e || *it != newList.partnerId[k]) continue;
-      const int64_t old = it - oldList.partnerId.data();
-      for (int c = 0; c < w; ++c) fresh[k * w + c] = data[old * w + c];
-    }
+  if (w == 0 || data.size() != list.pairs() * std::size_t(w)) return;
+  for (std::size_t k = 0; k < list.pairs(); ++k) {
+    const double* h = data.data() + k * w;
+    bool any = false;
+    for (int q = 0; q < w; ++q) any |= h[q] != 0.0;
+    if (!any) continue;
+    out.ownerId.push_back(list.ownerId(k));
+    out.partnerId.push_back(list.partnerId(k));
+    out.data.insert(out.data.end(), h, h + w);
   }
-  data.swap(fresh);
+}
+
+void PairHistory::attach(const CarriedHistory& carried, const NeighborList& list,
+                         int64_t maxId) {
+  const int w = width;
+  data.assign(list.pairs() * std::size_t(w), 0.0);
+  if (w == 0 || carried.empty()) return;
+  // the carried runs by owner id: run r is pairs [runStart[r], runStart[r + 1])
+  std::vector<int32_t> runStart, runOfId(std::size_t(maxId) + 1, -1);
+  const std::size_t nc = carried.ownerId.size();
+  for (std::size_t k = 0; k < nc; ++k)
+    if (k == 0 || carried.ownerId[k] != carried.ownerId[k - 1]) {
+      const int64_t oid = carried.ownerId[k];
+      if (oid >= 0 && oid <= maxId) runOfId[std::size_t(oid)] = int32_t(runStart.size());
+      runStart.push_back(int32_t(k));
+    }
+  runStart.push_back(int32_t(nc));
+  const int64_t np = int64_t(list.pairs());
+#pragma omp parallel for schedule(static) if (np > kParallelMin)
+  for (int64_t k = 0; k < np; ++k) {
+    const int32_t r = runOfId[std::size_t(list.ownerId(std::size_t(k)))];
+    if (r < 0) continue;
+    const int64_t pid = list.partnerId(std::size_t(k));
+    const int64_t* b = carried.partnerId.data() + runStart[r];
+    const int64_t* e = carried.partnerId.data() + runStart[r + 1];
+    const int64_t* it = std::lower_bound(b, e, pid);
+    if (it == e || *it != pid) continue;
+    const std::size_t old = std::size_t(it - carried.partnerId.data());
+    for (int c = 0; c < w; ++c) data[std::size_t(k) * w + c] = carried.data[old * w + c];
+  }
 }
 
 }  // namespace dem

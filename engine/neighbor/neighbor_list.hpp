@@ -19,39 +19,53 @@ namespace dem {
 struct NeighborList {
   // pairs, flat, grouped by owner row
   std::vector<int32_t> owner, partner;
-  std::vector<int64_t> ownerId, partnerId;
   std::vector<int32_t> rowStart;  // size n+1, by owner slot
-  // transpose: pairs in which each particle is the partner
-  std::vector<int32_t> inStart, inPair;
-  // each particle's summation order in one list: its in-pairs (by owner id), then its own
-  // row (by partner id), as 2 k + 1 (partner side: -F) or 2 k (owner side: +F)
+  // each particle's summation order in one list: the pairs it is partner in (by owner id),
+  // then its own row (by partner id), as 2 k + 1 (partner side: -F) or 2 k (owner side: +F)
   std::vector<int32_t> sumStart, sumEntry;
+  // the particles' ids by slot at the build: a pair's ids, for the history carry, stay known
+  // after particles are re-sorted or removed (8 bytes per particle, not 16 per pair)
+  std::vector<int64_t> slotId;
   // reference positions at the last build
   std::vector<double> refX, refY, refZ;
   double skin = 0.0;
   int64_t builds = 0;
   int32_t material = -1;  // every particle's material when all share one, else -1
+  int64_t candidates = 0;  // distance tests of the last build (the search's work, for tests)
 
   std::size_t pairs() const { return owner.size(); }
-  // Rebuilds from the grid: every pair closer than r_i + r_j + skin.
+  int64_t ownerId(std::size_t k) const { return slotId[std::size_t(owner[k])]; }
+  int64_t partnerId(std::size_t k) const { return slotId[std::size_t(partner[k])]; }
+  // Rebuilds from the grid: every pair closer than r_i + r_j + skin. Reuses the vectors'
+  // memory (no page faults for a list of the same size); its scratch is freed on return.
   void build(const ParticleState& p, const CellGrid& grid, double skin);
   // Largest squared displacement since the last build; NaN when a position is not finite.
   double maxDisplacement2(const ParticleState& p) const;
+  // Bytes held (vector capacities).
+  std::size_t bytes() const;
+};
 
- private:
-  std::vector<std::vector<int32_t>> found_;  // per-thread scratch of build(), reused
+// Contact history detached from a list: the pairs that carry any, by ids, grouped by owner
+// (one run per owner id, ascending partner ids within it). A rebuild carries history through
+// it, and a checkpoint stores it. Transient: only touching pairs, freed after the carry.
+struct CarriedHistory {
+  std::vector<int64_t> ownerId, partnerId;
+  std::vector<double> data;  // width doubles per pair
+  bool empty() const { return ownerId.empty(); }
 };
 
 // Contact history that follows pairs across rebuilds, keyed by the pair's ids.
 // width = doubles per pair (3 tangential + 3 rolling, or fewer when sub-models are off).
 struct PairHistory {
   int width = 0;
-  std::vector<double> data;  // pairs * width
-  // scratch of carry(), kept between rebuilds so its memory is reused
-  std::vector<double> spare;
-  std::vector<int32_t> rowOfId;
-  // Moves history from the old list's pairs to the new list's pairs with the same ids.
-  void carry(const NeighborList& oldList, const NeighborList& newList, int64_t maxId);
+  std::vector<double> data;  // pairs * width, in list order
+  // Appends the pairs of `list` whose history is not all zero (none when data does not
+  // belong to `list`).
+  void detach(const NeighborList& list, CarriedHistory& out) const;
+  // History for the pairs of `list`: a carried pair's values where the ids match, zero for
+  // pairs new to the list. maxId bounds the ids (exclusive).
+  void attach(const CarriedHistory& carried, const NeighborList& list, int64_t maxId);
+  std::size_t bytes() const { return data.capacity() * sizeof(double); }
 };
 
 }  // namespace dem

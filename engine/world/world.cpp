@@ -33,6 +33,11 @@ void WorldCore::addEffect(std::unique_ptr<Effect> e) {
 }
 
 void WorldCore::rebuild() {
+  // the history leaves the list, keyed by ids, before slots change (the re-sort) and the
+  // list is rebuilt in place: only touching pairs are held twice, and only during the rebuild
+  CarriedHistory carried = std::move(pendingHistory);
+  pendingHistory = CarriedHistory{};
+  history.detach(list, carried);
   const double cutoff = 2.0 * [&] {
     double r = 0.0;
     for (double v : particles.radius) r = std::max(r, v);
@@ -45,19 +50,19 @@ void WorldCore::rebuild() {
     particles.permute(mortonOrder(particles, grid));
     grid.build(particles, cutoff);
   }
-  // build into the spare list's memory: fresh vectors would page-fault their way in at every
-  // rebuild (a large share of a rebuild, and worse with two threads faulting at once)
-  NeighborList fresh = std::move(spareList);
-  fresh.builds = list.builds;
-  fresh.build(particles, grid, skin);
-  history.carry(list, fresh, nextId);
-  spareList = std::move(list);
-  list = std::move(fresh);
+  list.build(particles, grid, skin);
+  history.attach(carried, list, nextId);
   resizePairBuffer(pairBuffer, list.pairs());
   slotOfId.assign(nextId, -1);
   for (std::size_t i = 0; i < particles.size(); ++i) slotOfId[particles.id[i]] = int32_t(i);
   for (Effect* e : onRebuild_) e->onRebuild(*this);
   listValid = true;
+}
+
+CarriedHistory WorldCore::historyByIds() const {
+  CarriedHistory h = pendingHistory;
+  history.detach(list, h);
+  return h;
 }
 
 void WorldCore::computeForces() {

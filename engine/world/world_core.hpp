@@ -27,8 +27,9 @@ class WorldCore {
   MaterialTable table;  // the model's table; friction may be switched during preparation
   CellGrid grid;
   NeighborList list;
-  NeighborList spareList;  // the list before last; its memory is reused by the next build
   PairHistory history;
+  // history by ids that the next rebuild attaches to its list (a checkpoint's); empty else
+  CarriedHistory pendingHistory;
   PairForceBuffer pairBuffer;
   double dt = 0.0;
   double time = 0.0;
@@ -42,6 +43,8 @@ class WorldCore {
   // one step of velocity Verlet
   Status stepOnce();
   // neighbour list, history carry, spatial sort, effects' onRebuild
+  // The pairs' history, by ids (pendingHistory and the current list's)
+  CarriedHistory historyByIds() const;
   void rebuild();
   // pair forces + effects' addForces, for the current positions
   void computeForces();

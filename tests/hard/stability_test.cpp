@@ -3,7 +3,7 @@
 //  - the step at 0.9 of World::stableStepLimit();
 //  - insertion with overlaps up to half a radius, relaxed by relaxOverlaps (speed cap);
 //  - a size ratio of 10 in one bed: the neighbour list is exactly the brute-force pair set,
-//    and its build time grows linearly with N;
+//    and its work (distance tests per particle) does not grow with N;
 //  - a small bed at rest for 1e6 steps: no drift, no creep.
 // "Energy never rising": the total (kinetic + gravitational + elastic), sampled every few
 // steps, never exceeds its lowest earlier value by more than 1% of the largest kinetic +
@@ -199,38 +199,36 @@ TEST_CASE("a size ratio of 10 in one bed: the neighbour list is the brute-force 
         brute.emplace_back(std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]));
     }
   for (std::size_t k = 0; k < c.list.pairs(); ++k)
-    listed.emplace_back(std::min(c.list.ownerId[k], c.list.partnerId[k]),
-                        std::max(c.list.ownerId[k], c.list.partnerId[k]));
+    listed.emplace_back(std::min(c.list.ownerId(k), c.list.partnerId(k)),
+                        std::max(c.list.ownerId(k), c.list.partnerId(k)));
   std::sort(brute.begin(), brute.end());
   std::sort(listed.begin(), listed.end());
   std::printf("size ratio 10: %zu particles, %zu pairs within the cutoff\n", p.size(), brute.size());
   REQUIRE(brute.size() > 100);
   CHECK(listed == brute);
 
-  // build time for N and 4N at the same density: linear within a factor 2 (quadratic is 16x)
-  // (the grid and the list alone: the neighbour search; best of 5)
-  auto buildTime = [](World& x) {
+  // the search's work for N and 4N at the same density: distance tests per particle within
+  // a factor 2 (a quadratic search is 4x; the small bed's walls cut more of its cells, so
+  // it measured 405 and 525). Counted, not timed: a timing check fails
+  // on a loaded machine, and speed belongs to the benchmarks (bench/).
+  auto testsPerParticle = [](World& x) {
     const WorldCore& k = x.core();
     double cutoff = 0.0;
     for (double r : k.particles.radius) cutoff = std::max(cutoff, 2.0 * r);
     cutoff += k.skin;
-    double best = 1e300;
-    for (int rep = 0; rep < 5; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
-      CellGrid g;
-      g.build(k.particles, cutoff);
-      NeighborList l;
-      l.build(k.particles, g, k.skin);
-      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    return best;
+    CellGrid g;
+    g.build(k.particles, cutoff);
+    NeighborList l;
+    l.build(k.particles, g, k.skin);
+    return double(l.candidates) / double(k.particles.size());
   };
   World big = makeWorld(4, 12);
   REQUIRE(big.step(1).ok());
-  const double t1 = buildTime(w), t4 = buildTime(big);
-  std::printf("size ratio 10: list build %.2f ms for %zu particles, %.2f ms for %zu (ratio %.2f)\n",
-              1e3 * t1, w.particleCount(), 1e3 * t4, big.particleCount(), t4 / t1);
-  CHECK(t4 / t1 < 2.0 * double(big.particleCount()) / double(w.particleCount()));
+  const double c1 = testsPerParticle(w), c4 = testsPerParticle(big);
+  std::printf("size ratio 10: %.1f distance tests per particle for %zu particles, %.1f for %zu\n",
+              c1, w.particleCount(), c4, big.particleCount());
+  CHECK(c1 > 1.0);
+  CHECK(c4 < 2.0 * c1);
 
   // and the bed falls and settles stably
   Trace t = runTraced(w, 2000, 20);

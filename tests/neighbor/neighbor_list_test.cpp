@@ -69,23 +69,36 @@ TEST_CASE("the neighbour list holds every pair within r_i + r_j + skin (brute fo
     const int32_t i = nl.owner[k], j = nl.partner[k];
     // owned by the smaller id, ids cached consistently
     CHECK(p.id[i] < p.id[j]);
-    CHECK(nl.ownerId[k] == p.id[i]);
-    CHECK(nl.partnerId[k] == p.id[j]);
+    CHECK(nl.ownerId(k) == p.id[i]);
+    CHECK(nl.partnerId(k) == p.id[j]);
     got.emplace(p.id[i], p.id[j]);
   }
   CHECK(nl.pairs() == got.size());  // no duplicates
   CHECK(got == expected);
   CHECK(expected.size() > 1000);  // the test is not vacuous
-  // rows sorted by partner id; in-pairs sorted by owner id and complete
+  // rows sorted by partner id; each particle's summation order: the pairs it is partner in
+  // (ascending owner id), then its own row (ascending partner id), every pair once per side
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (int32_t k = nl.rowStart[i] + 1; k < nl.rowStart[i + 1]; ++k)
-      CHECK(nl.partnerId[k - 1] < nl.partnerId[k]);
-    for (int32_t q = nl.inStart[i]; q < nl.inStart[i + 1]; ++q) {
-      CHECK(nl.partner[nl.inPair[q]] == int32_t(i));
-      if (q > nl.inStart[i]) CHECK(nl.ownerId[nl.inPair[q - 1]] < nl.ownerId[nl.inPair[q]]);
+      CHECK(nl.partnerId(k - 1) < nl.partnerId(k));
+    int64_t lastId = -1;
+    bool ownRow = false;
+    for (int32_t q = nl.sumStart[i]; q < nl.sumStart[i + 1]; ++q) {
+      const int32_t e = nl.sumEntry[q], k = e >> 1;
+      if (e & 1) {  // partner side
+        CHECK_FALSE(ownRow);
+        CHECK(nl.partner[k] == int32_t(i));
+        CHECK(nl.ownerId(k) > lastId);
+        lastId = nl.ownerId(k);
+      } else {
+        ownRow = true;
+        CHECK(nl.owner[k] == int32_t(i));
+        CHECK(nl.partnerId(k) > lastId);
+        lastId = nl.partnerId(k);
+      }
     }
   }
-  CHECK(nl.inStart.back() == int32_t(nl.pairs()));
+  CHECK(nl.sumStart.back() == int32_t(2 * nl.pairs()));
 }
 
 TEST_CASE("a stray particle far away widens the cells instead of breaking the list",
@@ -99,7 +112,7 @@ TEST_CASE("a stray particle far away widens the cells instead of breaking the li
   NeighborList nl;
   nl.build(p, g, skin);
   PairSet got;
-  for (std::size_t k = 0; k < nl.pairs(); ++k) got.emplace(nl.ownerId[k], nl.partnerId[k]);
+  for (std::size_t k = 0; k < nl.pairs(); ++k) got.emplace(nl.ownerId(k), nl.partnerId(k));
   CHECK(got == bruteForce(p, skin));
 }
 
@@ -176,7 +189,7 @@ TEST_CASE("between rebuilds the list never misses a contact (shaken polydisperse
     if (s % 20 != 0) continue;
     PairSet list;
     for (std::size_t k = 0; k < c.list.pairs(); ++k)
-      list.emplace(c.list.ownerId[k], c.list.partnerId[k]);
+      list.emplace(c.list.ownerId(k), c.list.partnerId(k));
     const PairSet contacts = bruteForce(c.particles, 0.0);
     touching += int(contacts.size());
     for (const auto& pr : contacts) {
