@@ -2,7 +2,7 @@
 //
 //   dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] [--threads N]
 //                  [--overwrite] [--no-resume] [--no-plots] [--quiet] [--accuracy STUDY.csv]
-//                  [--packings K,L,...]
+//                  [--packings K,L,...] [--wall-limit SECONDS]
 //
 // Prints the scene's cost estimate and where its settings sit on the accuracy study's
 // results (docs/accuracy.md; the study.csv shipped in docs/accuracy_data/small/, or the one
@@ -13,6 +13,8 @@
 // after the estimate. An interrupted run resumes from its last checkpoint when started again.
 // --packings K,L runs only those packings of the sweep (to split it across processes or
 // machines) and writes no fit; a later full --sweep reads them back and fits phi_c.
+// --wall-limit S stops a drag after S wall-clock seconds with a checkpoint (exit code 3); the
+// same command again resumes it.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,7 +31,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] "
                "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet] "
-               "[--accuracy STUDY.csv] [--packings K,L,...]\n");
+               "[--accuracy STUDY.csv] [--packings K,L,...] [--wall-limit SECONDS]\n");
   return 2;
 }
 
@@ -115,7 +117,14 @@ int main(int argc, char** argv) {
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") opt.quiet = true;
     else if (a == "--accuracy" && i + 1 < argc) accuracy = argv[++i];
-    else if (a == "--packings" && i + 1 < argc) {
+    else if (a == "--wall-limit" && i + 1 < argc) {
+      char* end = nullptr;
+      opt.wallLimit = std::strtod(argv[++i], &end);
+      if (end == argv[i] || *end != '\0' || !(opt.wallLimit >= 0.0)) {
+        std::fprintf(stderr, "dem_plate_drag: --wall-limit '%s': expected seconds >= 0\n", argv[i]);
+        return 2;
+      }
+    } else if (a == "--packings" && i + 1 < argc) {
       if (!parsePackings(argv[++i], opt.packings)) {
         std::fprintf(stderr, "dem_plate_drag: --packings '%s': expected packing indices "
                      "separated by commas, e.g. 0,2\n", argv[i]);
@@ -170,6 +179,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     const std::string dir = out.empty() ? cfg->model->output.directory : out;
+    if (r->interrupted) {
+      std::printf("stopped at the wall-clock limit in %s; run the same command to resume\n",
+                  r->runs.back().outDir.c_str());
+      return 3;
+    }
     if (opt.packings.empty())
       std::printf("phi_c        %.4f +- %.4f (%zu packings)\n", r->phiC, r->phiCErr, r->runs.size());
     else
@@ -185,6 +199,11 @@ int main(int argc, char** argv) {
   if (!r) {
     std::fprintf(stderr, "dem_plate_drag: %s\n", r.error().message.c_str());
     return 1;
+  }
+  if (r->interrupted) {
+    std::printf("stopped at the wall-clock limit in %s; run the same command to resume\n",
+                r->outDir.c_str());
+    return 3;
   }
   std::printf("phi_0 %.4f  Z %.2f  <F_D> %.4g N  sigma/<F_D> %.3f  F_max/F_D(yield) %.3f\n",
               r->phi0, r->Z, r->meanDrag, r->sigmaOverMean, r->fmaxOverF10);

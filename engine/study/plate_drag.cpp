@@ -106,7 +106,7 @@ Profile surfaceProfile(const ParticleState& p, const Aabb& container, double yc,
 
 std::string profileCsv(const Profile& p) {
   std::ostringstream s;
-  s.precision(10);
+  s.precision(17);  // round-trips: a resumed drag reads the profile before back from this file
   s << "x_m,h_m,h_full_width_m\n";
   for (std::size_t i = 0; i < p.x.size(); ++i)
     s << p.x[i] << ',' << p.h[i] << ',' << p.hFull[i] << '\n';
@@ -154,6 +154,9 @@ struct DragState {
   double x0 = 0.0, y0 = 0.0, z0 = 0.0, tStart = 0.0;
   int64_t removed = 0;
   DragAverager::Partial partial;
+  // wall time of the earlier calls of a resumed run (all of it, and the drag loop's), up to
+  // the checkpoint resumed from; unknown (< 0) in a state written before they were recorded
+  double wallBefore = 0.0, dragWallBefore = 0.0;
 };
 
 std::string stateJson(const DragState& s) {
@@ -163,6 +166,8 @@ std::string stateJson(const DragState& s) {
   j.number("z0_m", s.z0);
   j.number("t_start_s", s.tStart);
   j.integer("removed", s.removed);
+  j.number("wall_s", s.wallBefore);
+  j.number("drag_wall_s", s.dragWallBefore);
   j.numbers("partial", {s.partial.t0, s.partial.tw, s.partial.ts, s.partial.xw, s.partial.fx,
                         s.partial.fy, s.partial.fz, s.partial.open ? 1.0 : 0.0});
   return j.text();
@@ -177,6 +182,9 @@ bool readState(const std::string& path, DragState& s) {
   s.tStart = io::jsonNumber(*t, "t_start_s");
   s.removed = int64_t(io::jsonNumber(*t, "removed"));
   std::string v;
+  const bool timed = io::jsonValue(*t, "wall_s", v) && io::jsonValue(*t, "drag_wall_s", v);
+  s.wallBefore = timed ? io::jsonNumber(*t, "wall_s") : -1.0;
+  s.dragWallBefore = timed ? io::jsonNumber(*t, "drag_wall_s") : -1.0;
   if (!io::jsonValue(*t, "partial", v)) return false;
   double a[8];
   if (std::sscanf(v.c_str(), "[%lf, %lf, %lf, %lf, %lf, %lf, %lf, %lf]", &a[0], &a[1], &a[2],
@@ -387,8 +395,15 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   const double dragTime = d.rampTime + std::max(0.0, d.distance - rampDist) / d.speed;
   const double tEnd = st.tStart + dragTime;
 
+  const double wallBefore = st.wallBefore, dragWallBefore = st.dragWallBefore;
+  const auto tRun = Clock::now();
   auto checkpoint = [&]() -> Status {
     st.partial = avg.partial();
+    if (wallBefore >= 0.0) {
+      const Clock::time_point now = Clock::now();
+      st.wallBefore = wallBefore + std::chrono::duration<double>(now - t0).count();
+      st.dragWallBefore = dragWallBefore + std::chrono::duration<double>(now - tRun).count();
+    }
     if (Status s = io::writeFileAtomic(in("drag.csv"), dragCsv(avg.samples())); !s) return s;
     if (Status s = io::writeFileAtomic(statePath, stateJson(st)); !s) return s;
     return w.saveCheckpoint(ckpt);
@@ -399,7 +414,6 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   const int64_t stepsStart = w.stepCount();
   const double ckEvery = d.checkpointInterval;
   double nextCk = ckEvery > 0.0 ? w.time() + ckEvery : 1e300;
-  const auto tRun = Clock::now();
   // the largest overlap, sampled: particle pairs and walls (World::stats) and the plate
   double maxOverlap = 0.0;
   auto sampleOverlap = [&]() {
@@ -425,13 +439,28 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
       nextCk += ckEvery;
     }
     progress.update(w.stepCount(), w.time() - (st.tStart - d.relaxTime));
+    if (opt.wallLimit >= 0.0 &&
+        std::chrono::duration<double>(Clock::now() - tRun).count() >= opt.wallLimit) {
+      progress.finishPhase();
+      if (Status c = checkpoint(); !c) return c.error();
+      if (!opt.quiet)
+        std::fprintf(stderr, "dem: wall-clock limit of %g s reached at step %lld; checkpoint %s "
+                     "written, run again to resume\n", opt.wallLimit, (long long)w.stepCount(),
+                     ckpt.c_str());
+      res.interrupted = true;
+      return res;
+    }
   }
   progress.finishPhase();
   if (probe)
     if (Status f = probe->finish(); !f) return f.error();
   const double runSeconds = std::chrono::duration<double>(Clock::now() - tRun).count();
-  res.steps = w.stepCount() - stepsStart;
-  res.dragWallTime = runSeconds;
+  // the whole drag's steps, resumed or not (dt is fixed during the drag); the rate below is
+  // this call's own
+  const int64_t stepsThisCall = w.stepCount() - stepsStart;
+  res.steps = dt > 0.0 ? int64_t(std::llround((w.time() - (st.tStart - d.relaxTime)) / dt))
+                       : stepsThisCall;
+  res.dragWallTime = runSeconds + std::max(0.0, dragWallBefore);
   sampleOverlap();
   res.maxOverlapOverD = maxOverlap / std::max(1e-300, meanDiameter(w.particles()));
 
@@ -465,9 +494,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     }
     res.phiF.push_back(n ? volumeFractionAfterDrag(res.phi0, w0 * d.depth, W * dh / n) : 0.0);
   }
-  res.wallTime = std::chrono::duration<double>(Clock::now() - t0).count();
+  res.wallTime = std::chrono::duration<double>(Clock::now() - t0).count() + std::max(0.0, wallBefore);
   res.particleStepsPerSecond =
-      runSeconds > 0.0 ? double(res.particles) * double(res.steps) / runSeconds : 0.0;
+      runSeconds > 0.0 ? double(res.particles) * double(stepsThisCall) / runSeconds : 0.0;
   res.peakMemoryBytes = peakMemoryBytes();
 
   // 7. outputs; summary.json last
@@ -515,6 +544,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   j.number("peak_memory_bytes", res.peakMemoryBytes);
   j.number("drag_wall_time_s", res.dragWallTime);
   j.number("bed_wall_time_s", res.bedWallTime);
+  // false: resumed from a checkpoint that did not record the earlier calls' wall time, so
+  // wall_time_s and drag_wall_time_s cover the last call only
+  j.boolean("wall_time_covers_all_calls", wallBefore >= 0.0);
   j.string("bed_folder", bed->outDir);
   if (Status s = io::writeFileAtomic(summaryPath, j.text()); !s) return s.error();
   fs::remove(ckpt, ec);
@@ -546,6 +578,10 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
     auto r = runPlateDrag(cfg, o, &cfg.sweep[k]);
     if (!r) return r.error();
     out.runs.push_back(*r);
+    if (r->interrupted) {
+      out.interrupted = true;
+      return out;
+    }
   }
   if (partial) return out;  // the fit needs every packing: the full sweep writes it
   // Figs. 3, 5, 6: phi_f - phi_0, <F_D> and Z against phi_0, with their fitted lines

@@ -75,11 +75,16 @@ struct PlateDragOptions {
   // all. A partial sweep writes no fit: split a sweep across processes or machines with it,
   // then run the full sweep, which reads the finished packings back and fits them.
   std::vector<int> packings;
+  // Wall-clock seconds this call may spend dragging (< 0: no limit). Past it the run writes
+  // its checkpoint and returns with `interrupted` set; the same call again resumes it (a
+  // batch queue's time limit, or a test of the resume).
+  double wallLimit = -1.0;
 };
 
 struct PlateDragResult {
   std::string outDir;
   bool alreadyFinished = false;
+  bool interrupted = false;  // stopped at opt.wallLimit with a checkpoint; no summary yet
   int64_t particles = 0;
   double dt = 0.0;
   int64_t steps = 0;        // drag steps (insertion relax included)
@@ -103,6 +108,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 
 struct SweepResult {
   std::vector<PlateDragResult> runs;
+  bool interrupted = false;  // the last run stopped at the wall limit; no fit
   double phiC = 0.0, phiCErr = 0.0;
 };
 

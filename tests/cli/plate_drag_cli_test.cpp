@@ -1,6 +1,7 @@
 // The plate-drag benchmark end to end through its command-line program, on a tiny scene:
 // every output file exists and holds finite, plausible values; a finished run is kept; a sweep
-// split with --packings fits the same packings.
+// split with --packings fits the same packings; a drag stopped by --wall-limit resumes to the
+// uninterrupted result.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <sys/wait.h>
 
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
@@ -48,8 +51,15 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
   const fs::path out = fs::path(DEM_BINARY_DIR) / "cli_plate_drag_out";
   fs::remove_all(out);
   const std::string log = (out.string() + ".log");
-  // a sweep split across processes: packing 1 alone first (no fit: packing 0 is missing) ...
+  // a sweep split across processes: packing 1 alone first (no fit: packing 0 is missing),
+  // interrupted by the wall-clock limit right after its bed, then resumed ...
+  const int stopped = run("--packings 1 --wall-limit 0 --out " + out.string(), log + "w");
+  REQUIRE(WIFEXITED(stopped));
+  CHECK(WEXITSTATUS(stopped) == 3);
+  CHECK(fs::exists(out / "packing_1/drag.ckpt"));
+  CHECK_FALSE(fs::exists(out / "packing_1/summary.json"));
   REQUIRE(run("--packings 1 --out " + out.string(), log + "p") == 0);
+  CHECK(slurp(log + "p").find("resuming") != std::string::npos);
   CHECK(fs::exists(out / "packing_1/summary.json"));
   CHECK_FALSE(fs::exists(out / "packing_0"));
   CHECK_FALSE(fs::exists(out / "sweep.csv"));
@@ -59,6 +69,21 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
   CHECK(slurp(log + "e").find("sweep.packings: packing 2") != std::string::npos);
   CHECK(run("--packings 0,,1 --out " + out.string(), log + "e2") != 0);
   CHECK(slurp(log + "e2").find("--packings '0,,1'") != std::string::npos);
+  // ... and the resumed drag is the uninterrupted one: same steps, same forces, bit for bit
+  {
+    const fs::path ref = fs::path(DEM_BINARY_DIR) / "cli_plate_drag_ref";
+    fs::remove_all(ref);
+    REQUIRE(run("--packings 1 --out " + ref.string(), ref.string() + ".log") == 0);
+    const std::string s = slurp((ref / "packing_1/summary.json").string());
+    for (const char* key : {"steps", "mean_drag_N", "sigma_drag_N", "fmax_N", "f10_N", "phi_f_2"})
+      CHECK(jsonNumber(firstHalf, key) == jsonNumber(s, key));
+    CHECK(slurp((ref / "packing_1/drag.csv").string()) ==
+          slurp((out / "packing_1/drag.csv").string()));
+    std::string v;
+    REQUIRE(jsonValue(firstHalf, "wall_time_covers_all_calls", v));
+    CHECK(v == "true");
+    fs::remove_all(ref);
+  }
   // ... then the full sweep runs packing 0, reads packing 1 back untouched and fits both
   REQUIRE(run("--sweep --out " + out.string(), log) == 0);
   CHECK(slurp((out / "packing_1/summary.json").string()) == firstHalf);
