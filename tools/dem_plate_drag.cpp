@@ -2,7 +2,7 @@
 //
 //   dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] [--threads N]
 //                  [--overwrite] [--no-resume] [--no-plots] [--quiet] [--accuracy STUDY.csv]
-//                  [--packings K,L,...] [--wall-limit SECONDS]
+//                  [--packings K,L,...] [--wall-limit SECONDS] [--collect]
 //
 // Prints the scene's cost estimate and where its settings sit on the accuracy study's
 // results (docs/accuracy.md; the study.csv shipped in docs/accuracy_data/small/, or the one
@@ -13,7 +13,8 @@
 // after the estimate. An interrupted run resumes from its last checkpoint when started again.
 // --packings K,L runs only those packings of the sweep (to split it across processes or
 // machines) and writes no fit; a later full --sweep reads them back and fits phi_c.
-// --wall-limit S stops a drag after S wall-clock seconds with a checkpoint (exit code 3); the
+// --collect runs nothing: it fits the sweep's finished packings and lists the others as
+// missing in sweep_fit.json. --wall-limit S stops a drag after S wall-clock seconds with a checkpoint (exit code 3); the
 // same command again resumes it.
 #include <cstdio>
 #include <cstdlib>
@@ -31,7 +32,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] "
                "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet] "
-               "[--accuracy STUDY.csv] [--packings K,L,...] [--wall-limit SECONDS]\n");
+               "[--accuracy STUDY.csv] [--packings K,L,...] [--wall-limit SECONDS] [--collect]\n");
   return 2;
 }
 
@@ -117,7 +118,10 @@ int main(int argc, char** argv) {
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") opt.quiet = true;
     else if (a == "--accuracy" && i + 1 < argc) accuracy = argv[++i];
-    else if (a == "--wall-limit" && i + 1 < argc) {
+    else if (a == "--collect") {
+      opt.collectOnly = true;
+      sweep = true;
+    } else if (a == "--wall-limit" && i + 1 < argc) {
       char* end = nullptr;
       opt.wallLimit = std::strtod(argv[++i], &end);
       if (end == argv[i] || *end != '\0' || !(opt.wallLimit >= 0.0)) {
@@ -145,30 +149,33 @@ int main(int argc, char** argv) {
     return 1;
   }
   opt.outDir = out;
-  auto est = dem::estimatePlateDrag(*cfg, opt.threads);
-  if (!est) {
-    std::fprintf(stderr, "dem_plate_drag: %s\n", est.error().message.c_str());
-    return 1;
+  // the estimate's calibration run costs seconds; collecting runs nothing
+  if (!opt.collectOnly) {
+    auto est = dem::estimatePlateDrag(*cfg, opt.threads);
+    if (!est) {
+      std::fprintf(stderr, "dem_plate_drag: %s\n", est.error().message.c_str());
+      return 1;
+    }
+    const dem::PlateDragEstimate& e = *est;
+    std::printf("scene        %s\n", scene.c_str());
+    if (!e.available) std::printf("estimate     not available: %s\n", e.unavailableWhy.c_str());
+    if (e.available) {
+      std::printf("particles    %lld\n", (long long)e.particles);
+      std::printf("time step    %.4g s\n", e.dt);
+      std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
+                  (long long)e.prepareSteps, (long long)e.dragSteps,
+                  cfg->sweep.empty() || !sweep ? "" : " (per packing)");
+      std::printf("memory       about %.3g MB\n", e.memoryBytes / 1e6);
+      std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
+                  e.measuredParticleStepsPerSecond);
+      const double runs = !sweep ? 1.0
+                          : !opt.packings.empty() ? double(opt.packings.size())
+                                                  : double(std::max<std::size_t>(1, cfg->sweep.size()));
+      const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
+      std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
+    }
+    placeOnStudy(*cfg, findStudy(argv[0], accuracy));
   }
-  const dem::PlateDragEstimate& e = *est;
-  std::printf("scene        %s\n", scene.c_str());
-  if (!e.available) std::printf("estimate     not available: %s\n", e.unavailableWhy.c_str());
-  if (e.available) {
-    std::printf("particles    %lld\n", (long long)e.particles);
-    std::printf("time step    %.4g s\n", e.dt);
-    std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
-                (long long)e.prepareSteps, (long long)e.dragSteps,
-                cfg->sweep.empty() || !sweep ? "" : " (per packing)");
-    std::printf("memory       about %.3g MB\n", e.memoryBytes / 1e6);
-    std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
-                e.measuredParticleStepsPerSecond);
-    const double runs = !sweep ? 1.0
-                        : !opt.packings.empty() ? double(opt.packings.size())
-                                                : double(std::max<std::size_t>(1, cfg->sweep.size()));
-    const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
-    std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
-  }
-  placeOnStudy(*cfg, findStudy(argv[0], accuracy));
   std::fflush(stdout);
   if (estimateOnly) return 0;
 
@@ -185,7 +192,8 @@ int main(int argc, char** argv) {
       return 3;
     }
     if (opt.packings.empty())
-      std::printf("phi_c        %.4f +- %.4f (%zu packings)\n", r->phiC, r->phiCErr, r->runs.size());
+      std::printf("phi_c        %.4f +- %.4f (%zu packings%s)\n", r->phiC, r->phiCErr,
+                  r->runs.size(), r->missing.empty() ? "" : "; some not finished: see sweep_fit.json");
     else
       std::printf("partial sweep: %zu packings done; run --sweep without --packings to fit phi_c\n",
                   r->runs.size());

@@ -29,6 +29,11 @@ class JsonWriter {
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
     field(key, s + "]");
   }
+  void integers(const char* key, const std::vector<int64_t>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+    field(key, s + "]");
+  }
   // A nested object written by another JsonWriter.
   void object(const char* key, const JsonWriter& w) { field(key, w.inlineText()); }
   std::string text() const { return "{\n" + body_ + "\n}\n"; }

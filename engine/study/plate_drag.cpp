@@ -569,9 +569,15 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
   const bool partial = !order.empty();
   if (!partial)
     for (std::size_t k = 0; k < cfg.sweep.size(); ++k) order.push_back(k);
+  std::vector<std::size_t> done;  // the packings in the fit
   for (std::size_t k : order) {
     PlateDragOptions o = opt;
     o.outDir = (fs::path(dir) / ("packing_" + std::to_string(k))).string();
+    if (opt.collectOnly && !fs::exists(fs::path(o.outDir) / "summary.json")) {
+      out.missing.push_back(int(k));
+      continue;
+    }
+    done.push_back(k);
     if (!opt.quiet)
       std::fprintf(stderr, "dem: packing %zu of %zu (mu_s0 %g, mu_r0 %g)\n", k + 1,
                    cfg.sweep.size(), cfg.sweep[k].muS0, cfg.sweep[k].muR0);
@@ -591,8 +597,9 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
   csv << "packing,mu_s0,mu_r0,seed,phi0,Z,mean_drag_N,sigma_over_mean,fmax_over_f10";
   for (std::size_t k = 0; k < cfg.drag.phiRanges.size(); ++k) csv << ",phi_f_" << k;
   csv << ",phi_f_mean,phi_f_fit\n";
-  for (std::size_t k = 0; k < out.runs.size(); ++k) {
-    const PlateDragResult& r = out.runs[k];
+  for (std::size_t q = 0; q < out.runs.size(); ++q) {
+    const PlateDragResult& r = out.runs[q];
+    const std::size_t k = done[q];
     double mean = 0.0;
     for (double f : r.phiF) mean += f;
     mean /= std::max<std::size_t>(1, r.phiF.size());
@@ -623,6 +630,8 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
     return j;
   };
   io::JsonWriter j;
+  std::vector<int64_t> missing(out.missing.begin(), out.missing.end());
+  j.integers("missing_packings", missing);  // collectOnly: not in the fit (not finished)
   j.number("phi_c", fd.zero);
   j.number("phi_c_err", fd.sZero);
   j.object("dphi_fit", fitJson(fd));

@@ -79,6 +79,9 @@ struct PlateDragOptions {
   // its checkpoint and returns with `interrupted` set; the same call again resumes it (a
   // batch queue's time limit, or a test of the resume).
   double wallLimit = -1.0;
+  // Sweep only: run nothing; fit the packings that have finished (summary.json) and list the
+  // others as missing in sweep_fit.json (a sweep still running elsewhere, or cut short).
+  bool collectOnly = false;
 };
 
 struct PlateDragResult {
@@ -109,6 +112,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 struct SweepResult {
   std::vector<PlateDragResult> runs;
   bool interrupted = false;  // the last run stopped at the wall limit; no fit
+  std::vector<int> missing;  // collectOnly: packings without a finished run
   double phiC = 0.0, phiCErr = 0.0;
 };
 

@@ -62,8 +62,17 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
   CHECK(slurp(log + "p").find("resuming") != std::string::npos);
   CHECK(fs::exists(out / "packing_1/summary.json"));
   CHECK_FALSE(fs::exists(out / "packing_0"));
-  CHECK_FALSE(fs::exists(out / "sweep.csv"));
+  CHECK_FALSE(fs::exists(out / "sweep.csv"));  // a partial sweep writes no fit
   const std::string firstHalf = slurp((out / "packing_1/summary.json").string());
+  // ... --collect fits what has finished, runs nothing and names the packing still missing
+  REQUIRE(run("--collect --out " + out.string(), log + "c") == 0);
+  CHECK_FALSE(fs::exists(out / "packing_0"));
+  CHECK(csvRows((out / "sweep.csv").string()) == 1);
+  {
+    std::string v;
+    REQUIRE(jsonValue(slurp((out / "sweep_fit.json").string()), "missing_packings", v));
+    CHECK(v == "[0]");
+  }
   // ... packings the scene does not list, or a list that is not one, are refused
   CHECK(run("--packings 2 --out " + out.string(), log + "e") != 0);
   CHECK(slurp(log + "e").find("sweep.packings: packing 2") != std::string::npos);
@@ -134,6 +143,8 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
   const std::string fit = slurp((out / "sweep_fit.json").string());
   std::string v;
   CHECK(jsonValue(fit, "phi_c", v));
+  REQUIRE(jsonValue(fit, "missing_packings", v));
+  CHECK(v == "[]");
 
   // a second call keeps the finished results untouched and returns at once
   const std::string before = slurp((out / "packing_0/summary.json").string());
