@@ -77,8 +77,9 @@ def sweep_section(name, d, figdir):
     lo, hi = min(range(len(phi)), key=lambda i: phi[i]), max(range(len(phi)), key=lambda i: phi[i])
     rise_phi = (phi[hi] - phi[lo]) / phi[lo] * 100
     rise_drag = (drag[hi] - drag[lo]) / drag[lo] * 100 if drag[lo] else float("nan")
-    out.append("- phi_c (zero crossing of the fit of phi_f - phi_0 against phi_0): **%.4f +- %.4f** "
-               "(paper DEM 0.593 +- 0.001, experiments 0.603)." % (fit["phi_c"], fit["phi_c_err"]))
+    err = ("+- %.4f" % fit["phi_c_err"]) if fit["dphi_fit"]["n"] > 2 else "(two beds: no error estimate)"
+    out.append("- phi_c (zero crossing of the fit of phi_f - phi_0 against phi_0): **%.4f %s** "
+               "(paper DEM 0.593 +- 0.001, experiments 0.603)." % (fit["phi_c"], err))
     out.append("- <F_D> against phi_0: slope %.3g N per unit phi_0; from the loosest to the densest "
                "bed phi_0 rises %.1f%% and <F_D> %.1f%% (paper: 9%% and 49%%)." % (
                    fit["drag_fit"]["b"], rise_phi, rise_drag))
@@ -91,7 +92,8 @@ def sweep_section(name, d, figdir):
                    "crossing of the fit of Delta_phi (phi_local after the drag minus before, "
                    "R = 4 D50, in the swept layer of the vertical section through the plate "
                    "centre, last range; `behind_plate` in tools/make_results_doc.py) against "
-                   "phi_0: **%.4f +- %.4f** (slope %.3g; no error from two beds)." % (z, sz, b))
+                   "phi_0: **%.4f %s** (slope %.3g)." % (
+                       z, "+- %.4f" % sz if len(r) > 2 else "(two beds: no error estimate)", b))
     out.append("")
     for png in ("fig3_phi_f.png", "fig5_drag_Z.png", "fig6_yield.png"):
         if os.path.exists(os.path.join(d, png)):
