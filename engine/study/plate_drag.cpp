@@ -637,6 +637,8 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
   j.object("dphi_fit", fitJson(fd));
   j.object("drag_fit", fitJson(ff));
   j.object("Z_fit", fitJson(fz));
+  std::error_code mk;
+  fs::create_directories(dir, mk);  // a collect before any packing ran
   if (Status s = io::writeFileAtomic((fs::path(dir) / "sweep.csv").string(), csv.str()); !s) return s.error();
   if (Status s = io::writeFileAtomic((fs::path(dir) / "sweep_fit.json").string(), j.text()); !s) return s.error();
   return out;
