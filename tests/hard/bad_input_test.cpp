@@ -255,7 +255,9 @@ TEST_CASE("a binary STL of 1e6 triangles loads within seconds", "[hard][input][m
               m->triangles(), m->v.size(), secs);
   CHECK(m->triangles() == 1000000);
   CHECK(m->v.size() == 501u * 1001u);
-  CHECK(secs < 20.0);
+  // a guard against a quadratic weld or build (hours at 1e6 triangles), not a speed claim:
+  // 4-8 s on a quiet 2-core machine, 42 s while a 2-thread sweep and the suite shared it
+  CHECK(secs < 180.0);
   std::filesystem::remove(p);
 }
 
