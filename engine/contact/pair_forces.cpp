@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "contact/contact_law.hpp"
 
@@ -12,14 +14,23 @@ namespace dem {
 
 namespace {
 
-// Grows a per-contact array to hold n values, with slack so that a slowly growing contact
-// count reallocates a few times in a run, not every step.
-template <class T>
-void ensureSize(std::vector<T>& v, std::size_t n) {
-  if (v.size() >= n) return;
-  const std::size_t target = std::max(n + n / 8, v.size() + v.size() / 4);
-  v.reserve(target);  // exactly: resize alone would double the capacity
-  v.resize(target);
+// Makes room in a thread's arena for `slots` slots of `comps` components, keeping the slots
+// filled so far. It sizes for `projected` slots (the step's need extrapolated from the chunks
+// done), with slack, so that the first step allocates about once (each growth holds the old
+// and the new block at once: the peak memory) and a slowly growing contact count reallocates
+// a few times in a run, not every step. Only the arena's own thread calls it.
+void ensureSlots(PairResultArena& a, int64_t slots, int comps, int64_t projected) {
+  if (a.comps != comps) a = PairResultArena{{}, 0, 0, comps};  // another kernel's layout
+  if (slots <= a.cap) return;
+  const int64_t want = std::max(slots, projected);
+  const int64_t cap = std::max(want + want / 8 + 256, a.cap + a.cap / 4);
+  std::vector<double> grown;
+  grown.reserve(std::size_t(cap * comps));  // exactly: resize alone would double the capacity
+  grown.resize(std::size_t(cap * comps));
+  for (int q = 0; q < comps; ++q)
+    std::copy_n(a.data.begin() + q * a.cap, a.used, grown.begin() + q * cap);
+  a.data.swap(grown);
+  a.cap = cap;
 }
 
 // Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
@@ -107,13 +118,17 @@ template <bool kRotation>
   return g;
 }
 
-// Step 2 of a chunk: the contact law for touching pairs touching[0..count), results into buffer slots
-// slot0, slot0 + 1, ... The loop has no branch (contact_law.hpp) and vectorises: particle
-// data are gathered by index, results stored contiguously, history gathered and scattered.
+// Step 2 of a chunk: the contact law for touching pairs touching[0..count), results into the
+// thread's arena at slots slot0, slot0 + 1, ... (addressed as tag | slot). The loop has no
+// branch (contact_law.hpp) and vectorises: particle data are gathered by index, results
+// stored contiguously, history gathered and scattered.
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer& b,
                 double* __restrict hist, const PairTableView& table, double dt,
-                const int32_t* __restrict touching, int64_t count, int64_t slot0) {
+                const int32_t* __restrict touching, int64_t count, PairResultArena& arena,
+                int32_t tag) {
+  const int64_t slot0 = arena.used, cap = arena.cap;
+  double* const out = arena.data.data() + slot0;
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
@@ -121,15 +136,15 @@ void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer
   const PairInputs p(ps);
   int32_t* __restrict pos = b.posOf.data();
   // (rolling implies rotation, Model::validate; the torque arrays follow either)
-  double* __restrict fx = b.fx.data() + slot0;
-  double* __restrict fy = b.fy.data() + slot0;
-  double* __restrict fz = b.fz.data() + slot0;
-  double* __restrict tox = kRotation || kRolling ? b.tox.data() + slot0 : nullptr;
-  double* __restrict toy = kRotation || kRolling ? b.toy.data() + slot0 : nullptr;
-  double* __restrict toz = kRotation || kRolling ? b.toz.data() + slot0 : nullptr;
-  double* __restrict tpx = kRolling ? b.tpx.data() + slot0 : nullptr;
-  double* __restrict tpy = kRolling ? b.tpy.data() + slot0 : nullptr;
-  double* __restrict tpz = kRolling ? b.tpz.data() + slot0 : nullptr;
+  double* __restrict fx = out;
+  double* __restrict fy = out + cap;
+  double* __restrict fz = out + 2 * cap;
+  double* __restrict tox = kRotation || kRolling ? out + 3 * cap : nullptr;
+  double* __restrict toy = kRotation || kRolling ? out + 4 * cap : nullptr;
+  double* __restrict toz = kRotation || kRolling ? out + 5 * cap : nullptr;
+  double* __restrict tpx = kRolling ? out + 6 * cap : nullptr;
+  double* __restrict tpy = kRolling ? out + 7 * cap : nullptr;
+  double* __restrict tpz = kRolling ? out + 8 * cap : nullptr;
   // one material for every particle (the usual bed): its row, read once
   const PairParams uni = table.rows[(kUniform ? nl.material : 0) * (table.nMaterials + 1)];
 #pragma GCC ivdep
@@ -146,7 +161,7 @@ void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer
     const ContactForce f =
         contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
     for (int q = 0; q < kW; ++q) hist[hk + q] = h[q];
-    pos[k] = int32_t(slot0 + c);
+    pos[k] = tag | int32_t(slot0 + c);
     fx[c] = f.fx;
     fy[c] = f.fy;
     fz[c] = f.fz;
@@ -165,48 +180,53 @@ void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer
   }
 }
 
+// Where each thread's arena is, for the gather (entry t + 1 for thread t; entry 0 is the zero
+// result, with stride 0): planned sums read their own thread's arena (its entry is refreshed
+// when the arena grows) and the zero result, deferred sums any arena after the barrier.
+struct ArenaView {
+  const double* base;
+  int64_t cap;
+};
+
 // Sums particle i's pair results in its fixed order (NeighborList::sumEntry): -F from the
 // pairs it is partner in (owners with smaller ids, ascending), then +F from its own row
-// (partners with larger ids, ascending); a pair out of contact reads slot 0 and adds an exact
+// (partners with larger ids, ascending); a pair out of contact reads the zero result and adds an exact
 // zero. Torques: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
 // x - y is x + (-y) in IEEE arithmetic, so the partner side adds (-1) * F: the same sums
 // bit for bit as subtracting, without a branch on the side.
 struct GatherView {
   const int32_t *__restrict pos, *__restrict start, *__restrict entry;
-  const double *__restrict bfx, *__restrict bfy, *__restrict bfz;
-  const double *__restrict tox, *__restrict toy, *__restrict toz;
-  const double *__restrict tpx, *__restrict tpy, *__restrict tpz;
+  const ArenaView* arenas;
   double *__restrict fxo, *__restrict fyo, *__restrict fzo;
   double *__restrict txo, *__restrict tyo, *__restrict tzo;
   const double* __restrict rad;
-  template <bool kRolling>
   GatherView(ParticleState& p, const NeighborList& nl, const PairForceBuffer& b,
-             std::bool_constant<kRolling>)
+             const ArenaView* views)
       : pos(b.posOf.data()), start(nl.sumStart.data()), entry(nl.sumEntry.data()),
-        bfx(b.fx.data()), bfy(b.fy.data()), bfz(b.fz.data()), tox(b.tox.data()),
-        toy(b.toy.data()), toz(b.toz.data()),
-        // without rolling, ut - ur = ut + ur = ut
-        tpx(kRolling ? b.tpx.data() : b.tox.data()), tpy(kRolling ? b.tpy.data() : b.toy.data()),
-        tpz(kRolling ? b.tpz.data() : b.toz.data()), fxo(p.fx.data()), fyo(p.fy.data()),
-        fzo(p.fz.data()), txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()),
-        rad(p.radius.data()) {}
+        arenas(views), fxo(p.fx.data()), fyo(p.fy.data()), fzo(p.fz.data()),
+        txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
 };
 
-template <bool kRotation>
+template <bool kRotation, bool kRolling>
 [[gnu::always_inline]] inline void gatherParticle(const GatherView& v, int64_t i) {
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
   for (int32_t q = v.start[i]; q < v.start[i + 1]; ++q) {
     const int32_t e = v.entry[q];
     const int32_t side = e & 1;
     const int32_t s = v.pos[e >> 1];
+    const ArenaView a = v.arenas[s >> kArenaShift];
+    const double* __restrict r = a.base + (s & kSlotMask);
+    const int64_t c = a.cap;
     const double sg = side ? -1.0 : 1.0;
-    fx += sg * v.bfx[s];
-    fy += sg * v.bfy[s];
-    fz += sg * v.bfz[s];
+    fx += sg * r[0];
+    fy += sg * r[c];
+    fz += sg * r[2 * c];
     if constexpr (kRotation) {
-      tx += (side ? v.tpx : v.tox)[s];
-      ty += (side ? v.tpy : v.toy)[s];
-      tz += (side ? v.tpz : v.toz)[s];
+      // the owner's to (components 3-5), the partner's tp (6-8; without rolling tp = to)
+      const int64_t t = kRolling && side ? 6 * c : 3 * c;
+      tx += r[t];
+      ty += r[t + c];
+      tz += r[t + 2 * c];
     }
   }
   v.fxo[i] = fx;
@@ -276,20 +296,20 @@ void pairForces(PairKernelArgs& a) {
   const bool uniform = nl.material >= 0 && nl.material < a.table.nMaterials;
   const int64_t nc = (n + kPairChunk - 1) / kPairChunk;
   const bool parallel = np > kParallelMin && nc > 1;
-  const int threads = parallel ? std::max(1, std::min<int>(omp_get_max_threads(), int(nc))) : 1;
+  const int threads =
+      parallel ? std::max(1, std::min({omp_get_max_threads(), int(nc), kMaxPairThreads})) : 1;
   if (b.planThreads != threads) buildGatherPlan(nl, b, threads);
   if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
-  // slot 0 is the zero result; a chunk's touching pairs go to slots 1 + its first pair's
-  // index onward, so every chunk writes its own slots whatever the thread split
-  const std::size_t slots = std::size_t(np) + 1;
-  for (auto* v : {&b.fx, &b.fy, &b.fz}) ensureSize(*v, slots);
-  if constexpr (kRotation || kRolling)
-    for (auto* v : {&b.tox, &b.toy, &b.toz}) ensureSize(*v, slots);
-  if constexpr (kRolling)
-    for (auto* v : {&b.tpx, &b.tpy, &b.tpz}) ensureSize(*v, slots);
-  for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tox, &b.toy, &b.toz, &b.tpx, &b.tpy, &b.tpz})
-    if (!v->empty()) (*v)[0] = 0.0;
-  const GatherView view(p, nl, b, std::bool_constant<kRolling>{});
+  // each thread's contacts go to its own arena; no count is shared between threads, and an
+  // arena grows only in its own thread
+  constexpr int kComps = 3 + (kRotation || kRolling ? 3 : 0) + (kRolling ? 3 : 0);
+  b.arenas.resize(std::size_t(threads));
+  // views[0]: the zero result of pairs out of contact, in memory no thread ever moves (a
+  // thread's planned sums read it while another thread may be growing its own arena)
+  static const double kZeroResult[2] = {0.0, 0.0};
+  ArenaView views[kMaxPairThreads + 1] = {};
+  views[0] = {kZeroResult, 0};
+  const GatherView view(p, nl, b, views);
   const int32_t* rowStart = nl.rowStart.data();
   int64_t contacts = 0;
 #pragma omp parallel num_threads(threads) if (parallel) reduction(+ : contacts)
@@ -297,31 +317,48 @@ void pairForces(PairKernelArgs& a) {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     const bool planned = nt == b.planThreads;  // same for every thread of the team
     std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
-    for (int64_t c = nc * t / nt; c < nc * (t + 1) / nt; ++c) {
+    PairResultArena& arena = b.arenas[std::size_t(t)];
+    const int32_t tag = int32_t(t + 1) << kArenaShift;
+    arena.used = 0;
+    const int64_t c0 = nc * t / nt, c1 = nc * (t + 1) / nt;
+    ensureSlots(arena, 1, kComps, 1);
+    views[t + 1] = {arena.data.data(), arena.cap};
+    for (int64_t c = c0; c < c1; ++c) {
       const int64_t k0 = rowStart[c * kPairChunk];
       const int64_t k1 = rowStart[std::min(n, (c + 1) * kPairChunk)];
       if (scratch.size() < std::size_t(k1 - k0)) scratch.resize(std::size_t(k1 - k0));
       const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1, scratch.data());
+      if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
+        std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
+                     "forces; run with more threads\n", int(kSlotMask));
+        std::abort();
+      }
+      if (arena.used + count > arena.cap) {
+        const int64_t need = arena.used + count;
+        ensureSlots(arena, need, kComps, need * (c1 - c0) / (c - c0 + 1));
+        views[t + 1] = {arena.data.data(), arena.cap};
+      }
       const int32_t* mine = scratch.data();
       if (uniform)
         contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hist, a.table, a.dt, mine,
-                                                         count, k0 + 1);
+                                                         count, arena, tag);
       else
         contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, hist, a.table, a.dt, mine,
-                                                          count, k0 + 1);
+                                                          count, arena, tag);
+      arena.used += count;
       contacts += count;
       if (planned)
         for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
-          gatherParticle<kRotation>(view, b.planOrder[q]);
+          gatherParticle<kRotation, kRolling>(view, b.planOrder[q]);
     }
 #pragma omp barrier
     if (planned) {
       const int64_t nd = int64_t(b.planDeferred.size());
 #pragma omp for schedule(static)
-      for (int64_t q = 0; q < nd; ++q) gatherParticle<kRotation>(view, b.planDeferred[q]);
+      for (int64_t q = 0; q < nd; ++q) gatherParticle<kRotation, kRolling>(view, b.planDeferred[q]);
     } else {
 #pragma omp for schedule(static)
-      for (int64_t i = 0; i < n; ++i) gatherParticle<kRotation>(view, i);
+      for (int64_t i = 0; i < n; ++i) gatherParticle<kRotation, kRolling>(view, i);
     }
   }
   b.contacts = std::size_t(contacts);
@@ -348,8 +385,7 @@ PairKernelChoice selectPairKernel(const EffectSet& e) {
 
 std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
-  for (const auto* v : {&fx, &fy, &fz, &tox, &toy, &toz, &tpx, &tpy, &tpz})
-    s += v->capacity() * sizeof(double);
+  for (const auto& a : arenas) s += a.data.capacity() * sizeof(double);
   for (const auto* v : {&posOf, &planStart, &planOrder, &planDeferred})
     s += v->capacity() * sizeof(int32_t);
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);

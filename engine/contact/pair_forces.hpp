@@ -5,11 +5,11 @@
 // contiguous run of chunks and, chunk by chunk:
 //  1. picks the touching pairs (distance test, indices compacted) and evaluates the contact
 //     law for those only, in one branch-free loop that vectorises; each contact's result goes
-//     to its own buffer slot (no races, no atomics), and pairs out of contact drop their
-//     history;
+//     to the next slot of the thread's own result arena (sized by contacts, not pairs; no
+//     races, no atomics), and pairs out of contact drop their history;
 //  2. sums, for every particle whose pairs are now all evaluated, its pairs in an order fixed
-//     by ids (see neighbor_list.hpp), reading a pair's slot through posOf; a pair out of
-//     contact reads the zero slot 0.
+//     by ids (see neighbor_list.hpp), reading a pair's result through posOf; a pair out of
+//     contact reads the zero result.
 // Summing right after evaluating keeps a chunk's results in cache: on a bed too large for the
 // caches, a separate gather pass read them back from memory (the step was bound by memory
 // bandwidth). Particles with pairs on two threads' chunks are summed after one barrier.
@@ -29,15 +29,30 @@ namespace dem {
 // Particles per chunk: a chunk's particles, pairs, history and results fit in a core's L2.
 inline constexpr int64_t kPairChunk = 1024;
 
-// Per-contact results, slot 0 always zero; a chunk's contacts in the slots that follow
-// 1 + the index of its first pair:
-// force on the owner f, and the torque directions per unit lever arm (contact_law.hpp) as
-// the owner's to = ut + ur and the partner's tp = ut - ur (T = r to, T = r tp, Eq. 6).
-// to is allocated only with rotation, tp only with rolling (without rolling tp = to = ut).
+// Per-contact results of one thread, sized by its contacts (not its list pairs): component
+// q of slot s is data[q * cap + s]. Components: the force on the
+// owner f (3), then the torque directions per unit lever arm (contact_law.hpp), the owner's
+// to = ut + ur (3, with rotation) and the partner's tp = ut - ur (3, with rolling; without
+// it tp = to = ut). T = r to, T = r tp, Eq. (6).
+struct PairResultArena {
+  std::vector<double> data;
+  int64_t cap = 0;   // slots per component
+  int64_t used = 0;  // slots filled this step
+  int comps = 0;     // components per slot (3, 6 or 9: the kernel's)
+};
+
+// A result's address in posOf: 1 + the arena's thread in the high bits, the slot in the low
+// ones; 0 is the zero result. At most kMaxPairThreads threads evaluate pairs, each up to
+// 2^26 - 1 contacts per step.
+inline constexpr int kArenaShift = 26;
+inline constexpr int32_t kSlotMask = (int32_t(1) << kArenaShift) - 1;
+inline constexpr int kMaxPairThreads = 31;
+
 struct PairForceBuffer {
-  std::vector<double> fx, fy, fz, tox, toy, toz, tpx, tpy, tpz;
-  // per list pair: its slot this step (0: not touching). Between steps posOf[k] != 0 also
-  // says the pair touched at the last evaluation (it may still carry history).
+  std::vector<PairResultArena> arenas;  // one per thread of the last evaluation
+  // per list pair: its result this step ((1 + thread) << kArenaShift | slot; 0: not
+  // touching, the zero result). Between steps posOf[k] != 0 also says the pair touched at the last
+  // evaluation (it may still carry history).
   std::vector<int32_t> posOf;
   // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most)
   std::vector<std::vector<int32_t>> touching;
