@@ -66,6 +66,6 @@ sweep:
     - {mu_s0: 0.1,  mu_r0: 0.01}
     - {mu_s0: 0.3,  mu_r0: 0.03}
     - {mu_s0: 0.6,  mu_r0: 0.1}
-    # the four above give phi_0 0.602-0.646, all above the phi_c their drags point to
-    # (docs/results.md); a rougher packing reaches toward the paper's loosest bed (0.586)
+    # packings 0, 1 and 3 gave phi_0 0.646, 0.631, 0.602, all above the phi_c their drags
+    # point to (docs/results.md); a rougher packing reaches toward the paper's loosest (0.586)
     - {mu_s0: 1.0,  mu_r0: 0.3}
