@@ -34,9 +34,9 @@ void ensureSlots(PairResultArena& a, int64_t slots, int comps, int64_t projected
 }
 
 // Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
-// compacted into out[0..count) (the thread's scratch); every pair's slot is reset to 0 (not touching), and
-// a pair found open that touched at the last evaluation drops its history (the contact has
-// opened). Returns the count.
+// compacted into out[0..count) (the thread's scratch); every pair's slot is reset to 0 (not
+// touching), and a pair found open that touched at the last evaluation drops its history
+// (the contact has opened). Returns the count.
 template <int kW>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
                        double* __restrict hist, int64_t k0, int64_t k1,
@@ -190,8 +190,8 @@ struct ArenaView {
 
 // Sums particle i's pair results in its fixed order (NeighborList::sumEntry): -F from the
 // pairs it is partner in (owners with smaller ids, ascending), then +F from its own row
-// (partners with larger ids, ascending); a pair out of contact reads the zero result and adds an exact
-// zero. Torques: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
+// (partners with larger ids, ascending); a pair out of contact reads the zero result and
+// adds an exact zero. Torques: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
 // x - y is x + (-y) in IEEE arithmetic, so the partner side adds (-1) * F: the same sums
 // bit for bit as subtracting, without a branch on the side.
 struct GatherView {

@@ -30,10 +30,10 @@ namespace dem {
 inline constexpr int64_t kPairChunk = 1024;
 
 // Per-contact results of one thread, sized by its contacts (not its list pairs): component
-// q of slot s is data[q * cap + s]. Components: the force on the
-// owner f (3), then the torque directions per unit lever arm (contact_law.hpp), the owner's
-// to = ut + ur (3, with rotation) and the partner's tp = ut - ur (3, with rolling; without
-// it tp = to = ut). T = r to, T = r tp, Eq. (6).
+// q of slot s is data[q * cap + s]. Components: the force on the owner f (3), then the
+// torque directions per unit lever arm (contact_law.hpp), the owner's to = ut + ur (3, with
+// rotation) and the partner's tp = ut - ur (3, with rolling; without it tp = to = ut).
+// T = r to, T = r tp, Eq. (6).
 struct PairResultArena {
   std::vector<double> data;
   int64_t cap = 0;   // slots per component
@@ -51,8 +51,8 @@ inline constexpr int kMaxPairThreads = 31;
 struct PairForceBuffer {
   std::vector<PairResultArena> arenas;  // one per thread of the last evaluation
   // per list pair: its result this step ((1 + thread) << kArenaShift | slot; 0: not
-  // touching, the zero result). Between steps posOf[k] != 0 also says the pair touched at the last
-  // evaluation (it may still carry history).
+  // touching, the zero result). Between steps posOf[k] != 0 also says the pair touched at
+  // the last evaluation (it may still carry history).
   std::vector<int32_t> posOf;
   // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most)
   std::vector<std::vector<int32_t>> touching;

@@ -95,7 +95,8 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   candidates = tested;
   slotId = p.id;
   // transpose (scratch): each particle's in-pairs, sorted by owner id
-  std::vector<int32_t> inStart(static_cast<std::size_t>(n) + 1, 0), inPair(static_cast<std::size_t>(np));
+  std::vector<int32_t> inStart(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<int32_t> inPair(static_cast<std::size_t>(np));
   for (int64_t k = 0; k < np; ++k) ++inStart[partner[k] + 1];
   for (int64_t i = 0; i < n; ++i) inStart[i + 1] += inStart[i];
   {
