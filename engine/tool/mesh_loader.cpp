@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tool/mesh_file_guard.hpp"
 #include "tool/tool_mesh.hpp"
 
 namespace dem {
@@ -22,6 +23,7 @@ Result<ToolMesh> loadToolMesh(const std::string& path, double scale) {
     std::ifstream in(path, std::ios::binary);
     if (!in) return Error{path + ": cannot open the mesh file (unreadable)"};
   }
+  if (auto why = declaredCountsExceedFile(path)) return Error{*why};
   Assimp::Importer imp;
   // points and lines are removed by the importer; we count what is left over
   const unsigned flags = aiProcess_Triangulate | aiProcess_DropNormals |

@@ -2,6 +2,7 @@
 list(APPEND DEM_ENGINE_SOURCES
   tool/tool_mesh.cpp
   tool/mesh_loader.cpp
+  tool/mesh_file_guard.cpp
   tool/mesh_contact.cpp
   tool/tool_motion.cpp
   tool/tool_effect.cpp

@@ -219,6 +219,57 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
   }
 }
 
+TEST_CASE("OFF and PLY headers that declare more elements than the file holds are refused "
+          "before assimp allocates them",
+          "[hard][input][mesh]") {
+  const std::string dir = scratch("bad_mesh");
+  const std::string cube =
+      "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n"
+      "3 0 2 3\n3 0 3 1\n3 4 5 7\n3 4 7 6\n3 0 1 5\n3 0 5 4\n"
+      "3 2 6 7\n3 2 7 3\n3 0 4 6\n3 0 6 2\n3 1 3 7\n3 1 7 5\n";
+  auto load = [&](const std::string& name, const std::string& text) {
+    const std::string p = dir + "/" + name;
+    std::ofstream(p, std::ios::binary) << text;
+    return loadToolMesh(p, 1e-3);
+  };
+  // the counts that fit load (the guard refuses nothing valid) ...
+  REQUIRE(load("cube.off", "OFF\n8 12 0\n" + cube).ok());
+  REQUIRE(load("cube_comment.off", "OFF\n# a comment\n8 12 18\n" + cube).ok());
+  REQUIRE(load("cube_bare.off", "8 12 0\n" + cube).ok());
+  const std::string plyHeader =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  REQUIRE(load("cube.ply", plyHeader + cube).ok());
+  // ... and each oversized one is refused with the count and the file's size: the fuzzer's
+  // input (a face count that wraps to 3.6e9 in 32 bits: 57 GB of faces), one that does not
+  // wrap (2e9 faces, 32 GB), a vertex count behind a comment, and a PLY element count
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* count;
+  };
+  const Case cases[] = {
+      {"wrap.off", "OFF\n8 1233333333333333333 0\n" + cube, "1233333333333333333 faces"},
+      {"faces.off", "OFF\n8 2000000000 0\n" + cube, "2000000000 faces"},
+      {"vertices.off", "OFF\n# a comment\n900000000 12 0\n" + cube, "900000000 vertices"},
+      {"keyword.off", "COFF 8 12 4000000000\n" + cube, "4000000000 edges"},
+      {"dimension.off", "nOFF 3 8 5000000000\n" + cube, "5000000000 faces"},
+      {"faces.ply", "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\n"
+                    "property float y\nproperty float z\nelement face 3000000000\n"
+                    "property list uchar int vertex_indices\nend_header\n" + cube,
+       "3000000000 'face' elements"},
+  };
+  for (const Case& c : cases) {
+    Result<ToolMesh> m = load(c.name, c.text);
+    REQUIRE_FALSE(m.ok());
+    const std::string& e = m.error().message;
+    INFO(e);
+    CHECK(has(e, c.name));
+    CHECK(has(e, std::string("declares ") + c.count));
+    CHECK(has(e, "bytes"));
+  }
+}
+
 TEST_CASE("a non-manifold mesh file loads as a shell and says so",
           "[hard][input][mesh]") {
   // three fins on one edge
