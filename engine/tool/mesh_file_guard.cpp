@@ -98,12 +98,14 @@ std::optional<std::string> checkPly(const std::string& path, const std::string& 
     std::string keyword, name, count;
     if (!(words >> keyword)) continue;
     keyword = lower(keyword);
-    if (keyword == "end_header") break;
+    if (keyword == "end_header") return std::nullopt;
     if (keyword != "element" || !(words >> name >> count)) continue;
     const std::optional<uint64_t> n = leadingCount(count);
     if (n && *n > bytes) return tooMany(path, "PLY", "'" + name + "' elements", *n, bytes);
   }
-  return std::nullopt;
+  // assimp 5.2 reads a PLY header without its end line forever (found by the fuzzer)
+  return path + ": the PLY header has no 'end_header' line in its first " +
+         std::to_string(kHeaderBytes) + " bytes; expected 'ply', the header, 'end_header', data";
 }
 
 }  // namespace

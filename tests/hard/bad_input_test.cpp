@@ -268,6 +268,14 @@ TEST_CASE("OFF and PLY headers that declare more elements than the file holds ar
     CHECK(has(e, std::string("declares ") + c.count));
     CHECK(has(e, "bytes"));
   }
+  // a PLY header that never ends: assimp 5.2 reads it forever (the fuzzer's timeout)
+  std::string endless = plyHeader;
+  endless.replace(endless.find("end_header"), 10, "element* face 12");
+  Result<ToolMesh> m = load("endless.ply", endless + cube);
+  REQUIRE_FALSE(m.ok());
+  INFO(m.error().message);
+  CHECK(has(m.error().message, "endless.ply"));
+  CHECK(has(m.error().message, "no 'end_header' line"));
 }
 
 TEST_CASE("a non-manifold mesh file loads as a shell and says so",
