@@ -35,18 +35,22 @@ Result<ToolMesh> loadToolMesh(const std::string& path, double scale) {
   };
   // read and validate first, then check every face index ourselves, and only then run the
   // post-processing: assimp 5.2's steps abort the process on a face that names a vertex the
-  // mesh does not have (found by fuzz/fuzz_mesh_loader; OFF files reach them unvalidated)
+  // mesh does not have, or on a face with no vertices (found by fuzz/fuzz_mesh_loader)
   const aiScene* s = imp.ReadFile(path, aiProcess_ValidateDataStructure);
   if (!s) return cannotRead(imp.GetErrorString());
   for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
     const aiMesh* m = s->mMeshes[mi];
     if (!m) return cannotRead("a mesh entry is empty");
-    for (unsigned f = 0; f < m->mNumFaces; ++f)
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      // an empty face counts as a polygon, and triangulating it trips an assert that aborts
+      if (m->mFaces[f].mNumIndices == 0 || !m->mFaces[f].mIndices)
+        return cannotRead("face " + std::to_string(f) + " has no vertices");
       for (unsigned k = 0; k < m->mFaces[f].mNumIndices; ++k)
         if (m->mFaces[f].mIndices[k] >= m->mNumVertices)
           return cannotRead("face " + std::to_string(f) + " refers to vertex " +
                             std::to_string(m->mFaces[f].mIndices[k]) + " of " +
                             std::to_string(m->mNumVertices));
+    }
   }
   s = imp.ApplyPostProcessing(flags);
   if (!s) return cannotRead(imp.GetErrorString());

@@ -219,8 +219,8 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
   }
 }
 
-TEST_CASE("OFF and PLY headers that declare more elements than the file holds are refused "
-          "before assimp allocates them",
+TEST_CASE("mesh files that would take assimp down (header counts beyond the file, a PLY "
+          "header without end, an empty face) are refused with a message",
           "[hard][input][mesh]") {
   const std::string dir = scratch("bad_mesh");
   const std::string cube =
@@ -276,6 +276,15 @@ TEST_CASE("OFF and PLY headers that declare more elements than the file holds ar
   INFO(m.error().message);
   CHECK(has(m.error().message, "endless.ply"));
   CHECK(has(m.error().message, "no 'end_header' line"));
+  // a face with no vertices: assimp calls it a polygon and its triangulation aborts
+  m = load("empty_face.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                             "property float y\nproperty float z\nelement face 1\n"
+                             "property list uchar int vertex_indices\nend_header\n"
+                             "0 0 0\n1 0 0\n0 1 0\n0\n");
+  REQUIRE_FALSE(m.ok());
+  INFO(m.error().message);
+  CHECK(has(m.error().message, "empty_face.ply"));
+  CHECK(has(m.error().message, "face 0 has no vertices"));
 }
 
 TEST_CASE("a non-manifold mesh file loads as a shell and says so",
