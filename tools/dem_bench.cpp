@@ -529,10 +529,12 @@ int runSpeed(const Args& a) {
   std::vector<int> threads;
   for (const std::string& t : split(a.get("threads", "1,2"))) threads.push_back(std::atoi(t.c_str()));
   const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
-  // at rest, one World per variant serves every thread count; while settling, each thread
-  // count gets its own World so that every timed block covers the same trajectory (runs are
-  // bit-identical across thread counts)
-  const bool shared = bedKind == "rest";
+  // each thread count gets its own World, warmed up (list built, arenas grown) by its own
+  // team as in a real run: a World shared between team sizes keeps the caches of the team
+  // that built it (the two vCPUs here need not share a cache), and while settling the own
+  // World makes every timed block cover the same trajectory (runs are bit-identical across
+  // thread counts)
+  const bool shared = false;
   struct Cell {
     const Variant* v;
     int threads;
