@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 namespace dem {
 
@@ -40,9 +41,12 @@ void ParticleState::resize(std::size_t n) {
 }
 
 void ParticleState::permute(const std::vector<int32_t>& order) {
+  // into a new array of exactly n, swapped in: the same work as copying first, and the
+  // arrays lose the slack that growing them particle by particle left (up to 2x)
   forEachArray(*this, [&order](auto& a) {
-    auto copy = a;
-    for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
+    std::remove_reference_t<decltype(a)> sorted(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = a[std::size_t(order[k])];
+    a.swap(sorted);
   });
 }
 
