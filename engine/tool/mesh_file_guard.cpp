@@ -89,19 +89,35 @@ std::optional<std::string> checkOff(const std::string& path, const std::string& 
   return std::nullopt;
 }
 
+// A PLY header's lines split the way assimp reads them: tokens separated by spaces and tabs
+// only (a vertical tab or form feed is part of a token), lines by '\n', a '\r' dropped.
+std::vector<std::string> plyTokens(const std::string& line) {
+  std::vector<std::string> t;
+  std::string w;
+  for (char c : line) {
+    if (c == ' ' || c == '\t' || c == '\r') {
+      if (!w.empty()) t.push_back(w);
+      w.clear();
+    } else {
+      w += c;
+    }
+  }
+  if (!w.empty()) t.push_back(w);
+  return t;
+}
+
 std::optional<std::string> checkPly(const std::string& path, const std::string& text,
                                     uint64_t bytes) {
   std::istringstream lines(text);
   std::string line;
   while (std::getline(lines, line)) {
-    std::istringstream words(line);
-    std::string keyword, name, count;
-    if (!(words >> keyword)) continue;
-    keyword = lower(keyword);
-    if (keyword == "end_header") return std::nullopt;
-    if (keyword != "element" || !(words >> name >> count)) continue;
-    const std::optional<uint64_t> n = leadingCount(count);
-    if (n && *n > bytes) return tooMany(path, "PLY", "'" + name + "' elements", *n, bytes);
+    const std::vector<std::string> t = plyTokens(line);
+    if (t.empty()) continue;
+    // exactly this word, as assimp matches it: "end_header\v..." is not the end
+    if (t[0] == "end_header") return std::nullopt;
+    if (lower(t[0]) != "element" || t.size() < 3) continue;
+    const std::optional<uint64_t> n = leadingCount(t[2]);
+    if (n && *n > bytes) return tooMany(path, "PLY", "'" + t[1] + "' elements", *n, bytes);
   }
   // assimp 5.2 reads a PLY header without its end line forever (found by the fuzzer)
   return path + ": the PLY header has no 'end_header' line in its first " +

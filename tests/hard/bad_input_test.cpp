@@ -276,6 +276,17 @@ TEST_CASE("mesh files that would take assimp down (header counts beyond the file
   INFO(m.error().message);
   CHECK(has(m.error().message, "endless.ply"));
   CHECK(has(m.error().message, "no 'end_header' line"));
+  // nor is "end_header" followed by a vertical tab, which assimp does not take for a space
+  std::string vt = plyHeader;
+  vt[vt.find("end_header") + 10] = '\v';
+  m = load("vtab.ply", vt + cube);
+  REQUIRE_FALSE(m.ok());
+  INFO(m.error().message);
+  CHECK(has(m.error().message, "no 'end_header' line"));
+  // a header with Windows line ends still loads
+  std::string crlf;
+  for (char c : plyHeader + cube) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  CHECK(load("crlf.ply", crlf).ok());
   // a face with no vertices: assimp calls it a polygon and its triangulation aborts
   m = load("empty_face.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                              "property float y\nproperty float z\nelement face 1\n"
