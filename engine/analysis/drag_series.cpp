@@ -111,4 +111,9 @@ double volumeFractionAfterDrag(double phi0, double sweptArea, double areaChange)
   return phi0 * sweptArea / (sweptArea + areaChange);
 }
 
+double volumeFractionAfterDragCounted(double phi0, double sweptArea, double areaChange,
+                                      double particleAreaChange) {
+  return (phi0 * sweptArea + particleAreaChange) / (sweptArea + areaChange);
+}
+
 }  // namespace dem

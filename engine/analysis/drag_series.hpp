@@ -68,4 +68,13 @@ LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y);
 // Negative dA: the surface fell, the material compacted.
 double volumeFractionAfterDrag(double phi0, double sweptArea, double areaChange);
 
+// The same balance without assuming the cross-section keeps its particles: their volume per
+// unit length changes by particleAreaChange (counted from the particles, before and after),
+// e.g. where the pile ahead of the plate carries swept material out of the section:
+// phi_f (A + dA) = phi_0 A + dA_p. With dA_p = 0 it is volumeFractionAfterDrag. Whatever A
+// is taken to be, phi_f - phi_0 has the sign of dA_p - phi_0 dA: compaction exactly when the
+// section holds more particle volume than phi_0 would fill its new bulk volume with.
+double volumeFractionAfterDragCounted(double phi0, double sweptArea, double areaChange,
+                                      double particleAreaChange);
+
 }  // namespace dem

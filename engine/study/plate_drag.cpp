@@ -79,6 +79,9 @@ Aabb worldBounds(const Aabb& local, const Vec3& x, const Quat& q) {
 // width (hFull, which also sees the berms the plate pushed aside).
 struct Profile {
   std::vector<double> x, h, hFull;
+  // particle volume per x bin over the container's whole width and height, m^3 (empty where a
+  // run resumed from files written before it was recorded)
+  std::vector<double> volume;
 };
 std::vector<double> meanOverY(const ParticleState& p, const Aabb& box, int nx, double bin) {
   const int ny = std::max(1, int(std::round((box.hi.y() - box.lo.y()) / bin)));
@@ -104,12 +107,32 @@ Profile surfaceProfile(const ParticleState& p, const Aabb& container, double yc,
   return out;
 }
 
+// Fills p.volume: each particle's volume split exactly between the x bins it spans (the
+// profile's bins, equal widths over the container), so a particle that moves a little moves
+// a little volume, not all of it from one bin to the next.
+void countParticleVolume(const ParticleState& ps, const Aabb& container, Profile& p) {
+  const std::size_t nx = p.x.size();
+  p.volume.assign(nx, 0.0);
+  const double lo = container.lo.x(), w = (container.hi.x() - lo) / double(nx);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double c = ps.x[i], r = ps.radius[i];
+    const long b0 = std::max(0L, long(std::floor((c - r - lo) / w)));
+    const long b1 = std::min(long(nx) - 1, long(std::floor((c + r - lo) / w)));
+    for (long b = b0; b <= b1; ++b)
+      p.volume[std::size_t(b)] += sphereSliceVolume(c, r, lo + double(b) * w, lo + double(b + 1) * w);
+  }
+}
+
 std::string profileCsv(const Profile& p) {
   std::ostringstream s;
   s.precision(17);  // round-trips: a resumed drag reads the profile before back from this file
-  s << "x_m,h_m,h_full_width_m\n";
-  for (std::size_t i = 0; i < p.x.size(); ++i)
-    s << p.x[i] << ',' << p.h[i] << ',' << p.hFull[i] << '\n';
+  const bool vol = p.volume.size() == p.x.size();
+  s << "x_m,h_m,h_full_width_m" << (vol ? ",particle_volume_m3" : "") << '\n';
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    s << p.x[i] << ',' << p.h[i] << ',' << p.hFull[i];
+    if (vol) s << ',' << p.volume[i];
+    s << '\n';
+  }
   return s.str();
 }
 
@@ -117,12 +140,15 @@ bool readProfile(const std::string& path, Profile& p) {
   std::ifstream in(path);
   std::string line;
   if (!std::getline(in, line)) return false;
+  const bool vol = line.find("particle_volume_m3") != std::string::npos;
   while (std::getline(in, line)) {
-    double x, h, hf;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &h, &hf) != 3) return false;
+    double x, h, hf, v;
+    const int want = vol ? 4 : 3;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &x, &h, &hf, &v) < want) return false;
     p.x.push_back(x);
     p.h.push_back(h);
     p.hFull.push_back(hf);
+    if (vol) p.volume.push_back(v);
   }
   return !p.x.empty();
 }
@@ -261,6 +287,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
       res.fmaxOverF10 = io::jsonNumber(*t, "fmax_over_f10");
       for (std::size_t k = 0; k < d.phiRanges.size(); ++k)
         res.phiF.push_back(io::jsonNumber(*t, "phi_f_" + std::to_string(k)));
+      if (t->find("\"phi_f_counted_0\"") != std::string::npos)
+        for (std::size_t k = 0; k < d.phiRanges.size(); ++k)
+          res.phiFCounted.push_back(io::jsonNumber(*t, "phi_f_counted_" + std::to_string(k)));
       res.particles = int64_t(io::jsonNumber(*t, "particles"));
       res.sigmaDrag = io::jsonNumber(*t, "sigma_drag_N");
       res.wallTime = io::jsonNumber(*t, "wall_time_s");
@@ -376,6 +405,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     }
     st.removed = int64_t(removeParticles(*world, cut));
     res.removedForInsertion = st.removed;
+    // the particle volume by x after the insertion: what the drag itself moves, for phi_f
+    // counted (step 6)
+    countParticleVolume(world->particles(), m.container, before);
     // 4. the plate rests for relaxTime, then ramps (spec.motion)
     Status a = addPlate(*world);
     if (!a) return a.error();
@@ -475,24 +507,34 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   const ParticleState& p = w.particles();
   const Aabb wb0 = worldBounds(local, Vec3(st.x0, st.y0, st.z0), spec.orientation);
   const double bin = before.x.size() > 1 ? before.x[1] - before.x[0] : 2.0 * meanDiameter(p);
-  const Profile after = surfaceProfile(p, m.container, 0.5 * (wb0.lo.y() + wb0.hi.y()),
-                                       0.5 * (wb0.hi.y() - wb0.lo.y()), bin);
+  Profile after = surfaceProfile(p, m.container, 0.5 * (wb0.lo.y() + wb0.hi.y()),
+                                 0.5 * (wb0.hi.y() - wb0.lo.y()), bin);
+  countParticleVolume(p, m.container, after);
+  const bool counted = before.volume.size() == before.x.size() && after.x.size() == before.x.size();
   // phi_f from the surface change (paper §4). The cross-section the plate swept, w x d (plate
   // width, tip depth), keeps its particles: its bulk volume changes by W dh_W per unit length,
   // where dh_W is the mean surface change over the container's whole width W (the trough and
   // the berms beside it). So phi_f (w d + W dh_W) = phi_0 w d. Averaged over each x range.
   const double w0 = wb0.hi.y() - wb0.lo.y(), W = m.container.hi.y() - m.container.lo.y();
+  // phi_f counted: the same balance with the particle volume each section gained or lost,
+  // counted from the particles (the pile ahead of the plate carries swept material out of
+  // the sections behind it, which the surface alone reads as compaction)
   for (const auto& r : d.phiRanges) {
-    double dh = 0.0;
+    double dh = 0.0, dv = 0.0;
     int n = 0;
     for (std::size_t i = 0; i < after.x.size() && i < before.x.size(); ++i) {
       const double rel = after.x[i] - st.x0;
       if (rel >= r[0] && rel <= r[1]) {
         dh += after.hFull[i] - before.hFull[i];
+        if (counted) dv += after.volume[i] - before.volume[i];
         ++n;
       }
     }
     res.phiF.push_back(n ? volumeFractionAfterDrag(res.phi0, w0 * d.depth, W * dh / n) : 0.0);
+    if (counted)  // dv over the range's length n bin: the particle area change
+      res.phiFCounted.push_back(
+          n ? volumeFractionAfterDragCounted(res.phi0, w0 * d.depth, W * dh / n, dv / (n * bin))
+            : 0.0);
   }
   res.wallTime = std::chrono::duration<double>(Clock::now() - t0).count() + std::max(0.0, wallBefore);
   res.particleStepsPerSecond =
@@ -518,6 +560,11 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   j.numbers("phi_f", res.phiF);
   for (std::size_t k = 0; k < res.phiF.size(); ++k)
     j.number(("phi_f_" + std::to_string(k)).c_str(), res.phiF[k]);
+  if (!res.phiFCounted.empty()) {  // absent where the run resumed from older files
+    j.numbers("phi_f_counted", res.phiFCounted);
+    for (std::size_t k = 0; k < res.phiFCounted.size(); ++k)
+      j.number(("phi_f_counted_" + std::to_string(k)).c_str(), res.phiFCounted[k]);
+  }
   j.number("wall_time_s", res.wallTime);
   j.number("particle_steps_per_s", res.particleStepsPerSecond);
   j.number("yield_distance_m", d.yieldDistance);
@@ -596,7 +643,11 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
   csv.precision(10);
   csv << "packing,mu_s0,mu_r0,seed,phi0,Z,mean_drag_N,sigma_over_mean,fmax_over_f10";
   for (std::size_t k = 0; k < cfg.drag.phiRanges.size(); ++k) csv << ",phi_f_" << k;
-  csv << ",phi_f_mean,phi_f_fit\n";
+  csv << ",phi_f_mean,phi_f_fit,phi_f_counted_fit\n";
+  // phi_c from phi_f counted too, when every packing in the fit has it
+  bool allCounted = !out.runs.empty();
+  for (const PlateDragResult& r : out.runs) allCounted = allCounted && !r.phiFCounted.empty();
+  std::vector<double> dphiCounted;
   for (std::size_t q = 0; q < out.runs.size(); ++q) {
     const PlateDragResult& r = out.runs[q];
     const std::size_t k = done[q];
@@ -615,7 +666,10 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
         << ',' << r.phi0 << ',' << r.Z << ',' << r.meanDrag << ',' << r.sigmaOverMean << ','
         << r.fmaxOverF10;
     for (double f : r.phiF) csv << ',' << f;
-    csv << ',' << mean << ',' << last << '\n';
+    csv << ',' << mean << ',' << last << ',';
+    if (!r.phiFCounted.empty()) csv << r.phiFCounted.back();
+    csv << '\n';
+    if (allCounted) dphiCounted.push_back(r.phiFCounted.back() - r.phi0);
   }
   const LineFit fd = fitLine(phi0, dphi), ff = fitLine(phi0, drag), fz = fitLine(phi0, Z);
   out.phiC = fd.zero;
@@ -635,6 +689,12 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
   j.number("phi_c", fd.zero);
   j.number("phi_c_err", fd.sZero);
   j.object("dphi_fit", fitJson(fd));
+  if (allCounted) {
+    const LineFit fc = fitLine(phi0, dphiCounted);
+    j.number("phi_c_counted", fc.zero);
+    j.number("phi_c_counted_err", fc.sZero);
+    j.object("dphi_counted_fit", fitJson(fc));
+  }
   j.object("drag_fit", fitJson(ff));
   j.object("Z_fit", fitJson(fz));
   std::error_code mk;

@@ -9,7 +9,8 @@
 // Output folder of one run:
 //   bed/            the prepared bed (bed.ckpt, bed.json), see run/scene_runner.hpp
 //   drag.csv        t_s, X_m, Fx_N, Fy_N, Fz_N at the averaging rate
-//   surface_before.csv, surface_after.csv   x_m, h_m: free surface along x in the plate's band
+//   surface_before.csv, surface_after.csv   free surface along x in the plate's band (h_m)
+//                   and over the container's width, and the particle volume per x bin
 //   drag.ckpt       periodic checkpoint of the drag (resume)
 //   summary.json    written last: its presence marks a finished run (keys: see docs)
 #include <array>
@@ -95,6 +96,9 @@ struct PlateDragResult {
   double meanDrag = 0.0, sigmaDrag = 0.0, sigmaOverMean = 0.0;
   double fmax = 0.0, f10 = 0.0, fmaxOverF10 = 0.0;
   std::vector<double> phiF;  // one per x range
+  // phi_f by the same balance with the particle volume each section gained or lost counted
+  // (volumeFractionAfterDragCounted); empty for a run resumed from files without the count
+  std::vector<double> phiFCounted;
   double wallTime = 0.0, particleStepsPerSecond = 0.0;
   int64_t removedForInsertion = 0;
   double dragWallTime = 0.0;       // s, the drag loop alone (wallTime includes the bed)

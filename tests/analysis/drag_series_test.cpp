@@ -78,3 +78,23 @@ TEST_CASE("phi_f from the trough: a falling surface means compaction", "[analysi
   CHECK(volumeFractionAfterDrag(0.60, 0.080, dh) == Approx(0.62).epsilon(1e-12));
   CHECK(volumeFractionAfterDrag(0.60, 0.080, +0.002) < 0.60);
 }
+
+TEST_CASE("phi_f counted: material carried out of the section is not mistaken for compaction",
+          "[analysis]") {
+  // a layer of area A = 0.08 (per unit length) at 0.60 keeps its packing, but a tenth of it
+  // is carried away: the surface falls by 0.1 A, the particles lose 0.1 A x 0.60
+  const double A = 0.080, phi0 = 0.60;
+  const double dA = -0.1 * A, dAp = -0.1 * A * phi0;
+  CHECK(volumeFractionAfterDragCounted(phi0, A, dA, dAp) == Approx(0.60).epsilon(1e-12));
+  // the balance that assumes the particles stay sees 0.667: compaction that did not happen
+  CHECK(volumeFractionAfterDrag(phi0, A, dA) == Approx(0.60 / 0.9).epsilon(1e-12));
+  // with no transport the two agree
+  const double dh = -A * (1.0 - 0.60 / 0.62);
+  CHECK(volumeFractionAfterDragCounted(phi0, A, dh, 0.0) ==
+        Approx(volumeFractionAfterDrag(phi0, A, dh)).epsilon(1e-15));
+  // carried away while dilating: 5% less particle volume in a bulk that fell by only 2%
+  CHECK(volumeFractionAfterDragCounted(phi0, A, -0.02 * A, -0.05 * A * phi0) < phi0);
+  // the sign of phi_f - phi_0 does not depend on the assumed swept area
+  for (double a : {0.5 * A, A, 2.0 * A})
+    CHECK(volumeFractionAfterDragCounted(phi0, a, -0.004, -0.002) > phi0);  // -0.002 > 0.6 * -0.004
+}

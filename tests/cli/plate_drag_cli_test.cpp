@@ -84,7 +84,8 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
     fs::remove_all(ref);
     REQUIRE(run("--packings 1 --out " + ref.string(), ref.string() + ".log") == 0);
     const std::string s = slurp((ref / "packing_1/summary.json").string());
-    for (const char* key : {"steps", "mean_drag_N", "sigma_drag_N", "fmax_N", "f10_N", "phi_f_2"})
+    for (const char* key : {"steps", "mean_drag_N", "sigma_drag_N", "fmax_N", "f10_N", "phi_f_2",
+                            "phi_f_counted_2"})
       CHECK(jsonNumber(firstHalf, key) == jsonNumber(s, key));
     CHECK(slurp((ref / "packing_1/drag.csv").string()) ==
           slurp((out / "packing_1/drag.csv").string()));
@@ -131,6 +132,8 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
     // phi_f must be a number; its value means little here: a 24 mm drag never reaches the
     // steady state whose mass balance phi_f rests on (the pile in front is still growing)
     for (int r = 0; r < 3; ++r) CHECK(std::isfinite(jsonNumber(s, "phi_f_" + std::to_string(r))));
+    for (int r = 0; r < 3; ++r)
+      CHECK(std::isfinite(jsonNumber(s, "phi_f_counted_" + std::to_string(r))));
     // 24 mm at 0.2 m/s with a 0.02 s ramp is 0.13 s: about 52 rows at 400 Hz
     CHECK(csvRows((d / "drag.csv").string()) > 40);
     CHECK(csvRows((d / "surface_after.csv").string()) > 5);
