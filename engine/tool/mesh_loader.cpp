@@ -1,5 +1,6 @@
-// Mesh files through assimp 5.2 (the only file that includes assimp). assimp does no unit
-// conversion and keeps an STL's per-facet normals apart, so DropNormals comes before
+// Mesh files: PLY and OFF through our readers (mesh_readers.hpp: assimp's take the process
+// down on corrupt files), every other format through assimp 5.2 (the only file that includes
+// assimp). assimp does no unit conversion and keeps an STL's per-facet normals apart, so DropNormals comes before
 // JoinIdenticalVertices (else a box keeps 24 vertices and has no edge adjacency);
 // PreTransformVertices flattens multi-object files into the root frame.
 #include <assimp/Importer.hpp>
@@ -8,8 +9,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
-#include "tool/mesh_file_guard.hpp"
+#include "tool/mesh_readers.hpp"
 #include "tool/tool_mesh.hpp"
 
 namespace dem {
@@ -22,8 +24,20 @@ Result<ToolMesh> loadToolMesh(const std::string& path, double scale) {
   {
     std::ifstream in(path, std::ios::binary);
     if (!in) return Error{path + ": cannot open the mesh file (unreadable)"};
+    std::string head(512, '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(std::size_t(in.gcount()));
+    const bool ply = isPlyFile(head), off = !ply && isOffFile(path, head);
+    if (ply || off) {
+      in.clear();
+      in.seekg(0);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      Result<RawMesh> raw = ply ? readPly(path, bytes) : readOff(path, bytes);
+      if (!raw) return raw.error();
+      for (Vec3& p : raw->vertices) p *= scale;
+      return buildToolMesh(raw->vertices, raw->triangles, path, raw->nonTriangles);
+    }
   }
-  if (auto why = declaredCountsExceedFile(path)) return Error{*why};
   Assimp::Importer imp;
   // points and lines are removed by the importer; we count what is left over
   const unsigned flags = aiProcess_Triangulate | aiProcess_DropNormals |

@@ -2,7 +2,8 @@
 list(APPEND DEM_ENGINE_SOURCES
   tool/tool_mesh.cpp
   tool/mesh_loader.cpp
-  tool/mesh_file_guard.cpp
+  tool/ply_reader.cpp
+  tool/off_reader.cpp
   tool/mesh_contact.cpp
   tool/tool_motion.cpp
   tool/tool_effect.cpp

@@ -219,8 +219,8 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
   }
 }
 
-TEST_CASE("mesh files that would take assimp down (header counts beyond the file, a PLY "
-          "header without end, an empty face) are refused with a message",
+TEST_CASE("PLY and OFF files load through our readers, and the corrupt ones that take assimp "
+          "down (counts beyond the file, a header without end, an empty face) are refused",
           "[hard][input][mesh]") {
   const std::string dir = scratch("bad_mesh");
   const std::string cube =
@@ -240,24 +240,62 @@ TEST_CASE("mesh files that would take assimp down (header counts beyond the file
       "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
       "property float z\nelement face 12\nproperty list uchar int vertex_indices\nend_header\n";
   REQUIRE(load("cube.ply", plyHeader + cube).ok());
-  // ... and each oversized one is refused with the count and the file's size: the fuzzer's
-  // input (a face count that wraps to 3.6e9 in 32 bits: 57 GB of faces), one that does not
-  // wrap (2e9 faces, 32 GB), a vertex count behind a comment, and a PLY element count
+  // binary PLY, both byte orders, with an extra property and an extra element read past
+  for (bool big : {false, true}) {
+    std::string b = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\ncomment made by the test\nelement vertex 8\nproperty float x\n"
+                    "property float y\nproperty float z\nproperty uchar red\nelement face 12\n"
+                    "property list uchar int vertex_indices\nelement edge 1\nproperty int a\n"
+                    "end_header\n";
+    auto put = [&](const void* v, int n) {
+      const char* c = static_cast<const char*>(v);
+      for (int k = 0; k < n; ++k) b += c[big ? n - 1 - k : k];
+    };
+    std::istringstream in(cube);
+    for (int i = 0; i < 8; ++i) {
+      float x, y, z;
+      in >> x >> y >> z;
+      for (float f : {x, y, z}) put(&f, 4);
+      b += char(7);
+    }
+    for (int f = 0; f < 12; ++f) {
+      int k, i0, i1, i2;
+      in >> k >> i0 >> i1 >> i2;
+      b += char(k);
+      for (int i : {i0, i1, i2}) put(&i, 4);
+    }
+    const int32_t edge = 5;
+    put(&edge, 4);
+    Result<ToolMesh> m = load(big ? "cube_be.ply" : "cube_le.ply", b);
+    INFO((m.ok() ? std::string("loaded") : m.error().message));
+    REQUIRE(m.ok());
+    CHECK(m->tri.size() == 12);
+    CHECK(m->closed);
+  }
+  // quads are fanned into triangles; a colour column after an OFF face is allowed
+  REQUIRE(load("quads.off", "COFF\n4 1 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n1 1 0 1 1 1 1\n"
+                            "0 1 0 1 1 1 1\n4 0 1 2 3 255 0 0\n").ok());
+  // ... and each oversized count is refused with the count and the file's size: the fuzzer's
+  // input (a face count that wraps to 3.6e9 in 32 bits: 57 GB of faces in assimp), one that
+  // does not wrap (2e9 faces, 32 GB), a vertex count behind a comment, a PLY element count
   struct Case {
     const char* name;
     std::string text;
     const char* count;
   };
   const Case cases[] = {
-      {"wrap.off", "OFF\n8 1233333333333333333 0\n" + cube, "1233333333333333333 faces"},
-      {"faces.off", "OFF\n8 2000000000 0\n" + cube, "2000000000 faces"},
-      {"vertices.off", "OFF\n# a comment\n900000000 12 0\n" + cube, "900000000 vertices"},
-      {"keyword.off", "COFF 8 12 4000000000\n" + cube, "4000000000 edges"},
-      {"dimension.off", "nOFF 3 8 5000000000\n" + cube, "5000000000 faces"},
+      {"wrap.off", "OFF\n8 1233333333333333333 0\n" + cube, "declares 1233333333333333333 faces"},
+      {"faces.off", "OFF\n8 2000000000 0\n" + cube, "declares 2000000000 faces"},
+      {"vertices.off", "OFF\n# a comment\n900000000 12 0\n" + cube, "declares 900000000 vertices"},
       {"faces.ply", "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\n"
                     "property float y\nproperty float z\nelement face 3000000000\n"
                     "property list uchar int vertex_indices\nend_header\n" + cube,
-       "3000000000 'face' elements"},
+       "declares 3000000000 'face' elements"},
+      // a face of 1e9 indices (assimp: 15 GB and 96 s before it gave up)
+      {"list.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 1\nproperty list uint int vertex_indices\n"
+                   "end_header\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n",
+       "has a list of 1000000000"},
   };
   for (const Case& c : cases) {
     Result<ToolMesh> m = load(c.name, c.text);
@@ -265,37 +303,45 @@ TEST_CASE("mesh files that would take assimp down (header counts beyond the file
     const std::string& e = m.error().message;
     INFO(e);
     CHECK(has(e, c.name));
-    CHECK(has(e, std::string("declares ") + c.count));
+    CHECK(has(e, c.count));
     CHECK(has(e, "bytes"));
   }
-  // a PLY header that never ends: assimp 5.2 reads it forever (the fuzzer's timeout)
-  std::string endless = plyHeader;
-  endless.replace(endless.find("end_header"), 10, "element* face 12");
-  Result<ToolMesh> m = load("endless.ply", endless + cube);
-  REQUIRE_FALSE(m.ok());
-  INFO(m.error().message);
-  CHECK(has(m.error().message, "endless.ply"));
-  CHECK(has(m.error().message, "no 'end_header' line"));
-  // nor is "end_header" followed by a vertical tab, which assimp does not take for a space
-  std::string vt = plyHeader;
-  vt[vt.find("end_header") + 10] = '\v';
-  m = load("vtab.ply", vt + cube);
-  REQUIRE_FALSE(m.ok());
-  INFO(m.error().message);
-  CHECK(has(m.error().message, "no 'end_header' line"));
+  // malformed files: each a message naming the file and what is wrong
+  std::string endless = plyHeader;  // assimp 5.2 reads a PLY header without end forever
+  endless.erase(endless.find("end_header"));
+  std::string truncated = plyHeader + cube;
+  truncated.resize(truncated.size() - 20);
+  const std::pair<std::string, std::string> malformed[] = {
+      {"endless.ply", endless},
+      {"keyword.ply", plyHeader.substr(0, plyHeader.find("end_header")) + "element* face 12\n" + cube},
+      {"truncated.ply", truncated},
+      {"type.ply", "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 12\nproperty list uchoperty float z\n"
+                   "end_header\n" + cube},
+      // a face with no vertices: assimp calls it a polygon, and its triangulation aborts
+      {"empty_face.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                         "property float y\nproperty float z\nelement face 1\n"
+                         "property list uchar int vertex_indices\nend_header\n"
+                         "0 0 0\n1 0 0\n0 1 0\n0\n"},
+      {"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"},
+      {"short_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n"},
+      {"dimension.off", "nOFF 3 8 12 0\n" + cube},
+  };
+  const char* why[] = {"no 'end_header' line", "line 9: unknown header keyword 'element*'",
+                       "end early", "list count type 'uchoperty'",
+                       "has no vertices", "refers to vertex '7'", "declares 3 vertices but the line lists 2",
+                       "not supported"};
+  for (std::size_t k = 0; k < std::size(malformed); ++k) {
+    Result<ToolMesh> m = load(malformed[k].first, malformed[k].second);
+    REQUIRE_FALSE(m.ok());
+    INFO(m.error().message);
+    CHECK(has(m.error().message, malformed[k].first));
+    CHECK(has(m.error().message, why[k]));
+  }
   // a header with Windows line ends still loads
   std::string crlf;
   for (char c : plyHeader + cube) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
   CHECK(load("crlf.ply", crlf).ok());
-  // a face with no vertices: assimp calls it a polygon and its triangulation aborts
-  m = load("empty_face.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                             "property float y\nproperty float z\nelement face 1\n"
-                             "property list uchar int vertex_indices\nend_header\n"
-                             "0 0 0\n1 0 0\n0 1 0\n0\n");
-  REQUIRE_FALSE(m.ok());
-  INFO(m.error().message);
-  CHECK(has(m.error().message, "empty_face.ply"));
-  CHECK(has(m.error().message, "face 0 has no vertices"));
 }
 
 TEST_CASE("a non-manifold mesh file loads as a shell and says so",
