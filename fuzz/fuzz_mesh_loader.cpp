@@ -1,7 +1,8 @@
-// libFuzzer target: the mesh loader (assimp, then welding, repair and adjacency). The first
-// byte picks the file extension (so assimp's STL, OBJ, PLY and OFF readers are all reached);
-// the rest is written to a file, since loadToolMesh reads files. A mesh that loads must be
-// finite and consistent; anything else must be an Error value with a message.
+// libFuzzer target: the mesh loader (our PLY and OFF readers or assimp, then welding, repair
+// and adjacency). The first byte picks the file extension (so assimp's STL and OBJ readers and
+// ours are all reached; an .stl or .obj that starts with "ply" or an OFF keyword reaches ours
+// too); the rest is written to a file, since loadToolMesh reads files. A mesh that loads must
+// be finite and consistent; anything else must be an Error value with a message.
 #include <unistd.h>
 
 #include <cmath>
