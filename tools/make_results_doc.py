@@ -54,6 +54,11 @@ def sweep_section(name, d, figdir):
     direct = {x["packing"]: behind_plate(os.path.join(d, "packing_%s" % x["packing"])) for x in r}
     has_direct = all(v is not None for v in direct.values())
     head = "| mu_s0 | mu_r0 | phi_0 | Z | <F_D> (N) | sigma/<F_D> | F_max/F_D(yield) | phi_f - phi_0 (last range) |"
+    # phi_f_counted: the balance with each section's particle volume counted (newer runs)
+    counted = lambda x: x.get("phi_f_counted_fit") or ""
+    has_counted = any(counted(x) for x in r)
+    if has_counted:
+        head += " phi_f counted - phi_0 |"
     if has_direct:
         head += " phi_local - phi_0 behind the plate (last range) | Delta_phi there |"
     out.append(head)
@@ -63,6 +68,8 @@ def sweep_section(name, d, figdir):
             x["mu_s0"], x["mu_r0"], float(x["phi0"]), float(x["Z"]), float(x["mean_drag_N"]),
             float(x["sigma_over_mean"]), float(x["fmax_over_f10"]),
             float(x["phi_f_fit"]) - float(x["phi0"]))
+        if has_counted:
+            line += (" %+.4f |" % (float(counted(x)) - float(x["phi0"]))) if counted(x) else " (not counted) |"
         if has_direct:
             ph, dp, n = direct[x["packing"]]
             line += " %+.4f | %+.4f |" % (ph[-1] - float(x["phi0"]), dp[-1])
@@ -80,6 +87,15 @@ def sweep_section(name, d, figdir):
     err = ("+- %.4f" % fit["phi_c_err"]) if fit["dphi_fit"]["n"] > 2 else "(two beds: no error estimate)"
     out.append("- phi_c (zero crossing of the fit of phi_f - phi_0 against phi_0): **%.4f %s** "
                "(paper DEM 0.593 +- 0.001, experiments 0.603)." % (fit["phi_c"], err))
+    if "phi_c_counted" in fit:
+        out.append("- phi_c from phi_f counted (the same balance with each section's particle "
+                   "volume counted before and after, `phi_f_counted`): **%.4f %s**." % (
+                       fit["phi_c_counted"], ("+- %.4f" % fit["phi_c_counted_err"])
+                       if fit["dphi_counted_fit"]["n"] > 2 else "(two beds: no error estimate)"))
+    elif has_counted:
+        out.append("- phi_f counted (`phi_f_counted`: the balance with each section's particle "
+                   "volume counted before and after) exists only for the packings run since it "
+                   "was added; phi_c is not fitted to it until every packing has it.")
     out.append("- <F_D> against phi_0: slope %.3g N per unit phi_0; from the loosest to the densest "
                "bed phi_0 rises %.1f%% and <F_D> %.1f%% (paper: 9%% and 49%%)." % (
                    fit["drag_fit"]["b"], rise_phi, rise_drag))
