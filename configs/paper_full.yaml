@@ -30,6 +30,7 @@ bed:
     settle_time: 0.3
     relax_kinetic: 1.0e-12
     max_relax_time: 0.5
+    checkpoint_interval: 0.01
 tools:
   - name: plate
     mesh: ../meshes/plate.stl            # 5 (x) x 40 (y) x 140 (z) mm, origin at the centre of its lower edge

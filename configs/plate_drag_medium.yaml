@@ -38,6 +38,7 @@ bed:
     settle_time: 0.35
     relax_kinetic: 1.0e-9
     max_relax_time: 0.5
+    checkpoint_interval: 0.05
 tools:
   - name: plate
     mesh: ../meshes/plate_medium.stl     # 5 (x) x 20 (y) x 60 (z) mm box, origin at the centre of its lower edge

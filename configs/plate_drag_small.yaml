@@ -44,6 +44,7 @@ bed:
     settle_time: 0.3
     relax_kinetic: 1.0e-8
     max_relax_time: 0.4
+    checkpoint_interval: 0.05
 tools:
   - name: plate
     mesh: ../meshes/plate_small.stl      # 5 (x) x 15 (y) x 40 (z) mm box, origin at the centre of its lower edge

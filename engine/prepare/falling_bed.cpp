@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <optional>
 #include <numbers>
 #include <random>
 #include <unordered_map>
 #include <vector>
+
+#include "io/binary_io.hpp"
+#include "io/json.hpp"
 
 namespace dem {
 
@@ -78,52 +83,140 @@ double kineticPerParticle(const World& w) {
   return s.particles ? (s.kineticTranslational + s.kineticRotational) / double(s.particles) : 0.0;
 }
 
+// Where a preparation is: its phase, when the phase began (world time) and, in the relax
+// phase, how the settle phase ended. Saved beside the world's checkpoint.
+struct PrepState {
+  std::string phase = "settle";
+  double phaseStart = 0.0;
+  double settleTime = 0.0;
+  bool settleQuiet = false;
+};
+
+std::string jsonPath(const BedCheckpoints& c) { return c.path + ".json"; }
+
+Status saveState(const World& w, const BedCheckpoints& c, const PrepState& st) {
+  if (Status s = w.saveCheckpoint(c.path); !s) return s;
+  io::JsonWriter j;
+  j.string("bed_fingerprint", c.fingerprint);
+  j.string("phase", st.phase);
+  j.number("phase_start_s", st.phaseStart);
+  j.number("settle_time_s", st.settleTime);
+  j.boolean("settle_quiet", st.settleQuiet);
+  j.number("time_s", w.time());
+  j.integer("step", w.stepCount());
+  return io::writeFileAtomic(jsonPath(c), j.text());
+}
+
+// The saved preparation at c.path when it belongs to this bed; nothing otherwise (a stale or
+// foreign checkpoint is not an error: the preparation starts over and overwrites it).
+std::optional<PrepState> readState(const BedCheckpoints& c) {
+  std::error_code ec;
+  if (!std::filesystem::exists(c.path, ec) || !std::filesystem::exists(jsonPath(c), ec))
+    return std::nullopt;
+  auto text = io::readFile(jsonPath(c));
+  if (!text) return std::nullopt;
+  std::string fp, phase, quiet;
+  if (!io::jsonValue(*text, "bed_fingerprint", fp) || fp != c.fingerprint) return std::nullopt;
+  if (!io::jsonValue(*text, "phase", phase) || (phase != "settle" && phase != "relax"))
+    return std::nullopt;
+  PrepState st;
+  st.phase = phase;
+  st.phaseStart = io::jsonNumber(*text, "phase_start_s");
+  st.settleTime = io::jsonNumber(*text, "settle_time_s");
+  st.settleQuiet = io::jsonValue(*text, "settle_quiet", quiet) && quiet == "true";
+  return st;
+}
+
 // Steps until the kinetic energy per particle is below the threshold (after at least
-// minTime), or tMax. Returns the simulated time spent and whether the threshold was reached.
-Result<std::pair<double, bool>> runUntilQuiet(World& w, const char* phase, double minTime,
-                                              double tMax, double threshold,
-                                              const BedProgress& progress) {
-  const double t0 = w.time();
+// minTime), or tMax, from the phase start t0. Returns the simulated time spent and whether
+// the threshold was reached; with checkpoints, saves every interval and stops (nullopt
+// inside) when c->stop says so after a save.
+struct PhaseEnd {
+  double time = 0.0;
+  bool quiet = false;
+  bool stopped = false;
+};
+Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, double minTime, double tMax,
+                               double threshold, double interval, const BedProgress& progress,
+                               const BedCheckpoints* c) {
+  const double t0 = st.phaseStart;
   const int64_t chunk = std::max<int64_t>(1, int64_t(std::ceil(2e-3 / w.dt())));  // ~2 ms
+  double lastSave = w.time();
   double ke = kineticPerParticle(w);
   for (;;) {
     const double t = w.time() - t0;
-    if (t >= minTime && ke < threshold) return std::make_pair(t, true);
-    if (t >= tMax) return std::make_pair(t, false);
+    if (t >= minTime && ke < threshold) return PhaseEnd{t, true, false};
+    if (t >= tMax) return PhaseEnd{t, false, false};
     Status s = w.step(chunk);
     if (!s) return s.error();
     ke = kineticPerParticle(w);
-    if (progress) progress(phase, w.time() - t0, tMax, ke);
+    if (progress) progress(st.phase.c_str(), w.time() - t0, tMax, ke);
+    if (c && interval > 0.0 && w.time() - lastSave >= interval) {
+      if (Status sv = saveState(w, *c, st); !sv) return sv.error();
+      lastSave = w.time();
+      if (c->stop && c->stop()) return PhaseEnd{w.time() - t0, false, true};
+    }
   }
 }
 
 }  // namespace
 
+void removeBedCheckpoint(const BedCheckpoints& c) {
+  std::error_code ec;
+  std::filesystem::remove(c.path, ec);
+  std::filesystem::remove(jsonPath(c), ec);
+}
+
 Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
-                                    const BedProgress& progress) {
-  Status ins = insertRandomParticles(w, spec);
-  if (!ins) return ins.error();
-  Status ts = w.resolveTimeStep();
-  if (!ts) return ts.error();
+                                    const BedProgress& progress, const BedCheckpoints* c) {
   BedReport rep;
+  PrepState st;
+  std::optional<PrepState> saved = c ? readState(*c) : std::nullopt;
+  if (saved) {
+    auto loaded = World::loadCheckpoint(c->model, c->path);
+    if (!loaded) return loaded.error();
+    w = std::move(*loaded);
+    st = *saved;
+    rep.resumed = true;
+  } else {
+    Status ins = insertRandomParticles(w, spec);
+    if (!ins) return ins.error();
+    Status ts = w.resolveTimeStep();
+    if (!ts) return ts.error();
+    st.phaseStart = w.time();
+  }
   rep.particles = int64_t(w.particleCount());
-  // fall and settle with the packing friction
-  w.setFriction(spec.muS0, spec.muR0);
-  auto a = runUntilQuiet(w, "settle", spec.settleTime, std::max(spec.settleTime, spec.maxRelaxTime),
-                         spec.relaxKinetic, progress);
-  if (!a) return a.error();
-  rep.settleTime = a->first;
-  // switch to the run friction and relax. The bed is quiet at the switch, so relaxation
-  // lasts at least the time a grain that loses support needs to fall one largest diameter,
-  // sqrt(2 d / g); otherwise the first check would end it before any contact could slip.
+  const double interval = spec.checkpointInterval;
+  if (st.phase == "settle") {
+    // fall and settle with the packing friction
+    w.setFriction(spec.muS0, spec.muR0);
+    auto a = runUntilQuiet(w, st, spec.settleTime, std::max(spec.settleTime, spec.maxRelaxTime),
+                           spec.relaxKinetic, interval, progress, c);
+    if (!a) return a.error();
+    if (a->stopped) {
+      rep.interrupted = true;
+      return rep;
+    }
+    // switch to the run friction and relax
+    st = PrepState{"relax", w.time(), a->time, a->quiet};
+  }
+  rep.settleTime = st.settleTime;
+  // the run friction. The bed is quiet at the switch, so relaxation lasts at least the time a
+  // grain that loses support needs to fall one largest diameter, sqrt(2 d / g); otherwise the
+  // first check would end it before any contact could slip.
   w.restoreFriction();
   const double g = w.model().effects.gravity ? w.model().gravity.norm() : 0.0;
   const double minRelax =
       std::min(spec.maxRelaxTime, g > 0.0 ? std::sqrt(2.0 * spec.sizes.maxDiameter() / g) : 0.0);
-  auto b = runUntilQuiet(w, "relax", minRelax, spec.maxRelaxTime, spec.relaxKinetic, progress);
+  auto b = runUntilQuiet(w, st, minRelax, spec.maxRelaxTime, spec.relaxKinetic, interval,
+                         progress, c);
   if (!b) return b.error();
-  rep.relaxTime = b->first;
-  rep.settled = a->second && b->second;
+  if (b->stopped) {
+    rep.interrupted = true;
+    return rep;
+  }
+  rep.relaxTime = b->time;
+  rep.settled = st.settleQuiet && b->quiet;
   rep.kineticPerParticle = kineticPerParticle(w);
   return rep;
 }

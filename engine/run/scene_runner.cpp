@@ -125,10 +125,19 @@ struct Notes {
 // Prepares the bed in a fresh world (falling method or particle file), measures its packing,
 // and saves bed.ckpt and bed.json.
 Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& bedPath,
-                  const std::string& bedJson, Progress& progress, RunReport& rep) {
+                  const std::string& bedJson, const RunOptions& opt, Progress& progress,
+                  RunReport& rep) {
   World w(model);
   const Model& m = *model;
   BedReport bed;
+  // a long preparation checkpoints itself beside the bed (bed.partial.ckpt) and resumes
+  BedCheckpoints ck;
+  ck.path = fs::path(bedPath).replace_extension(".partial.ckpt").string();
+  ck.fingerprint = bedFingerprint(m);
+  ck.model = model;
+  const Clock::time_point t0 = Clock::now();
+  if (opt.bedWallLimit >= 0.0)
+    ck.stop = [&] { return secondsSince(t0) >= opt.bedWallLimit; };
   if (m.bed.source == BedSpec::Source::Falling) {
     std::string phase;
     auto onProgress = [&](const char* ph, double t, double tMax, double ke) {
@@ -138,10 +147,19 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
       }
       progress.update(w.stepCount(), t, ke, "KE/particle J");
     };
-    auto r = prepareFallingBed(w, m.bed.falling, onProgress);
+    auto r = prepareFallingBed(w, m.bed.falling, onProgress, &ck);
     progress.finishPhase();
     if (!r) return r.error();
     bed = *r;
+    rep.bedResumed = bed.resumed;
+    if (bed.interrupted) {
+      if (!opt.quiet)
+        std::fprintf(stderr, "dem: the bed preparation stopped at t = %.6g s (step %lld) with a "
+                             "checkpoint (%s); run again to resume\n", w.time(),
+                     (long long)w.stepCount(), ck.path.c_str());
+      rep.bedInterrupted = true;
+      return {};
+    }
   } else if (m.bed.source == BedSpec::Source::File) {
     auto added = io::addParticlesFromFile(w, m.bed.file);
     if (!added) return added.error();
@@ -182,7 +200,10 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
   j.number("surface_m", pk.surface);
   j.number("time_s", w.time());
   j.integer("step", w.stepCount());
-  return io::writeFileAtomic(bedJson, j.text());
+  j.boolean("resumed", bed.resumed);
+  Status js = io::writeFileAtomic(bedJson, j.text());
+  if (js) removeBedCheckpoint(ck);  // the bed is kept: its partial checkpoint is done with
+  return js;
 }
 
 // Reads bed.json into the report; false when it is missing or belongs to another bed.
@@ -252,7 +273,7 @@ Status prepareOrReuseBed(const std::shared_ptr<const Model>& model, const std::s
   }
   if (fs::exists(bedPath)) note(bedPath + " is for another bed; preparing a new one");
   const Clock::time_point p0 = Clock::now();
-  Status s = prepareBed(model, bedPath, bedJson, progress, rep);
+  Status s = prepareBed(model, bedPath, bedJson, opt, progress, rep);
   rep.prepareWallTime = secondsSince(p0);
   return s;
 }
@@ -347,6 +368,7 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
     }
     if (Status s = prepareOrReuseBed(model, bedPath, bedJson, opt, progress, rep); !s)
       return s.error();
+    if (rep.bedInterrupted) return rep;  // not finished: the next call resumes the bed
     // both paths start from the saved bed, so a reused bed runs exactly as a fresh one
     auto loaded = World::loadCheckpoint(model, bedPath);
     if (!loaded) return loaded.error();

@@ -35,6 +35,9 @@ struct RunOptions {
   // would (no final checkpoint or summary); < 0: run the full duration. For tests and for
   // jobs with a wall-clock limit that resume later.
   double stopAfter = -1.0;
+  // Stops a bed preparation at its first checkpoint (bed.falling.checkpoint_interval) after
+  // this many wall-clock seconds, to be resumed by the next call; < 0: no limit.
+  double bedWallLimit = -1.0;
 };
 
 struct RunReport {
@@ -55,6 +58,8 @@ struct RunReport {
   double phi0 = 0.0, coordination = 0.0, surface = 0.0;  // packing of the bed (surface in m)
   double settleTime = 0.0, relaxTime = 0.0;              // s, bed preparation
   bool bedSettled = false;
+  bool bedInterrupted = false;    // the preparation stopped at a checkpoint (bedWallLimit)
+  bool bedResumed = false;        // the preparation continued from a checkpoint
   int64_t prepareSteps = 0;       // steps of bed preparation this call took (0: reused)
   double prepareWallTime = 0.0;   // s
   double wallTime = 0.0;          // s, this call

@@ -307,8 +307,13 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   bo.outDir = in("bed");
   bo.quiet = opt.quiet;
   bo.threads = opt.threads;
+  bo.bedWallLimit = opt.wallLimit;
   auto bed = opt.bedDir.empty() ? ensureBed(bedModel(m), bo) : readBed(opt.bedDir);
   if (!bed) return bed.error();
+  if (bed->bedInterrupted) {  // stopped at the wall limit with a checkpoint: run again
+    res.interrupted = true;
+    return res;
+  }
   res.bedWallTime = bed->prepareWallTime;
   res.phi0 = bed->phi0;
   res.Z = bed->coordination;

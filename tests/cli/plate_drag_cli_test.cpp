@@ -52,12 +52,29 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
   fs::remove_all(out);
   const std::string log = (out.string() + ".log");
   // a sweep split across processes: packing 1 alone first (no fit: packing 0 is missing),
-  // interrupted by the wall-clock limit right after its bed, then resumed ...
+  // interrupted by the wall-clock limit at its first checkpoint, in the bed's preparation ...
   const int stopped = run("--packings 1 --wall-limit 0 --out " + out.string(), log + "w");
   REQUIRE(WIFEXITED(stopped));
   CHECK(WEXITSTATUS(stopped) == 3);
+  CHECK(fs::exists(out / "packing_1/bed/bed.partial.ckpt"));
+  CHECK_FALSE(fs::exists(out / "packing_1/bed/bed.ckpt"));
+  CHECK(slurp(log + "w").find("the bed preparation stopped") != std::string::npos);
+  // ... and again at each later checkpoint, the bed's and then the drag's ...
+  for (int call = 0; call < 8 && !fs::exists(out / "packing_1/drag.ckpt"); ++call) {
+    const int again = run("--packings 1 --wall-limit 0 --out " + out.string(), log + "w2");
+    REQUIRE(WIFEXITED(again));
+    REQUIRE(WEXITSTATUS(again) == 3);
+  }
   CHECK(fs::exists(out / "packing_1/drag.ckpt"));
+  CHECK(fs::exists(out / "packing_1/bed/bed.ckpt"));
+  CHECK_FALSE(fs::exists(out / "packing_1/bed/bed.partial.ckpt"));  // done with once kept
   CHECK_FALSE(fs::exists(out / "packing_1/summary.json"));
+  const std::string bedJson = slurp((out / "packing_1/bed/bed.json").string());
+  {
+    std::string v;
+    REQUIRE(jsonValue(bedJson, "resumed", v));
+    CHECK(v == "true");
+  }
   REQUIRE(run("--packings 1 --out " + out.string(), log + "p") == 0);
   CHECK(slurp(log + "p").find("resuming") != std::string::npos);
   CHECK(fs::exists(out / "packing_1/summary.json"));
@@ -89,6 +106,11 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
       CHECK(jsonNumber(firstHalf, key) == jsonNumber(s, key));
     CHECK(slurp((ref / "packing_1/drag.csv").string()) ==
           slurp((out / "packing_1/drag.csv").string()));
+    // the resumed bed is the uninterrupted one too
+    const std::string refBed = slurp((ref / "packing_1/bed/bed.json").string());
+    for (const char* key : {"phi0", "Z", "step", "time_s", "settle_time_s", "relax_time_s",
+                            "kinetic_per_particle_J"})
+      CHECK(jsonNumber(bedJson, key) == jsonNumber(refBed, key));
     std::string v;
     REQUIRE(jsonValue(firstHalf, "wall_time_covers_all_calls", v));
     CHECK(v == "true");

@@ -27,6 +27,7 @@ bed:
     settle_time: 0.15
     relax_kinetic: 1.0e-8
     max_relax_time: 0.3
+    checkpoint_interval: 0.1   # a checkpoint mid-preparation, so the CLI test can interrupt it
 tools:
   - name: plate
     mesh: ../../meshes/plate_small.stl

@@ -45,6 +45,9 @@ struct FallingBedSpec {
   double settleTime = 0.0;        // s of falling with packing friction before the switch
   double relaxKinetic = 0.0;      // J per particle: relaxation ends below this
   double maxRelaxTime = 0.0;      // s, relaxation gives up (and says so) after this
+  // s simulated between checkpoints of the preparation (0: none); an interrupted preparation
+  // resumes from the last one. Does not shape the bed (not in its fingerprint).
+  double checkpointInterval = 0.0;
 };
 
 // A bed read from a plain particle file: columns x y z radius [vx vy vz] [material].
