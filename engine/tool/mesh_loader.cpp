@@ -27,7 +27,7 @@ Result<ToolMesh> loadToolMesh(const std::string& path, double scale) {
     std::string head(512, '\0');
     in.read(head.data(), std::streamsize(head.size()));
     head.resize(std::size_t(in.gcount()));
-    const bool ply = isPlyFile(head), off = !ply && isOffFile(path, head);
+    const bool ply = isPlyFile(path, head), off = !ply && isOffFile(path, head);
     if (ply || off) {
       in.clear();
       in.seekg(0);

@@ -25,9 +25,9 @@ struct RawMesh {
   std::size_t nonTriangles = 0;
 };
 
-// Which reader a file is for: PLY by its magic line, OFF by its keyword or its extension
-// (an .off file may start with its counts).
-bool isPlyFile(const std::string& head);
+// Which reader a file is for: PLY by its extension or its first three bytes, OFF by its
+// extension or its keyword (an .off file may start with its counts).
+bool isPlyFile(const std::string& path, const std::string& head);
 bool isOffFile(const std::string& path, const std::string& head);
 
 // Parse the whole file's bytes; `path` names it in errors.

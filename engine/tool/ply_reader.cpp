@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 
 #include "tool/mesh_readers.hpp"
@@ -117,9 +118,11 @@ class DataReader {
 
 }  // namespace
 
-bool isPlyFile(const std::string& head) {
-  return head.size() >= 3 && lower(head.substr(0, 3)) == "ply" &&
-         (head.size() == 3 || std::isspace(static_cast<unsigned char>(head[3])));
+bool isPlyFile(const std::string& path, const std::string& head) {
+  // by extension, and by the first three bytes whatever follows them: assimp would take
+  // either to its PLY reader (which reads "ply\x10..." forever; the fuzzer's)
+  std::string ext = std::filesystem::path(path).extension().string();
+  return lower(ext) == ".ply" || lower(head.substr(0, 3)) == "ply";
 }
 
 Result<RawMesh> readPly(const std::string& path, const std::string& bytes) {

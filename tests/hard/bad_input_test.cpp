@@ -326,11 +326,13 @@ TEST_CASE("PLY and OFF files load through our readers, and the corrupt ones that
       {"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"},
       {"short_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n"},
       {"dimension.off", "nOFF 3 8 12 0\n" + cube},
+      // "ply" and then a control character: assimp's PLY reader ran forever on it
+      {"magic.ply", "ply\x10\x10\nformat ascii 1.0\nelement v 12333\n"},
   };
   const char* why[] = {"no 'end_header' line", "line 9: unknown header keyword 'element*'",
                        "end early", "list count type 'uchoperty'",
                        "has no vertices", "refers to vertex '7'", "declares 3 vertices but the line lists 2",
-                       "not supported"};
+                       "not supported", "PLY line 1: expected 'ply'"};
   for (std::size_t k = 0; k < std::size(malformed); ++k) {
     Result<ToolMesh> m = load(malformed[k].first, malformed[k].second);
     REQUIRE_FALSE(m.ok());
