@@ -128,9 +128,10 @@ std::optional<PrepState> readState(const BedCheckpoints& c) {
 }
 
 // Steps until the kinetic energy per particle is below the threshold (after at least
-// minTime), or tMax, from the phase start t0. Returns the simulated time spent and whether
-// the threshold was reached; with checkpoints, saves every interval and stops (nullopt
-// inside) when c->stop says so after a save.
+// minTime), or tMax, counted from the phase's start (st.phaseStart, which a resumed phase
+// keeps). Returns the simulated time spent in the phase and whether the threshold was
+// reached; with checkpoints, saves every `interval` and ends with `stopped` when c->stop says
+// so after a save.
 struct PhaseEnd {
   double time = 0.0;
   bool quiet = false;
