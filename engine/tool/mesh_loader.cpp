@@ -1,8 +1,8 @@
 // Mesh files: PLY and OFF through our readers (mesh_readers.hpp: assimp's take the process
 // down on corrupt files), every other format through assimp 5.2 (the only file that includes
-// assimp). assimp does no unit conversion and keeps an STL's per-facet normals apart, so DropNormals comes before
-// JoinIdenticalVertices (else a box keeps 24 vertices and has no edge adjacency);
-// PreTransformVertices flattens multi-object files into the root frame.
+// assimp). assimp does no unit conversion and keeps an STL's per-facet normals apart, so
+// DropNormals comes before JoinIdenticalVertices (else a box keeps 24 vertices and has no
+// edge adjacency); PreTransformVertices flattens multi-object files into the root frame.
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
