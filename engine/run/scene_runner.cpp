@@ -123,7 +123,9 @@ struct Notes {
 };
 
 // Prepares the bed in a fresh world (falling method or particle file), measures its packing,
-// and saves bed.ckpt and bed.json.
+// and saves bed.ckpt and bed.json. A falling bed with bed.falling.checkpoint_interval saves
+// its progress to bed.partial.ckpt and continues from there in the next call; at
+// opt.bedWallLimit it stops at such a checkpoint (rep.bedInterrupted, no bed.ckpt yet).
 Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& bedPath,
                   const std::string& bedJson, const RunOptions& opt, Progress& progress,
                   RunReport& rep) {
