@@ -14,8 +14,9 @@
 // --packings K,L runs only those packings of the sweep (to split it across processes or
 // machines) and writes no fit; a later full --sweep reads them back and fits phi_c.
 // --collect runs nothing: it fits the sweep's finished packings and lists the others as
-// missing in sweep_fit.json. --wall-limit S stops a drag after S wall-clock seconds with a checkpoint (exit code 3); the
-// same command again resumes it.
+// missing in sweep_fit.json. --wall-limit S stops at the first checkpoint after S wall-clock
+// seconds, in the bed's preparation (bed.falling.checkpoint_interval) or in the drag
+// (plate_drag.checkpoint_interval), with exit code 3; the same command again resumes it.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
