@@ -534,7 +534,6 @@ int runSpeed(const Args& a) {
   // that built it (the two vCPUs here need not share a cache), and while settling the own
   // World makes every timed block cover the same trajectory (runs are bit-identical across
   // thread counts)
-  const bool shared = false;
   struct Cell {
     const Variant* v;
     int threads;
@@ -546,15 +545,12 @@ int runSpeed(const Args& a) {
   std::vector<Cell> cells;
   for (const std::string& vn : vnames) {
     const Variant& v = variantByName(vn);
-    World* shareW = nullptr;
     for (int t : threads) {
-      if (!shared || !shareW) {
-        worlds.push_back(makeWorld(bed, v));
-        shareW = worlds.back().get();
-        omp_set_num_threads(t);
-        stepOrDie(*shareW, warmup);
-      }
-      cells.push_back({&v, t, shareW, {}, shareW->core().list.builds, 0});
+      worlds.push_back(makeWorld(bed, v));
+      World* w = worlds.back().get();
+      omp_set_num_threads(t);
+      stepOrDie(*w, warmup);
+      cells.push_back({&v, t, w, {}, w->core().list.builds, 0});
     }
   }
   // interleaved: every repeat times every (variant, threads) once
