@@ -20,9 +20,9 @@ for run in "$src"/packing_*; do
              spacetime.png window_profile.png; do
       [ -f "$run/fields/$f" ] && cp "$run/fields/$f" "$dst/$k/fields/"
     done
-    last=$(ls "$run"/fields/xz_*.csv 2>/dev/null | sort | tail -1)
+    last=$(ls "$run"/fields/xz_*.csv 2>/dev/null | sort | tail -1 || true)
     [ -n "$last" ] && cp "$last" "$dst/$k/fields/"
-    sec=$(ls "$run"/fields/section_xz_*.png 2>/dev/null | sort | tail -1)
+    sec=$(ls "$run"/fields/section_xz_*.png 2>/dev/null | sort | tail -1 || true)
     [ -n "$sec" ] && cp "$sec" "$dst/$k/fields/"
   fi
 done

@@ -20,7 +20,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 def read_csv(path):
     with open(path, newline="") as f:
         rows = list(csv.DictReader(row for row in f if not row.startswith("#")))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+    # an empty cell (a column some rows lack, e.g. phi_f_counted_fit of older runs) is NaN
+    num = lambda v: float(v) if v not in ("", None) else float("nan")
+    return {k: [num(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 
 def plot_run(d):
