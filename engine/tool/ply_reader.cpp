@@ -162,8 +162,8 @@ Result<RawMesh> readPly(const std::string& path, const std::string& bytes) {
       haveFormat = true;
     } else if (key == "element") {
       uint64_t n = 0;
-      if (w.size() != 3 || std::from_chars(w[2].data(), w[2].data() + w[2].size(), n).ec != std::errc() ||
-          std::from_chars(w[2].data(), w[2].data() + w[2].size(), n).ptr != w[2].data() + w[2].size())
+      const char* end = w.size() == 3 ? w[2].data() + w[2].size() : nullptr;
+      if (!end || std::from_chars(w[2].data(), end, n) != std::from_chars_result{end, std::errc()})
         return lineError("expected 'element NAME COUNT'");
       // every instance of an element with properties takes at least a byte
       if (n > size)
