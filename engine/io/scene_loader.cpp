@@ -241,7 +241,8 @@ void readFallingBed(Model& m, const YamlValue& at, const YamlValue& effectsAt,
                     bool haveContainer) {
   const YamlMap f = at.asMap();
   f.allowKeys({"count", "region", "sizes", "material", "seed", "initial_speed", "mu_s0", "mu_r0",
-               "settle_time", "relax_kinetic", "max_relax_time", "checkpoint_interval"});
+               "settle_time", "relax_kinetic", "max_relax_time", "checkpoint_interval",
+               "layers"});
   if (!m.effects.gravity)
     effectsAt.fail("bed.falling needs 'gravity' in effects (the falling method settles the bed "
                    "under gravity)");
@@ -278,6 +279,7 @@ void readFallingBed(Model& m, const YamlValue& at, const YamlValue& effectsAt,
   s.relaxKinetic = f.number("relax_kinetic", Range::positive("J per particle"));
   s.maxRelaxTime = f.number("max_relax_time", Range::nonNegative("s"));
   s.checkpointInterval = f.number("checkpoint_interval", 0.0, Range::nonNegative("s"));
+  s.layers = int(f.integer("layers", 1, Range::between(1, 1000)));
 }
 
 void readBed(Model& m, const YamlMap& root, const YamlValue& effectsAt, bool haveContainer,

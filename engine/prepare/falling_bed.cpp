@@ -29,7 +29,9 @@ Status insertRandomParticles(World& w, const FallingBedSpec& spec) {
   std::vector<double> radii;
   placed.reserve(spec.count);
   radii.reserve(spec.count);
-  const int kAttempts = 200;
+  // a particle that finds no room in this many tries ends the insertion with an error (a
+  // success uses fewer, so raising it changes no bed that could be made before)
+  const int kAttempts = 2000;
   for (int64_t n = 0; n < spec.count; ++n) {
     const double r = 0.5 * spec.sizes.sample(rng);
     bool ok = false;
@@ -90,6 +92,7 @@ struct PrepState {
   double phaseStart = 0.0;
   double settleTime = 0.0;
   bool settleQuiet = false;
+  int layer = 0;  // the batch being poured (spec.layers > 1)
 };
 
 std::string jsonPath(const BedCheckpoints& c) { return c.path + ".json"; }
@@ -99,6 +102,7 @@ Status saveState(const World& w, const BedCheckpoints& c, const PrepState& st) {
   io::JsonWriter j;
   j.string("bed_fingerprint", c.fingerprint);
   j.string("phase", st.phase);
+  j.integer("layer", st.layer);
   j.number("phase_start_s", st.phaseStart);
   j.number("settle_time_s", st.settleTime);
   j.boolean("settle_quiet", st.settleQuiet);
@@ -121,6 +125,7 @@ std::optional<PrepState> readState(const BedCheckpoints& c) {
     return std::nullopt;
   PrepState st;
   st.phase = phase;
+  st.layer = int(io::jsonNumber(*text, "layer"));
   st.phaseStart = io::jsonNumber(*text, "phase_start_s");
   st.settleTime = io::jsonNumber(*text, "settle_time_s");
   st.settleQuiet = io::jsonValue(*text, "settle_quiet", quiet) && quiet == "true";
@@ -160,6 +165,31 @@ Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, double minTime, double t
   }
 }
 
+// Batch `k` of a layered pour: its share of the count, inserted in a slab 1/layers of the
+// region's height (plus one largest diameter, the margin insertion keeps from its faces, so
+// that a thin slab is filled no denser than the whole region would be) whose floor is half a largest diameter above the highest particle there
+// (the first at the region's floor), with a seed of its own.
+Status insertLayer(World& w, const FallingBedSpec& spec, int k) {
+  FallingBedSpec batch = spec;
+  const int64_t L = spec.layers;
+  batch.count = spec.count * (k + 1) / L - spec.count * k / L;
+  batch.seed = spec.seed + uint64_t(k) * 0x9E3779B97F4A7C15ull;
+  const double slab = spec.region.size().z() / double(L) + spec.sizes.maxDiameter();
+  double floor = spec.region.lo.z();
+  const ParticleState& p = w.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    floor = std::max(floor, p.z[i] + p.radius[i] + 0.5 * spec.sizes.maxDiameter());
+  batch.region.lo.z() = floor;
+  batch.region.hi.z() = floor + slab;
+  if (batch.region.hi.z() > spec.region.hi.z() * (1.0 + 1e-12))
+    return Error{"bed: layer " + std::to_string(k + 1) + " of " + std::to_string(L) +
+                 " does not fit in the insertion region: the bed below it reaches " +
+                 std::to_string(floor) + " m, and its slab of " + std::to_string(slab) +
+                 " m would end above the region's top " + std::to_string(spec.region.hi.z()) +
+                 " m; make the region taller or use fewer layers"};
+  return insertRandomParticles(w, batch);
+}
+
 }  // namespace
 
 void removeBedCheckpoint(const BedCheckpoints& c) {
@@ -180,26 +210,47 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
     st = *saved;
     rep.resumed = true;
   } else {
-    Status ins = insertRandomParticles(w, spec);
+    Status ins = spec.layers > 1 ? insertLayer(w, spec, 0) : insertRandomParticles(w, spec);
     if (!ins) return ins.error();
     Status ts = w.resolveTimeStep();
     if (!ts) return ts.error();
     st.phaseStart = w.time();
   }
-  rep.particles = int64_t(w.particleCount());
   const double interval = spec.checkpointInterval;
   if (st.phase == "settle") {
     // fall and settle with the packing friction
     w.setFriction(spec.muS0, spec.muR0);
+    // a layered pour: each batch but the last falls for twice the time a grain at the top of
+    // its slab needs to reach the slab's floor, then the next batch is poured on top
+    const double g = w.model().effects.gravity ? w.model().gravity.norm() : 0.0;
+    const double hold =
+        g > 0.0 ? 2.0 * std::sqrt(2.0 * (spec.region.size().z() / double(spec.layers) +
+                                         spec.sizes.maxDiameter()) / g)
+                : 0.0;
+    while (st.layer + 1 < spec.layers) {
+      auto l = runUntilQuiet(w, st, hold, hold, spec.relaxKinetic, interval, progress, c);
+      if (!l) return l.error();
+      if (l->stopped) {
+        rep.interrupted = true;
+        rep.particles = int64_t(w.particleCount());
+        return rep;
+      }
+      ++st.layer;
+      if (Status ins = insertLayer(w, spec, st.layer); !ins) return ins.error();
+      // the batch may hold a lighter grain than those before it
+      if (Status ts = w.resolveTimeStep(); !ts) return ts.error();
+      st.phaseStart = w.time();
+    }
     auto a = runUntilQuiet(w, st, spec.settleTime, std::max(spec.settleTime, spec.maxRelaxTime),
                            spec.relaxKinetic, interval, progress, c);
     if (!a) return a.error();
     if (a->stopped) {
       rep.interrupted = true;
+      rep.particles = int64_t(w.particleCount());
       return rep;
     }
     // switch to the run friction and relax
-    st = PrepState{"relax", w.time(), a->time, a->quiet};
+    st = PrepState{"relax", w.time(), a->time, a->quiet, st.layer};
   }
   rep.settleTime = st.settleTime;
   // the run friction. The bed is quiet at the switch, so relaxation lasts at least the time a
@@ -214,8 +265,10 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
   if (!b) return b.error();
   if (b->stopped) {
     rep.interrupted = true;
+    rep.particles = int64_t(w.particleCount());
     return rep;
   }
+  rep.particles = int64_t(w.particleCount());
   rep.relaxTime = b->time;
   rep.settled = st.settleQuiet && b->quiet;
   rep.kineticPerParticle = kineticPerParticle(w);

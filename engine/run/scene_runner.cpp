@@ -66,6 +66,7 @@ std::string bedFingerprint(const Model& m) {
   w.put(f.settleTime);
   w.put(f.relaxKinetic);
   w.put(f.maxRelaxTime);
+  if (f.layers != 1) w.put<int32_t>(f.layers);  // only then, so one-cloud beds keep theirs
   w.putString(b.file.path);
   w.put(b.file.material);
   w.put(b.file.density);

@@ -37,13 +37,14 @@ const ToolSpec& plateSpec(const Model& m, const std::string& name) {
   return m.tools.front();  // loadPlateDragConfig checked the name
 }
 
-// The scene for one packing: the model with the packing's friction and seed.
+// The scene for one packing: the model with the packing's friction, seed and layers.
 std::shared_ptr<const Model> withPacking(const Model& m, const Packing* k) {
   auto out = std::make_shared<Model>(m);
   if (k) {
     out->bed.falling.muS0 = k->muS0;
     out->bed.falling.muR0 = k->muR0;
     out->bed.falling.seed = k->seed;
+    if (k->layers > 0) out->bed.falling.layers = k->layers;
   }
   return out;
 }
@@ -577,6 +578,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   j.number("speed_m_per_s", d.speed);
   j.number("mu_s0", m.bed.falling.muS0);
   j.number("mu_r0", m.bed.falling.muR0);
+  j.integer("layers", m.bed.falling.layers);
   j.integer("removed_for_insertion", res.removedForInsertion);
   j.integer("steady_samples", sum.steadySamples);
   if (probe) {  // the window-averaged shear band (analysis/shear_band.hpp); NaN: none found

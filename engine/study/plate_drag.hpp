@@ -46,6 +46,7 @@ struct PlateDragSpec {
 struct Packing {
   double muS0 = 0.0, muR0 = 0.0;
   uint64_t seed = 1;
+  int layers = 0;  // 0: the scene's bed.falling.layers
 };
 
 struct PlateDragConfig {

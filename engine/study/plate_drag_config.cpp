@@ -89,11 +89,12 @@ void parseSweep(const YamlMap& sw, std::vector<Packing>& out) {
   sw.allowKeys({"packings"});
   for (const YamlValue& e : sw.require("packings", "a list of {mu_s0, mu_r0, seed}").asList(1)) {
     const YamlMap p = e.asMap();
-    p.allowKeys({"mu_s0", "mu_r0", "seed"});
+    p.allowKeys({"mu_s0", "mu_r0", "seed", "layers"});
     Packing k;
     k.muS0 = p.number("mu_s0", Range::nonNegative());
     k.muR0 = p.number("mu_r0", Range::nonNegative());
     k.seed = uint64_t(p.integer("seed", 1, Range::atLeast(0)));
+    k.layers = int(p.integer("layers", 0, Range::between(1, 1000)));
     out.push_back(k);
   }
 }

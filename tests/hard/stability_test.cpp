@@ -1,6 +1,7 @@
 // Hard cases for the particle core, each with its pass criterion (stated in the test name):
 //  - stiff contacts (k_n = 1e7 N/m) with the automatic step;
 //  - the step at 0.9 of World::stableStepLimit();
+//  - strong damping (e = 0.1) at 0.9 of the limit, which damping lowers 2.4-fold;
 //  - insertion with overlaps up to half a radius, relaxed by relaxOverlaps (speed cap);
 //  - a size ratio of 10 in one bed: the neighbour list is exactly the brute-force pair set,
 //    and its work (distance tests per particle) does not grow with N;
@@ -15,6 +16,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <cmath>
+#include <numbers>
 
 #include "dem/world.hpp"
 #include "hard/hard_scenes.hpp"
@@ -91,6 +94,37 @@ TEST_CASE("the step at 0.9 of the stability limit: finite, speed <= 1.5 v_ref, e
       std::printf("0.9 limit: dt %.3g s = %.3f contact times, %zu contacts, max speed %.3f m/s, "
                   "rise %.3g of %.3g J\n",
                   w.dt(), w.dt() / w.contactTime(), w.stats().contacts, t.maxSpeed, t.largestRise,
+                  t.energyScale);
+      return t;
+    });
+  };
+  const Trace one = run(1), two = run(2);
+  requireStable(one, 1.5);
+  CHECK(one.bytes == two.bytes);
+}
+
+TEST_CASE("strong damping (e = 0.1) at 0.9 of the stability limit, which is below 0.45 of the "
+          "undamped one: finite, speed <= 1.5 v_ref, energy never rises, 1 and 2 threads "
+          "identical",
+          "[hard][step][damping]") {
+  // At e = 0.1 the tangential mode's damping ratio is 1.1, and velocity Verlet with the
+  // dashpot on the half-step velocity is stable only for dt omega < 2 (sqrt(1 + zeta^2) -
+  // zeta): the undamped limit 1/omega, which the engine once used whatever e, lets a packed
+  // bed blow up: a falling bed of 10,300 grains at e = 0.1 and dt = 0.16 t_c = 0.62/omega_n
+  // did (kinetic energy 1e83 J per grain after 0.04 s); at 0.9 of this limit it settles.
+  auto m = beadModel(1e5, 0.1, kBox);
+  auto run = [&](int threads) {
+    return atThreads(threads, [&] {
+      World w = denseBed(m);
+      REQUIRE(w.resolveTimeStep().ok());
+      const double mMin = 4.0 / 3.0 * std::numbers::pi * std::pow(0.49e-3, 3) * kRho;
+      const double undamped = 1.0 / std::sqrt(1e5 / (0.5 * mMin));  // 1/omega_n, smallest bead
+      CHECK(w.stableStepLimit() < 0.45 * undamped);
+      REQUIRE(w.setTimeStep(0.9 * w.stableStepLimit()).ok());
+      Trace t = runTraced(w, 3000, 10);
+      std::printf("e = 0.1, dt %.3g s = %.3f of the undamped limit: finite %d, max speed %.3g m/s, "
+                  "rise %.3g of %.3g J\n",
+                  w.dt(), w.dt() / undamped, int(t.finite), t.maxSpeed, t.largestRise,
                   t.energyScale);
       return t;
     });

@@ -1,6 +1,7 @@
 // Time-step limits (integrate/time_step.hpp): the contact time of the damped oscillator, the
-// stability limit 1/omega of the stiffest contact mode, and a step above it refused with a
-// message that states the limit.
+// stability limit (half of velocity Verlet's bound for the stiffest damped contact mode), the
+// bound itself against the integrator run on one damped oscillator, and a step above the limit
+// refused with a message that states it.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "dem/world.hpp"
+#include "integrate/time_step.hpp"
 #include "world/physics_scenes.hpp"
 #include "world/world_core.hpp"
 
@@ -16,10 +18,10 @@ using namespace dem;
 
 namespace {
 
-std::shared_ptr<Model> model(bool friction) {
+std::shared_ptr<Model> model(bool friction, double e = 0.9) {
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", 2610});
-  m->materials.setPair(g, g, test::pairParams(1e5, 2.5e4, 0.9, 0.3));
+  m->materials.setPair(g, g, test::pairParams(1e5, 2.5e4, e, 0.3));
   m->effects.friction = m->effects.rotation = friction;
   m->sourceFile = "scene.yaml";
   return m;
@@ -42,8 +44,55 @@ TEST_CASE("the stability limit and contact time follow the smallest particles' o
         Approx(std::sqrt(std::numbers::pi * std::numbers::pi + l * l) / std::sqrt(1e5 / mEff))
             .epsilon(1e-12));
   // normal mode k_n / m_eff; tangential mode with rotation k_t (1/m_eff + 2 r^2 / I), where
-  // r^2/I = 5/(2m): 2.5e4 * 7/m = 1.75e5/m < k_n * 2/m = 2e5/m, so the normal mode rules
-  CHECK(w.stableStepLimit() == Approx(1.0 / std::sqrt(1e5 / mEff)).epsilon(1e-12));
+  // r^2/I = 5/(2m): 2.5e4 * 7/m = 1.75e5/m < k_n * 2/m = 2e5/m, and its damping ratio,
+  // zeta_n sqrt(3.5) = 0.063, is too small to make up for that, so the normal mode rules:
+  // (sqrt(1 + zeta^2) - zeta) / omega with zeta = -ln e / sqrt(pi^2 + ln^2 e) = 0.0335
+  const double zeta = -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+  const double omega = std::sqrt(1e5 / mEff);
+  CHECK(w.stableStepLimit() ==
+        Approx((std::sqrt(1 + zeta * zeta) - zeta) / omega).epsilon(1e-12));
+  CHECK(w.stableStepLimit() * omega == Approx(0.967).epsilon(1e-3));
+}
+
+TEST_CASE("strong damping lowers the limit: at e = 0.1 the tangential mode rules",
+          "[integrate][time_step]") {
+  World w(model(true, 0.1));
+  const double r = 0.4e-3;
+  w.addParticle(Vec3(0, 0, 0), r, 0);
+  w.addParticle(Vec3(0.01, 0, 0), r, 0);
+  REQUIRE(w.setTimeStep(1e-8).ok());
+  const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * 2610;
+  const double omegaN = std::sqrt(1e5 / (0.5 * m));
+  const double l = std::log(0.1);
+  const double zetaN = -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);  // 0.591
+  // tangential with both spins: inverse mass 7/m, damping mass m/2, so zeta_t = zeta_n
+  // sqrt(3.5) = 1.106 and omega_t = sqrt(2.5e4 * 7 / m) = 0.935 omega_n
+  const double zetaT = zetaN * std::sqrt(3.5), omegaT = std::sqrt(2.5e4 * 7.0 / m);
+  CHECK(w.stableStepLimit() ==
+        Approx((std::sqrt(1 + zetaT * zetaT) - zetaT) / omegaT).epsilon(1e-12));
+  // 0.41 / omega_n: 2.4 times below the undamped 1/omega_n the engine allowed before
+  CHECK(w.stableStepLimit() * omegaN == Approx(0.412).epsilon(2e-3));
+}
+
+TEST_CASE("stepBound is half of the step where the integrator's damped oscillator diverges",
+          "[integrate][time_step]") {
+  // the engine's scheme on x'' = -omega^2 x - 2 zeta omega v, the dashpot on the half-step
+  // velocity (verlet.hpp): stable just below 2 stepBound, growing without bound just above
+  auto grows = [](double omega, double zeta, double dt) {
+    double x = 1.0, vh = 0.0;
+    for (int n = 0; n < 20000; ++n) {
+      const double a = -omega * omega * x - 2.0 * zeta * omega * vh;
+      vh += dt * a;  // the second half-kick of step n and the first of n + 1
+      x += dt * vh;
+    }
+    return std::fabs(x) > 1e3 || !std::isfinite(x);
+  };
+  for (double zeta : {0.0, 0.0335, 0.591, 1.106, 2.0}) {
+    const double omega = 1e5, bound = 2.0 * stepBound(omega, zeta);
+    INFO("zeta " << zeta);
+    CHECK_FALSE(grows(omega, zeta, 0.99 * bound));
+    CHECK(grows(omega, zeta, 1.01 * bound));
+  }
 }
 
 TEST_CASE("a step above World::stableStepLimit() is refused with a message stating the limit",

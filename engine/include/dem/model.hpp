@@ -45,6 +45,11 @@ struct FallingBedSpec {
   double settleTime = 0.0;        // s of falling with packing friction before the switch
   double relaxKinetic = 0.0;      // J per particle: relaxation ends below this
   double maxRelaxTime = 0.0;      // s, relaxation gives up (and says so) after this
+  // The count is poured in this many equal batches, each inserted in a slab 1/layers of the
+  // region's height just above the particles already there, once the batch before it has
+  // had time to land. Fewer layers mean a higher fall and a denser bed; 1 is the classic
+  // falling method (one cloud filling the region).
+  int layers = 1;
   // s simulated between checkpoints of the preparation (0: none); an interrupted preparation
   // resumes from the last one. Does not shape the bed (not in its fingerprint).
   double checkpointInterval = 0.0;
