@@ -142,10 +142,14 @@ struct PhaseEnd {
   bool quiet = false;
   bool stopped = false;
 };
-Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, double minTime, double tMax,
+Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, int layers, double minTime, double tMax,
                                double threshold, double interval, const BedProgress& progress,
                                const BedCheckpoints* c) {
   const double t0 = st.phaseStart;
+  // "layer k/L" while a layered pour is in its batches, else the phase
+  const std::string label = st.phase == "settle" && layers > 1
+                                ? "layer " + std::to_string(st.layer + 1) + "/" + std::to_string(layers)
+                                : st.phase;
   const int64_t chunk = std::max<int64_t>(1, int64_t(std::ceil(2e-3 / w.dt())));  // ~2 ms
   double lastSave = w.time();
   double ke = kineticPerParticle(w);
@@ -156,7 +160,7 @@ Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, double minTime, double t
     Status s = w.step(chunk);
     if (!s) return s.error();
     ke = kineticPerParticle(w);
-    if (progress) progress(st.phase.c_str(), w.time() - t0, tMax, ke);
+    if (progress) progress(label.c_str(), w.time() - t0, tMax, ke);
     if (c && interval > 0.0 && w.time() - lastSave >= interval) {
       if (Status sv = saveState(w, *c, st); !sv) return sv.error();
       lastSave = w.time();
@@ -192,6 +196,12 @@ Status insertLayer(World& w, const FallingBedSpec& spec, int k) {
 
 }  // namespace
 
+double layerHoldTime(const FallingBedSpec& spec, double g) {
+  if (spec.layers <= 1 || !(g > 0.0)) return 0.0;
+  const double slab = spec.region.size().z() / double(spec.layers) + spec.sizes.maxDiameter();
+  return 2.0 * std::sqrt(2.0 * slab / g);
+}
+
 void removeBedCheckpoint(const BedCheckpoints& c) {
   std::error_code ec;
   std::filesystem::remove(c.path, ec);
@@ -220,15 +230,12 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
   if (st.phase == "settle") {
     // fall and settle with the packing friction
     w.setFriction(spec.muS0, spec.muR0);
-    // a layered pour: each batch but the last falls for twice the time a grain at the top of
-    // its slab needs to reach the slab's floor, then the next batch is poured on top
-    const double g = w.model().effects.gravity ? w.model().gravity.norm() : 0.0;
+    // a layered pour: each batch but the last falls for the hold time, then the next batch is
+    // poured on top
     const double hold =
-        g > 0.0 ? 2.0 * std::sqrt(2.0 * (spec.region.size().z() / double(spec.layers) +
-                                         spec.sizes.maxDiameter()) / g)
-                : 0.0;
+        layerHoldTime(spec, w.model().effects.gravity ? w.model().gravity.norm() : 0.0);
     while (st.layer + 1 < spec.layers) {
-      auto l = runUntilQuiet(w, st, hold, hold, spec.relaxKinetic, interval, progress, c);
+      auto l = runUntilQuiet(w, st, spec.layers, hold, hold, spec.relaxKinetic, interval, progress, c);
       if (!l) return l.error();
       if (l->stopped) {
         rep.interrupted = true;
@@ -241,7 +248,7 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
       if (Status ts = w.resolveTimeStep(); !ts) return ts.error();
       st.phaseStart = w.time();
     }
-    auto a = runUntilQuiet(w, st, spec.settleTime, std::max(spec.settleTime, spec.maxRelaxTime),
+    auto a = runUntilQuiet(w, st, spec.layers, spec.settleTime, std::max(spec.settleTime, spec.maxRelaxTime),
                            spec.relaxKinetic, interval, progress, c);
     if (!a) return a.error();
     if (a->stopped) {
@@ -260,7 +267,7 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
   const double g = w.model().effects.gravity ? w.model().gravity.norm() : 0.0;
   const double minRelax =
       std::min(spec.maxRelaxTime, g > 0.0 ? std::sqrt(2.0 * spec.sizes.maxDiameter() / g) : 0.0);
-  auto b = runUntilQuiet(w, st, minRelax, spec.maxRelaxTime, spec.relaxKinetic, interval,
+  auto b = runUntilQuiet(w, st, spec.layers, minRelax, spec.maxRelaxTime, spec.relaxKinetic, interval,
                          progress, c);
   if (!b) return b.error();
   if (b->stopped) {

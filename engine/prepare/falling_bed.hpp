@@ -46,6 +46,11 @@ using BedProgress = std::function<void(const char* phase, double t, double tMax,
 // sequential addition; an error says so when the region is too small to hold them).
 Status insertRandomParticles(World& w, const FallingBedSpec& spec);
 
+// How long each batch of a layered pour but the last falls before the next is poured: twice
+// the time a grain at the top of its slab needs to reach the slab's floor under gravity g
+// (0 for one layer or no gravity).
+double layerHoldTime(const FallingBedSpec& spec, double g);
+
 // Inserts, settles and relaxes; the world ends at rest with the model's friction. With
 // checkpoints, `w` may be replaced by the saved world it resumes from.
 Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,

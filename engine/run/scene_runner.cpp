@@ -464,8 +464,11 @@ Result<CostEstimate> estimateCost(const Model& m) {
   c.dt = m.timeStep.dt > 0.0 ? m.timeStep.dt : m.timeStep.fractionOfContactTime * lim.contactTime;
   if (!(c.dt > 0.0)) return Error{m.sourceFile + ": time_step: no step"};
   c.runSteps = std::llround(m.run.duration / c.dt);
+  // the layers' holds too (an upper bound: the early batches hold fewer particles)
+  const double g = m.effects.gravity ? m.gravity.norm() : 0.0;
   c.prepareStepsMax =
-      std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime) / c.dt);
+      std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime +
+                    double(f.layers - 1) * layerHoldTime(f, g)) / c.dt);
   // particles, plus about 8 list pairs per particle (half list with skin) of owner/partner
   // slots and ids (24 B), history (up to 6 doubles) and the pair force buffer (9 doubles)
   const double perPair = 24.0 + 6 * 8.0 + 9 * 8.0;
