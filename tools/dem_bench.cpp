@@ -35,6 +35,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -230,8 +231,15 @@ Tile settledTile(const std::string& cacheDir) {
   for (const Sphere& s : looseLattice(kTileCount, kTile, kTile, 1.05 * kDMax, 0.2, kSeed))
     w.addParticle(Vec3(s.x, s.y, s.z), s.r, 0, Vec3(s.vx, s.vy, s.vz));
   w.addEffect(std::make_unique<ViscousDrag>(6.0));
-  // half the stability limit: the prepared state is what matters, not its trajectory
-  if (!w.resolveTimeStep() || !w.setTimeStep(0.5 * w.stableStepLimit())) {
+  // half of 1/omega_n of the lightest pair: the prepared state is what matters, not its
+  // trajectory. Pinned to this value (the engine's limit before it counted the dashpot; at
+  // e 0.3 the limit is now 0.57/omega_n, so it is accepted) so that every machine prepares
+  // the same tile as the cache's and the documented hashes.
+  double mMin = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < w.particles().size(); ++i)
+    mMin = std::min(mMin, 1.0 / w.particles().invMass[i]);
+  const double undampedLimit = 1.0 / std::sqrt(kKn * (1.0 / mMin + 1.0 / mMin));
+  if (!w.resolveTimeStep() || !w.setTimeStep(0.5 * undampedLimit)) {
     std::fprintf(stderr, "dem_bench: tile time step refused\n");
     std::exit(1);
   }
