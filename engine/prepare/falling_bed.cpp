@@ -147,9 +147,10 @@ Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, int layers, double minTi
                                const BedCheckpoints* c) {
   const double t0 = st.phaseStart;
   // "layer k/L" while a layered pour is in its batches, else the phase
-  const std::string label = st.phase == "settle" && layers > 1
-                                ? "layer " + std::to_string(st.layer + 1) + "/" + std::to_string(layers)
-                                : st.phase;
+  const std::string label =
+      st.phase == "settle" && layers > 1
+          ? "layer " + std::to_string(st.layer + 1) + "/" + std::to_string(layers)
+          : st.phase;
   const int64_t chunk = std::max<int64_t>(1, int64_t(std::ceil(2e-3 / w.dt())));  // ~2 ms
   double lastSave = w.time();
   double ke = kineticPerParticle(w);
@@ -171,8 +172,9 @@ Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, int layers, double minTi
 
 // Batch `k` of a layered pour: its share of the count, inserted in a slab 1/layers of the
 // region's height (plus one largest diameter, the margin insertion keeps from its faces, so
-// that a thin slab is filled no denser than the whole region would be) whose floor is half a largest diameter above the highest particle there
-// (the first at the region's floor), with a seed of its own.
+// that a thin slab is filled no denser than the whole region would be) whose floor is half a
+// largest diameter above the highest particle there (the first at the region's floor), with a
+// seed of its own.
 Status insertLayer(World& w, const FallingBedSpec& spec, int k) {
   FallingBedSpec batch = spec;
   const int64_t L = spec.layers;
@@ -185,7 +187,7 @@ Status insertLayer(World& w, const FallingBedSpec& spec, int k) {
     floor = std::max(floor, p.z[i] + p.radius[i] + 0.5 * spec.sizes.maxDiameter());
   batch.region.lo.z() = floor;
   batch.region.hi.z() = floor + slab;
-  if (batch.region.hi.z() > spec.region.hi.z() * (1.0 + 1e-12))
+  if (batch.region.hi.z() > spec.region.hi.z() + 1e-9 * spec.region.size().z())
     return Error{"bed: layer " + std::to_string(k + 1) + " of " + std::to_string(L) +
                  " does not fit in the insertion region: the bed below it reaches " +
                  std::to_string(floor) + " m, and its slab of " + std::to_string(slab) +
@@ -235,7 +237,8 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
     const double hold =
         layerHoldTime(spec, w.model().effects.gravity ? w.model().gravity.norm() : 0.0);
     while (st.layer + 1 < spec.layers) {
-      auto l = runUntilQuiet(w, st, spec.layers, hold, hold, spec.relaxKinetic, interval, progress, c);
+      auto l = runUntilQuiet(w, st, spec.layers, hold, hold, spec.relaxKinetic, interval,
+                             progress, c);
       if (!l) return l.error();
       if (l->stopped) {
         rep.interrupted = true;
@@ -248,8 +251,9 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
       if (Status ts = w.resolveTimeStep(); !ts) return ts.error();
       st.phaseStart = w.time();
     }
-    auto a = runUntilQuiet(w, st, spec.layers, spec.settleTime, std::max(spec.settleTime, spec.maxRelaxTime),
-                           spec.relaxKinetic, interval, progress, c);
+    auto a = runUntilQuiet(w, st, spec.layers, spec.settleTime,
+                           std::max(spec.settleTime, spec.maxRelaxTime), spec.relaxKinetic,
+                           interval, progress, c);
     if (!a) return a.error();
     if (a->stopped) {
       rep.interrupted = true;
@@ -267,8 +271,8 @@ Result<BedReport> prepareFallingBed(World& w, const FallingBedSpec& spec,
   const double g = w.model().effects.gravity ? w.model().gravity.norm() : 0.0;
   const double minRelax =
       std::min(spec.maxRelaxTime, g > 0.0 ? std::sqrt(2.0 * spec.sizes.maxDiameter() / g) : 0.0);
-  auto b = runUntilQuiet(w, st, spec.layers, minRelax, spec.maxRelaxTime, spec.relaxKinetic, interval,
-                         progress, c);
+  auto b = runUntilQuiet(w, st, spec.layers, minRelax, spec.maxRelaxTime, spec.relaxKinetic,
+                         interval, progress, c);
   if (!b) return b.error();
   if (b->stopped) {
     rep.interrupted = true;

@@ -155,7 +155,8 @@ Status World::setTimeStep(double dt) {
     std::ostringstream s;
     s << c.model().sourceFile << ": time_step: dt = " << dt
       << " s is above the stability limit " << c.limits.stableLimit
-      << " s (half of velocity Verlet's bound for the stiffest damped contact mode; the shortest contact lasts "
+      << " s (half of velocity Verlet's bound for the stiffest damped contact mode; the "
+         "shortest contact lasts "
       << c.limits.contactTime << " s, so dt <= " << c.limits.stableLimit / c.limits.contactTime
       << " of the contact time)";
     return Error{s.str()};
