@@ -171,6 +171,7 @@ bed:
     settle_time: 0.2
     relax_kinetic: 1.0e-9
     max_relax_time: 1.5
+    layers: 3
 time_step: {fraction_of_contact_time: 0.05}
 neighbor: {skin_mm: 0.07, skin_fraction: 0.3, sort_every: 10}
 output: {directory: out/full, vtu_interval: 0.05, series_interval: 0.005, checkpoint_interval: 0.1, progress_interval: 0}
@@ -232,6 +233,7 @@ run: {duration: 0.25}
   CHECK(f.settleTime == 0.2);
   CHECK(f.relaxKinetic == 1.0e-9);
   CHECK(f.maxRelaxTime == 1.5);
+  CHECK(f.layers == 3);
   REQUIRE(f.sizes.kind == SizeDistribution::Kind::Table);
   REQUIRE(f.sizes.tableD.size() == 3);
   CHECK(f.sizes.tableD[0] == 0.70e-3);
@@ -290,6 +292,12 @@ TEST_CASE("a falling bed is checked against the container and its sizes", "[io]"
   INFO((ok.ok() ? std::string() : ok.error().message));
   REQUIRE(ok.ok());
   CHECK((*ok)->bed.falling.sizes.dMin == 1.8e-3);
+  CHECK((*ok)->bed.falling.layers == 1);  // optional: one cloud
+  std::string noLayers = inside;
+  noLayers.replace(noLayers.find("    max_relax_time: 1.0\n"), 24,
+                   "    max_relax_time: 1.0\n    layers: 0\n");
+  CHECK_ERROR(noLayers, "scene.yaml:28: bed.falling.layers: expected an integer in [1, 1000], "
+                        "got '0'");
   // a missing key of the falling method is an error, not a default
   std::string noSeed = inside;
   noSeed.erase(noSeed.find("    seed: 1\n"), 12);
