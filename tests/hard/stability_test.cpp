@@ -1,7 +1,8 @@
 // Hard cases for the particle core, each with its pass criterion (stated in the test name):
 //  - stiff contacts (k_n = 1e7 N/m) with the automatic step;
 //  - the step at 0.9 of World::stableStepLimit();
-//  - strong damping (e = 0.1) at 0.9 of the limit, which damping lowers 2.4-fold;
+//  - strong damping (e = 0.1, mu_s 2, mu_r 1) at 0.9 of the limit, which damping lowers
+//    2.4-fold, and unstable at the undamped limit the engine once used;
 //  - insertion with overlaps up to half a radius, relaxed by relaxOverlaps (speed cap);
 //  - a size ratio of 10 in one bed: the neighbour list is exactly the brute-force pair set,
 //    and its work (distance tests per particle) does not grow with N;
@@ -103,35 +104,41 @@ TEST_CASE("the step at 0.9 of the stability limit: finite, speed <= 1.5 v_ref, e
   CHECK(one.bytes == two.bytes);
 }
 
-TEST_CASE("strong damping (e = 0.1) at 0.9 of the stability limit, which is below 0.45 of the "
-          "undamped one: finite, speed <= 1.5 v_ref, energy never rises, 1 and 2 threads "
-          "identical",
+TEST_CASE("strong damping, e = 0.1: stable at 0.9 of the limit, not at the undamped one",
           "[hard][step][damping]") {
   // At e = 0.1 the tangential mode's damping ratio is 1.1, and velocity Verlet with the
   // dashpot on the half-step velocity is stable only for dt omega < 2 (sqrt(1 + zeta^2) -
-  // zeta): the undamped limit 1/omega, which the engine once used whatever e, lets a packed
-  // bed blow up: a falling bed of 10,300 grains at e = 0.1 and dt = 0.16 t_c = 0.62/omega_n
-  // did (kinetic energy 1e83 J per grain after 0.04 s); at 0.9 of this limit it settles.
-  auto m = beadModel(1e5, 0.1, kBox);
-  auto run = [&](int threads) {
+  // zeta). The undamped limit 1/omega_n, which the engine once used whatever e, let a falling
+  // bed of 10,300 grains (e 0.1, mu_s0 2, mu_r0 1, dt = 0.16 t_c = 0.62/omega_n) blow up to
+  // 1e83 J per grain in 0.04 s. Pass: at 0.9 of the limit (below 0.45/omega_n) the bed with
+  // that friction is finite, no grain exceeds 1.5 v_ref, energy never rises, and 1 and 2
+  // threads agree; at 0.9/omega_n (what the old limit allowed) it is not stable.
+  auto m = beadModel(1e5, 0.1, kBox, 2.0, 1.0);
+  const double mMin = 4.0 / 3.0 * std::numbers::pi * std::pow(0.49e-3, 3) * kRho;
+  const double undamped = 1.0 / std::sqrt(1e5 / (0.5 * mMin));  // 1/omega_n, lightest pair
+  auto run = [&](int threads, double dtOverUndamped) {
     return atThreads(threads, [&] {
       World w = denseBed(m);
       REQUIRE(w.resolveTimeStep().ok());
-      const double mMin = 4.0 / 3.0 * std::numbers::pi * std::pow(0.49e-3, 3) * kRho;
-      const double undamped = 1.0 / std::sqrt(1e5 / (0.5 * mMin));  // 1/omega_n, smallest bead
       CHECK(w.stableStepLimit() < 0.45 * undamped);
-      REQUIRE(w.setTimeStep(0.9 * w.stableStepLimit()).ok());
+      if (dtOverUndamped > 0.0) {
+        CHECK_FALSE(w.setTimeStep(dtOverUndamped * undamped).ok());  // refused now
+        w.core().dt = dtOverUndamped * undamped;                      // forced past it
+      } else {
+        REQUIRE(w.setTimeStep(0.9 * w.stableStepLimit()).ok());
+      }
       Trace t = runTraced(w, 3000, 10);
-      std::printf("e = 0.1, dt %.3g s = %.3f of the undamped limit: finite %d, max speed %.3g m/s, "
-                  "rise %.3g of %.3g J\n",
-                  w.dt(), w.dt() / undamped, int(t.finite), t.maxSpeed, t.largestRise,
-                  t.energyScale);
+      std::printf("e = 0.1: dt = %.3f / omega_n, finite %d, max speed %.3g m/s, rise %.3g of "
+                  "%.3g J\n",
+                  w.dt() / undamped, int(t.finite), t.maxSpeed, t.largestRise, t.energyScale);
       return t;
     });
   };
-  const Trace one = run(1), two = run(2);
+  const Trace one = run(1, 0.0), two = run(2, 0.0);
   requireStable(one, 1.5);
   CHECK(one.bytes == two.bytes);
+  const Trace old = run(1, 0.9);
+  CHECK((!old.finite || old.maxSpeed > 1.5 * kVref || old.largestRise > 0.01 * old.energyScale));
 }
 
 TEST_CASE("insertion with overlaps up to half a radius relaxes without explosion: speed capped, "
