@@ -73,7 +73,8 @@ sweep:
     - {mu_s0: 1.0,  mu_r0: 0.3}
     - {mu_s0: 2.0,  mu_r0: 1.0}
     # packing 5 gave 0.582, still above the phi_c of 0.573 the drags point to: friction alone
-    # goes no lower (mu_s0 10, mu_r0 10 packs like 2, 1). A lower fall does: poured in six
-    # layers (slabs about 35 mm tall instead of one 197 mm cloud), a 40 x 40 mm column of these
-    # grains packed at 0.569 (docs/results_notes.md)
-    - {mu_s0: 2.0,  mu_r0: 1.0, layers: 6}
+    # goes no lower (mu_s0 10, mu_r0 10 packs like 2, 1). A denser falling cloud does: the
+    # same count inserted 125 mm tall (20% of its volume filled, instead of 13% over 197 mm)
+    # and poured in four layers packed a 40 x 40 mm column of these grains at 0.569
+    # (docs/results_notes.md)
+    - {mu_s0: 2.0,  mu_r0: 1.0, layers: 4, region: {lo_mm: [0, 0, 3], hi_mm: [200, 70, 128]}}

@@ -37,7 +37,7 @@ const ToolSpec& plateSpec(const Model& m, const std::string& name) {
   return m.tools.front();  // loadPlateDragConfig checked the name
 }
 
-// The scene for one packing: the model with the packing's friction, seed and layers.
+// The scene for one packing: the model with the packing's friction, seed, layers and region.
 std::shared_ptr<const Model> withPacking(const Model& m, const Packing* k) {
   auto out = std::make_shared<Model>(m);
   if (k) {
@@ -45,6 +45,7 @@ std::shared_ptr<const Model> withPacking(const Model& m, const Packing* k) {
     out->bed.falling.muR0 = k->muR0;
     out->bed.falling.seed = k->seed;
     if (k->layers > 0) out->bed.falling.layers = k->layers;
+    if (k->region) out->bed.falling.region = *k->region;
   }
   return out;
 }
@@ -579,6 +580,10 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   j.number("mu_s0", m.bed.falling.muS0);
   j.number("mu_r0", m.bed.falling.muR0);
   j.integer("layers", m.bed.falling.layers);
+  {
+    const Aabb& r = m.bed.falling.region;
+    j.numbers("bed_region_m", {r.lo.x(), r.lo.y(), r.lo.z(), r.hi.x(), r.hi.y(), r.hi.z()});
+  }
   j.integer("removed_for_insertion", res.removedForInsertion);
   j.integer("steady_samples", sum.steadySamples);
   if (probe) {  // the window-averaged shear band (analysis/shear_band.hpp); NaN: none found

@@ -47,6 +47,8 @@ struct Packing {
   double muS0 = 0.0, muR0 = 0.0;
   uint64_t seed = 1;
   int layers = 0;  // 0: the scene's bed.falling.layers
+  // the insertion region, when this packing has its own (a denser cloud packs looser)
+  std::optional<Aabb> region;
 };
 
 struct PlateDragConfig {

@@ -85,16 +85,33 @@ void parseDrag(const YamlMap& d, PlateDragSpec& s) {
   if (auto f = d.find("fields")) s.fields = parseFields(f->asMap());
 }
 
-void parseSweep(const YamlMap& sw, std::vector<Packing>& out) {
+// A packing's own insertion region: {lo, hi} (m, or lo_mm, hi_mm), hi > lo, inside the scene's
+// region's footprint in x and y (the container's checks were made on that one).
+Aabb parseRegion(const YamlValue& at, const Aabb& sceneRegion) {
+  const YamlMap r = at.asMap();
+  r.allowKeys({"lo", "lo_mm", "hi", "hi_mm"});
+  Aabb a{r.lengthVec3("lo"), r.lengthVec3("hi")};
+  for (int c = 0; c < 3; ++c)
+    if (!(a.hi[c] > a.lo[c])) at.failExpected("hi > lo in every component (x, y, z)");
+  for (int c = 0; c < 2; ++c)
+    if (a.lo[c] < sceneRegion.lo[c] || a.hi[c] > sceneRegion.hi[c])
+      at.failExpected("a region within bed.falling.region's footprint in x and y");
+  if (a.lo.z() < sceneRegion.lo.z())
+    at.failExpected("a region no lower than bed.falling.region");
+  return a;
+}
+
+void parseSweep(const YamlMap& sw, const Model& m, std::vector<Packing>& out) {
   sw.allowKeys({"packings"});
   for (const YamlValue& e : sw.require("packings", "a list of {mu_s0, mu_r0, seed}").asList(1)) {
     const YamlMap p = e.asMap();
-    p.allowKeys({"mu_s0", "mu_r0", "seed", "layers"});
+    p.allowKeys({"mu_s0", "mu_r0", "seed", "layers", "region"});
     Packing k;
     k.muS0 = p.number("mu_s0", Range::nonNegative());
     k.muR0 = p.number("mu_r0", Range::nonNegative());
     k.seed = uint64_t(p.integer("seed", 1, Range::atLeast(0)));
     k.layers = int(p.integer("layers", 0, Range::between(1, 1000)));
+    if (auto r = p.find("region")) k.region = parseRegion(*r, m.bed.falling.region);
     out.push_back(k);
   }
 }
@@ -112,7 +129,7 @@ Result<PlateDragConfig> loadPlateDragConfig(const std::string& path) {
   try {
     const YamlMap root = io::parseYaml(*text, path).asMap();
     parseDrag(root.require("plate_drag", "the plate-drag section").asMap(), cfg.drag);
-    if (auto sw = root.find("sweep")) parseSweep(sw->asMap(), cfg.sweep);
+    if (auto sw = root.find("sweep")) parseSweep(sw->asMap(), *cfg.model, cfg.sweep);
     bool found = false;
     for (const ToolSpec& t : cfg.model->tools) found |= t.name == cfg.drag.tool;
     if (!found)

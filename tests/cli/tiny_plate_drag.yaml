@@ -53,4 +53,5 @@ plate_drag:
 sweep:
   packings:
     - {mu_s0: 0.05, mu_r0: 0.005}
-    - {mu_s0: 0.5, mu_r0: 0.1}
+    # a layered pour from its own, lower region: the CLI test interrupts its first layer
+    - {mu_s0: 0.5, mu_r0: 0.1, layers: 2, region: {lo_mm: [0, 0, 2], hi_mm: [60, 27, 70]}}
