@@ -60,7 +60,7 @@ def sweep_section(name, d, figdir):
     if has_counted:
         head += " phi_f counted - phi_0 |"
     if has_direct:
-        head += " phi_local - phi_0 behind the plate (last range) | Delta_phi there |"
+        head += " phi_local - phi_0 behind the plate (ranges 1, 2, 3) | Delta_phi there (last range) |"
     out.append(head)
     out.append("|---" * (head.count("|") - 1) + "|")
     for x in r:
@@ -72,7 +72,8 @@ def sweep_section(name, d, figdir):
             line += (" %+.4f |" % (float(counted(x)) - float(x["phi0"]))) if counted(x) else " (not counted) |"
         if has_direct:
             ph, dp, n = direct[x["packing"]]
-            line += " %+.4f | %+.4f |" % (ph[-1] - float(x["phi0"]), dp[-1])
+            line += " %s | %+.4f |" % (", ".join("%+.4f" % (v - float(x["phi0"])) for v in ph),
+                                       dp[-1])
         out.append(line)
     out.append("")
     if fit.get("missing_packings"):
@@ -101,15 +102,24 @@ def sweep_section(name, d, figdir):
                    fit["drag_fit"]["b"], rise_phi, rise_drag))
     out.append("- Z against phi_0: slope %.3g (paper: Z rises with phi_0)." % fit["Z_fit"]["b"])
     if has_direct and len(r) >= 2:
+        # the direct phi_f - phi_0: phi_local after the drag in the swept layer behind the
+        # plate, minus the bed's phi_0, per phi_f range; its zero crossing is phi_c
         phi = [float(x["phi0"]) for x in r]
-        dd = [direct[x["packing"]][1][-1] for x in r]
-        a, b, z, sz = line_fit(phi, dd)
-        out.append("- phi_c from the packing measured directly behind the plate: the zero "
-                   "crossing of the fit of Delta_phi (phi_local after the drag minus before, "
-                   "R = 4 D50, in the swept layer of the vertical section through the plate "
-                   "centre, last range; `behind_plate` in tools/make_results_doc.py) against "
-                   "phi_0: **%.4f %s** (slope %.3g)." % (
-                       z, "+- %.4f" % sz if len(r) > 2 else "(two beds: no error estimate)", b))
+        nr = len(direct[r[0]["packing"]][0])
+        out.append("- phi_c from the packing measured directly behind the plate (`behind_plate` "
+                   "in tools/make_results_doc.py: phi_local, R = 4 D50 with exact lens volumes, "
+                   "after the drag in the swept layer of the vertical section through the plate "
+                   "centre, minus the bed's phi_0), the zero crossing of its fit against phi_0 "
+                   "in each phi_f range:")
+        for i in range(nr):
+            dd = [direct[x["packing"]][0][i] - float(x["phi0"]) for x in r]
+            a, b, z, sz = line_fit(phi, dd)
+            signs = ("changes sign across the sweep" if min(dd) < 0.0 < max(dd)
+                     else "does not change sign")
+            out.append("  - range %d: **%.4f %s** (slope %.3g; phi_local - phi_0 from %+.4f to "
+                       "%+.4f, %s)" % (
+                           i + 1, z, "+- %.4f" % sz if len(r) > 2 else "(two beds: no error)",
+                           b, min(dd), max(dd), signs))
     out.append("")
     for png in ("fig3_phi_f.png", "fig5_drag_Z.png", "fig6_yield.png"):
         if os.path.exists(os.path.join(d, png)):
