@@ -105,12 +105,13 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
       CHECK_FALSE(r.at(c).empty());
     CHECK(std::strtod(r.at("mean_drag_N").c_str(), nullptr) > 0.0);
     // the estimate printed before the point ran, against its measured wall time: within a
-    // factor of two over the study (below); each point within three, since on a shared
+    // factor of two over the study (below); each point within five, since on a shared
     // machine the load can change between the calibration and the run of a point lasting
-    // a second or two
+    // a second or two (under ctest -j2 one point once ran at 0.26 of its estimate, the
+    // calibration having shared the cores with another test)
     const double ratio = std::strtod(r.at("wall_over_estimate").c_str(), nullptr);
-    CHECK(ratio > 1.0 / 3.0);
-    CHECK(ratio < 3.0);
+    CHECK(ratio > 1.0 / 5.0);
+    CHECK(ratio < 5.0);
     measured += std::strtod(r.at("wall_s").c_str(), nullptr);
     estimated += std::strtod(r.at("estimated_s").c_str(), nullptr);
     if (r.at("setting") != "reference") CHECK((r.at("error") == "0" || r.at("error") == "1"));
