@@ -47,7 +47,9 @@ struct FallingBedSpec {
   double maxRelaxTime = 0.0;      // s, relaxation gives up (and says so) after this
   // The count is poured in this many equal batches, each inserted in a slab 1/layers of the
   // region's height just above the particles already there, once the batch before it has
-  // had time to land. Fewer layers mean a higher fall and a denser bed; 1 is the classic
+  // had time to land. Each slab is filled as densely as the whole region would be, so layers
+  // let a region too low to hold the count in one cloud pour it as dense clouds; with high
+  // packing friction a denser cloud packs looser (docs/results_notes.md). 1 is the classic
   // falling method (one cloud filling the region).
   int layers = 1;
   // s simulated between checkpoints of the preparation (0: none); an interrupted preparation
