@@ -175,12 +175,16 @@ Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, int layers, double minTi
 // that a thin slab is filled no denser than the whole region would be) whose floor is half a
 // largest diameter above the highest particle there (the first at the region's floor), with a
 // seed of its own.
+double layerSlabHeight(const FallingBedSpec& spec) {
+  return spec.region.size().z() / double(spec.layers) + spec.sizes.maxDiameter();
+}
+
 Status insertLayer(World& w, const FallingBedSpec& spec, int k) {
   FallingBedSpec batch = spec;
   const int64_t L = spec.layers;
   batch.count = spec.count * (k + 1) / L - spec.count * k / L;
   batch.seed = spec.seed + uint64_t(k) * 0x9E3779B97F4A7C15ull;
-  const double slab = spec.region.size().z() / double(L) + spec.sizes.maxDiameter();
+  const double slab = layerSlabHeight(spec);
   double floor = spec.region.lo.z();
   const ParticleState& p = w.particles();
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -200,8 +204,7 @@ Status insertLayer(World& w, const FallingBedSpec& spec, int k) {
 
 double layerHoldTime(const FallingBedSpec& spec, double g) {
   if (spec.layers <= 1 || !(g > 0.0)) return 0.0;
-  const double slab = spec.region.size().z() / double(spec.layers) + spec.sizes.maxDiameter();
-  return 2.0 * std::sqrt(2.0 * slab / g);
+  return 2.0 * std::sqrt(2.0 * layerSlabHeight(spec) / g);
 }
 
 void removeBedCheckpoint(const BedCheckpoints& c) {
