@@ -34,13 +34,14 @@ void ensureSlots(PairResultArena& a, int64_t slots, int comps, int64_t projected
 }
 
 // Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
-// compacted into out[0..count) (the thread's scratch); every pair's slot is reset to 0 (not
-// touching), and a pair found open that touched at the last evaluation drops its history
-// (the contact has opened). Returns the count.
+// compacted into out[0..count) (the thread's scratch), and before[k - k0] the count of
+// touching pairs before k (k0 <= k <= k1: where a row's contacts start among the chunk's);
+// every pair's slot is reset to 0 (not touching), and a pair found open that touched at the
+// last evaluation drops its history (the contact has opened). Returns the count.
 template <int kW>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
                        double* __restrict hist, int64_t k0, int64_t k1,
-                       int32_t* __restrict out) {
+                       int32_t* __restrict out, int32_t* __restrict before) {
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const double* __restrict x = p.x.data();
@@ -63,8 +64,10 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
     }
     pos[k] = 0;
     out[c] = int32_t(k);  // written always, kept only when touching: no branch
+    before[k - k0] = int32_t(c);
     c += t;
   }
+  before[k1 - k0] = int32_t(c);
   return c;
 }
 
@@ -121,30 +124,21 @@ template <bool kRotation>
 // Step 2 of a chunk: the contact law for touching pairs touching[0..count), results into the
 // thread's arena at slots slot0, slot0 + 1, ... (addressed as tag | slot). The loop has no
 // branch (contact_law.hpp) and vectorises: particle data are gathered by index, results
-// stored contiguously, history gathered and scattered.
+// stored contiguously, history gathered and scattered. Not inlined: inside pairForces, with
+// the sums beside it, GCC 12 left the full model's loop scalar.
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
-void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer& b,
+[[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer& b,
                 double* __restrict hist, const PairTableView& table, double dt,
                 const int32_t* __restrict touching, int64_t count, PairResultArena& arena,
                 int32_t tag) {
-  const int64_t slot0 = arena.used, cap = arena.cap;
-  double* const out = arena.data.data() + slot0;
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
+  const int64_t slot0 = arena.used, cap = arena.cap;
+  double* __restrict out = arena.data.data() + slot0;
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const int32_t* __restrict mat = ps.material.data();
   const PairInputs p(ps);
   int32_t* __restrict pos = b.posOf.data();
-  // (rolling implies rotation, Model::validate; the torque arrays follow either)
-  double* __restrict fx = out;
-  double* __restrict fy = out + cap;
-  double* __restrict fz = out + 2 * cap;
-  double* __restrict tox = kRotation || kRolling ? out + 3 * cap : nullptr;
-  double* __restrict toy = kRotation || kRolling ? out + 4 * cap : nullptr;
-  double* __restrict toz = kRotation || kRolling ? out + 5 * cap : nullptr;
-  double* __restrict tpx = kRolling ? out + 6 * cap : nullptr;
-  double* __restrict tpy = kRolling ? out + 7 * cap : nullptr;
-  double* __restrict tpz = kRolling ? out + 8 * cap : nullptr;
   // one material for every particle (the usual bed): its row, read once
   const PairParams uni = table.rows[(kUniform ? nl.material : 0) * (table.nMaterials + 1)];
 #pragma GCC ivdep
@@ -162,81 +156,94 @@ void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer
         contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
     for (int q = 0; q < kW; ++q) hist[hk + q] = h[q];
     pos[k] = tag | int32_t(slot0 + c);
-    fx[c] = f.fx;
-    fy[c] = f.fy;
-    fz[c] = f.fz;
+    out[c] = f.fx;
+    out[cap + c] = f.fy;
+    out[2 * cap + c] = f.fz;
+    // (rolling implies rotation, Model::validate)
     if constexpr (kRolling) {
-      tox[c] = f.utx + f.urx;
-      toy[c] = f.uty + f.ury;
-      toz[c] = f.utz + f.urz;
-      tpx[c] = f.utx - f.urx;
-      tpy[c] = f.uty - f.ury;
-      tpz[c] = f.utz - f.urz;
+      out[3 * cap + c] = f.utx + f.urx;
+      out[4 * cap + c] = f.uty + f.ury;
+      out[5 * cap + c] = f.utz + f.urz;
+      out[6 * cap + c] = f.utx - f.urx;
+      out[7 * cap + c] = f.uty - f.ury;
+      out[8 * cap + c] = f.utz - f.urz;
     } else if constexpr (kRotation) {
-      tox[c] = f.utx;
-      toy[c] = f.uty;
-      toz[c] = f.utz;
+      out[3 * cap + c] = f.utx;
+      out[4 * cap + c] = f.uty;
+      out[5 * cap + c] = f.utz;
     }
   }
 }
 
 // Where each thread's arena is, for the gather (entry t + 1 for thread t; entry 0 is the zero
-// result, with stride 0): planned sums read their own thread's arena (its entry is refreshed
-// when the arena grows) and the zero result, deferred sums any arena after the barrier.
+// result): planned sums read their own thread's arena (its entry is refreshed when the arena
+// grows) and the zero result, deferred sums any arena after the barrier.
 struct ArenaView {
   const double* base;
   int64_t cap;
 };
 
-// Sums particle i's pair results in its fixed order (NeighborList::sumEntry): -F from the
-// pairs it is partner in (owners with smaller ids, ascending), then +F from its own row
-// (partners with larger ids, ascending); a pair out of contact reads the zero result and
-// adds an exact zero. Torques: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
-// x - y is x + (-y) in IEEE arithmetic, so the partner side adds (-1) * F: the same sums
-// bit for bit as subtracting, without a branch on the side.
+// Sums particle i's pair results in its fixed order: -F from its in-pairs (owners with
+// smaller ids, ascending), then +F from its own row (partners with larger ids, ascending).
+// An in-pair out of contact reads the zero result and subtracts an exact zero; the own row's
+// contacts are consecutive slots (rowSlot, rowTouch), and its pairs out of contact add
+// nothing, which leaves the sum the same bit for bit. Torques: T_owner = r (ut + ur),
+// T_partner = r (ut - ur), Eq. (6).
 struct GatherView {
-  const int32_t *__restrict pos, *__restrict start, *__restrict entry;
+  const int32_t *__restrict pos, *__restrict inStart, *__restrict inPair;
+  const int32_t *__restrict rowSlot, *__restrict rowTouch;
   const ArenaView* arenas;
   double *__restrict fxo, *__restrict fyo, *__restrict fzo;
   double *__restrict txo, *__restrict tyo, *__restrict tzo;
   const double* __restrict rad;
   GatherView(ParticleState& p, const NeighborList& nl, const PairForceBuffer& b,
              const ArenaView* views)
-      : pos(b.posOf.data()), start(nl.sumStart.data()), entry(nl.sumEntry.data()),
-        arenas(views), fxo(p.fx.data()), fyo(p.fy.data()), fzo(p.fz.data()),
-        txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
+      : pos(b.posOf.data()), inStart(nl.inStart.data()), inPair(nl.inPair.data()),
+        rowSlot(b.rowSlot.data()), rowTouch(b.rowTouch.data()), arenas(views),
+        fxo(p.fx.data()), fyo(p.fy.data()), fzo(p.fz.data()), txo(p.tx.data()),
+        tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
 };
 
 template <bool kRotation, bool kRolling>
 [[gnu::always_inline]] inline void gatherParticle(const GatherView& v, int64_t i) {
+  constexpr int kTp = kRolling ? 6 : 3;  // the partner's torque (without rolling tp = to)
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-  for (int32_t q = v.start[i]; q < v.start[i + 1]; ++q) {
-    const int32_t e = v.entry[q];
-    const int32_t side = e & 1;
-    const int32_t s = v.pos[e >> 1];
+  for (int32_t q = v.inStart[i]; q < v.inStart[i + 1]; ++q) {
+    const int32_t s = v.pos[v.inPair[q]];
     const ArenaView a = v.arenas[s >> kArenaShift];
     const double* __restrict r = a.base + (s & kSlotMask);
     const int64_t c = a.cap;
-    const double sg = side ? -1.0 : 1.0;
-    fx += sg * r[0];
-    fy += sg * r[c];
-    fz += sg * r[2 * c];
+    fx -= r[0];
+    fy -= r[c];
+    fz -= r[2 * c];
     if constexpr (kRotation) {
-      // the owner's to (components 3-5), the partner's tp (6-8; without rolling tp = to)
-      const int64_t t = kRolling && side ? 6 * c : 3 * c;
-      tx += r[t];
-      ty += r[t + c];
-      tz += r[t + 2 * c];
+      tx += r[kTp * c];
+      ty += r[(kTp + 1) * c];
+      tz += r[(kTp + 2) * c];
+    }
+  }
+  const int32_t s = v.rowSlot[i];
+  const ArenaView a = v.arenas[s >> kArenaShift];
+  const double* __restrict r = a.base + (s & kSlotMask);
+  const int64_t c = a.cap;
+  for (int32_t q = 0; q < v.rowTouch[i]; ++q) {
+    fx += r[q];
+    fy += r[c + q];
+    fz += r[2 * c + q];
+    if constexpr (kRotation) {
+      tx += r[3 * c + q];
+      ty += r[4 * c + q];
+      tz += r[5 * c + q];
     }
   }
   v.fxo[i] = fx;
   v.fyo[i] = fy;
   v.fzo[i] = fz;
   if constexpr (kRotation) {
-    const double r = v.rad[i];
-    v.txo[i] = r * tx;
-    v.tyo[i] = r * ty;
-    v.tzo[i] = r * tz;
+    const double rr = v.rad[i];
+    v.txo[i] = rr * tx;
+    v.tyo[i] = rr * ty;
+    v.tzo[i] = rr * tz;
   }
 }
 
@@ -256,8 +263,8 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads) {
   b.planDeferred.clear();
   for (int64_t i = 0; i < n; ++i) {
     int32_t lo = int32_t(i / kPairChunk), hi = lo;
-    for (int32_t q = nl.sumStart[i]; q < nl.sumStart[i + 1]; ++q) {
-      const int32_t c = nl.owner[nl.sumEntry[q] >> 1] / kPairChunk;
+    for (int32_t q = nl.inStart[i]; q < nl.inStart[i + 1]; ++q) {
+      const int32_t c = nl.owner[nl.inPair[q]] / kPairChunk;
       lo = std::min(lo, c);
       hi = std::max(hi, c);
     }
@@ -293,6 +300,10 @@ void pairForces(PairKernelArgs& a) {
   const int64_t n = int64_t(p.size());
   const int64_t np = int64_t(nl.pairs());
   if (b.posOf.size() != std::size_t(np)) resizePairBuffer(b, std::size_t(np));
+  if (b.rowSlot.size() != std::size_t(n)) {
+    b.rowSlot.assign(std::size_t(n), 0);
+    b.rowTouch.assign(std::size_t(n), 0);
+  }
   const bool uniform = nl.material >= 0 && nl.material < a.table.nMaterials;
   const int64_t nc = (n + kPairChunk - 1) / kPairChunk;
   const bool parallel = np > kParallelMin && nc > 1;
@@ -302,11 +313,11 @@ void pairForces(PairKernelArgs& a) {
   if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
   // each thread's contacts go to its own arena; no count is shared between threads, and an
   // arena grows only in its own thread
-  constexpr int kComps = 3 + (kRotation || kRolling ? 3 : 0) + (kRolling ? 3 : 0);
+  constexpr int kComps = resultComponents(kRotation, kRolling);
   b.arenas.resize(std::size_t(threads));
   // views[0]: the zero result of pairs out of contact, in memory no thread ever moves (a
   // thread's planned sums read it while another thread may be growing its own arena)
-  static const double kZeroResult[2] = {0.0, 0.0};
+  static const double kZeroResult[1] = {};
   ArenaView views[kMaxPairThreads + 1] = {};
   views[0] = {kZeroResult, 0};
   const GatherView view(p, nl, b, views);
@@ -323,11 +334,15 @@ void pairForces(PairKernelArgs& a) {
     const int64_t c0 = nc * t / nt, c1 = nc * (t + 1) / nt;
     ensureSlots(arena, 1, kComps, 1);
     views[t + 1] = {arena.data.data(), arena.cap};
+    int32_t* rowSlot = b.rowSlot.data();
+    int32_t* rowTouch = b.rowTouch.data();
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t k0 = rowStart[c * kPairChunk];
       const int64_t k1 = rowStart[std::min(n, (c + 1) * kPairChunk)];
-      if (scratch.size() < std::size_t(k1 - k0)) scratch.resize(std::size_t(k1 - k0));
-      const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1, scratch.data());
+      if (scratch.size() < std::size_t(2 * (k1 - k0) + 1))
+        scratch.resize(std::size_t(2 * (k1 - k0) + 1));
+      int32_t* before = scratch.data() + (k1 - k0);
+      const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1, scratch.data(), before);
       if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
         std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
                      "forces; run with more threads\n", int(kSlotMask));
@@ -337,6 +352,12 @@ void pairForces(PairKernelArgs& a) {
         const int64_t need = arena.used + count;
         ensureSlots(arena, need, kComps, need * (c1 - c0) / (c - c0 + 1));
         views[t + 1] = {arena.data.data(), arena.cap};
+      }
+      // each particle's own contacts: consecutive slots from the first of its row
+      for (int64_t i = c * kPairChunk, ie = std::min(n, (c + 1) * kPairChunk); i < ie; ++i) {
+        const int32_t first = before[rowStart[i] - k0];
+        rowSlot[i] = tag | int32_t(arena.used + first);
+        rowTouch[i] = before[rowStart[i + 1] - k0] - first;
       }
       const int32_t* mine = scratch.data();
       if (uniform)
@@ -386,7 +407,7 @@ PairKernelChoice selectPairKernel(const EffectSet& e) {
 std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
   for (const auto& a : arenas) s += a.data.capacity() * sizeof(double);
-  for (const auto* v : {&posOf, &planStart, &planOrder, &planDeferred})
+  for (const auto* v : {&posOf, &rowSlot, &rowTouch, &planStart, &planOrder, &planDeferred})
     s += v->capacity() * sizeof(int32_t);
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
   return s;

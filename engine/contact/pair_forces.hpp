@@ -8,8 +8,8 @@
 //     to the next slot of the thread's own result arena (sized by contacts, not pairs; no
 //     races, no atomics), and pairs out of contact drop their history;
 //  2. sums, for every particle whose pairs are now all evaluated, its pairs in an order fixed
-//     by ids (see neighbor_list.hpp), reading a pair's result through posOf; a pair out of
-//     contact reads the zero result.
+//     by ids (see neighbor_list.hpp): its in-pairs' results through posOf (a pair out of
+//     contact reads the zero result), then its own row's contacts, consecutive slots.
 // Summing right after evaluating keeps a chunk's results in cache: on a bed too large for the
 // caches, a separate gather pass read them back from memory (the step was bound by memory
 // bandwidth). Particles with pairs on two threads' chunks are summed after one barrier.
@@ -34,6 +34,9 @@ inline constexpr int64_t kPairChunk = 1024;
 // torque directions per unit lever arm (contact_law.hpp), the owner's to = ut + ur (3, with
 // rotation) and the partner's tp = ut - ur (3, with rolling; without it tp = to = ut).
 // T = r to, T = r tp, Eq. (6).
+constexpr int resultComponents(bool rotation, bool rolling) {
+  return 3 + (rotation || rolling ? 3 : 0) + (rolling ? 3 : 0);
+}
 struct PairResultArena {
   std::vector<double> data;
   int64_t cap = 0;   // slots per component
@@ -54,6 +57,9 @@ struct PairForceBuffer {
   // touching, the zero result). Between steps posOf[k] != 0 also says the pair touched at
   // the last evaluation (it may still carry history).
   std::vector<int32_t> posOf;
+  // per particle: where its own row's contacts start (tag | slot, as posOf) and how many;
+  // its row's contacts are consecutive slots
+  std::vector<int32_t> rowSlot, rowTouch;
   // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most)
   std::vector<std::vector<int32_t>> touching;
   std::size_t contacts = 0;  // touching pairs at the last compute

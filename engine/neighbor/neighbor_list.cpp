@@ -94,9 +94,9 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   const int64_t np = rowStart[n];
   candidates = tested;
   slotId = p.id;
-  // transpose (scratch): each particle's in-pairs, sorted by owner id
-  std::vector<int32_t> inStart(static_cast<std::size_t>(n) + 1, 0);
-  std::vector<int32_t> inPair(static_cast<std::size_t>(np));
+  // transpose: each particle's in-pairs, sorted by owner id
+  inStart.assign(static_cast<std::size_t>(n) + 1, 0);
+  inPair.resize(static_cast<std::size_t>(np));
   for (int64_t k = 0; k < np; ++k) ++inStart[partner[k] + 1];
   for (int64_t i = 0; i < n; ++i) inStart[i + 1] += inStart[i];
   {
@@ -107,19 +107,6 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   for (int64_t i = 0; i < n; ++i)
     std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
               [&](int32_t a, int32_t b) { return id[owner[a]] < id[owner[b]]; });
-  // the two lists of each particle, in summation order, in one (one loop per particle in
-  // the gather, not two: the loop's exit is a branch that mispredicts once per particle)
-  sumStart.resize(n + 1);
-  sumStart[0] = 0;
-  for (int64_t i = 0; i < n; ++i)
-    sumStart[i + 1] = sumStart[i] + (inStart[i + 1] - inStart[i]) + (rowStart[i + 1] - rowStart[i]);
-  sumEntry.resize(2 * np);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int64_t i = 0; i < n; ++i) {
-    int32_t w = sumStart[i];
-    for (int32_t q = inStart[i]; q < inStart[i + 1]; ++q) sumEntry[w++] = 2 * inPair[q] + 1;
-    for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) sumEntry[w++] = 2 * k;
-  }
   refX = p.x;
   refY = p.y;
   refZ = p.z;
@@ -131,7 +118,7 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
 
 std::size_t NeighborList::bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return b(owner) + b(partner) + b(rowStart) + b(sumStart) + b(sumEntry) + b(slotId) + b(refX) +
+  return b(owner) + b(partner) + b(rowStart) + b(inStart) + b(inPair) + b(slotId) + b(refX) +
          b(refY) + b(refZ);
 }
 

@@ -3,11 +3,13 @@
 // criterion (any particle moved more than skin/2 since the last build).
 //
 // Each pair is stored once, owned by the particle with the smaller id; a row's partners are
-// sorted by id, and each particle also has the list of pairs it is partner in, sorted by
-// owner id. Summing a particle's pair forces in "in-pairs then own row" order therefore adds
-// its contacts in ascending partner id, whatever the slot order, the thread count, or when the
-// list was last rebuilt. Pairs outside contact contribute an exact zero. That is what makes
-// runs bit-identical across thread counts and restarts, and partition-independent under MPI.
+// sorted by id, and each particle also has the list of pairs it is partner in (its in-pairs),
+// sorted by owner id. Summing a particle's pair forces in "in-pairs then own row" order
+// therefore adds its contacts in ascending partner id, whatever the slot order, the thread
+// count, or when the list was last rebuilt. Pairs outside contact contribute an exact zero,
+// or nothing (a sum that starts at +0 is unchanged bit for bit by adding +-0). That is what
+// makes runs bit-identical across thread counts and restarts, and partition-independent
+// under MPI.
 #include <cstdint>
 #include <vector>
 
@@ -20,9 +22,9 @@ struct NeighborList {
   // pairs, flat, grouped by owner row
   std::vector<int32_t> owner, partner;
   std::vector<int32_t> rowStart;  // size n+1, by owner slot
-  // each particle's summation order in one list: the pairs it is partner in (by owner id),
-  // then its own row (by partner id), as 2 k + 1 (partner side: -F) or 2 k (owner side: +F)
-  std::vector<int32_t> sumStart, sumEntry;
+  // each particle's in-pairs, the pairs it is partner in, by owner id: pairs
+  // inPair[inStart[i] .. inStart[i + 1]) (its own row, by partner id, is rowStart's)
+  std::vector<int32_t> inStart, inPair;
   // the particles' ids by slot at the build: a pair's ids, for the history carry, stay known
   // after particles are re-sorted or removed (8 bytes per particle, not 16 per pair)
   std::vector<int64_t> slotId;

@@ -76,29 +76,24 @@ TEST_CASE("the neighbour list holds every pair within r_i + r_j + skin (brute fo
   CHECK(nl.pairs() == got.size());  // no duplicates
   CHECK(got == expected);
   CHECK(expected.size() > 1000);  // the test is not vacuous
-  // rows sorted by partner id; each particle's summation order: the pairs it is partner in
-  // (ascending owner id), then its own row (ascending partner id), every pair once per side
+  // rows sorted by partner id; each particle's in-pairs sorted by owner id, every pair once
+  // on each side; the summation order (in-pairs, then own row) is by ascending partner id
+  std::vector<int> seenAsPartner(nl.pairs(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (int32_t k = nl.rowStart[i] + 1; k < nl.rowStart[i + 1]; ++k)
       CHECK(nl.partnerId(k - 1) < nl.partnerId(k));
     int64_t lastId = -1;
-    bool ownRow = false;
-    for (int32_t q = nl.sumStart[i]; q < nl.sumStart[i + 1]; ++q) {
-      const int32_t e = nl.sumEntry[q], k = e >> 1;
-      if (e & 1) {  // partner side
-        CHECK_FALSE(ownRow);
-        CHECK(nl.partner[k] == int32_t(i));
-        CHECK(nl.ownerId(k) > lastId);
-        lastId = nl.ownerId(k);
-      } else {
-        ownRow = true;
-        CHECK(nl.owner[k] == int32_t(i));
-        CHECK(nl.partnerId(k) > lastId);
-        lastId = nl.partnerId(k);
-      }
+    for (int32_t q = nl.inStart[i]; q < nl.inStart[i + 1]; ++q) {
+      const int32_t k = nl.inPair[q];
+      ++seenAsPartner[std::size_t(k)];
+      CHECK(nl.partner[k] == int32_t(i));
+      CHECK(nl.ownerId(k) > lastId);
+      lastId = nl.ownerId(k);
     }
+    if (nl.rowStart[i] < nl.rowStart[i + 1]) CHECK(nl.partnerId(nl.rowStart[i]) > lastId);
   }
-  CHECK(nl.sumStart.back() == int32_t(2 * nl.pairs()));
+  CHECK(nl.inStart.back() == int32_t(nl.pairs()));
+  CHECK(std::count(seenAsPartner.begin(), seenAsPartner.end(), 1) == int64_t(nl.pairs()));
 }
 
 TEST_CASE("a stray particle far away widens the cells instead of breaking the list",
