@@ -247,24 +247,49 @@ template <bool kRotation, bool kRolling>
   }
 }
 
-// Which particles can be summed right after which chunk (see the header): particle i needs
-// the chunks of all its pairs (its own row is in its own chunk, each in-pair in its owner's);
-// once the last of them is computed, by the thread that owns it, and if the first belongs to
-// that thread too, i is summed then, while its pairs' results are still in cache; otherwise
-// after the barrier.
+// The chunks for `threads` threads, and which particles can be summed right after which
+// chunk (see the header). Each thread gets a contiguous run of particles balanced by work
+// (list pairs plus particles: fixed-size chunks split 15,000 particles 7 : 8 chunks, so one
+// thread waited 9% of the pass at the barrier), cut into equal chunks of at most kPairChunk.
+// Particle i needs the chunks of all its pairs (its own row is in its own chunk, each
+// in-pair in its owner's); once the last of them is computed, by the thread that owns it,
+// and if the first belongs to that thread too, i is summed then, while its pairs' results
+// are still in cache; otherwise after the barrier.
 void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads) {
   const int64_t n = int64_t(nl.rowStart.size()) - 1;
-  const int64_t nc = (n + kPairChunk - 1) / kPairChunk;
-  std::vector<int32_t> threadOf(std::max<int64_t>(nc, 1));
+  const int32_t* rowStart = nl.rowStart.data();
+  const int64_t work = n + rowStart[n];
+  b.chunkStart.clear();
+  b.threadChunk.assign(std::size_t(threads) + 1, 0);
+  int64_t i0 = 0;
+  for (int t = 0; t < threads; ++t) {
+    // the first particle of thread t + 1: work before it (i + rowStart[i]) reaches its share
+    int64_t lo = i0, hi = n;
+    const int64_t share = work * (t + 1) / threads;
+    while (t + 1 < threads && lo < hi) {
+      const int64_t mid = (lo + hi) / 2;
+      if (mid + rowStart[mid] < share) lo = mid + 1; else hi = mid;
+    }
+    const int64_t i1 = t + 1 < threads ? lo : n;
+    const int64_t len = i1 - i0, m = (len + kPairChunk - 1) / kPairChunk;
+    for (int64_t q = 0; q < m; ++q) b.chunkStart.push_back(int32_t(i0 + len * q / m));
+    b.threadChunk[std::size_t(t) + 1] = int32_t(b.chunkStart.size());
+    i0 = i1;
+  }
+  b.chunkStart.push_back(int32_t(n));
+  const int64_t nc = int64_t(b.chunkStart.size()) - 1;
+  std::vector<int32_t> threadOf(std::max<int64_t>(nc, 1)), chunkOf(n);
   for (int t = 0; t < threads; ++t)
-    for (int64_t c = nc * t / threads; c < nc * (t + 1) / threads; ++c) threadOf[c] = t;
+    for (int32_t c = b.threadChunk[t]; c < b.threadChunk[t + 1]; ++c) threadOf[c] = t;
+  for (int64_t c = 0; c < nc; ++c)
+    for (int32_t i = b.chunkStart[c]; i < b.chunkStart[c + 1]; ++i) chunkOf[i] = int32_t(c);
   std::vector<int32_t> last(n);
   b.planStart.assign(nc + 1, 0);
   b.planDeferred.clear();
   for (int64_t i = 0; i < n; ++i) {
-    int32_t lo = int32_t(i / kPairChunk), hi = lo;
+    int32_t lo = chunkOf[i], hi = lo;
     for (int32_t q = nl.inStart[i]; q < nl.inStart[i + 1]; ++q) {
-      const int32_t c = nl.owner[nl.inPair[q]] / kPairChunk;
+      const int32_t c = chunkOf[nl.owner[nl.inPair[q]]];
       lo = std::min(lo, c);
       hi = std::max(hi, c);
     }
@@ -284,9 +309,9 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads) {
   b.planThreads = threads;
 }
 
-// One step's pair forces. The particles are cut into chunks of kPairChunk slots; a chunk's
-// pairs are those its particles own (a contiguous range of the list). Each thread takes a
-// contiguous run of chunks and, chunk by chunk, selects the touching pairs, evaluates them
+// One step's pair forces. The particles are cut into chunks of at most kPairChunk slots; a
+// chunk's pairs are those its particles own (a contiguous range of the list). Each thread
+// takes a contiguous run of chunks (the plan's) and, chunk by chunk, selects the touching pairs, evaluates them
 // into the chunk's own slots (no count shared between threads, no barrier), and sums the
 // particles whose pairs are now all evaluated (the gather plan). The rest, particles with
 // pairs on two threads, are summed after one barrier.
@@ -305,11 +330,13 @@ void pairForces(PairKernelArgs& a) {
     b.rowTouch.assign(std::size_t(n), 0);
   }
   const bool uniform = nl.material >= 0 && nl.material < a.table.nMaterials;
-  const int64_t nc = (n + kPairChunk - 1) / kPairChunk;
-  const bool parallel = np > kParallelMin && nc > 1;
+  const int64_t full = (n + kPairChunk - 1) / kPairChunk;  // chunks of kPairChunk
+  const bool parallel = np > kParallelMin && full > 1;
   const int threads =
-      parallel ? std::max(1, std::min({omp_get_max_threads(), int(nc), kMaxPairThreads})) : 1;
+      parallel ? std::max(1, std::min({omp_get_max_threads(), int(full), kMaxPairThreads})) : 1;
   if (b.planThreads != threads) buildGatherPlan(nl, b, threads);
+  const int64_t nc = int64_t(b.chunkStart.size()) - 1;
+  const int32_t* chunkStart = b.chunkStart.data();
   if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
   // each thread's contacts go to its own arena; no count is shared between threads, and an
   // arena grows only in its own thread
@@ -331,14 +358,16 @@ void pairForces(PairKernelArgs& a) {
     PairResultArena& arena = b.arenas[std::size_t(t)];
     const int32_t tag = int32_t(t + 1) << kArenaShift;
     arena.used = 0;
-    const int64_t c0 = nc * t / nt, c1 = nc * (t + 1) / nt;
+    // the plan's chunks; a team smaller than asked for splits them evenly
+    const int64_t c0 = planned ? b.threadChunk[t] : nc * t / nt;
+    const int64_t c1 = planned ? b.threadChunk[t + 1] : nc * (t + 1) / nt;
     ensureSlots(arena, 1, kComps, 1);
     views[t + 1] = {arena.data.data(), arena.cap};
     int32_t* rowSlot = b.rowSlot.data();
     int32_t* rowTouch = b.rowTouch.data();
     for (int64_t c = c0; c < c1; ++c) {
-      const int64_t k0 = rowStart[c * kPairChunk];
-      const int64_t k1 = rowStart[std::min(n, (c + 1) * kPairChunk)];
+      const int64_t k0 = rowStart[chunkStart[c]];
+      const int64_t k1 = rowStart[chunkStart[c + 1]];
       if (scratch.size() < std::size_t(2 * (k1 - k0) + 1))
         scratch.resize(std::size_t(2 * (k1 - k0) + 1));
       int32_t* before = scratch.data() + (k1 - k0);
@@ -354,7 +383,7 @@ void pairForces(PairKernelArgs& a) {
         views[t + 1] = {arena.data.data(), arena.cap};
       }
       // each particle's own contacts: consecutive slots from the first of its row
-      for (int64_t i = c * kPairChunk, ie = std::min(n, (c + 1) * kPairChunk); i < ie; ++i) {
+      for (int64_t i = chunkStart[c]; i < chunkStart[c + 1]; ++i) {
         const int32_t first = before[rowStart[i] - k0];
         rowSlot[i] = tag | int32_t(arena.used + first);
         rowTouch[i] = before[rowStart[i + 1] - k0] - first;
@@ -407,7 +436,8 @@ PairKernelChoice selectPairKernel(const EffectSet& e) {
 std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
   for (const auto& a : arenas) s += a.data.capacity() * sizeof(double);
-  for (const auto* v : {&posOf, &rowSlot, &rowTouch, &planStart, &planOrder, &planDeferred})
+  for (const auto* v : {&posOf, &rowSlot, &rowTouch, &chunkStart, &threadChunk, &planStart,
+                        &planOrder, &planDeferred})
     s += v->capacity() * sizeof(int32_t);
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
   return s;

@@ -26,7 +26,8 @@
 
 namespace dem {
 
-// Particles per chunk: a chunk's particles, pairs, history and results fit in a core's L2.
+// Particles per chunk at most: a chunk's particles, pairs, history and results fit in a
+// core's L2.
 inline constexpr int64_t kPairChunk = 1024;
 
 // Per-contact results of one thread, sized by its contacts (not its list pairs): component
@@ -63,10 +64,12 @@ struct PairForceBuffer {
   // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most)
   std::vector<std::vector<int32_t>> touching;
   std::size_t contacts = 0;  // touching pairs at the last compute
-  // the gather plan for planThreads threads (0: none yet), rebuilt with the list: particles
-  // summed after chunk c are planOrder[planStart[c] .. planStart[c + 1]); planDeferred after
-  // the barrier
+  // the plan for planThreads threads (0: none yet), rebuilt with the list: chunk c is
+  // particles [chunkStart[c], chunkStart[c + 1]); thread t takes chunks [threadChunk[t],
+  // threadChunk[t + 1]); particles summed after chunk c are planOrder[planStart[c] ..
+  // planStart[c + 1]), planDeferred after the barrier
   int planThreads = 0;
+  std::vector<int32_t> chunkStart, threadChunk;
   std::vector<int32_t> planStart, planOrder, planDeferred;
   // Bytes held (vector capacities).
   std::size_t bytes() const;
