@@ -122,15 +122,19 @@ template <bool kRotation>
 }
 
 // Step 2 of a chunk: the contact law for touching pairs touching[0..count), results into the
-// thread's arena at slots slot0, slot0 + 1, ... (addressed as tag | slot). The loop has no
-// branch (contact_law.hpp) and vectorises: particle data are gathered by index, results
+// thread's arena at slots slot0, slot0 + 1, ... (addressed as tag | slot): the force and the
+// partner's torque direction; with rolling the owner's torque direction, which only the
+// owner's own-row sum reads, goes to the chunk's scratch ownTorque (3 x count). The loop has
+// no branch (contact_law.hpp) and vectorises: particle data are gathered by index, results
 // stored contiguously, history gathered and scattered. Not inlined: inside pairForces, with
 // the sums beside it, GCC 12 left the full model's loop scalar.
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
-[[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl, PairForceBuffer& b,
-                double* __restrict hist, const PairTableView& table, double dt,
-                const int32_t* __restrict touching, int64_t count, PairResultArena& arena,
-                int32_t tag) {
+[[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl,
+                                  PairForceBuffer& b, double* __restrict hist,
+                                  const PairTableView& table, double dt,
+                                  const int32_t* __restrict touching, int64_t count,
+                                  PairResultArena& arena, int32_t tag,
+                                  double* __restrict ownTorque) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
   double* __restrict out = arena.data.data() + slot0;
@@ -161,14 +165,14 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
     out[2 * cap + c] = f.fz;
     // (rolling implies rotation, Model::validate)
     if constexpr (kRolling) {
-      out[3 * cap + c] = f.utx + f.urx;
-      out[4 * cap + c] = f.uty + f.ury;
-      out[5 * cap + c] = f.utz + f.urz;
-      out[6 * cap + c] = f.utx - f.urx;
-      out[7 * cap + c] = f.uty - f.ury;
-      out[8 * cap + c] = f.utz - f.urz;
+      out[3 * cap + c] = f.utx - f.urx;  // the partner's
+      out[4 * cap + c] = f.uty - f.ury;
+      out[5 * cap + c] = f.utz - f.urz;
+      ownTorque[c] = f.utx + f.urx;  // the owner's, summed at once (chunk scratch)
+      ownTorque[count + c] = f.uty + f.ury;
+      ownTorque[2 * count + c] = f.utz + f.urz;
     } else if constexpr (kRotation) {
-      out[3 * cap + c] = f.utx;
+      out[3 * cap + c] = f.utx;  // both sides'
       out[4 * cap + c] = f.uty;
       out[5 * cap + c] = f.utz;
     }
@@ -183,15 +187,44 @@ struct ArenaView {
   int64_t cap;
 };
 
-// Sums particle i's pair results in its fixed order: -F from its in-pairs (owners with
-// smaller ids, ascending), then +F from its own row (partners with larger ids, ascending).
-// An in-pair out of contact reads the zero result and subtracts an exact zero; the own row's
-// contacts are consecutive slots (rowSlot, rowTouch), and its pairs out of contact add
-// nothing, which leaves the sum the same bit for bit. Torques: T_owner = r (ut + ur),
-// T_partner = r (ut - ur), Eq. (6).
+// Particle i's own row, its contacts c in [first, last) of the chunk just evaluated (arena
+// slots slot0 + c), summed in row order (ascending partner id) into its force and, unscaled,
+// its torque: the first part of its sum (see gatherInPairs).
+template <bool kRotation, bool kRolling>
+[[gnu::always_inline]] inline void sumOwnRow(ParticleState& p, int64_t i, const double* r,
+                                             int64_t cap, const double* ownTorque,
+                                             int64_t count, int32_t first, int32_t last) {
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+  for (int32_t c = first; c < last; ++c) {
+    fx += r[c];
+    fy += r[cap + c];
+    fz += r[2 * cap + c];
+    if constexpr (kRolling) {
+      tx += ownTorque[c];
+      ty += ownTorque[count + c];
+      tz += ownTorque[2 * count + c];
+    } else if constexpr (kRotation) {
+      tx += r[3 * cap + c];
+      ty += r[4 * cap + c];
+      tz += r[5 * cap + c];
+    }
+  }
+  p.fx[i] = fx;
+  p.fy[i] = fy;
+  p.fz[i] = fz;
+  if constexpr (kRotation) {
+    p.tx[i] = tx;
+    p.ty[i] = ty;
+    p.tz[i] = tz;
+  }
+}
+
+// The rest of particle i's sum, in its fixed order: after its own row (sumOwnRow, ascending
+// partner id), -F of its in-pairs (ascending owner id), each read through posOf; an in-pair
+// out of contact reads the zero result and subtracts an exact zero. Then the torque gets its
+// lever arm: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
 struct GatherView {
   const int32_t *__restrict pos, *__restrict inStart, *__restrict inPair;
-  const int32_t *__restrict rowSlot, *__restrict rowTouch;
   const ArenaView* arenas;
   double *__restrict fxo, *__restrict fyo, *__restrict fzo;
   double *__restrict txo, *__restrict tyo, *__restrict tzo;
@@ -199,15 +232,19 @@ struct GatherView {
   GatherView(ParticleState& p, const NeighborList& nl, const PairForceBuffer& b,
              const ArenaView* views)
       : pos(b.posOf.data()), inStart(nl.inStart.data()), inPair(nl.inPair.data()),
-        rowSlot(b.rowSlot.data()), rowTouch(b.rowTouch.data()), arenas(views),
-        fxo(p.fx.data()), fyo(p.fy.data()), fzo(p.fz.data()), txo(p.tx.data()),
-        tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
+        arenas(views), fxo(p.fx.data()), fyo(p.fy.data()), fzo(p.fz.data()),
+        txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
 };
 
-template <bool kRotation, bool kRolling>
-[[gnu::always_inline]] inline void gatherParticle(const GatherView& v, int64_t i) {
-  constexpr int kTp = kRolling ? 6 : 3;  // the partner's torque (without rolling tp = to)
-  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+template <bool kRotation>
+[[gnu::always_inline]] inline void gatherInPairs(const GatherView& v, int64_t i) {
+  double fx = v.fxo[i], fy = v.fyo[i], fz = v.fzo[i];
+  double tx = 0, ty = 0, tz = 0;
+  if constexpr (kRotation) {
+    tx = v.txo[i];
+    ty = v.tyo[i];
+    tz = v.tzo[i];
+  }
   for (int32_t q = v.inStart[i]; q < v.inStart[i + 1]; ++q) {
     const int32_t s = v.pos[v.inPair[q]];
     const ArenaView a = v.arenas[s >> kArenaShift];
@@ -217,23 +254,9 @@ template <bool kRotation, bool kRolling>
     fy -= r[c];
     fz -= r[2 * c];
     if constexpr (kRotation) {
-      tx += r[kTp * c];
-      ty += r[(kTp + 1) * c];
-      tz += r[(kTp + 2) * c];
-    }
-  }
-  const int32_t s = v.rowSlot[i];
-  const ArenaView a = v.arenas[s >> kArenaShift];
-  const double* __restrict r = a.base + (s & kSlotMask);
-  const int64_t c = a.cap;
-  for (int32_t q = 0; q < v.rowTouch[i]; ++q) {
-    fx += r[q];
-    fy += r[c + q];
-    fz += r[2 * c + q];
-    if constexpr (kRotation) {
-      tx += r[3 * c + q];
-      ty += r[4 * c + q];
-      tz += r[5 * c + q];
+      tx += r[3 * c];
+      ty += r[4 * c];
+      tz += r[5 * c];
     }
   }
   v.fxo[i] = fx;
@@ -325,10 +348,6 @@ void pairForces(PairKernelArgs& a) {
   const int64_t n = int64_t(p.size());
   const int64_t np = int64_t(nl.pairs());
   if (b.posOf.size() != std::size_t(np)) resizePairBuffer(b, std::size_t(np));
-  if (b.rowSlot.size() != std::size_t(n)) {
-    b.rowSlot.assign(std::size_t(n), 0);
-    b.rowTouch.assign(std::size_t(n), 0);
-  }
   const bool uniform = nl.material >= 0 && nl.material < a.table.nMaterials;
   const int64_t full = (n + kPairChunk - 1) / kPairChunk;  // chunks of kPairChunk
   const bool parallel = np > kParallelMin && full > 1;
@@ -338,6 +357,7 @@ void pairForces(PairKernelArgs& a) {
   const int64_t nc = int64_t(b.chunkStart.size()) - 1;
   const int32_t* chunkStart = b.chunkStart.data();
   if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
+  if (b.ownTorque.size() < std::size_t(threads)) b.ownTorque.resize(std::size_t(threads));
   // each thread's contacts go to its own arena; no count is shared between threads, and an
   // arena grows only in its own thread
   constexpr int kComps = resultComponents(kRotation, kRolling);
@@ -355,6 +375,7 @@ void pairForces(PairKernelArgs& a) {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     const bool planned = nt == b.planThreads;  // same for every thread of the team
     std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
+    std::vector<double>& ownTorque = b.ownTorque[std::size_t(t)];
     PairResultArena& arena = b.arenas[std::size_t(t)];
     const int32_t tag = int32_t(t + 1) << kArenaShift;
     arena.used = 0;
@@ -363,8 +384,6 @@ void pairForces(PairKernelArgs& a) {
     const int64_t c1 = planned ? b.threadChunk[t + 1] : nc * (t + 1) / nt;
     ensureSlots(arena, 1, kComps, 1);
     views[t + 1] = {arena.data.data(), arena.cap};
-    int32_t* rowSlot = b.rowSlot.data();
-    int32_t* rowTouch = b.rowTouch.data();
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t k0 = rowStart[chunkStart[c]];
       const int64_t k1 = rowStart[chunkStart[c + 1]];
@@ -382,33 +401,34 @@ void pairForces(PairKernelArgs& a) {
         ensureSlots(arena, need, kComps, need * (c1 - c0) / (c - c0 + 1));
         views[t + 1] = {arena.data.data(), arena.cap};
       }
-      // each particle's own contacts: consecutive slots from the first of its row
-      for (int64_t i = chunkStart[c]; i < chunkStart[c + 1]; ++i) {
-        const int32_t first = before[rowStart[i] - k0];
-        rowSlot[i] = tag | int32_t(arena.used + first);
-        rowTouch[i] = before[rowStart[i + 1] - k0] - first;
-      }
+      if (kRolling && ownTorque.size() < std::size_t(3 * count))
+        ownTorque.resize(std::size_t(3 * count + 3 * count / 8 + 64));
       const int32_t* mine = scratch.data();
       if (uniform)
         contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hist, a.table, a.dt, mine,
-                                                         count, arena, tag);
+                                                         count, arena, tag, ownTorque.data());
       else
         contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, hist, a.table, a.dt, mine,
-                                                          count, arena, tag);
+                                                          count, arena, tag, ownTorque.data());
+      // each particle's own row: its contacts are consecutive, from the first of its row
+      const double* r = arena.data.data() + arena.used;
+      for (int64_t i = chunkStart[c]; i < chunkStart[c + 1]; ++i)
+        sumOwnRow<kRotation, kRolling>(p, i, r, arena.cap, ownTorque.data(), count,
+                                       before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
       arena.used += count;
       contacts += count;
       if (planned)
         for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
-          gatherParticle<kRotation, kRolling>(view, b.planOrder[q]);
+          gatherInPairs<kRotation>(view, b.planOrder[q]);
     }
 #pragma omp barrier
     if (planned) {
       const int64_t nd = int64_t(b.planDeferred.size());
 #pragma omp for schedule(static)
-      for (int64_t q = 0; q < nd; ++q) gatherParticle<kRotation, kRolling>(view, b.planDeferred[q]);
+      for (int64_t q = 0; q < nd; ++q) gatherInPairs<kRotation>(view, b.planDeferred[q]);
     } else {
 #pragma omp for schedule(static)
-      for (int64_t i = 0; i < n; ++i) gatherParticle<kRotation, kRolling>(view, i);
+      for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation>(view, i);
     }
   }
   b.contacts = std::size_t(contacts);
@@ -436,8 +456,9 @@ PairKernelChoice selectPairKernel(const EffectSet& e) {
 std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
   for (const auto& a : arenas) s += a.data.capacity() * sizeof(double);
-  for (const auto* v : {&posOf, &rowSlot, &rowTouch, &chunkStart, &threadChunk, &planStart,
-                        &planOrder, &planDeferred})
+  for (const auto& v : ownTorque) s += v.capacity() * sizeof(double);
+  for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
+                        &planDeferred})
     s += v->capacity() * sizeof(int32_t);
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
   return s;

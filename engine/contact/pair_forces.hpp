@@ -1,15 +1,17 @@
 #pragma once
 // Particle-particle contact forces over the Verlet half list. Particles are cut into chunks of
-// kPairChunk slots (Morton-sorted, so a chunk is a compact region of space); a chunk's pairs
-// are the rows its particles own, a contiguous range of the list. Each thread takes a
-// contiguous run of chunks and, chunk by chunk:
+// at most kPairChunk slots (Morton-sorted, so a chunk is a compact region of space); a
+// chunk's pairs are the rows its particles own, a contiguous range of the list. Each thread
+// takes a contiguous run of chunks, balanced by work, and, chunk by chunk:
 //  1. picks the touching pairs (distance test, indices compacted) and evaluates the contact
 //     law for those only, in one branch-free loop that vectorises; each contact's result goes
 //     to the next slot of the thread's own result arena (sized by contacts, not pairs; no
 //     races, no atomics), and pairs out of contact drop their history;
-//  2. sums, for every particle whose pairs are now all evaluated, its pairs in an order fixed
-//     by ids (see neighbor_list.hpp): its in-pairs' results through posOf (a pair out of
-//     contact reads the zero result), then its own row's contacts, consecutive slots.
+//  2. sums each of the chunk's particles' own row (its contacts are consecutive slots) into
+//     its force and torque: the first part of its sum, in ascending partner id;
+//  3. completes, for every particle whose pairs are now all evaluated, its sum with its
+//     in-pairs in ascending owner id (neighbor_list.hpp), read through posOf (a pair out of
+//     contact reads the zero result).
 // Summing right after evaluating keeps a chunk's results in cache: on a bed too large for the
 // caches, a separate gather pass read them back from memory (the step was bound by memory
 // bandwidth). Particles with pairs on two threads' chunks are summed after one barrier.
@@ -31,12 +33,13 @@ namespace dem {
 inline constexpr int64_t kPairChunk = 1024;
 
 // Per-contact results of one thread, sized by its contacts (not its list pairs): component
-// q of slot s is data[q * cap + s]. Components: the force on the owner f (3), then the
-// torque directions per unit lever arm (contact_law.hpp), the owner's to = ut + ur (3, with
-// rotation) and the partner's tp = ut - ur (3, with rolling; without it tp = to = ut).
-// T = r to, T = r tp, Eq. (6).
+// q of slot s is data[q * cap + s]. Components: the force on the owner f (3), then, with
+// rotation, the partner's torque direction per unit lever arm (contact_law.hpp) tp = ut - ur
+// (3; without rolling tp = to = ut). The owner's to = ut + ur is summed with its own row
+// before the next chunk, so with rolling it lives only in the chunk's scratch. T = r to,
+// T = r tp, Eq. (6).
 constexpr int resultComponents(bool rotation, bool rolling) {
-  return 3 + (rotation || rolling ? 3 : 0) + (rolling ? 3 : 0);
+  return 3 + (rotation || rolling ? 3 : 0);
 }
 struct PairResultArena {
   std::vector<double> data;
@@ -58,11 +61,10 @@ struct PairForceBuffer {
   // touching, the zero result). Between steps posOf[k] != 0 also says the pair touched at
   // the last evaluation (it may still carry history).
   std::vector<int32_t> posOf;
-  // per particle: where its own row's contacts start (tag | slot, as posOf) and how many;
-  // its row's contacts are consecutive slots
-  std::vector<int32_t> rowSlot, rowTouch;
-  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most)
+  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most), and with
+  // rolling their owners' torque directions (3 per contact), summed before the next chunk
   std::vector<std::vector<int32_t>> touching;
+  std::vector<std::vector<double>> ownTorque;
   std::size_t contacts = 0;  // touching pairs at the last compute
   // the plan for planThreads threads (0: none yet), rebuilt with the list: chunk c is
   // particles [chunkStart[c], chunkStart[c + 1]); thread t takes chunks [threadChunk[t],

@@ -4,8 +4,8 @@
 //
 // Each pair is stored once, owned by the particle with the smaller id; a row's partners are
 // sorted by id, and each particle also has the list of pairs it is partner in (its in-pairs),
-// sorted by owner id. Summing a particle's pair forces in "in-pairs then own row" order
-// therefore adds its contacts in ascending partner id, whatever the slot order, the thread
+// sorted by owner id. Summing a particle's pair forces in "own row, then in-pairs" order
+// therefore adds its contacts in an order fixed by ids, whatever the slot order, the thread
 // count, or when the list was last rebuilt. Pairs outside contact contribute an exact zero,
 // or nothing (a sum that starts at +0 is unchanged bit for bit by adding +-0). That is what
 // makes runs bit-identical across thread counts and restarts, and partition-independent

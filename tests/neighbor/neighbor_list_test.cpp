@@ -77,7 +77,7 @@ TEST_CASE("the neighbour list holds every pair within r_i + r_j + skin (brute fo
   CHECK(got == expected);
   CHECK(expected.size() > 1000);  // the test is not vacuous
   // rows sorted by partner id; each particle's in-pairs sorted by owner id, every pair once
-  // on each side; the summation order (in-pairs, then own row) is by ascending partner id
+  // on each side; the summation order (own row, then in-pairs) is fixed by ids
   std::vector<int> seenAsPartner(nl.pairs(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (int32_t k = nl.rowStart[i] + 1; k < nl.rowStart[i + 1]; ++k)
