@@ -271,33 +271,46 @@ template <bool kRotation>
 }
 
 // The chunks for `threads` threads, and which particles can be summed right after which
-// chunk (see the header). Each thread gets a contiguous run of particles balanced by work
-// (list pairs plus particles: fixed-size chunks split 15,000 particles 7 : 8 chunks, so one
-// thread waited 9% of the pass at the barrier), cut into equal chunks of at most kPairChunk.
+// chunk (see the header). Each thread gets a contiguous run of particles balanced by work,
+// cut into equal chunks of at most kPairChunk. The work of particle i is counted as 1 +
+// its row's pairs + 8 x its row's contacts (the law and its sums cost about 8 distance
+// tests), the contacts those of the last evaluation when posOf has them (byContacts); right
+// after a rebuild only the pairs are known, and the plan is made again after the first
+// evaluation.
+// (Fixed 1024-particle chunks split 15,000 particles 7 : 8 chunks, and a split by pairs
+// alone left one thread of a plate drag 30% more contacts than the other.) Where the cut
+// falls changes where results are stored and when they are summed, never the sums.
 // Particle i needs the chunks of all its pairs (its own row is in its own chunk, each
 // in-pair in its owner's); once the last of them is computed, by the thread that owns it,
 // and if the first belongs to that thread too, i is summed then, while its pairs' results
 // are still in cache; otherwise after the barrier.
-void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads) {
+void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bool byContacts) {
   const int64_t n = int64_t(nl.rowStart.size()) - 1;
   const int32_t* rowStart = nl.rowStart.data();
-  const int64_t work = n + rowStart[n];
+  const int32_t* pos = b.posOf.data();
+  std::vector<int64_t> workBefore(std::size_t(n) + 1, 0);
+  for (int64_t i = 0; i < n; ++i) {
+    int64_t w = 1 + (rowStart[i + 1] - rowStart[i]);
+    if (byContacts)
+      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) w += 8 * (pos[k] != 0);
+    workBefore[i + 1] = workBefore[i] + w;
+  }
+  const int64_t work = workBefore[n];
   b.chunkStart.clear();
   b.threadChunk.assign(std::size_t(threads) + 1, 0);
   int64_t i0 = 0;
   for (int t = 0; t < threads; ++t) {
-    // the first particle of thread t + 1: work before it (i + rowStart[i]) reaches its share
-    int64_t lo = i0, hi = n;
+    // the first particle of thread t + 1: the work before it reaches t + 1 shares
     const int64_t share = work * (t + 1) / threads;
-    while (t + 1 < threads && lo < hi) {
-      const int64_t mid = (lo + hi) / 2;
-      if (mid + rowStart[mid] < share) lo = mid + 1; else hi = mid;
-    }
-    const int64_t i1 = t + 1 < threads ? lo : n;
-    const int64_t len = i1 - i0, m = (len + kPairChunk - 1) / kPairChunk;
+    const int64_t i1 =
+        t + 1 < threads
+            ? std::max<int64_t>(i0, std::lower_bound(workBefore.begin(), workBefore.end(), share) -
+                                        workBefore.begin())
+            : n;
+    const int64_t len = std::min(i1, n) - i0, m = (len + kPairChunk - 1) / kPairChunk;
     for (int64_t q = 0; q < m; ++q) b.chunkStart.push_back(int32_t(i0 + len * q / m));
     b.threadChunk[std::size_t(t) + 1] = int32_t(b.chunkStart.size());
-    i0 = i1;
+    i0 += len;
   }
   b.chunkStart.push_back(int32_t(n));
   const int64_t nc = int64_t(b.chunkStart.size()) - 1;
@@ -330,6 +343,7 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads) {
   for (int64_t i = 0; i < n; ++i)
     if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
   b.planThreads = threads;
+  b.planByContacts = byContacts;
 }
 
 // One step's pair forces. The particles are cut into chunks of at most kPairChunk slots; a
@@ -353,7 +367,9 @@ void pairForces(PairKernelArgs& a) {
   const bool parallel = np > kParallelMin && full > 1;
   const int threads =
       parallel ? std::max(1, std::min({omp_get_max_threads(), int(full), kMaxPairThreads})) : 1;
-  if (b.planThreads != threads) buildGatherPlan(nl, b, threads);
+  // (posOf holds the last evaluation's contacts once the list has been evaluated once)
+  if (b.planThreads != threads || (!b.planByContacts && b.evaluated))
+    buildGatherPlan(nl, b, threads, b.evaluated);
   const int64_t nc = int64_t(b.chunkStart.size()) - 1;
   const int32_t* chunkStart = b.chunkStart.data();
   if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
@@ -432,6 +448,7 @@ void pairForces(PairKernelArgs& a) {
     }
   }
   b.contacts = std::size_t(contacts);
+  b.evaluated = true;
 }
 
 // The checked-in table of compiled kernels, indexed by (friction, rolling, rotation)
@@ -468,6 +485,7 @@ void resizePairBuffer(PairForceBuffer& b, std::size_t pairs) {
   b.posOf.assign(pairs, 1);  // "touched at the last evaluation": see the header
   b.contacts = 0;
   b.planThreads = 0;  // the gather plan follows the list
+  b.evaluated = false;
 }
 
 }  // namespace dem

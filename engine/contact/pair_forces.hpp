@@ -71,6 +71,8 @@ struct PairForceBuffer {
   // threadChunk[t + 1]); particles summed after chunk c are planOrder[planStart[c] ..
   // planStart[c + 1]), planDeferred after the barrier
   int planThreads = 0;
+  bool planByContacts = false;  // the plan weighed the last evaluation's contacts
+  bool evaluated = false;       // posOf holds an evaluation of this list
   std::vector<int32_t> chunkStart, threadChunk;
   std::vector<int32_t> planStart, planOrder, planDeferred;
   // Bytes held (vector capacities).
