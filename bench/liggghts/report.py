@@ -178,12 +178,27 @@ for w, o, l, r in drag_rows:
 if len(drag_rows) == 2 and drag_rows[0][1] and drag_rows[1][1]:
     A('\n2 vs 1 worker: ours %.2fx, LIGGGHTS %.2fx (medians).'
       % (med(drag_rows[1][1]) / med(drag_rows[0][1]), med(drag_rows[1][2]) / med(drag_rows[0][2])))
-if loaded:
-    A('\nOn a machine whose 2 cores are already busy with other work, 2 workers are slower than 1 in both '
+# contention seen in the data itself (a virtual machine's host can take a core without any
+# load inside it): a 2-worker repeat under 1.2x its code's 1-worker median, or 2-worker repeats
+# more than 25% apart
+def contended(rows):
+    if len(rows) != 2 or not rows[0][1] or not rows[1][1]:
+        return False
+    for k in (1, 2):
+        one, two = rows[0][k], rows[1][k]
+        if min(two) < 1.2 * med(one) or max(two) > 1.25 * min(two):
+            return True
+    return False
+if loaded or contended(drag_rows):
+    A('\nOn a machine whose 2 cores are not both free, 2 workers gain little or are slower than 1 in both '
       'codes: each step ends in a barrier (ours: OpenMP; LIGGGHTS: MPI halo exchange, which Open MPI '
       'busy-polls), so a worker descheduled by another process stalls the other one (docs/performance.md '
-      'saw the same for ours). These 2-worker numbers measure the contention, not the codes; the 1-worker '
-      'ratio is the meaningful one here.')
+      'saw the same for ours). %s These 2-worker numbers measure the contention, not the codes; the '
+      '1-worker ratio is the meaningful one here.'
+      % ('The load average was above 0.5 at the start.' if loaded else
+         'The load average inside the machine was low, but the 2-worker repeats show it: one is under '
+         '1.2x its code\'s 1-worker median, or they are more than 25% apart (a virtual machine\'s host can '
+         'take a core without any load showing inside it).'))
 A('')
 if any(r[1] for r in rest_rows):
     A('### Bed at rest, 15,000 particles (issue 2\'s LIGGGHTS reference case)\n')

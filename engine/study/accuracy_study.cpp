@@ -43,7 +43,11 @@ std::string fmtSci(double v) {
 }
 
 // The particle material's own pair row: the scene's k_n.
-int particleMaterial(const Model& m) { return m.bed.falling.material; }
+// The bed's material: the falling bed's, or a bed file's default (a file's own material
+// column is known only once it is read).
+int particleMaterial(const Model& m) {
+  return m.bed.source == BedSpec::Source::File ? m.bed.file.material : m.bed.falling.material;
+}
 
 // The limits of the scene's smallest particle (contact time, stability limit).
 TimeStepLimits limitsOf(const Model& m) {
@@ -616,7 +620,19 @@ Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& sc
                              {"kn", "kn_N_per_m", here.kn, " N/m", 1.0},
                              {"size (D50)", "d50_m", d50, " mm", 1e3},
                              {"skin_fraction", "skin_fraction", here.skinFraction, " d_min", 1.0}};
+  // a bed read from a file: its sizes (and a material it names per particle) are known only
+  // once the file is read, so those settings are not placed rather than placed at 0
+  const bool fileBed = m.bed.source == BedSpec::Source::File;
   for (const Numeric& n : numeric) {
+    const bool needsSizes = std::string(n.setting) == "size (D50)" ||
+                            (std::string(n.setting) == "dt_fraction" && m.timeStep.dt > 0.0) ||
+                            (std::string(n.setting) == "skin_fraction" && m.neighbor.skin > 0.0);
+    if ((fileBed && needsSizes) || !(n.value > 0.0)) {
+      std::snprintf(b, sizeof b, "%-14s %s", n.setting,
+                    fileBed ? "not known before the bed file is read" : "not known for this scene");
+      out.push_back({b, false});
+      continue;
+    }
     // the studied values of this setting, the reference's included (within the noise)
     struct P {
       double v;

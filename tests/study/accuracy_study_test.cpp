@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -160,6 +161,20 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   REQUIRE(far.ok());
   CHECK((*far)[2].warning);
   CHECK((*far)[2].text.find("not studied") != std::string::npos);
+  // a bed read from a file: its sizes are not known before the run, so the size is not placed
+  // (no warning at 0 mm), while k_n, from the file's material, still is
+  dem::PlateDragConfig fileScene = st->base;
+  auto fileModel = std::make_shared<dem::Model>(*fileScene.model);
+  fileModel->bed.source = dem::BedSpec::Source::File;
+  fileModel->bed.file.material = fileModel->bed.falling.material;
+  fileModel->bed.falling = dem::FallingBedSpec{};
+  fileScene.model = fileModel;
+  auto fromFile = dem::placeOnAccuracyStudy(fileScene, (out / "study.csv").string());
+  REQUIRE(fromFile.ok());
+  REQUIRE(fromFile->size() == 6);
+  CHECK((*fromFile)[2].text.find("the study's reference") != std::string::npos);
+  CHECK((*fromFile)[3].text.find("not known before the bed file is read") != std::string::npos);
+  CHECK_FALSE((*fromFile)[3].warning);
   // a missing study file is an error the CLI reports in one line
   CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, (out / "none.csv").string()).ok());
 }
