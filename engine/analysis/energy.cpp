@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
+
 #include "contact/wall_forces.hpp"
 #include "dem/world.hpp"
 #include "world/world_core.hpp"
@@ -65,6 +67,33 @@ WorldStats World::stats() const {
     }
   }
   return s;
+}
+
+double World::maxOverlap() const {
+  const WorldCore& c = *core_;
+  if (!c.listValid) return stats().maxOverlap;  // (stats counts only over a valid list)
+  const ParticleState& p = c.particles;
+  const NeighborList& nl = c.list;
+  const int64_t np = int64_t(nl.pairs());
+  double m = 0.0;  // a max: the same whatever the order or the thread count
+#pragma omp parallel for schedule(static) reduction(max : m) if (np > kParallelMin)
+  for (int64_t k = 0; k < np; ++k) {
+    const int32_t i = nl.owner[k], j = nl.partner[k];
+    const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+    m = std::max(m, p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+  }
+  if (const WallContacts* w = c.findEffect<WallContacts>()) {
+    const std::vector<Wall>& walls = c.model().walls;
+    for (std::size_t k = 0; k < w->slot.size(); ++k) {
+      const int32_t i = w->slot[k];
+      const Wall& wl = walls[w->wall[k]];
+      const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
+                          (p.y[i] - wl.point.y()) * wl.normal.y() +
+                          (p.z[i] - wl.point.z()) * wl.normal.z();
+      m = std::max(m, p.radius[i] - dist);
+    }
+  }
+  return m;
 }
 
 }  // namespace dem

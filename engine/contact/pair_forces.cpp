@@ -348,10 +348,11 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
 
 // One step's pair forces. The particles are cut into chunks of at most kPairChunk slots; a
 // chunk's pairs are those its particles own (a contiguous range of the list). Each thread
-// takes a contiguous run of chunks (the plan's) and, chunk by chunk, selects the touching pairs, evaluates them
-// into the chunk's own slots (no count shared between threads, no barrier), and sums the
-// particles whose pairs are now all evaluated (the gather plan). The rest, particles with
-// pairs on two threads, are summed after one barrier.
+// takes a contiguous run of chunks (the plan's) and, chunk by chunk, selects the touching
+// pairs, evaluates them into the chunk's own slots (no count shared between threads, no
+// barrier), sums each of the chunk's particles' own row, and completes the particles whose
+// pairs are now all evaluated (the gather plan). The rest, particles with pairs on two
+// threads, are completed after one barrier.
 template <bool kFriction, bool kRolling, bool kRotation>
 void pairForces(PairKernelArgs& a) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);

@@ -70,7 +70,7 @@ void wallKernel(WallContacts& c, WorldCore& w) {
     c.tz[k] = r * (f.utz + f.urz);
   }
   // apply in candidate order (particle slot, then wall index): deterministic
-  addCandidateForces<kRotation>(w.particles, c.slot, c.fx, c.fy, c.fz, c.tx, c.ty, c.tz);
+  addSortedCandidateForces<kRotation>(w.particles, c.slot, c.fx, c.fy, c.fz, c.tx, c.ty, c.tz);
 }
 
 template <bool F, bool R, bool W>

@@ -456,7 +456,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   // the largest overlap, sampled: particle pairs and walls (World::stats) and the plate
   double maxOverlap = 0.0;
   auto sampleOverlap = [&]() {
-    maxOverlap = std::max(maxOverlap, w.stats().maxOverlap);
+    maxOverlap = std::max(maxOverlap, w.maxOverlap());
     for (const ToolContactInfo& c : toolContacts(w, plate)) maxOverlap = std::max(maxOverlap, c.overlap);
   };
   while (w.time() < tEnd - 0.5 * w.dt()) {

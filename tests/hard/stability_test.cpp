@@ -157,7 +157,11 @@ TEST_CASE("insertion with overlaps up to half a radius relaxes without explosion
     REQUIRE(w.resolveTimeStep().ok());
     w.core().computeForces();  // builds the list stats() measures overlaps from
     const double before = w.stats().maxOverlapRelative;
+    // the sampling query (parallel) finds the same largest overlap as stats()
+    CHECK(w.maxOverlap() == w.stats().maxOverlap);
+    CHECK(w.maxOverlap() > 0.0);
     REQUIRE(w.step(100).ok());
+    CHECK(w.maxOverlap() == w.stats().maxOverlap);
     std::printf("insertion, unrelaxed: largest overlap %.3f d, speed after 100 steps %.2f m/s\n",
                 before, w.stats().maxSpeed);
     CHECK(before > 0.2);  // i.e. more than 0.4 r

@@ -75,6 +75,9 @@ class World {
   void restoreFriction();
 
   WorldStats stats() const;
+  // The largest particle-particle or particle-wall overlap now, m (stats().maxOverlap without
+  // the energies: a parallel max, for sampling during a run).
+  double maxOverlap() const;
 
   // Binary checkpoint, written atomically (temporary file, then rename). A World loaded from
   // it continues bit-identically.
