@@ -53,7 +53,9 @@ int particleMaterial(const Model& m) {
 TimeStepLimits limitsOf(const Model& m) {
   ParticleState probe;
   const int mat = particleMaterial(m);
-  if (mat < 0 || mat >= int(m.materials.size())) return {};
+  // (a bed read from a file has no sizes before it is read)
+  if (mat < 0 || mat >= int(m.materials.size()) || !(m.bed.falling.sizes.minDiameter() > 0.0))
+    return {};
   probe.add(0, 0, 0, 0, 0.5 * m.bed.falling.sizes.minDiameter(),
             m.materials.material(mat).density, mat);
   return computeTimeStepLimits(m, m.materials, probe);
