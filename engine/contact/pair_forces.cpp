@@ -126,8 +126,9 @@ template <bool kRotation>
 // partner's torque direction; with rolling the owner's torque direction, which only the
 // owner's own-row sum reads, goes to the chunk's scratch ownTorque (3 x count). The loop has
 // no branch (contact_law.hpp) and vectorises: particle data are gathered by index, results
-// stored contiguously, history gathered and scattered. Not inlined: inside pairForces, with
-// the sums beside it, GCC 12 left the full model's loop scalar.
+// stored contiguously, history gathered and scattered. Not inlined, so that a profile shows
+// the law apart from the sums, and so that GCC's choice to vectorise it does not hang on what
+// surrounds it (one version of the sums beside it made GCC 12 leave the full model scalar).
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 [[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl,
                                   PairForceBuffer& b, double* __restrict hist,
