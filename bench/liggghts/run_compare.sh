@@ -19,7 +19,8 @@
 # 5. the packing-noise floor: our engine on NOISE_SEEDS more beds (only the random seed differs);
 # 6. writes docs/liggghts.md and docs/figures/liggghts_drag.png (bench/liggghts/report.py).
 #
-# Environment: LIG_REPS (2), LIG_NOISE_SEEDS ("2 3"; "" skips), LIG_REST_STEPS (2000),
+# Environment: LIG_REPS (2), LIG_NOISE_SEEDS ("2 3 4 5": 5 beds with the main one; with 3 the
+# std of the noise floor is itself uncertain by 50%; "" skips), LIG_REST_STEPS (2000),
 # LIG_NICE (5: every build and run is niced), LIG_JOBS (2), LIG_DOC (docs/liggghts.md),
 # LIG_NOISE_JSON (an external packing-noise measurement: JSON with mean_drag_N_std,
 # sigma_drag_N_std, fmax_over_f10_std, source), LIG_SKIP_INSTALL=1, LIG_REDO=1 (redo the
@@ -32,7 +33,7 @@ cd "$(dirname "$0")/../.."
 root="$(pwd)"
 out="out/liggghts"
 reps="${LIG_REPS:-2}"
-seeds="${LIG_NOISE_SEEDS-2 3}"
+seeds="${LIG_NOISE_SEEDS-2 3 4 5}"
 rest_steps="${LIG_REST_STEPS:-2000}"
 doc="${LIG_DOC:-docs/liggghts.md}"
 nice_="nice -n ${LIG_NICE:-5}"
