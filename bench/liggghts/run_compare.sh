@@ -25,9 +25,10 @@
 # LIG_NOISE_JSON (an external packing-noise measurement: JSON with mean_drag_N_std,
 # sigma_drag_N_std, fmax_over_f10_std, source), LIG_SKIP_INSTALL=1, LIG_REDO=1 (redo the
 # force runs even when finished ones are there).
-# Results stay in out/liggghts/; a second run reuses the prepared beds and redoes the runs.
-# 52 minutes on the 2 shared cores of the project machine at load 6-10 (docs/liggghts.md),
-# 2-worker runs included; much less on idle cores.
+# Results stay in out/liggghts/; a second run reuses the prepared beds and redoes the timing
+# and noise runs (the force runs too with LIG_REDO=1). 52 minutes on the 2 shared cores of
+# the project machine at load 6-10; 9 minutes (525-551 s) on them otherwise idle (session 6:
+# LIG_REDO=1 with 3 beds, or 2 new beds of 5).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="$(pwd)"
