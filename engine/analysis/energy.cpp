@@ -12,6 +12,23 @@
 
 namespace dem {
 
+namespace {
+
+// The overlaps stats() and maxOverlap() measure (> 0 when touching).
+inline double pairOverlap(const ParticleState& p, int32_t i, int32_t j) {
+  const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+  return p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+inline double wallOverlap(const ParticleState& p, int32_t i, const Wall& wl) {
+  const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
+                      (p.y[i] - wl.point.y()) * wl.normal.y() +
+                      (p.z[i] - wl.point.z()) * wl.normal.z();
+  return p.radius[i] - dist;
+}
+
+}  // namespace
+
 WorldStats World::stats() const {
   const WorldCore& c = *core_;
   const ParticleState& p = c.particles;
@@ -41,8 +58,7 @@ WorldStats World::stats() const {
     const int nm = int(c.table.size());
     for (std::size_t k = 0; k < nl.pairs(); ++k) {
       const int32_t i = nl.owner[k], j = nl.partner[k];
-      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-      const double ov = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double ov = pairOverlap(p, i, j);
       if (ov <= 0.0) continue;
       ++s.contacts;
       s.elasticContact += 0.5 * c.tableView().rows[p.material[i] * nm + p.material[j]].kn * ov * ov;
@@ -54,10 +70,7 @@ WorldStats World::stats() const {
       for (std::size_t k = 0; k < w->slot.size(); ++k) {
         const int32_t i = w->slot[k];
         const Wall& wl = m.walls[w->wall[k]];
-        const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
-                            (p.y[i] - wl.point.y()) * wl.normal.y() +
-                            (p.z[i] - wl.point.z()) * wl.normal.z();
-        const double ov = p.radius[i] - dist;
+        const double ov = wallOverlap(p, i, wl);
         if (ov <= 0.0) continue;
         ++s.wallContacts;
         s.elasticContact += 0.5 * c.tableView().rows[p.material[i] * nm + wl.material].kn * ov * ov;
@@ -77,21 +90,11 @@ double World::maxOverlap() const {
   const int64_t np = int64_t(nl.pairs());
   double m = 0.0;  // a max: the same whatever the order or the thread count
 #pragma omp parallel for schedule(static) reduction(max : m) if (np > kParallelMin)
-  for (int64_t k = 0; k < np; ++k) {
-    const int32_t i = nl.owner[k], j = nl.partner[k];
-    const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-    m = std::max(m, p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
-  }
+  for (int64_t k = 0; k < np; ++k) m = std::max(m, pairOverlap(p, nl.owner[k], nl.partner[k]));
   if (const WallContacts* w = c.findEffect<WallContacts>()) {
     const std::vector<Wall>& walls = c.model().walls;
-    for (std::size_t k = 0; k < w->slot.size(); ++k) {
-      const int32_t i = w->slot[k];
-      const Wall& wl = walls[w->wall[k]];
-      const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
-                          (p.y[i] - wl.point.y()) * wl.normal.y() +
-                          (p.z[i] - wl.point.z()) * wl.normal.z();
-      m = std::max(m, p.radius[i] - dist);
-    }
+    for (std::size_t k = 0; k < w->slot.size(); ++k)
+      m = std::max(m, wallOverlap(p, w->slot[k], walls[w->wall[k]]));
   }
   return m;
 }
