@@ -615,21 +615,20 @@ Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& sc
     const char* column;
     double value;
     const char* unit;
-    double show;  // display factor (m to mm for D50)
+    double show;      // display factor (m to mm for D50)
+    bool needsSizes;  // its value comes from the bed's particle sizes
   };
   const double d50 = m.bed.falling.sizes.median();
-  const Numeric numeric[] = {{"dt_fraction", "dt_fraction", here.dtFraction, " t_c", 1.0},
-                             {"kn", "kn_N_per_m", here.kn, " N/m", 1.0},
-                             {"size (D50)", "d50_m", d50, " mm", 1e3},
-                             {"skin_fraction", "skin_fraction", here.skinFraction, " d_min", 1.0}};
+  const Numeric numeric[] = {
+      {"dt_fraction", "dt_fraction", here.dtFraction, " t_c", 1.0, m.timeStep.dt > 0.0},
+      {"kn", "kn_N_per_m", here.kn, " N/m", 1.0, false},
+      {"size (D50)", "d50_m", d50, " mm", 1e3, true},
+      {"skin_fraction", "skin_fraction", here.skinFraction, " d_min", 1.0, m.neighbor.skin > 0.0}};
   // a bed read from a file: its sizes (and a material it names per particle) are known only
   // once the file is read, so those settings are not placed rather than placed at 0
   const bool fileBed = m.bed.source == BedSpec::Source::File;
   for (const Numeric& n : numeric) {
-    const bool needsSizes = std::string(n.setting) == "size (D50)" ||
-                            (std::string(n.setting) == "dt_fraction" && m.timeStep.dt > 0.0) ||
-                            (std::string(n.setting) == "skin_fraction" && m.neighbor.skin > 0.0);
-    if ((fileBed && needsSizes) || !(n.value > 0.0)) {
+    if ((fileBed && n.needsSizes) || !(n.value > 0.0)) {
       std::snprintf(b, sizeof b, "%-14s %s", n.setting,
                     fileBed ? "not known before the bed file is read" : "not known for this scene");
       out.push_back({b, false});
