@@ -7,6 +7,7 @@ set(DEM_ENGINE_SOURCES
   neighbor/cell_grid.cpp
   neighbor/neighbor_list.cpp
   neighbor/spatial_sort.cpp
+  contact/pair_history.cpp
   contact/pair_forces.cpp
   contact/wall_forces.cpp
   integrate/verlet.cpp

@@ -264,11 +264,11 @@ Tile settledTile(const std::string& cacheDir) {
   for (std::size_t i = 0; i < p.size(); ++i)
     t.spheres[p.id[i]] = {p.x[i], p.y[i], p.z[i], p.radius[i], 0, 0, 0};
   const int hw = c.history.width;  // 6 for the full model
-  for (std::size_t k = 0; k < c.list.pairs(); ++k) {
-    TileHistory h{c.list.ownerId(k), c.list.partnerId(k), {}};
-    bool any = false;
-    for (int q = 0; q < hw; ++q) any |= (h.h[q] = c.history.data[k * hw + q]) != 0.0;
-    if (any) t.pairs.push_back(h);
+  const CarriedHistory springs = c.historyByIds();  // the pairs with any
+  for (std::size_t k = 0; k < springs.ownerId.size(); ++k) {
+    TileHistory h{springs.ownerId[k], springs.partnerId[k], {}};
+    for (int q = 0; q < hw; ++q) h.h[q] = springs.data[k * hw + q];
+    t.pairs.push_back(h);
   }
   if (const WallContacts* wc = c.findEffect<WallContacts>())
     for (std::size_t k = 0; k < wc->slot.size(); ++k) {
@@ -368,15 +368,15 @@ void copyTileHistory(World& world, const Bed& bed) {
   for (const TileHistory& h : bed.tile->pairs) pairs[{h.a, h.b}] = h.h;
   for (const TileHistory& h : bed.tile->walls) walls[{h.a, h.b}] = h.h;
   const int64_t T = kTileCount;
-  for (std::size_t k = 0; k < c.list.pairs(); ++k) {
+  c.history.assign(c.pairBuffer.posOf, c.list.pairs(), [&](std::size_t k, double* h) {
     const int64_t a = c.list.ownerId(k), b = c.list.partnerId(k);
-    if (a / T != b / T) continue;  // across a seam: no history
+    if (a / T != b / T) return false;  // across a seam: no history
     auto it = pairs.find({a % T, b % T});
-    if (it == pairs.end()) continue;
+    if (it == pairs.end()) return false;
     const int64_t tile = a / T;
-    copySprings(it->second, mirrorX(int(tile % bed.nx)), mirrorY(int(tile / bed.nx)),
-                &c.history.data[k * hw], hw);
-  }
+    copySprings(it->second, mirrorX(int(tile % bed.nx)), mirrorY(int(tile / bed.nx)), h, hw);
+    return true;
+  });
   WallContacts* wc = c.findEffect<WallContacts>();
   if (!wc) return;
   for (std::size_t k = 0; k < wc->slot.size(); ++k) {

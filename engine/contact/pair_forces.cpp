@@ -14,34 +14,59 @@ namespace dem {
 
 namespace {
 
-// Makes room in a thread's arena for `slots` slots of `comps` components, keeping the slots
-// filled so far. It sizes for `projected` slots (the step's need extrapolated from the chunks
-// done), with slack, so that the first step allocates about once (each growth holds the old
-// and the new block at once: the peak memory) and a slowly growing contact count reallocates
-// a few times in a run, not every step. Only the arena's own thread calls it.
-void ensureSlots(PairResultArena& a, int64_t slots, int comps, int64_t projected) {
-  if (a.comps != comps) a = PairResultArena{{}, 0, 0, comps};  // another kernel's layout
-  if (slots <= a.cap) return;
-  const int64_t want = std::max(slots, projected);
-  const int64_t cap = std::max(want + want / 8 + 256, a.cap + a.cap / 4);
+// Reallocates `data` to `cap` slots of `comps` components (exactly: resize alone would double
+// the capacity), keeping the first `used` slots of each component.
+void regrow(std::vector<double>& data, int64_t oldCap, int64_t cap, int comps, int64_t used) {
+  if (used == 0) std::vector<double>().swap(data);  // nothing to keep: free it first
   std::vector<double> grown;
-  grown.reserve(std::size_t(cap * comps));  // exactly: resize alone would double the capacity
+  grown.reserve(std::size_t(cap * comps));
   grown.resize(std::size_t(cap * comps));
   for (int q = 0; q < comps; ++q)
-    std::copy_n(a.data.begin() + q * a.cap, a.used, grown.begin() + q * cap);
-  a.data.swap(grown);
-  a.cap = cap;
+    std::copy_n(data.begin() + q * oldCap, used, grown.begin() + q * cap);
+  data.swap(grown);
 }
 
+// Makes room in a thread's arena, and in its history block beside it (hw components, the same
+// slots), for `slots` slots of `comps` components, keeping the slots filled so far. It sizes
+// for `projected` slots (the step's need extrapolated from the chunks done), with slack, so
+// that the first step allocates about once (each growth holds the old and the new block at
+// once: the peak memory) and a slowly growing contact count reallocates a few times in a
+// run, not every step. Only the arena's own thread calls it.
+void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int comps,
+                 int64_t projected) {
+  if (a.comps != comps) a = PairResultArena{{}, 0, 0, comps};  // another kernel's layout
+  if (slots > a.cap) {
+    const int64_t want = std::max(slots, projected);
+    const int64_t cap = std::max(want + want / 8 + 256, a.cap + a.cap / 4);
+    regrow(a.data, a.cap, cap, comps, a.used);
+    a.cap = cap;
+  }
+  if (h.cap != a.cap) {  // grown just now, or last step's block (swapped in) of another size
+    regrow(h.data, h.cap, a.cap, hw, std::min(a.used, h.cap));
+    h.cap = a.cap;
+  }
+}
+
+// Where each thread's arena (or history block) is, for the gather (entry t + 1 for thread t;
+// entry 0 is the zero result, or the zero history): planned sums read their own thread's
+// arena (its entry is refreshed when the arena grows) and the zero result, deferred sums any
+// arena after the barrier; the last history is read from any thread's block.
+struct ArenaView {
+  const double* base;
+  int64_t cap;
+};
+
 // Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
-// compacted into out[0..count) (the thread's scratch), and before[k - k0] the count of
-// touching pairs before k (k0 <= k <= k1: where a row's contacts start among the chunk's);
-// every pair's slot is reset to 0 (not touching), and a pair found open that touched at the
-// last evaluation drops its history (the contact has opened). Returns the count.
+// compacted into out[0..count) (the thread's scratch), their last history beside them
+// (component q of touching pair c at hin[q * stride + c], zero for a pair that did not touch
+// at the last evaluation), and before[k - k0] the count of touching pairs before k
+// (k0 <= k <= k1: where a row's contacts start among the chunk's); every pair's slot is reset
+// to 0 (not touching). Returns the count.
 template <int kW>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
-                       double* __restrict hist, int64_t k0, int64_t k1,
-                       int32_t* __restrict out, int32_t* __restrict before) {
+                       const ArenaView* __restrict lastHistory, int64_t k0, int64_t k1,
+                       int32_t* __restrict out, int32_t* __restrict before,
+                       double* __restrict hin, int64_t stride) {
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const double* __restrict x = p.x.data();
@@ -59,8 +84,12 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
     // distance test, and touching or not is a coin toss at rest (a mispredict per pair)
     asm("" : "+r"(t));
     if constexpr (kW > 0) {
-      if (__builtin_expect(int(pos[k] != 0) > t, 0))  // rare: a contact has just opened
-        for (int q = 0; q < kW; ++q) hist[k * kW + q] = 0.0;
+      // copied always, kept only when touching (no branch); the last history of a pair
+      // that touched is in the nearly sequential order of last step's contacts
+      const int32_t s = pos[k];
+      const ArenaView v = lastHistory[s >> kArenaShift];
+      const double* src = v.base + (s & kSlotMask);
+      for (int q = 0; q < kW; ++q) hin[q * stride + c] = src[q * v.cap];
     }
     pos[k] = 0;
     out[c] = int32_t(k);  // written always, kept only when touching: no branch
@@ -124,14 +153,16 @@ template <bool kRotation>
 // Step 2 of a chunk: the contact law for touching pairs touching[0..count), results into the
 // thread's arena at slots slot0, slot0 + 1, ... (addressed as tag | slot): the force and the
 // partner's torque direction; with rolling the owner's torque direction, which only the
-// owner's own-row sum reads, goes to the chunk's scratch ownTorque (3 x count). The loop has
-// no branch (contact_law.hpp) and vectorises: particle data are gathered by index, results
-// stored contiguously, history gathered and scattered. Not inlined, so that a profile shows
+// owner's own-row sum reads, goes to the chunk's scratch ownTorque (3 x count). The history
+// comes from the chunk's copy hin (selectTouching) and goes to the same slots of the
+// thread's history block. The loop has no branch (contact_law.hpp) and vectorises: particle
+// data are gathered by index, results and history loaded and stored contiguously. Not inlined, so that a profile shows
 // the law apart from the sums, and so that GCC's choice to vectorise it does not hang on what
 // surrounds it (one version of the sums beside it made GCC 12 leave the full model scalar).
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 [[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl,
-                                  PairForceBuffer& b, double* __restrict hist,
+                                  PairForceBuffer& b, const double* __restrict hin,
+                                  int64_t stride, HistoryBlock& hnext,
                                   const PairTableView& table, double dt,
                                   const int32_t* __restrict touching, int64_t count,
                                   PairResultArena& arena, int32_t tag,
@@ -139,6 +170,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
   double* __restrict out = arena.data.data() + slot0;
+  double* __restrict hout = hnext.data.data() + slot0;
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const int32_t* __restrict mat = ps.material.data();
@@ -152,14 +184,11 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
     const int32_t i = own[k], j = par[k];
     const ContactGeometry g = pairGeometry<kRotation>(p, i, j);
     const PairParams& pp = kUniform ? uni : table.rows[mat[i] * table.nMaterials + mat[j]];
-    // the history in registers: indexed loads and stores the vectoriser turns into
-    // gathers and scatters (it does not through a pointer into the array)
-    const int64_t hk = int64_t(k) * kW;
     double h[kW > 0 ? kW : 1];
-    for (int q = 0; q < kW; ++q) h[q] = hist[hk + q];
+    for (int q = 0; q < kW; ++q) h[q] = hin[q * stride + c];
     const ContactForce f =
         contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
-    for (int q = 0; q < kW; ++q) hist[hk + q] = h[q];
+    for (int q = 0; q < kW; ++q) hout[q * cap + c] = h[q];
     pos[k] = tag | int32_t(slot0 + c);
     out[c] = f.fx;
     out[cap + c] = f.fy;
@@ -179,14 +208,6 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
     }
   }
 }
-
-// Where each thread's arena is, for the gather (entry t + 1 for thread t; entry 0 is the zero
-// result): planned sums read their own thread's arena (its entry is refreshed when the arena
-// grows) and the zero result, deferred sums any arena after the barrier.
-struct ArenaView {
-  const double* base;
-  int64_t cap;
-};
 
 // Particle i's own row, its contacts c in [first, last) of the chunk just evaluated (arena
 // slots slot0 + c), summed in row order (ascending partner id) into its force and, unscaled,
@@ -360,7 +381,7 @@ void pairForces(PairKernelArgs& a) {
   ParticleState& p = *a.particles;
   const NeighborList& nl = *a.list;
   PairForceBuffer& b = *a.buffer;
-  double* hist = a.history->data.data();
+  PairHistory& hist = *a.history;
   const int64_t n = int64_t(p.size());
   const int64_t np = int64_t(nl.pairs());
   if (b.posOf.size() != std::size_t(np)) resizePairBuffer(b, std::size_t(np));
@@ -376,6 +397,15 @@ void pairForces(PairKernelArgs& a) {
   const int32_t* chunkStart = b.chunkStart.data();
   if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
   if (b.ownTorque.size() < std::size_t(threads)) b.ownTorque.resize(std::size_t(threads));
+  if (b.historyIn.size() < std::size_t(threads)) b.historyIn.resize(std::size_t(threads));
+  // this step's history blocks, one per thread; the last step's (posOf's) are only read
+  if (hist.next.size() < std::size_t(threads)) hist.next.resize(std::size_t(threads));
+  if (hist.last.size() < std::size_t(threads)) hist.last.resize(std::size_t(threads));
+  static const double kZeroHistory[1] = {};
+  ArenaView lastHistory[kMaxPairThreads + 1] = {};
+  lastHistory[0] = {kZeroHistory, 0};
+  for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
+    lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
   // each thread's contacts go to its own arena; no count is shared between threads, and an
   // arena grows only in its own thread
   constexpr int kComps = resultComponents(kRotation, kRolling);
@@ -388,19 +418,29 @@ void pairForces(PairKernelArgs& a) {
   const GatherView view(p, nl, b, views);
   const int32_t* rowStart = nl.rowStart.data();
   int64_t contacts = 0;
+  int team = 1;
+  int64_t expected = int64_t(b.contacts);
+  if (!b.evaluated)
+    for (const int32_t s : b.posOf) expected += s != 0;  // the carried pairs
 #pragma omp parallel num_threads(threads) if (parallel) reduction(+ : contacts)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    if (t == 0) team = nt;
     const bool planned = nt == b.planThreads;  // same for every thread of the team
     std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
     std::vector<double>& ownTorque = b.ownTorque[std::size_t(t)];
     PairResultArena& arena = b.arenas[std::size_t(t)];
+    HistoryBlock& hnext = hist.next[std::size_t(t)];
+    std::vector<double>& hin = b.historyIn[std::size_t(t)];
     const int32_t tag = int32_t(t + 1) << kArenaShift;
     arena.used = 0;
     // the plan's chunks; a team smaller than asked for splits them evenly
     const int64_t c0 = planned ? b.threadChunk[t] : nc * t / nt;
     const int64_t c1 = planned ? b.threadChunk[t + 1] : nc * (t + 1) / nt;
-    ensureSlots(arena, 1, kComps, 1);
+    // room for this thread's share of the contacts expected (the last evaluation's, or the
+    // carried history's), so that a step rarely grows its blocks while holding the old ones
+    const int64_t pairsHere = rowStart[chunkStart[c1]] - rowStart[chunkStart[c0]];
+    ensureSlots(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
     views[t + 1] = {arena.data.data(), arena.cap};
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t k0 = rowStart[chunkStart[c]];
@@ -408,7 +448,10 @@ void pairForces(PairKernelArgs& a) {
       if (scratch.size() < std::size_t(2 * (k1 - k0) + 1))
         scratch.resize(std::size_t(2 * (k1 - k0) + 1));
       int32_t* before = scratch.data() + (k1 - k0);
-      const int64_t count = selectTouching<kW>(p, nl, b, hist, k0, k1, scratch.data(), before);
+      const int64_t stride = k1 - k0;
+      if (hin.size() < std::size_t(kW * stride)) hin.resize(std::size_t(kW * stride));
+      const int64_t count = selectTouching<kW>(p, nl, b, lastHistory, k0, k1, scratch.data(),
+                                               before, hin.data(), stride);
       if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
         std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
                      "forces; run with more threads\n", int(kSlotMask));
@@ -416,18 +459,20 @@ void pairForces(PairKernelArgs& a) {
       }
       if (arena.used + count > arena.cap) {
         const int64_t need = arena.used + count;
-        ensureSlots(arena, need, kComps, need * (c1 - c0) / (c - c0 + 1));
+        ensureSlots(arena, hnext, kW, need, kComps, need * (c1 - c0) / (c - c0 + 1));
         views[t + 1] = {arena.data.data(), arena.cap};
       }
       if (kRolling && ownTorque.size() < std::size_t(3 * count))
         ownTorque.resize(std::size_t(3 * count + 3 * count / 8 + 64));
       const int32_t* mine = scratch.data();
       if (uniform)
-        contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hist, a.table, a.dt, mine,
-                                                         count, arena, tag, ownTorque.data());
+        contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hin.data(), stride, hnext,
+                                                         a.table, a.dt, mine, count, arena, tag,
+                                                         ownTorque.data());
       else
-        contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, hist, a.table, a.dt, mine,
-                                                          count, arena, tag, ownTorque.data());
+        contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, hin.data(), stride, hnext,
+                                                          a.table, a.dt, mine, count, arena,
+                                                          tag, ownTorque.data());
       // each particle's own row: its contacts are consecutive, from the first of its row
       const double* r = arena.data.data() + arena.used;
       for (int64_t i = chunkStart[c]; i < chunkStart[c + 1]; ++i)
@@ -449,6 +494,8 @@ void pairForces(PairKernelArgs& a) {
       for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation>(view, i);
     }
   }
+  // posOf now addresses this step's history: it becomes the last
+  for (int t = 0; t < team; ++t) std::swap(hist.last[std::size_t(t)], hist.next[std::size_t(t)]);
   b.contacts = std::size_t(contacts);
   b.evaluated = true;
 }
@@ -476,6 +523,7 @@ std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
   for (const auto& a : arenas) s += a.data.capacity() * sizeof(double);
   for (const auto& v : ownTorque) s += v.capacity() * sizeof(double);
+  for (const auto& v : historyIn) s += v.capacity() * sizeof(double);
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
                         &planDeferred})
     s += v->capacity() * sizeof(int32_t);
@@ -484,7 +532,7 @@ std::size_t PairForceBuffer::bytes() const {
 }
 
 void resizePairBuffer(PairForceBuffer& b, std::size_t pairs) {
-  b.posOf.assign(pairs, 1);  // "touched at the last evaluation": see the header
+  b.posOf.assign(pairs, 0);
   b.contacts = 0;
   b.planThreads = 0;  // the gather plan follows the list
   b.evaluated = false;

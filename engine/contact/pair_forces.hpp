@@ -3,10 +3,12 @@
 // at most kPairChunk slots (Morton-sorted, so a chunk is a compact region of space); a
 // chunk's pairs are the rows its particles own, a contiguous range of the list. Each thread
 // takes a contiguous run of chunks, balanced by work, and, chunk by chunk:
-//  1. picks the touching pairs (distance test, indices compacted) and evaluates the contact
-//     law for those only, in one branch-free loop that vectorises; each contact's result goes
-//     to the next slot of the thread's own result arena (sized by contacts, not pairs; no
-//     races, no atomics), and pairs out of contact drop their history;
+//  1. picks the touching pairs (distance test, indices compacted, their last history copied
+//     beside them) and evaluates the contact law for those only, in one branch-free loop
+//     that vectorises; each contact's result goes to the next slot of the thread's own
+//     result arena (sized by contacts, not pairs; no races, no atomics), its history to the
+//     same slot of the thread's history block (pair_history.hpp); a pair out of contact
+//     writes none, so its history is dropped;
 //  2. sums each of the chunk's particles' own row (its contacts are consecutive slots) into
 //     its force and torque: the first part of its sum, in ascending partner id;
 //  3. completes, for every particle whose pairs are now all evaluated, its sum with its
@@ -23,6 +25,7 @@
 
 #include "dem/material.hpp"
 #include "dem/model.hpp"
+#include "contact/pair_history.hpp"
 #include "dem/particle_state.hpp"
 #include "neighbor/neighbor_list.hpp"
 
@@ -49,21 +52,23 @@ struct PairResultArena {
 };
 
 // A result's address in posOf: 1 + the arena's thread in the high bits, the slot in the low
-// ones; 0 is the zero result. At most kMaxPairThreads threads evaluate pairs, each up to
-// 2^26 - 1 contacts per step.
-inline constexpr int kArenaShift = 26;
-inline constexpr int32_t kSlotMask = (int32_t(1) << kArenaShift) - 1;
+// ones (kArenaShift, kSlotMask: pair_history.hpp); 0 is the zero result. The contact's
+// history is at the same address in the thread's history block. At most kMaxPairThreads
+// threads evaluate pairs, each up to 2^26 - 1 contacts per step.
 inline constexpr int kMaxPairThreads = 31;
 
 struct PairForceBuffer {
   std::vector<PairResultArena> arenas;  // one per thread of the last evaluation
   // per list pair: its result this step ((1 + thread) << kArenaShift | slot; 0: not
-  // touching, the zero result). Between steps posOf[k] != 0 also says the pair touched at
-  // the last evaluation (it may still carry history).
+  // touching, the zero result). Between steps posOf[k] != 0 says the pair touched at the
+  // last evaluation, and where its history is (PairHistory::last); right after a rebuild,
+  // where its carried history is.
   std::vector<int32_t> posOf;
-  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most), and with
-  // rolling their owners' torque directions (3 per contact), summed before the next chunk
+  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most), their
+  // last history (the history width x a chunk's pairs), and with rolling their owners'
+  // torque directions (3 per contact), summed before the next chunk
   std::vector<std::vector<int32_t>> touching;
+  std::vector<std::vector<double>> historyIn;
   std::vector<std::vector<double>> ownTorque;
   std::size_t contacts = 0;  // touching pairs at the last compute
   // the plan for planThreads threads (0: none yet), rebuilt with the list: chunk c is
@@ -98,15 +103,14 @@ using PairKernel = void (*)(PairKernelArgs&);
 
 struct PairKernelChoice {
   PairKernel forces;  // overwrites particle forces (and torques) with the pair sums
-  int historyWidth;   // doubles of history per pair
+  int historyWidth;   // doubles of history per contact
 };
 
 // The kernel for a scene's effects. Rolling requires rotation (Model::validate checks).
 PairKernelChoice selectPairKernel(const EffectSet& effects);
 
-// Sizes the buffer for the list (called after each rebuild): every pair is taken to have
-// touched at the last evaluation, so that history carried into the new list is dropped the
-// first time its pair is found open.
+// Sizes the buffer for a new list (called after each rebuild, before PairHistory::attach
+// addresses the carried history): no pair has touched yet.
 void resizePairBuffer(PairForceBuffer& b, std::size_t pairs);
 
 }  // namespace dem

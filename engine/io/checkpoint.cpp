@@ -184,7 +184,8 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
   NeighborList none;
   none.builds = c.list.builds;
   c.list = std::move(none);
-  c.history.data.clear();
+  c.history.clear();
+  resizePairBuffer(c.pairBuffer, 0);
   c.pendingHistory.ownerId = std::move(own);
   c.pendingHistory.partnerId = std::move(par);
   c.pendingHistory.data = std::move(h);

@@ -137,48 +137,4 @@ double NeighborList::maxDisplacement2(const ParticleState& p) const {
   return bad ? std::numeric_limits<double>::quiet_NaN() : m;
 }
 
-void PairHistory::detach(const NeighborList& list, CarriedHistory& out) const {
-  const int w = width;
-  if (w == 0 || data.size() != list.pairs() * std::size_t(w)) return;
-  for (std::size_t k = 0; k < list.pairs(); ++k) {
-    const double* h = data.data() + k * w;
-    bool any = false;
-    for (int q = 0; q < w; ++q) any |= h[q] != 0.0;
-    if (!any) continue;
-    out.ownerId.push_back(list.ownerId(k));
-    out.partnerId.push_back(list.partnerId(k));
-    out.data.insert(out.data.end(), h, h + w);
-  }
-}
-
-void PairHistory::attach(const CarriedHistory& carried, const NeighborList& list,
-                         int64_t maxId) {
-  const int w = width;
-  data.assign(list.pairs() * std::size_t(w), 0.0);
-  if (w == 0 || carried.empty()) return;
-  // the carried runs by owner id: run r is pairs [runStart[r], runStart[r + 1])
-  std::vector<int32_t> runStart, runOfId(std::size_t(maxId) + 1, -1);
-  const std::size_t nc = carried.ownerId.size();
-  for (std::size_t k = 0; k < nc; ++k)
-    if (k == 0 || carried.ownerId[k] != carried.ownerId[k - 1]) {
-      const int64_t oid = carried.ownerId[k];
-      if (oid >= 0 && oid <= maxId) runOfId[std::size_t(oid)] = int32_t(runStart.size());
-      runStart.push_back(int32_t(k));
-    }
-  runStart.push_back(int32_t(nc));
-  const int64_t np = int64_t(list.pairs());
-#pragma omp parallel for schedule(static) if (np > kParallelMin)
-  for (int64_t k = 0; k < np; ++k) {
-    const int32_t r = runOfId[std::size_t(list.ownerId(std::size_t(k)))];
-    if (r < 0) continue;
-    const int64_t pid = list.partnerId(std::size_t(k));
-    const int64_t* b = carried.partnerId.data() + runStart[r];
-    const int64_t* e = carried.partnerId.data() + runStart[r + 1];
-    const int64_t* it = std::lower_bound(b, e, pid);
-    if (it == e || *it != pid) continue;
-    const std::size_t old = std::size_t(it - carried.partnerId.data());
-    for (int c = 0; c < w; ++c) data[std::size_t(k) * w + c] = carried.data[old * w + c];
-  }
-}
-
 }  // namespace dem

@@ -47,27 +47,4 @@ struct NeighborList {
   std::size_t bytes() const;
 };
 
-// Contact history detached from a list: the pairs that carry any, by ids, grouped by owner
-// (one run per owner id, ascending partner ids within it). A rebuild carries history through
-// it, and a checkpoint stores it. Transient: only touching pairs, freed after the carry.
-struct CarriedHistory {
-  std::vector<int64_t> ownerId, partnerId;
-  std::vector<double> data;  // width doubles per pair
-  bool empty() const { return ownerId.empty(); }
-};
-
-// Contact history that follows pairs across rebuilds, keyed by the pair's ids.
-// width = doubles per pair (3 tangential + 3 rolling, or fewer when sub-models are off).
-struct PairHistory {
-  int width = 0;
-  std::vector<double> data;  // pairs * width, in list order
-  // Appends the pairs of `list` whose history is not all zero (none when data does not
-  // belong to `list`).
-  void detach(const NeighborList& list, CarriedHistory& out) const;
-  // History for the pairs of `list`: a carried pair's values where the ids match, zero for
-  // pairs new to the list. maxId bounds the ids (exclusive).
-  void attach(const CarriedHistory& carried, const NeighborList& list, int64_t maxId);
-  std::size_t bytes() const { return data.capacity() * sizeof(double); }
-};
-
 }  // namespace dem

@@ -37,7 +37,7 @@ void WorldCore::rebuild() {
   // list is rebuilt in place: only touching pairs are held twice, and only during the rebuild
   CarriedHistory carried = std::move(pendingHistory);
   pendingHistory = CarriedHistory{};
-  history.detach(list, carried);
+  history.detach(list, pairBuffer.posOf, carried);
   const double cutoff = 2.0 * [&] {
     double r = 0.0;
     for (double v : particles.radius) r = std::max(r, v);
@@ -51,8 +51,8 @@ void WorldCore::rebuild() {
     grid.build(particles, cutoff);
   }
   list.build(particles, grid, skin);
-  history.attach(carried, list, nextId);
   resizePairBuffer(pairBuffer, list.pairs());
+  history.attach(carried, list, pairBuffer.posOf, nextId);
   slotOfId.assign(nextId, -1);
   for (std::size_t i = 0; i < particles.size(); ++i) slotOfId[particles.id[i]] = int32_t(i);
   for (Effect* e : onRebuild_) e->onRebuild(*this);
@@ -61,7 +61,7 @@ void WorldCore::rebuild() {
 
 CarriedHistory WorldCore::historyByIds() const {
   CarriedHistory h = pendingHistory;
-  history.detach(list, h);
+  history.detach(list, pairBuffer.posOf, h);
   return h;
 }
 

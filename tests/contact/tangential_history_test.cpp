@@ -46,8 +46,8 @@ void placePair(WorldCore& c, const Vec3& n, double r, double ov) {
 
 Vec3 historyOfPair(const WorldCore& c) {
   REQUIRE(c.list.pairs() == 1);
-  const double* h = c.history.data.data();
-  return Vec3(h[0], h[1], h[2]);
+  const auto& pos = c.pairBuffer.posOf;
+  return Vec3(c.history.value(pos, 0, 0), c.history.value(pos, 0, 1), c.history.value(pos, 0, 2));
 }
 
 // force on particle id 0
@@ -75,8 +75,7 @@ TEST_CASE("a static tangential spring turns with a rigidly rotating pair, its le
   const double kt = 2.5e4;
   // the history is stored as seen by the pair's owner (the smaller id, particle 0): its
   // normal points from particle 1 to particle 0
-  double* h = c.history.data.data();
-  h[0] = h0.x(); h[1] = h0.y(); h[2] = h0.z();
+  for (int q = 0; q < 3; ++q) c.history.set(c.pairBuffer.posOf, 0, q, h0[q]);
 
   SECTION("rotation in the plane of n and the spring: the spring turns exactly with it") {
     // rotate about y by 60 deg in 600 steps (n = e_z turns towards e_x, and so should h)
@@ -133,14 +132,14 @@ TEST_CASE("contact history is dropped when the contact opens", "[contact][histor
   placePair(c, Vec3::UnitZ(), r, ov);
   c.invalidate();
   c.computeForces();
-  double* h = c.history.data.data();
-  h[0] = 2e-7;
-  h[3] = 1e-7;  // rolling history too
+  c.history.set(c.pairBuffer.posOf, 0, 0, 2e-7);
+  c.history.set(c.pairBuffer.posOf, 0, 3, 1e-7);  // rolling history too
   // open the contact by a gap well inside the skin, so the pair stays in the list
   placePair(c, Vec3::UnitZ(), r, -0.1 * c.skin);
   c.computeForces();
   REQUIRE(c.list.pairs() == 1);
-  for (int q = 0; q < c.history.width; ++q) CHECK(c.history.data[q] == 0.0);
+  for (int q = 0; q < c.history.width; ++q) CHECK(c.history.value(c.pairBuffer.posOf, 0, q) == 0.0);
+  CHECK(c.historyByIds().empty());
   CHECK(forceOn0(c).norm() == 0.0);
   // close it again at rest: only the normal spring, no memory of the old spring
   placePair(c, Vec3::UnitZ(), r, ov);
@@ -203,7 +202,7 @@ TEST_CASE("contact history survives neighbour rebuilds and spatial re-sorts bit 
     REQUIRE(a.step().ok());
     REQUIRE(b.step().ok());
     if (s % 250 == 0) {
-      for (double v : b.core().history.data) sawHistory |= v != 0.0;
+      sawHistory |= !b.core().historyByIds().empty();
       for (std::size_t i = 0; i < b.particleCount(); ++i)
         sawPermutation |= b.particles().id[i] != a.particles().id[i];
       REQUIRE(test::bytesById(a.particles()) == test::bytesById(b.particles()));

@@ -103,7 +103,7 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   REQUIRE(a.size() == b.size());
   CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
   // contact history too
-  CHECK(one.core().history.data == two.core().history.data);
+  CHECK(one.core().historyByIds() == two.core().historyByIds());
 }
 
 TEST_CASE("2N steps equal N steps, a checkpoint save and load, and N steps, bit for bit",
@@ -120,7 +120,7 @@ TEST_CASE("2N steps equal N steps, a checkpoint save and load, and N steps, bit 
   REQUIRE(straight.saveCheckpoint(file).ok());
   // the saved state has tangential and rolling history, at pairs and at walls
   bool pairHistory = false;
-  for (double v : straight.core().history.data) pairHistory |= v != 0.0;
+  for (double v : straight.core().historyByIds().data) pairHistory |= v != 0.0;
   REQUIRE(pairHistory);
   REQUIRE(straight.stats().wallContacts > 0);
   REQUIRE(straight.step(kSteps).ok());

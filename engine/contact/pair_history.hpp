@@ -1,0 +1,103 @@
+#pragma once
+// Particle-particle contact history (tangential and rolling springs), stored by contact, not
+// by list pair.
+//
+// Each step the pair kernel writes a touching pair's history to the same (thread, slot) as
+// its force result, so a step's history is compact and in list order: contacts only (about
+// half the list's pairs at rest), written with contiguous stores. The next step reads it back
+// through the pair's posOf entry of the last evaluation (pair_forces.hpp); a pair that did
+// not touch then (posOf 0) starts from zero. Two blocks per thread, swapped after each step:
+// `last`, read, and `next`, written. On a bed larger than the caches, per-pair history read
+// and written with gathers and scatters was half the step's memory traffic.
+//
+// Across a rebuild the history leaves the list keyed by particle ids (CarriedHistory) and
+// comes back as block 0's `last`, addressed by the new list's posOf: the same place the next
+// step reads a history from, so nothing downstream knows a rebuild happened.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "neighbor/neighbor_list.hpp"
+
+namespace dem {
+
+// Contact history detached from a list: the pairs that carry any, by ids, grouped by owner
+// (one run per owner id, ascending partner ids within it). A rebuild carries history through
+// it, and a checkpoint stores it. Transient: only touching pairs, freed after the carry.
+struct CarriedHistory {
+  std::vector<int64_t> ownerId, partnerId;
+  std::vector<double> data;  // width doubles per pair
+  bool empty() const { return ownerId.empty(); }
+  bool operator==(const CarriedHistory&) const = default;
+};
+
+// One thread's history of one step: component q of slot s is data[q * cap + s].
+struct HistoryBlock {
+  std::vector<double> data;
+  int64_t cap = 0;
+};
+
+// A posOf entry's parts (pair_forces.hpp): 1 + the thread in the high bits, the slot in the
+// low ones; 0 is "not touching at the last evaluation".
+inline constexpr int kArenaShift = 26;
+inline constexpr int32_t kSlotMask = (int32_t(1) << kArenaShift) - 1;
+
+struct PairHistory {
+  int width = 0;  // doubles per contact: 3 tangential + 3 rolling, or fewer
+  // per thread of the pair kernel: the last evaluation's history, and the block being
+  // written (swapped after each evaluation)
+  std::vector<HistoryBlock> last, next;
+
+  // Component q of list pair k's history, posOf being the pairs' last evaluation (0 for a
+  // pair that did not touch). set() needs a pair that touched.
+  double value(const std::vector<int32_t>& posOf, std::size_t k, int q) const;
+  void set(const std::vector<int32_t>& posOf, std::size_t k, int q, double v);
+  // Appends the pairs of `list` whose history is not all zero (none when posOf does not
+  // belong to `list`).
+  void detach(const NeighborList& list, const std::vector<int32_t>& posOf,
+              CarriedHistory& out) const;
+  // History for the pairs of `list`: a carried pair's values where the ids match, stored in
+  // last[0] and addressed by posOf (sized to the list's pairs); posOf 0 for the others.
+  // maxId bounds the ids (exclusive).
+  void attach(const CarriedHistory& carried, const NeighborList& list,
+              std::vector<int32_t>& posOf, int64_t maxId);
+  // History for the pairs 0 .. pairs - 1 of a list from a lookup: valueOf(k, h) writes pair
+  // k's width doubles to h and returns true, or returns false (no history). Stored in
+  // last[0], 1, ... and addressed by posOf, as attach does; the lookup runs twice per pair.
+  template <class ValueOf>
+  void assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf&& valueOf);
+  void clear() { last.clear(), next.clear(); }
+  std::size_t bytes() const;
+};
+
+template <class ValueOf>
+void PairHistory::assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf&& valueOf) {
+  posOf.assign(pairs, 0);
+  clear();
+  const int w = width;
+  if (w == 0) return;
+  double h[8];
+  int64_t matched = 0;
+  for (std::size_t k = 0; k < pairs; ++k) matched += valueOf(k, h) ? 1 : 0;
+  if (matched == 0) return;
+  // the pairs with history, in list order, fill slots of blocks 0, 1, ... (kSlotMask each)
+  const int64_t perBlock = kSlotMask;
+  const int64_t blocks = (matched + perBlock - 1) / perBlock;
+  last.resize(std::size_t(blocks));
+  for (int64_t bi = 0; bi < blocks; ++bi) {
+    HistoryBlock& b = last[std::size_t(bi)];
+    b.cap = std::min(perBlock, matched - bi * perBlock);
+    b.data.assign(std::size_t(b.cap * w), 0.0);
+  }
+  int64_t m = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (!valueOf(k, h)) continue;
+    const int64_t bi = m / perBlock, s = m % perBlock;
+    HistoryBlock& b = last[std::size_t(bi)];
+    for (int q = 0; q < w; ++q) b.data[std::size_t(q * b.cap + s)] = h[q];
+    posOf[k] = int32_t((bi + 1) << kArenaShift) | int32_t(s);
+    ++m;
+  }
+}
+
+}  // namespace dem
