@@ -27,7 +27,7 @@ void regrow(std::vector<double>& data, int64_t oldCap, int64_t cap, int comps, i
 }
 
 // Makes room in a thread's arena, and in its history block beside it (hw components, the same
-// slots), for `slots` slots of `comps` components, keeping the slots filled so far. It sizes
+// slots, and a zero one), for `slots` slots of `comps` components, keeping the slots filled so far. It sizes
 // for `projected` slots (the step's need extrapolated from the chunks done), with slack, so
 // that the first step allocates about once (each growth holds the old and the new block at
 // once: the peak memory) and a slowly growing contact count reallocates a few times in a
@@ -41,9 +41,10 @@ void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int
     regrow(a.data, a.cap, cap, comps, a.used);
     a.cap = cap;
   }
-  if (h.cap != a.cap) {  // grown just now, or last step's block (swapped in) of another size
-    regrow(h.data, h.cap, a.cap, hw, std::min(a.used, h.cap));
-    h.cap = a.cap;
+  // the history block has one more slot, its last, that stays zero (HistoryBlock)
+  if (hw > 0 && h.cap != a.cap + 1) {  // grown just now, or last step's block (swapped in)
+    regrow(h.data, h.cap, a.cap + 1, hw, std::min(a.used, std::max<int64_t>(h.cap - 1, 0)));
+    h.cap = a.cap + 1;
   }
 }
 
@@ -57,16 +58,15 @@ struct ArenaView {
 };
 
 // Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
-// compacted into out[0..count) (the thread's scratch), their last history beside them
-// (component q of touching pair c at hin[q * stride + c], zero for a pair that did not touch
-// at the last evaluation), and before[k - k0] the count of touching pairs before k
-// (k0 <= k <= k1: where a row's contacts start among the chunk's); every pair's slot is reset
-// to 0 (not touching). Returns the count.
+// compacted into out[0..count) (the thread's scratch), where their last history is beside
+// them (last[c]: the pair's posOf of the last evaluation, 0 if it did not touch), and
+// before[k - k0] the count of touching pairs before k (k0 <= k <= k1: where a row's contacts
+// start among the chunk's); every pair's slot is reset to 0 (not touching). Returns the
+// count.
 template <int kW>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
-                       const ArenaView* __restrict lastHistory, int64_t k0, int64_t k1,
-                       int32_t* __restrict out, int32_t* __restrict before,
-                       double* __restrict hin, int64_t stride) {
+                       int64_t k0, int64_t k1, int32_t* __restrict out,
+                       int32_t* __restrict before, int32_t* __restrict last) {
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const double* __restrict x = p.x.data();
@@ -83,14 +83,7 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
     // t as an opaque 0/1, so the compiler keeps it a value: otherwise it branches on the
     // distance test, and touching or not is a coin toss at rest (a mispredict per pair)
     asm("" : "+r"(t));
-    if constexpr (kW > 0) {
-      // copied always, kept only when touching (no branch); the last history of a pair
-      // that touched is in the nearly sequential order of last step's contacts
-      const int32_t s = pos[k];
-      const ArenaView v = lastHistory[s >> kArenaShift];
-      const double* src = v.base + (s & kSlotMask);
-      for (int q = 0; q < kW; ++q) hin[q * stride + c] = src[q * v.cap];
-    }
+    if constexpr (kW > 0) last[c] = pos[k];  // written always, kept only when touching
     pos[k] = 0;
     out[c] = int32_t(k);  // written always, kept only when touching: no branch
     before[k - k0] = int32_t(c);
@@ -98,6 +91,47 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
   }
   before[k1 - k0] = int32_t(c);
   return c;
+}
+
+// Where the law reads the chunk's last history from: one array src, component q of contact c
+// at src[q * cap + at[c]]. Usually the chunk's contacts that touched at the last evaluation
+// were all evaluated by one thread, so their history is in one block, in nearly the order of
+// the chunk's contacts: the law gathers from it directly, and a new contact reads the
+// block's zero slot. Otherwise (the thread split moved) the history is copied into the
+// chunk's scratch hin first. `at` comes in holding the contacts' posOf of the last
+// evaluation and goes out holding the slots.
+struct HistorySource {
+  const double* src;
+  int64_t cap;
+};
+HistorySource lastHistoryOf(const ArenaView* lastHistory, int32_t* __restrict at, int64_t count,
+                            int width, std::vector<double>& hin) {
+  int32_t block = 0;
+  bool single = true;
+  for (int64_t c = 0; c < count; ++c) {
+    const int32_t bl = at[c] >> kArenaShift;
+    if (bl != 0) {
+      if (block == 0) block = bl;
+      single &= bl == block;
+    }
+  }
+  if (single) {
+    const ArenaView v = lastHistory[block];  // block 0: the zero history, cap 0
+    const int32_t zero = int32_t(std::max<int64_t>(v.cap - 1, 0));
+    for (int64_t c = 0; c < count; ++c) at[c] = at[c] != 0 ? (at[c] & kSlotMask) : zero;
+    return {v.base, v.cap};
+  }
+  const int64_t cap = count + 1;  // slot count stays zero
+  hin.assign(std::size_t(width * cap), 0.0);
+  for (int64_t c = 0; c < count; ++c) {
+    const int32_t s = at[c];
+    if (s != 0) {
+      const ArenaView v = lastHistory[s >> kArenaShift];
+      for (int q = 0; q < width; ++q) hin[std::size_t(q * cap + c)] = v.base[q * v.cap + (s & kSlotMask)];
+    }
+    at[c] = s != 0 ? int32_t(c) : int32_t(count);
+  }
+  return {hin.data(), cap};
 }
 
 // The particle arrays the contact law reads, as plain pointers.
@@ -154,15 +188,15 @@ template <bool kRotation>
 // thread's arena at slots slot0, slot0 + 1, ... (addressed as tag | slot): the force and the
 // partner's torque direction; with rolling the owner's torque direction, which only the
 // owner's own-row sum reads, goes to the chunk's scratch ownTorque (3 x count). The history
-// comes from the chunk's copy hin (selectTouching) and goes to the same slots of the
-// thread's history block. The loop has no branch (contact_law.hpp) and vectorises: particle
+// is gathered from last (lastHistoryOf) and goes to the same slots of the thread's history
+// block. The loop has no branch (contact_law.hpp) and vectorises: particle
 // data are gathered by index, results and history loaded and stored contiguously. Not inlined, so that a profile shows
 // the law apart from the sums, and so that GCC's choice to vectorise it does not hang on what
 // surrounds it (one version of the sums beside it made GCC 12 leave the full model scalar).
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 [[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl,
-                                  PairForceBuffer& b, const double* __restrict hin,
-                                  int64_t stride, HistoryBlock& hnext,
+                                  PairForceBuffer& b, HistorySource last,
+                                  const int32_t* __restrict lastAt, HistoryBlock& hnext,
                                   const PairTableView& table, double dt,
                                   const int32_t* __restrict touching, int64_t count,
                                   PairResultArena& arena, int32_t tag,
@@ -171,6 +205,9 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   const int64_t slot0 = arena.used, cap = arena.cap;
   double* __restrict out = arena.data.data() + slot0;
   double* __restrict hout = hnext.data.data() + slot0;
+  const int64_t hcap = hnext.cap;
+  const double* __restrict hin = last.src;
+  const int64_t lcap = last.cap;
   const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const int32_t* __restrict mat = ps.material.data();
@@ -185,10 +222,10 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
     const ContactGeometry g = pairGeometry<kRotation>(p, i, j);
     const PairParams& pp = kUniform ? uni : table.rows[mat[i] * table.nMaterials + mat[j]];
     double h[kW > 0 ? kW : 1];
-    for (int q = 0; q < kW; ++q) h[q] = hin[q * stride + c];
+    for (int q = 0; q < kW; ++q) h[q] = hin[q * lcap + lastAt[c]];
     const ContactForce f =
         contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
-    for (int q = 0; q < kW; ++q) hout[q * cap + c] = h[q];
+    for (int q = 0; q < kW; ++q) hout[q * hcap + c] = h[q];
     pos[k] = tag | int32_t(slot0 + c);
     out[c] = f.fx;
     out[cap + c] = f.fy;
@@ -445,13 +482,13 @@ void pairForces(PairKernelArgs& a) {
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t k0 = rowStart[chunkStart[c]];
       const int64_t k1 = rowStart[chunkStart[c + 1]];
-      if (scratch.size() < std::size_t(2 * (k1 - k0) + 1))
-        scratch.resize(std::size_t(2 * (k1 - k0) + 1));
+      if (scratch.size() < std::size_t(3 * (k1 - k0) + 1))
+        scratch.resize(std::size_t(3 * (k1 - k0) + 1));
       int32_t* before = scratch.data() + (k1 - k0);
-      const int64_t stride = k1 - k0;
-      if (hin.size() < std::size_t(kW * stride)) hin.resize(std::size_t(kW * stride));
-      const int64_t count = selectTouching<kW>(p, nl, b, lastHistory, k0, k1, scratch.data(),
-                                               before, hin.data(), stride);
+      int32_t* lastAt = before + (k1 - k0 + 1);
+      const int64_t count = selectTouching<kW>(p, nl, b, k0, k1, scratch.data(), before, lastAt);
+      const HistorySource last =
+          kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
       if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
         std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
                      "forces; run with more threads\n", int(kSlotMask));
@@ -466,11 +503,11 @@ void pairForces(PairKernelArgs& a) {
         ownTorque.resize(std::size_t(3 * count + 3 * count / 8 + 64));
       const int32_t* mine = scratch.data();
       if (uniform)
-        contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, hin.data(), stride, hnext,
+        contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, last, lastAt, hnext,
                                                          a.table, a.dt, mine, count, arena, tag,
                                                          ownTorque.data());
       else
-        contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, hin.data(), stride, hnext,
+        contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, last, lastAt, hnext,
                                                           a.table, a.dt, mine, count, arena,
                                                           tag, ownTorque.data());
       // each particle's own row: its contacts are consecutive, from the first of its row

@@ -31,7 +31,8 @@ struct CarriedHistory {
   bool operator==(const CarriedHistory&) const = default;
 };
 
-// One thread's history of one step: component q of slot s is data[q * cap + s].
+// One thread's history of one step: component q of slot s is data[q * cap + s]. The last slot
+// (cap - 1) is never written and stays zero: a contact new at this step reads it.
 struct HistoryBlock {
   std::vector<double> data;
   int64_t cap = 0;
@@ -80,13 +81,13 @@ void PairHistory::assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf
   int64_t matched = 0;
   for (std::size_t k = 0; k < pairs; ++k) matched += valueOf(k, h) ? 1 : 0;
   if (matched == 0) return;
-  // the pairs with history, in list order, fill slots of blocks 0, 1, ... (kSlotMask each)
-  const int64_t perBlock = kSlotMask;
+  // the pairs with history, in list order, fill slots of blocks 0, 1, ...
+  const int64_t perBlock = kSlotMask - 1;
   const int64_t blocks = (matched + perBlock - 1) / perBlock;
   last.resize(std::size_t(blocks));
   for (int64_t bi = 0; bi < blocks; ++bi) {
     HistoryBlock& b = last[std::size_t(bi)];
-    b.cap = std::min(perBlock, matched - bi * perBlock);
+    b.cap = std::min(perBlock, matched - bi * perBlock) + 1;  // + the zero slot
     b.data.assign(std::size_t(b.cap * w), 0.0);
   }
   int64_t m = 0;
