@@ -106,6 +106,34 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   CHECK(one.core().historyByIds() == two.core().historyByIds());
 }
 
+// The contact history of a step is kept where the thread that evaluated the contact wrote
+// it (contact/pair_history.hpp). When the thread count changes between steps, the thread
+// split moves, and chunks read their last history from another thread's block, or from two
+// (the copy path of lastHistoryOf): still the same numbers.
+TEST_CASE("changing the thread count between steps changes nothing, bit for bit",
+          "[world][determinism][history]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  World steady(m);
+  fill(steady);
+  REQUIRE(steady.resolveTimeStep().ok());
+  REQUIRE(steady.step(kSteps).ok());
+  World switching(m);
+  fill(switching);
+  REQUIRE(switching.resolveTimeStep().ok());
+  for (int64_t done = 0; done < kSteps; done += 150) {
+    omp_set_num_threads(int(done / 150 % 2) + 1);  // 1, 2, 1, 2, ...
+    REQUIRE(switching.step(150).ok());
+  }
+  omp_set_num_threads(saved);
+  REQUIRE(steady.stats().contacts > 300);
+  const auto a = rawBytes(steady.particles()), b = rawBytes(switching.particles());
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
+  CHECK(steady.core().historyByIds() == switching.core().historyByIds());
+}
+
 TEST_CASE("2N steps equal N steps, a checkpoint save and load, and N steps, bit for bit",
           "[world][restart]") {
   auto m = settlingModel();
