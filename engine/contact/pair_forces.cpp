@@ -27,17 +27,17 @@ void regrow(std::vector<double>& data, int64_t oldCap, int64_t cap, int comps, i
 }
 
 // Makes room in a thread's arena, and in its history block beside it (hw components, the same
-// slots, and a zero one), for `slots` slots of `comps` components, keeping the slots filled so far. It sizes
-// for `projected` slots (the step's need extrapolated from the chunks done), with slack, so
-// that the first step allocates about once (each growth holds the old and the new block at
-// once: the peak memory) and a slowly growing contact count reallocates a few times in a
-// run, not every step. Only the arena's own thread calls it.
+// slots, and a zero one), for `slots` slots of `comps` components, keeping the slots filled
+// so far. It sizes for `projected` slots (the step's need extrapolated from the chunks done),
+// with slack, so that the first step allocates about once (each growth holds the old and the
+// new block at once: the peak memory) and a slowly growing contact count reallocates a few
+// times in a run, not every step. Only the arena's own thread calls it.
 void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int comps,
                  int64_t projected) {
   if (a.comps != comps) a = PairResultArena{{}, 0, 0, comps};  // another kernel's layout
   if (slots > a.cap) {
     const int64_t want = std::max(slots, projected);
-    const int64_t cap = std::max(want + want / 8 + 256, a.cap + a.cap / 4);
+    const int64_t cap = std::max(want + want / 16 + 256, a.cap + a.cap / 4);
     regrow(a.data, a.cap, cap, comps, a.used);
     a.cap = cap;
   }
@@ -127,7 +127,8 @@ HistorySource lastHistoryOf(const ArenaView* lastHistory, int32_t* __restrict at
     const int32_t s = at[c];
     if (s != 0) {
       const ArenaView v = lastHistory[s >> kArenaShift];
-      for (int q = 0; q < width; ++q) hin[std::size_t(q * cap + c)] = v.base[q * v.cap + (s & kSlotMask)];
+      const double* src = v.base + (s & kSlotMask);
+      for (int q = 0; q < width; ++q) hin[std::size_t(q * cap + c)] = src[q * v.cap];
     }
     at[c] = s != 0 ? int32_t(c) : int32_t(count);
   }
@@ -189,10 +190,11 @@ template <bool kRotation>
 // partner's torque direction; with rolling the owner's torque direction, which only the
 // owner's own-row sum reads, goes to the chunk's scratch ownTorque (3 x count). The history
 // is gathered from last (lastHistoryOf) and goes to the same slots of the thread's history
-// block. The loop has no branch (contact_law.hpp) and vectorises: particle
-// data are gathered by index, results and history loaded and stored contiguously. Not inlined, so that a profile shows
-// the law apart from the sums, and so that GCC's choice to vectorise it does not hang on what
-// surrounds it (one version of the sums beside it made GCC 12 leave the full model scalar).
+// block. The loop has no branch (contact_law.hpp) and vectorises: particle data and the last
+// history are gathered by index, results and history stored contiguously. Not inlined, so
+// that a profile shows the law apart from the sums, and so that GCC's choice to vectorise it
+// does not hang on what surrounds it (one version of the sums beside it made GCC 12 leave the
+// full model scalar).
 template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 [[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl,
                                   PairForceBuffer& b, HistorySource last,

@@ -470,12 +470,13 @@ Result<CostEstimate> estimateCost(const Model& m) {
       std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime +
                     double(f.layers - 1) * layerHoldTime(f, g)) / c.dt);
   // particles, plus about 4 list pairs per particle (a half list with a skin: 3.8-3.9 in the
-  // benchmark beds) of owner, partner, in-pair and result slots (16 B) and history (up to 6
-  // doubles), and a result (6 doubles, 12% slack) for the half of them that touch; per
-  // particle, the list's reference positions and ids by slot, the cell grid, wall candidates
-  // and the id map (68 B). dem_bench memory measures the same parts (docs/performance.md:
-  // 621 B per particle in all for the 10,000-particle bed, where this says 588).
-  const double perPair = 16.0 + 6 * 8.0 + 0.5 * 1.12 * 6 * 8.0;
+  // benchmark beds) of owner, partner, in-pair and result slots (16 B), and for the half of
+  // them that touch a result (6 doubles) and a history (up to 6 doubles, in two blocks: the
+  // last step's and this one's), each with 6% slack; per particle, the list's reference
+  // positions and ids by slot, the cell grid, wall candidates and the id map (68 B).
+  // dem_bench memory measures the same parts (docs/performance.md: 665 B per particle in all
+  // for the 10,000-particle bed, where this says 593).
+  const double perPair = 16.0 + 0.5 * 1.06 * 6 * 8.0 * (1 + 2);
   c.memoryBytes = double(c.particles) * (double(probe.bytesPerParticle()) + 4.0 * perPair + 68.0);
   return c;
 }
