@@ -474,7 +474,7 @@ Result<CostEstimate> estimateCost(const Model& m) {
   // them that touch a result (6 doubles) and a history (up to 6 doubles, in two blocks: the
   // last step's and this one's), each with 6% slack; per particle, the list's reference
   // positions and ids by slot, the cell grid, wall candidates and the id map (68 B).
-  // dem_bench memory measures the same parts (docs/performance.md: 665 B per particle in all
+  // dem_bench memory measures the same parts (docs/performance.md: 662 B per particle in all
   // for the 10,000-particle bed, where this says 593).
   const double perPair = 16.0 + 0.5 * 1.06 * 6 * 8.0 * (1 + 2);
   c.memoryBytes = double(c.particles) * (double(probe.bytesPerParticle()) + 4.0 * perPair + 68.0);
