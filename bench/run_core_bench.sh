@@ -39,7 +39,7 @@ rm -f "$out"/speed.csv "$out"/memory.csv "$out"/phases.csv
   echo "cpu: $cpu, $(nproc) CPUs"
   echo "compiler: $(c++ --version | head -1)"
   echo "flags: Release, -O3 -march=native (DEM_NATIVE=ON), -ffp-contract=off"
-  echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo none)$(git -C "$root" diff --quiet 2>/dev/null || echo ' + uncommitted changes')"
+  echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo none)$(git -C "$root" diff --quiet -- . ':!bench/results' 2>/dev/null || echo ' + uncommitted changes')"
   echo "date: $(date -u +%Y-%m-%dT%H:%MZ)"
   echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 } > "$out/machine.txt"
