@@ -206,7 +206,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
   double* __restrict out = arena.data.data() + slot0;
-  double* __restrict hout = hnext.data.data() + slot0;
+  double* __restrict hout = kW > 0 ? hnext.data.data() + slot0 : nullptr;  // (none: kW 0)
   const int64_t hcap = hnext.cap;
   const double* __restrict hin = last.src;
   const int64_t lcap = last.cap;
