@@ -7,8 +7,9 @@
 // half the list's pairs at rest), written with contiguous stores. The next step reads it back
 // through the pair's posOf entry of the last evaluation (pair_forces.hpp); a pair that did
 // not touch then (posOf 0) starts from zero. Two blocks per thread, swapped after each step:
-// `last`, read, and `next`, written. On a bed larger than the caches, per-pair history read
-// and written with gathers and scatters was half the step's memory traffic.
+// `last`, read, and `next`, written. Before, the history was one array in list order, read
+// and written with gathers and scatters; on a bed larger than the caches that cost the most
+// of the step's memory traffic (docs/performance.md, change 6).
 //
 // Across a rebuild the history leaves the list keyed by particle ids (CarriedHistory) and
 // comes back as block 0's `last`, addressed by the new list's posOf: the same place the next
