@@ -21,8 +21,9 @@ void regrow(std::vector<double>& data, int64_t oldCap, int64_t cap, int comps, i
   std::vector<double> grown;
   grown.reserve(std::size_t(cap * comps));
   grown.resize(std::size_t(cap * comps));
-  for (int q = 0; q < comps; ++q)
-    std::copy_n(data.begin() + q * oldCap, used, grown.begin() + q * cap);
+  if (used > 0)
+    for (int q = 0; q < comps; ++q)
+      std::copy_n(data.begin() + q * oldCap, used, grown.begin() + q * cap);
   data.swap(grown);
 }
 
