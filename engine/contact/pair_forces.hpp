@@ -3,8 +3,8 @@
 // at most kPairChunk slots (Morton-sorted, so a chunk is a compact region of space); a
 // chunk's pairs are the rows its particles own, a contiguous range of the list. Each thread
 // takes a contiguous run of chunks, balanced by work, and, chunk by chunk:
-//  1. picks the touching pairs (distance test, indices compacted, their last history copied
-//     beside them) and evaluates the contact law for those only, in one branch-free loop
+//  1. picks the touching pairs (distance test, indices compacted, where their last history
+//     is beside them) and evaluates the contact law for those only, in one branch-free loop
 //     that vectorises; each contact's result goes to the next slot of the thread's own
 //     result arena (sized by contacts, not pairs; no races, no atomics), its history to the
 //     same slot of the thread's history block (pair_history.hpp); a pair out of contact
@@ -23,9 +23,9 @@
 // a disabled sub-model costs no branch and no history or buffer memory.
 #include <vector>
 
+#include "contact/pair_history.hpp"
 #include "dem/material.hpp"
 #include "dem/model.hpp"
-#include "contact/pair_history.hpp"
 #include "dem/particle_state.hpp"
 #include "neighbor/neighbor_list.hpp"
 
@@ -64,9 +64,10 @@ struct PairForceBuffer {
   // last evaluation, and where its history is (PairHistory::last); right after a rebuild,
   // where its carried history is.
   std::vector<int32_t> posOf;
-  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most), their
-  // last history (the history width x a chunk's pairs), and with rolling their owners'
-  // torque directions (3 per contact), summed before the next chunk
+  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most, with where
+  // their last history is), their last history copied when it lies in two threads' blocks
+  // (the thread split moved; lastHistoryOf in pair_forces.cpp), and with rolling their
+  // owners' torque directions (3 per contact), summed before the next chunk
   std::vector<std::vector<int32_t>> touching;
   std::vector<std::vector<double>> historyIn;
   std::vector<std::vector<double>> ownTorque;

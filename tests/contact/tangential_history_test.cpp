@@ -47,7 +47,8 @@ void placePair(WorldCore& c, const Vec3& n, double r, double ov) {
 Vec3 historyOfPair(const WorldCore& c) {
   REQUIRE(c.list.pairs() == 1);
   const auto& pos = c.pairBuffer.posOf;
-  return Vec3(c.history.value(pos, 0, 0), c.history.value(pos, 0, 1), c.history.value(pos, 0, 2));
+  return Vec3(c.history.value(pos, 0, 0), c.history.value(pos, 0, 1),
+              c.history.value(pos, 0, 2));
 }
 
 // force on particle id 0
@@ -138,7 +139,8 @@ TEST_CASE("contact history is dropped when the contact opens", "[contact][histor
   placePair(c, Vec3::UnitZ(), r, -0.1 * c.skin);
   c.computeForces();
   REQUIRE(c.list.pairs() == 1);
-  for (int q = 0; q < c.history.width; ++q) CHECK(c.history.value(c.pairBuffer.posOf, 0, q) == 0.0);
+  for (int q = 0; q < c.history.width; ++q)
+    CHECK(c.history.value(c.pairBuffer.posOf, 0, q) == 0.0);
   CHECK(c.historyByIds().empty());
   CHECK(forceOn0(c).norm() == 0.0);
   // close it again at rest: only the normal spring, no memory of the old spring
