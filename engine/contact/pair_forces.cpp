@@ -16,9 +16,10 @@ namespace {
 
 // Reallocates `data` to `cap` slots of `comps` components (exactly: resize alone would double
 // the capacity), keeping the first `used` slots of each component.
-void regrow(std::vector<double>& data, int64_t oldCap, int64_t cap, int comps, int64_t used) {
-  if (used == 0) std::vector<double>().swap(data);  // nothing to keep: free it first
-  std::vector<double> grown;
+template <class T>
+void regrow(std::vector<T>& data, int64_t oldCap, int64_t cap, int comps, int64_t used) {
+  if (used == 0) std::vector<T>().swap(data);  // nothing to keep: free it first
+  std::vector<T> grown;
   grown.reserve(std::size_t(cap * comps));
   grown.resize(std::size_t(cap * comps));
   if (used > 0)
@@ -53,10 +54,13 @@ void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int
 // entry 0 is the zero result, or the zero history): planned sums read their own thread's
 // arena (its entry is refreshed when the arena grows) and the zero result, deferred sums any
 // arena after the barrier; the last history is read from any thread's block.
-struct ArenaView {
-  const double* base;
+template <class T>
+struct BlockView {
+  const T* base;
   int64_t cap;
 };
+using ArenaView = BlockView<PairResult>;
+using HistoryView = BlockView<double>;
 
 // Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
 // compacted into out[0..count) (the thread's scratch), where their last history is beside
@@ -105,7 +109,7 @@ struct HistorySource {
   const double* src;
   int64_t cap;
 };
-HistorySource lastHistoryOf(const ArenaView* lastHistory, int32_t* __restrict at, int64_t count,
+HistorySource lastHistoryOf(const HistoryView* lastHistory, int32_t* __restrict at, int64_t count,
                             int width, std::vector<double>& hin) {
   int32_t block = 0;
   bool single = true;
@@ -117,7 +121,7 @@ HistorySource lastHistoryOf(const ArenaView* lastHistory, int32_t* __restrict at
     }
   }
   if (single) {
-    const ArenaView v = lastHistory[block];  // block 0: the zero history, cap 0
+    const HistoryView v = lastHistory[block];  // block 0: the zero history, cap 0
     const int32_t zero = int32_t(std::max<int64_t>(v.cap - 1, 0));
     for (int64_t c = 0; c < count; ++c) at[c] = at[c] != 0 ? (at[c] & kSlotMask) : zero;
     return {v.base, v.cap};
@@ -127,7 +131,7 @@ HistorySource lastHistoryOf(const ArenaView* lastHistory, int32_t* __restrict at
   for (int64_t c = 0; c < count; ++c) {
     const int32_t s = at[c];
     if (s != 0) {
-      const ArenaView v = lastHistory[s >> kArenaShift];
+      const HistoryView v = lastHistory[s >> kArenaShift];
       const double* src = v.base + (s & kSlotMask);
       for (int q = 0; q < width; ++q) hin[std::size_t(q * cap + c)] = src[q * v.cap];
     }
@@ -206,7 +210,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
                                   double* __restrict ownTorque) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
-  double* __restrict out = arena.data.data() + slot0;
+  PairResult* __restrict out = arena.data.data() + slot0;
   double* __restrict hout = kW > 0 ? hnext.data.data() + slot0 : nullptr;  // (none: kW 0)
   const int64_t hcap = hnext.cap;
   const double* __restrict hin = last.src;
@@ -230,21 +234,21 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
         contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
     for (int q = 0; q < kW; ++q) hout[q * hcap + c] = h[q];
     pos[k] = tag | int32_t(slot0 + c);
-    out[c] = f.fx;
-    out[cap + c] = f.fy;
-    out[2 * cap + c] = f.fz;
+    out[c] = PairResult(f.fx);
+    out[cap + c] = PairResult(f.fy);
+    out[2 * cap + c] = PairResult(f.fz);
     // (rolling implies rotation, Model::validate)
     if constexpr (kRolling) {
-      out[3 * cap + c] = f.utx - f.urx;  // the partner's
-      out[4 * cap + c] = f.uty - f.ury;
-      out[5 * cap + c] = f.utz - f.urz;
+      out[3 * cap + c] = PairResult(f.utx - f.urx);  // the partner's
+      out[4 * cap + c] = PairResult(f.uty - f.ury);
+      out[5 * cap + c] = PairResult(f.utz - f.urz);
       ownTorque[c] = f.utx + f.urx;  // the owner's, summed at once (chunk scratch)
       ownTorque[count + c] = f.uty + f.ury;
       ownTorque[2 * count + c] = f.utz + f.urz;
     } else if constexpr (kRotation) {
-      out[3 * cap + c] = f.utx;  // both sides'
-      out[4 * cap + c] = f.uty;
-      out[5 * cap + c] = f.utz;
+      out[3 * cap + c] = PairResult(f.utx);  // both sides'
+      out[4 * cap + c] = PairResult(f.uty);
+      out[5 * cap + c] = PairResult(f.utz);
     }
   }
 }
@@ -253,7 +257,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 // slots slot0 + c), summed in row order (ascending partner id) into its force and, unscaled,
 // its torque: the first part of its sum (see gatherInPairs).
 template <bool kRotation, bool kRolling>
-[[gnu::always_inline]] inline void sumOwnRow(ParticleState& p, int64_t i, const double* r,
+[[gnu::always_inline]] inline void sumOwnRow(ParticleState& p, int64_t i, const PairResult* r,
                                              int64_t cap, const double* ownTorque,
                                              int64_t count, int32_t first, int32_t last) {
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
@@ -310,7 +314,7 @@ template <bool kRotation>
   for (int32_t q = v.inStart[i]; q < v.inStart[i + 1]; ++q) {
     const int32_t s = v.pos[v.inPair[q]];
     const ArenaView a = v.arenas[s >> kArenaShift];
-    const double* __restrict r = a.base + (s & kSlotMask);
+    const PairResult* __restrict r = a.base + (s & kSlotMask);
     const int64_t c = a.cap;
     fx -= r[0];
     fy -= r[c];
@@ -442,7 +446,7 @@ void pairForces(PairKernelArgs& a) {
   if (hist.next.size() < std::size_t(threads)) hist.next.resize(std::size_t(threads));
   if (hist.last.size() < std::size_t(threads)) hist.last.resize(std::size_t(threads));
   static const double kZeroHistory[1] = {};
-  ArenaView lastHistory[kMaxPairThreads + 1] = {};
+  HistoryView lastHistory[kMaxPairThreads + 1] = {};
   lastHistory[0] = {kZeroHistory, 0};
   for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
     lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
@@ -452,7 +456,7 @@ void pairForces(PairKernelArgs& a) {
   b.arenas.resize(std::size_t(threads));
   // views[0]: the zero result of pairs out of contact, in memory no thread ever moves (a
   // thread's planned sums read it while another thread may be growing its own arena)
-  static const double kZeroResult[1] = {};
+  static const PairResult kZeroResult[1] = {};
   ArenaView views[kMaxPairThreads + 1] = {};
   views[0] = {kZeroResult, 0};
   const GatherView view(p, nl, b, views);
@@ -514,7 +518,7 @@ void pairForces(PairKernelArgs& a) {
                                                           a.table, a.dt, mine, count, arena,
                                                           tag, ownTorque.data());
       // each particle's own row: its contacts are consecutive, from the first of its row
-      const double* r = arena.data.data() + arena.used;
+      const PairResult* r = arena.data.data() + arena.used;
       for (int64_t i = chunkStart[c]; i < chunkStart[c + 1]; ++i)
         sumOwnRow<kRotation, kRolling>(p, i, r, arena.cap, ownTorque.data(), count,
                                        before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
@@ -561,7 +565,7 @@ PairKernelChoice selectPairKernel(const EffectSet& e) {
 
 std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
-  for (const auto& a : arenas) s += a.data.capacity() * sizeof(double);
+  for (const auto& a : arenas) s += a.data.capacity() * sizeof(PairResult);
   for (const auto& v : ownTorque) s += v.capacity() * sizeof(double);
   for (const auto& v : historyIn) s += v.capacity() * sizeof(double);
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,

@@ -35,6 +35,15 @@ namespace dem {
 // core's L2.
 inline constexpr int64_t kPairChunk = 1024;
 
+// A contact's results are stored in single precision and summed in double (the "mixed"
+// precision of LAMMPS's GPU package). The law itself, the history and every sum stay double;
+// only the value carried from the law to the sums is rounded, to 6e-8 of a contact force,
+// and both sides of a contact read the same rounded value, so momentum stays exactly
+// conserved. Half the bytes of a double result: the arenas are the largest per-particle
+// cost after the state, and on a bed larger than the caches their traffic is the step's
+// (docs/performance.md, change 7).
+using PairResult = float;
+
 // Per-contact results of one thread, sized by its contacts (not its list pairs): component
 // q of slot s is data[q * cap + s]. Components: the force on the owner f (3), then, with
 // rotation, the partner's torque direction per unit lever arm (contact_law.hpp) tp = ut - ur
@@ -45,7 +54,7 @@ constexpr int resultComponents(bool rotation, bool rolling) {
   return 3 + (rotation || rolling ? 3 : 0);
 }
 struct PairResultArena {
-  std::vector<double> data;
+  std::vector<PairResult> data;
   int64_t cap = 0;   // slots per component
   int64_t used = 0;  // slots filled this step
   int comps = 0;     // components per slot (3, 6 or 9: the kernel's)

@@ -93,11 +93,14 @@ TEST_CASE("a static tangential spring turns with a rigidly rotating pair, its le
     const Eigen::AngleAxisd rot(total, Vec3::UnitY());
     const Vec3 expected = rot * h0, n = rot * Vec3::UnitZ();
     CHECK((historyOfPair(c) - expected).norm() < 1e-12 * h0.norm());
-    // the tangential force is -k_t h (no slip, no dashpot at rest): it turned with the pair
+    // the tangential force is -k_t h (no slip, no dashpot at rest): it turned with the pair.
+    // A contact's force reaches the particle rounded to single precision (PairResult,
+    // pair_forces.hpp), to 2e-7 of the whole force, where the history itself is exact to
+    // 1e-12 (a wrong spring would be off by 5e-3 N, the spring force itself)
     const Vec3 f = forceOn0(c);
     const Vec3 ft = f - f.dot(n) * n;
-    CHECK((ft + kt * expected).norm() < 1e-9 * kt * h0.norm());
-    CHECK(f.dot(n) == Approx(1e5 * ov).epsilon(1e-9));
+    CHECK((ft + kt * expected).norm() < 2e-7 * f.norm());
+    CHECK(f.dot(n) == Approx(1e5 * ov).epsilon(2e-7));
   }
 
   SECTION("rotation about an axis normal to n but oblique to the spring: it follows the "
@@ -149,7 +152,7 @@ TEST_CASE("contact history is dropped when the contact opens", "[contact][histor
   const Vec3 f = forceOn0(c);
   CHECK(f.x() == 0.0);
   CHECK(f.y() == 0.0);
-  CHECK(f.z() == Approx(1e5 * ov).epsilon(1e-9));
+  CHECK(f.z() == Approx(1e5 * ov).epsilon(2e-7));  // (a single-precision result)
   const std::size_t a = slotOf(c.particles, 0);
   CHECK(c.particles.tx[a] == 0.0);
   CHECK(c.particles.ty[a] == 0.0);

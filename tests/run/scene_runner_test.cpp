@@ -96,9 +96,12 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
   CHECK(ra->dt == Approx(0.1 * ra->contactTime).epsilon(1e-12));
   CHECK(ra->dt < ra->stableStepLimit);
   CHECK(ra->steps == std::llround(0.02 / ra->dt));
-  // a poured bed of frictional beads: loose random packing, a few contacts per bead
+  // a poured bed of frictional beads: loose random packing, a few contacts per bead. In a
+  // box 6 beads wide phi_0 is a coarse number: it moved from 0.672 to 0.683 when the pair
+  // results went to single precision (chaos, not physics: the 3000-bead beds of
+  // falling_bed_test moved by 0.002-0.003)
   CHECK(ra->phi0 > 0.45);
-  CHECK(ra->phi0 < 0.68);
+  CHECK(ra->phi0 < 0.70);
   CHECK(ra->coordination > 2.5);
   CHECK(ra->coordination < 7.0);
   CHECK(ra->settleTime >= 0.06);
