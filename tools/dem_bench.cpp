@@ -137,7 +137,7 @@ class ViscousDrag : public Effect {
   void addForces(WorldCore& w) override {
     ParticleState& p = w.particles;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const double m = gamma_ / p.invMass[i], I = gamma_ / p.invInertia[i];
+      const double m = gamma_ / p.invMass[i], I = gamma_ / p.invInertia(i);
       p.fx[i] -= m * p.vx[i];
       p.fy[i] -= m * p.vy[i];
       p.fz[i] -= m * p.vz[i];
@@ -461,7 +461,7 @@ Memory measureMemory(const World& w) {
   Memory m;
   const ParticleState& p = c.particles;
   for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy,
-                  &p.fz, &p.tx, &p.ty, &p.tz, &p.radius, &p.invMass, &p.invInertia})
+                  &p.fz, &p.tx, &p.ty, &p.tz, &p.radius, &p.invMass})
     m.particles += bytesOf(*v);
   m.particles += bytesOf(p.material) + bytesOf(p.id);
   m.list = c.list.bytes();

@@ -45,7 +45,7 @@ WorldStats World::stats() const {
     const double mass = 1.0 / p.invMass[i];
     const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
     s.kineticTranslational += 0.5 * mass * v2;
-    s.kineticRotational += 0.5 / p.invInertia[i] *
+    s.kineticRotational += 0.5 / p.invInertia(std::size_t(i)) *
                            (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
     if (m.effects.gravity)
       s.potentialGravity -= mass * (m.gravity.x() * p.x[i] + m.gravity.y() * p.y[i] +

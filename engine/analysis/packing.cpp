@@ -51,7 +51,7 @@ PackingStats measurePacking(const World& w, const Aabb& f, double column) {
   const double y0 = f.lo.y() + column, y1 = f.hi.y() - column;
   const double z0 = f.lo.z() + column, z1 = s.surface - column;
   double vol = 0.0, slab = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (const int32_t i : p.slotsInIdOrder()) {  // sums in id order: the same after a re-sort
     if (p.x[i] < f.lo.x() || p.x[i] > f.hi.x() || p.y[i] < f.lo.y() || p.y[i] > f.hi.y())
       continue;
     const double r = p.radius[i];

@@ -99,7 +99,7 @@ EnergyParts energyOf(const WorldCore& c) {
     if (i < 0) continue;
     const double mass = 1.0 / p.invMass[i];
     e.kinetic += 0.5 * mass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
-    e.kinetic += 0.5 / p.invInertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+    e.kinetic += 0.5 / p.invInertia(std::size_t(i)) * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
     if (m.effects.gravity)
       e.gravity -= mass * (m.gravity.x() * p.x[i] + m.gravity.y() * p.y[i] + m.gravity.z() * p.z[i]);
     e.liftScale += mass * g * p.radius[i];

@@ -32,7 +32,7 @@ TimeStepLimits computeTimeStepLimits(const Model& model, const MaterialTable& ta
     if (m < mMin[a]) {
       mMin[a] = m;
       rOf[a] = p.radius[i];
-      iOf[a] = 1.0 / p.invInertia[i];
+      iOf[a] = 1.0 / p.invInertia(i);
     }
   }
   const bool friction = model.effects.friction, rot = model.effects.rotation;

@@ -25,7 +25,7 @@ void halfKick(ParticleState& p, double h, const Vec3& g) {
       p.vz[i] += h * gz;
     }
     if constexpr (kRotation) {
-      const double q = h * p.invInertia[i];
+      const double q = h * p.invInertia(std::size_t(i));
       p.wx[i] += q * p.tx[i];
       p.wy[i] += q * p.ty[i];
       p.wz[i] += q * p.tz[i];
@@ -35,7 +35,7 @@ void halfKick(ParticleState& p, double h, const Vec3& g) {
 
 template <bool kGravity, bool kRotation>
 double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
-                 const double* const ref[3]) {
+                 const ReferencePositions& ref) {
   const int64_t n = int64_t(p.size());
   const double gx = g.x(), gy = g.y(), gz = g.z();
   double* __restrict x = p.x.data();
@@ -54,10 +54,11 @@ double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
   const double* __restrict ty = p.ty.data();
   const double* __restrict tz = p.tz.data();
   const double* __restrict im = p.invMass.data();
-  const double* __restrict ii = p.invInertia.data();
-  const double* __restrict rx = ref[0];
-  const double* __restrict ry = ref[1];
-  const double* __restrict rz = ref[2];
+  const double* __restrict rad = p.radius.data();
+  const float* __restrict rx = ref.x;
+  const float* __restrict ry = ref.y;
+  const float* __restrict rz = ref.z;
+  const double ox = ref.origin[0], oy = ref.origin[1], oz = ref.origin[2];
   double m = 0.0;
   int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
 #pragma omp parallel for simd schedule(static) if (n > kParallelMin) reduction(max : m) \
@@ -74,7 +75,7 @@ double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
     vy[i] = uy;
     vz[i] = uz;
     if constexpr (kRotation) {
-      const double q = h * ii[i];
+      const double q = h * ParticleState::invInertiaOf(im[i], rad[i]);
       wx[i] += q * tx[i];
       wy[i] += q * ty[i];
       wz[i] += q * tz[i];
@@ -83,7 +84,8 @@ double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
     x[i] = px;
     y[i] = py;
     z[i] = pz;
-    const double dx = px - rx[i], dy = py - ry[i], dz = pz - rz[i];
+    const double dx = (px - ox) - double(rx[i]), dy = (py - oy) - double(ry[i]),
+                 dz = (pz - oz) - double(rz[i]);
     const double d2 = dx * dx + dy * dy + dz * dz;
     bad |= !(d2 <= std::numeric_limits<double>::max());  // NaN or inf
     m = std::max(m, d2);

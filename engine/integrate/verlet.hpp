@@ -20,8 +20,13 @@ void drift(ParticleState& p, double dt);
 // the largest squared displacement since the reference positions ref[0..2] (the neighbour
 // list's, one per particle), NaN when a position is not finite.
 // The same operations as kick then drift, so the same results bit for bit.
+// The reference positions are single precision, relative to an origin (NeighborList).
+struct ReferencePositions {
+  const float *x, *y, *z;
+  double origin[3];
+};
 using KickDriftKernel = double (*)(ParticleState&, double halfDt, double dt, const Vec3& gravity,
-                                   const double* const ref[3]);
+                                   const ReferencePositions& ref);
 KickDriftKernel selectKickDrift(bool gravity, bool rotation);
 
 }  // namespace dem

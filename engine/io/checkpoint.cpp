@@ -21,7 +21,9 @@ namespace dem {
 namespace {
 
 constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '1'};
-constexpr uint32_t kVersion = 1;
+// Version 2 dropped the inverse inertia (derived from mass and radius since); version 1 files
+// still load, their inertia column read and checked, then dropped.
+constexpr uint32_t kVersion = 2;
 
 uint64_t modelFingerprint(const Model& m) {
   io::ByteWriter w;
@@ -38,14 +40,17 @@ uint64_t modelFingerprint(const Model& m) {
   return io::fnv1a64(w.bytes.data(), w.bytes.size());
 }
 
+// The particle arrays in file order; version 1 had the inverse inertia after the inverse
+// mass (legacyInertia receives it).
 template <class F>
-void forEachParticleArray(ParticleState& s, F&& f) {
+void forEachParticleArray(ParticleState& s, F&& f, std::vector<double>* legacyInertia = nullptr) {
   f(s.x); f(s.y); f(s.z);
   f(s.vx); f(s.vy); f(s.vz);
   f(s.wx); f(s.wy); f(s.wz);
   f(s.fx); f(s.fy); f(s.fz);
   f(s.tx); f(s.ty); f(s.tz);
-  f(s.radius); f(s.invMass); f(s.invInertia);
+  f(s.radius); f(s.invMass);
+  if (legacyInertia) f(*legacyInertia);
   f(s.material); f(s.id);
 }
 
@@ -114,8 +119,8 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
   io::ByteReader r(b.data() + sizeof kMagic, b.size() - sizeof kMagic - sizeof sum);
   uint32_t version = 0;
   uint64_t fp = 0;
-  if (!r.get(version) || version != kVersion)
-    return bad("format version " + std::to_string(version) + ", this engine reads " +
+  if (!r.get(version) || version < 1 || version > kVersion)
+    return bad("format version " + std::to_string(version) + ", this engine reads 1 to " +
                std::to_string(kVersion));
   if (!r.get(fp) || fp != modelFingerprint(*model))
     return bad("written for a scene with other effects, materials or walls");
@@ -125,7 +130,10 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
   const uint64_t kMax = uint64_t(1) << 40;
   bool ok = r.get(c.step) && r.get(c.time) && r.get(c.dt) && r.get(c.skin) && r.get(c.nextId) &&
             r.get(c.list.builds) && r.get(forcesValid);
-  forEachParticleArray(c.particles, [&](auto& a) { ok = ok && r.getVector(a, kMax); });
+  std::vector<double> legacyInertia;
+  forEachParticleArray(
+      c.particles, [&](auto& a) { ok = ok && r.getVector(a, kMax); },
+      version == 1 ? &legacyInertia : nullptr);
   if (!ok) return bad("truncated particle data");
   // counters a corrupted file could set to values that allocate gigabytes or poison the grid:
   // the engine keeps per-id arrays (slotOfId, the history carry) of nextId entries, so ids far
@@ -139,7 +147,8 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
     return bad("step, time, dt or skin out of range");
   const std::size_t n = c.particles.size();
   bool sizes = true;
-  forEachParticleArray(c.particles, [&](auto& a) { sizes = sizes && a.size() == n; });
+  forEachParticleArray(c.particles, [&](auto& a) { sizes = sizes && a.size() == n; },
+                       version == 1 ? &legacyInertia : nullptr);
   if (!sizes) return bad("particle arrays of different lengths");
   for (std::size_t i = 0; i < n; ++i)
     if (c.particles.id[i] < 0 || c.particles.id[i] >= c.nextId ||
@@ -153,9 +162,16 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
       return bad("particle " + std::to_string(p.id[i]) +
                  " has a non-finite position or one beyond 1e6 m");
     if (!(p.radius[i] >= kRMin && p.radius[i] <= kRMax && p.invMass[i] > 0.0 &&
-          std::isfinite(p.invMass[i]) && p.invInertia[i] > 0.0 && std::isfinite(p.invInertia[i])))
+          std::isfinite(p.invMass[i])))
       return bad("particle " + std::to_string(p.id[i]) +
                  " has a radius outside [1e-9, 1e3] m or a non-positive mass");
+    // a version 1 file's inertia must be the solid sphere's that the engine now derives
+    if (version == 1) {
+      const double derived = ParticleState::invInertiaOf(p.invMass[i], p.radius[i]);
+      if (!(std::fabs(legacyInertia[i] - derived) <= 1e-12 * derived))
+        return bad("particle " + std::to_string(p.id[i]) +
+                   " has an inertia other than a solid sphere's (version 1 file)");
+    }
   }
   {
     std::vector<int64_t> ids(c.particles.id);

@@ -27,6 +27,28 @@ inline void forEachNearbyRange(const CellGrid& g, int cx, int cy, int cz, F&& f)
 
 }  // namespace
 
+void NeighborList::storeReferencePositions(const ParticleState& p) {
+  const std::size_t n = p.size();
+  const std::vector<double>* const pos[3] = {&p.x, &p.y, &p.z};
+  std::vector<float>* const ref[3] = {&refX, &refY, &refZ};
+  double halfExtent = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<double>& v = *pos[a];
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    refOrigin[a] = n > 0 ? 0.5 * (*lo + *hi) : 0.0;
+    halfExtent = std::max(halfExtent, n > 0 ? 0.5 * (*hi - *lo) : 0.0);
+    std::vector<float>& r = *ref[a];
+    r.resize(n);
+    const double o = refOrigin[a];
+    for (std::size_t i = 0; i < n; ++i) r[i] = float(v[i] - o);
+  }
+  // each stored coordinate is within half an ulp of a float of magnitude halfExtent: 2^-24
+  // of it, doubled for the subtraction's own rounding and any slack
+  refError = std::sqrt(3.0) * halfExtent * 0x1p-23;
+}
+
+double NeighborList::rebuildDisplacement() const { return std::max(0.0, 0.5 * skin - refError); }
+
 void NeighborList::build(const ParticleState& p, const CellGrid& grid, double skinIn) {
   skin = skinIn;
   const int64_t n = int64_t(p.size());
@@ -107,9 +129,7 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   for (int64_t i = 0; i < n; ++i)
     std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
               [&](int32_t a, int32_t b) { return id[owner[a]] < id[owner[b]]; });
-  refX = p.x;
-  refY = p.y;
-  refZ = p.z;
+  storeReferencePositions(p);
   material = n > 0 ? p.material[0] : -1;
   for (int64_t i = 1; i < n && material >= 0; ++i)
     if (p.material[i] != material) material = -1;
@@ -129,7 +149,9 @@ double NeighborList::maxDisplacement2(const ParticleState& p) const {
   int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
 #pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(max : m) reduction(| : bad)
   for (int64_t i = 0; i < n; ++i) {
-    const double dx = p.x[i] - refX[i], dy = p.y[i] - refY[i], dz = p.z[i] - refZ[i];
+    const double dx = (p.x[i] - refOrigin[0]) - double(refX[i]);
+    const double dy = (p.y[i] - refOrigin[1]) - double(refY[i]);
+    const double dz = (p.z[i] - refOrigin[2]) - double(refZ[i]);
     const double d2 = dx * dx + dy * dy + dz * dz;
     bad |= !std::isfinite(d2);
     m = std::max(m, d2);

@@ -28,8 +28,14 @@ struct NeighborList {
   // the particles' ids by slot at the build: a pair's ids, for the history carry, stay known
   // after particles are re-sorted or removed (8 bytes per particle, not 16 per pair)
   std::vector<int64_t> slotId;
-  // reference positions at the last build
-  std::vector<double> refX, refY, refZ;
+  // positions at the last build, relative to refOrigin, in single precision: the
+  // displacement criterion needs them to a small fraction of the skin, not to the last bit.
+  // refError bounds what that rounding adds to a displacement measured against them
+  // (2^-23 of the bed's half extent, times sqrt 3; for a metre-wide bed 0.1 um), and the
+  // criterion rebuilds that much early (rebuildDisplacement).
+  std::vector<float> refX, refY, refZ;
+  double refOrigin[3] = {0, 0, 0};
+  double refError = 0.0;
   double skin = 0.0;
   int64_t builds = 0;
   int32_t material = -1;  // every particle's material when all share one, else -1
@@ -43,8 +49,14 @@ struct NeighborList {
   void build(const ParticleState& p, const CellGrid& grid, double skin);
   // Largest squared displacement since the last build; NaN when a position is not finite.
   double maxDisplacement2(const ParticleState& p) const;
+  // The displacement since the last build past which the list must be rebuilt: half the skin,
+  // less the reference positions' rounding (never negative).
+  double rebuildDisplacement() const;
   // Bytes held (vector capacities).
   std::size_t bytes() const;
+
+ private:
+  void storeReferencePositions(const ParticleState& p);
 };
 
 }  // namespace dem

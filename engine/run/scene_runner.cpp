@@ -175,9 +175,7 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
   }
   // phi_0 and Z over the footprint, columns about two mean diameters wide
   const ParticleState& p = w.particles();
-  double dMean = 0.0;
-  for (double r : p.radius) dMean += 2.0 * r;
-  dMean /= double(std::max<std::size_t>(1, p.size()));
+  const double dMean = p.meanDiameter();
   const PackingStats pk = measurePacking(w, packingFootprint(m, p), 2.0 * dMean);
   rep.phi0 = pk.phi;
   rep.coordination = pk.coordination;

@@ -1,6 +1,8 @@
 #include "dem/particle_state.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <numbers>
 #include <type_traits>
 
@@ -14,7 +16,7 @@ void forEachArray(ParticleState& s, F&& f) {
   f(s.wx); f(s.wy); f(s.wz);
   f(s.fx); f(s.fy); f(s.fz);
   f(s.tx); f(s.ty); f(s.tz);
-  f(s.radius); f(s.invMass); f(s.invInertia);
+  f(s.radius); f(s.invMass);
   f(s.material); f(s.id);
 }
 }  // namespace
@@ -27,10 +29,9 @@ std::size_t ParticleState::add(int64_t pid, double px, double py, double pz, dou
   y[k] = py;
   z[k] = pz;
   radius[k] = r;
-  // solid sphere: m = 4/3 pi r^3 rho, I = 2/5 m r^2
+  // solid sphere: m = 4/3 pi r^3 rho (I = 2/5 m r^2: invInertia())
   const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * density;
   invMass[k] = 1.0 / m;
-  invInertia[k] = 1.0 / (0.4 * m * r * r);
   material[k] = mat;
   id[k] = pid;
   return k;
@@ -59,8 +60,21 @@ void ParticleState::removeIf(const std::vector<char>& remove) {
   });
 }
 
+std::vector<int32_t> ParticleState::slotsInIdOrder() const {
+  std::vector<int32_t> s(size());
+  std::iota(s.begin(), s.end(), 0);
+  std::sort(s.begin(), s.end(), [this](int32_t a, int32_t b) { return id[a] < id[b]; });
+  return s;
+}
+
+double ParticleState::meanDiameter() const {
+  double s = 0.0;
+  for (const int32_t i : slotsInIdOrder()) s += 2.0 * radius[std::size_t(i)];
+  return size() ? s / double(size()) : 0.0;
+}
+
 std::size_t ParticleState::bytesPerParticle() const {
-  return 18 * sizeof(double) + sizeof(int32_t) + sizeof(int64_t);
+  return 17 * sizeof(double) + sizeof(int32_t) + sizeof(int64_t);
 }
 
 }  // namespace dem

@@ -116,7 +116,7 @@ void countParticleVolume(const ParticleState& ps, const Aabb& container, Profile
   const std::size_t nx = p.x.size();
   p.volume.assign(nx, 0.0);
   const double lo = container.lo.x(), w = (container.hi.x() - lo) / double(nx);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+  for (const int32_t i : ps.slotsInIdOrder()) {  // sums in id order (packing.cpp)
     const double c = ps.x[i], r = ps.radius[i];
     const long b0 = std::max(0L, long(std::floor((c - r - lo) / w)));
     const long b1 = std::min(long(nx) - 1, long(std::floor((c + r - lo) / w)));
@@ -252,12 +252,6 @@ Result<RunReport> readBed(const std::string& dir) {
 
 // steps between overlap samples during the drag
 constexpr int64_t kOverlapEvery = 50;
-
-double meanDiameter(const ParticleState& p) {
-  double s = 0.0;
-  for (double r : p.radius) s += 2.0 * r;
-  return p.size() ? s / double(p.size()) : 0.0;
-}
 
 }  // namespace
 
@@ -397,7 +391,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     st.y0 = spec.position.y();
     st.z0 = spec.position.z();
     const Aabb wb = worldBounds(local, spec.position, spec.orientation);
-    const double bin = d.profileBin > 0.0 ? d.profileBin : 2.0 * meanDiameter(p);
+    const double bin = d.profileBin > 0.0 ? d.profileBin : 2.0 * p.meanDiameter();
     before = surfaceProfile(p, m.container, 0.5 * (wb.lo.y() + wb.hi.y()),
                             0.5 * (wb.hi.y() - wb.lo.y()), bin);
     // 3. insert it: particles the plate's box would cut are removed (the paper's plate
@@ -501,7 +495,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
                        : stepsThisCall;
   res.dragWallTime = runSeconds + std::max(0.0, dragWallBefore);
   sampleOverlap();
-  res.maxOverlapOverD = maxOverlap / std::max(1e-300, meanDiameter(w.particles()));
+  res.maxOverlapOverD = maxOverlap / std::max(1e-300, w.particles().meanDiameter());
 
   // 6. the measures
   const DragSummary sum = summarizeDrag(avg.samples(), d.steadyFrom, d.steadyTo, d.yieldDistance);
@@ -513,7 +507,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   res.fmaxOverF10 = sum.fmaxOverF10;
   const ParticleState& p = w.particles();
   const Aabb wb0 = worldBounds(local, Vec3(st.x0, st.y0, st.z0), spec.orientation);
-  const double bin = before.x.size() > 1 ? before.x[1] - before.x[0] : 2.0 * meanDiameter(p);
+  const double bin = before.x.size() > 1 ? before.x[1] - before.x[0] : 2.0 * p.meanDiameter();
   Profile after = surfaceProfile(p, m.container, 0.5 * (wb0.lo.y() + wb0.hi.y()),
                                  0.5 * (wb0.hi.y() - wb0.lo.y()), bin);
   countParticleVolume(p, m.container, after);

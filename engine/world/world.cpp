@@ -80,14 +80,16 @@ Status WorldCore::stepOnce() {
   // kick, drift and the displacement since the last build, in one sweep
   double moved2 = 1e300;
   if (list.refX.size() == particles.size()) {
-    const double* const ref[3] = {list.refX.data(), list.refY.data(), list.refZ.data()};
+    const ReferencePositions ref{list.refX.data(), list.refY.data(), list.refZ.data(),
+                                 {list.refOrigin[0], list.refOrigin[1], list.refOrigin[2]}};
     moved2 = kickDrift_(particles, h, dt, model_->gravity, ref);
   } else {  // no list for these particles yet
     kick_(particles, h, model_->gravity);
     drift(particles, dt);
   }
-  // displacement criterion: rebuild once any particle has moved half the skin
-  const double half = 0.5 * skin;
+  // displacement criterion: rebuild once any particle has moved half the skin (less the
+  // reference positions' rounding)
+  const double half = list.rebuildDisplacement();
   if (std::isnan(moved2)) {  // stop before binning non-finite positions into the grid
     std::ostringstream s;
     s << model_->sourceFile << ": the particle state is no longer finite at step " << step

@@ -450,7 +450,7 @@ TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, 
     b = bytes;
     const uint32_t v = 7;
     std::memcpy(b.data() + 8, &v, 4);
-    CHECK(has(errorOfBytes(resum(b)), "format version 7, this engine reads 1"));
+    CHECK(has(errorOfBytes(resum(b)), "format version 7, this engine reads 1 to 2"));
   }
   // another scene
   {

@@ -62,7 +62,7 @@ inline std::vector<unsigned char> bytesById(const ParticleState& p) {
   put(p.wx); put(p.wy); put(p.wz);
   put(p.fx); put(p.fy); put(p.fz);
   put(p.tx); put(p.ty); put(p.tz);
-  put(p.radius); put(p.invMass); put(p.invInertia);
+  put(p.radius); put(p.invMass);
   put(p.material); put(p.id);
   return out;
 }

@@ -9,8 +9,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <numeric>
 #include <random>
+#include <sstream>
 
+#include "analysis/packing.hpp"
 #include "dem/world.hpp"
 #include "world/physics_scenes.hpp"
 #include "world/world_core.hpp"
@@ -165,4 +169,83 @@ TEST_CASE("2N steps equal N steps, a checkpoint save and load, and N steps, bit 
   // compared by id: the load-time rebuild may sort particles at another step
   CHECK(test::bytesById(resumed.particles()) == test::bytesById(straight.particles()));
   std::filesystem::remove(file);
+}
+
+TEST_CASE("a version 1 checkpoint (with the inverse inertia stored) loads and continues the run",
+          "[world][restart]") {
+  // written by the engine of commit e633ed4 (format version 1) for the 20-sphere column of
+  // the settling model after 4000 steps; the CSV beside it is where that engine got to 1000
+  // steps later
+  const std::string data = std::string(DEM_SOURCE_DIR) + "/tests/world/data/";
+  Result<World> loaded = World::loadCheckpoint(settlingModel(), data + "checkpoint_v1.ckpt");
+  REQUIRE(loaded.ok());
+  World& w = *loaded;
+  const ParticleState& p = w.particles();
+  REQUIRE(p.size() == 20);
+  CHECK(w.stepCount() == 4000);
+  bool pairHistory = false;  // the file carries pair history: read past the particle columns
+  for (double v : w.core().historyByIds().data) pairHistory |= v != 0.0;
+  CHECK(pairHistory);
+  REQUIRE(w.step(1000).ok());
+  std::ifstream in(data + "checkpoint_v1_plus1000.csv");
+  REQUIRE(in);
+  std::string line;
+  std::getline(in, line);  // the comment
+  std::getline(in, line);  // the header
+  std::vector<std::size_t> slot(20);
+  for (std::size_t i = 0; i < 20; ++i) slot[std::size_t(p.id[i])] = i;
+  double worstX = 0, worstW = 0;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    double v[7];
+    char comma;
+    row >> v[0];
+    for (int q = 1; q < 7; ++q) row >> comma >> v[q];
+    REQUIRE(row);
+    const std::size_t i = slot[std::size_t(v[0])];
+    worstX = std::max({worstX, std::fabs(p.x[i] - v[1]), std::fabs(p.y[i] - v[2]),
+                       std::fabs(p.z[i] - v[3])});
+    worstW = std::max({worstW, std::fabs(p.wx[i] - v[4]), std::fabs(p.wy[i] - v[5]),
+                       std::fabs(p.wz[i] - v[6])});
+    ++rows;
+  }
+  CHECK(rows == 20);
+  // the two runs differ in the rounding of 1000 steps' pair results (double then, single
+  // now) and of the derived inertia: 1e-12 m and 1e-5 rad/s measured, where a column read
+  // out of place would be off by millimetres and hundreds of rad/s
+  std::printf("version 1 checkpoint, 1000 steps on, against the engine that wrote it: max "
+              "|dx| %.2e m, max |dw| %.2e rad/s\n", worstX, worstW);
+  CHECK(worstX < 1e-9);
+  CHECK(worstW < 1e-2);
+}
+
+TEST_CASE("bed measures are sums in id order: the same, bit for bit, in any slot order",
+          "[world][determinism]") {
+  // a restart or a re-sort at another step leaves the particles in another slot order; phi_0
+  // and the mean diameter must not see it (a resumed plate drag reports them beside the
+  // uninterrupted run's)
+  World w(settlingModel());
+  fill(w);
+  REQUIRE(w.resolveTimeStep().ok());
+  REQUIRE(w.step(2000).ok());
+  Aabb box;
+  box.lo = Vec3::Zero();
+  box.hi = Vec3(13e-3, 13e-3, 40e-3);
+  const PackingStats a = measurePacking(w, box, 2e-3);
+  const double dA = w.particles().meanDiameter();
+  ParticleState& p = w.core().particles;
+  std::vector<int32_t> order(p.size());
+  std::iota(order.rbegin(), order.rend(), 0);  // reversed
+  std::mt19937 rng(3);
+  std::shuffle(order.begin(), order.begin() + std::ptrdiff_t(order.size() / 2), rng);
+  p.permute(order);
+  w.core().invalidate();
+  const PackingStats b = measurePacking(w, box, 2e-3);
+  CHECK(a.phi > 0.3);  // a bed formed
+  CHECK(std::memcmp(&a.phi, &b.phi, sizeof(double)) == 0);
+  CHECK(std::memcmp(&a.phiUnderSurface, &b.phiUnderSurface, sizeof(double)) == 0);
+  CHECK(std::memcmp(&a.surface, &b.surface, sizeof(double)) == 0);
+  const double dB = w.particles().meanDiameter();
+  CHECK(std::memcmp(&dA, &dB, sizeof(double)) == 0);
 }

@@ -19,11 +19,15 @@ struct ParticleState {
   std::vector<double> fx, fy, fz;
   std::vector<double> tx, ty, tz;
   // per-particle constants
-  std::vector<double> radius, invMass, invInertia;
+  std::vector<double> radius, invMass;
   std::vector<int32_t> material;
   std::vector<int64_t> id;
 
   std::size_t size() const { return x.size(); }
+  // 1 / I of a solid sphere, I = 2/5 m r^2: derived, not stored (8 bytes per particle less,
+  // and the integrator reads the radius instead, so its traffic is the same)
+  double invInertia(std::size_t i) const { return invInertiaOf(invMass[i], radius[i]); }
+  static double invInertiaOf(double invMass, double r) { return 2.5 * invMass / (r * r); }
 
   // Appends one particle at rest; returns its local index.
   std::size_t add(int64_t pid, double px, double py, double pz, double r, double density,
@@ -34,6 +38,11 @@ struct ParticleState {
   // Removes the particles whose flag is set, keeping the others' relative order.
   void removeIf(const std::vector<char>& remove);
   std::size_t bytesPerParticle() const;
+  // The slots in ascending id order. A sum over particles taken in this order is the same,
+  // bit for bit, whatever the slot order (which a re-sort or a restart changes).
+  std::vector<int32_t> slotsInIdOrder() const;
+  // The mean diameter, summed in id order (0 for no particles).
+  double meanDiameter() const;
 };
 
 }  // namespace dem
