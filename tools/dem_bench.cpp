@@ -368,8 +368,11 @@ void copyTileHistory(World& world, const Bed& bed) {
   for (const TileHistory& h : bed.tile->pairs) pairs[{h.a, h.b}] = h.h;
   for (const TileHistory& h : bed.tile->walls) walls[{h.a, h.b}] = h.h;
   const int64_t T = kTileCount;
+  // each pair's owner id (the list keeps owners implied by rows)
+  std::vector<int64_t> ownerId(c.list.pairs());
+  c.list.forEachPair([&](std::size_t k, int32_t i, int32_t) { ownerId[k] = c.particles.id[i]; });
   c.history.assign(c.pairBuffer.posOf, c.list.pairs(), [&](std::size_t k, double* h) {
-    const int64_t a = c.list.ownerId(k), b = c.list.partnerId(k);
+    const int64_t a = ownerId[k], b = c.particles.id[std::size_t(c.list.partner[k])];
     if (a / T != b / T) return false;  // across a seam: no history
     auto it = pairs.find({a % T, b % T});
     if (it == pairs.end()) return false;
@@ -468,7 +471,7 @@ Memory measureMemory(const World& w) {
   m.history = c.history.bytes();
   const PairForceBuffer& b = c.pairBuffer;
   m.buffer = b.bytes();
-  m.grid = bytesOf(c.grid.cellStart) + bytesOf(c.grid.cellItems) + bytesOf(c.grid.cellOf);
+  m.grid = 0;  // the grid is the rebuild's scratch (WorldCore::rebuild), freed after it
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);
     for (auto* v : {&wc->fx, &wc->fy, &wc->fz, &wc->tx, &wc->ty, &wc->tz}) m.walls += bytesOf(*v);
@@ -678,6 +681,8 @@ int runPhases(const Args& a) {
   for (double r : c.particles.radius) rmax = std::max(rmax, r);
   const double cutoff = 2.0 * rmax + c.skin;
   const Vec3 g = c.model().gravity;
+  CellGrid grid;  // the rebuild's scratch, built by the rebuild_grid phase before the others use it
+  grid.build(c.particles, cutoff);
   // what each phase does, per call
   std::vector<std::pair<std::string, std::function<void()>>> phases = {
       {"step_total", [&] { stepOrDie(w, 1); }},
@@ -694,12 +699,12 @@ int runPhases(const Args& a) {
          (void)d;
        }},
       {"rebuild_total", [&] { c.rebuild(); }},
-      {"rebuild_grid", [&] { c.grid.build(c.particles, cutoff); }},
+      {"rebuild_grid", [&] { grid.build(c.particles, cutoff); }},
       {"rebuild_list", [&] {
          NeighborList fresh;
-         fresh.build(c.particles, c.grid, c.skin);
+         fresh.build(c.particles, grid, c.skin);
        }},
-      {"rebuild_morton", [&] { volatile auto o = mortonOrder(c.particles, c.grid).size(); (void)o; }},
+      {"rebuild_morton", [&] { volatile auto o = mortonOrder(c.particles, grid).size(); (void)o; }},
       {"rebuild_walls", [&] { walls->onRebuild(c); }},
   };
   // the integration runs with zero step so positions stay put; its cost does not depend on dt

@@ -66,8 +66,7 @@ void DomainGuard::endOfStep(WorldCore& w) {
   // the force arrays are compacted with the particles and still hold this step's forces of
   // those that stay, so only the lists are rebuilt: a second force pass now would add a
   // second tangential-history increment to every contact
-  p.removeIf(flag);
-  w.listValid = false;
+  w.removeParticlesIf(flag);
 }
 
 std::string DomainGuard::saveState() const {

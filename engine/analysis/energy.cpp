@@ -56,16 +56,15 @@ WorldStats World::stats() const {
   if (c.listValid) {
     const NeighborList& nl = c.list;
     const int nm = int(c.table.size());
-    for (std::size_t k = 0; k < nl.pairs(); ++k) {
-      const int32_t i = nl.owner[k], j = nl.partner[k];
+    nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
       const double ov = pairOverlap(p, i, j);
-      if (ov <= 0.0) continue;
+      if (ov <= 0.0) return;
       ++s.contacts;
       s.elasticContact += 0.5 * c.tableView().rows[p.material[i] * nm + p.material[j]].kn * ov * ov;
       s.maxOverlap = std::max(s.maxOverlap, ov);
       s.maxOverlapRelative =
           std::max(s.maxOverlapRelative, ov / (2.0 * std::min(p.radius[i], p.radius[j])));
-    }
+    });
     if (const WallContacts* w = c.findEffect<WallContacts>()) {
       for (std::size_t k = 0; k < w->slot.size(); ++k) {
         const int32_t i = w->slot[k];
@@ -87,10 +86,12 @@ double World::maxOverlap() const {
   if (!c.listValid) return stats().maxOverlap;  // (stats counts only over a valid list)
   const ParticleState& p = c.particles;
   const NeighborList& nl = c.list;
-  const int64_t np = int64_t(nl.pairs());
+  const int64_t n = nl.particles();
   double m = 0.0;  // a max: the same whatever the order or the thread count
-#pragma omp parallel for schedule(static) reduction(max : m) if (np > kParallelMin)
-  for (int64_t k = 0; k < np; ++k) m = std::max(m, pairOverlap(p, nl.owner[k], nl.partner[k]));
+#pragma omp parallel for schedule(static) reduction(max : m) if (n > kParallelMin)
+  for (int64_t i = 0; i < n; ++i)
+    for (int32_t k = nl.rowStart[i]; k < nl.rowStart[i + 1]; ++k)
+      m = std::max(m, pairOverlap(p, int32_t(i), nl.partner[k]));
   if (const WallContacts* w = c.findEffect<WallContacts>()) {
     const std::vector<Wall>& walls = c.model().walls;
     for (std::size_t k = 0; k < w->slot.size(); ++k)

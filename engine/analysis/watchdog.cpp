@@ -35,10 +35,9 @@ struct WorstContact {
 WorstContact worstContact(const WorldCore& c) {
   WorstContact best;
   const ParticleState& p = c.particles;
-  if (c.listValid && c.list.owner.size() == c.list.pairs())
-    for (std::size_t k = 0; k < c.list.pairs(); ++k) {
-      const int32_t i = c.list.owner[k], j = c.list.partner[k];
-      if (std::size_t(i) >= p.size() || std::size_t(j) >= p.size()) continue;
+  if (c.listValid)
+    c.list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+      if (std::size_t(i) >= p.size() || std::size_t(j) >= p.size()) return;
       const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
       const double ov = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       const double rel = ov / (2.0 * std::min(p.radius[i], p.radius[j]));
@@ -47,7 +46,7 @@ WorstContact worstContact(const WorldCore& c) {
         best.overlap = ov;
         best.what = "particles " + std::to_string(p.id[i]) + " and " + std::to_string(p.id[j]);
       }
-    }
+    });
   // candidates' slots are those of the last rebuild: stale while the list is invalid
   if (!c.listValid) return best;
   if (const WallContacts* w = c.findEffect<WallContacts>())
@@ -108,12 +107,11 @@ EnergyParts energyOf(const WorldCore& c) {
   auto kn = [&](int a, int b) { return c.table.pair(a, b).kn; };
   // candidates' slots are those of the last rebuild: stale while the list is invalid
   if (!c.listValid) return e;
-  for (std::size_t k = 0; k < c.list.pairs(); ++k) {
-    const int32_t i = c.list.owner[k], j = c.list.partner[k];
+  c.list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
     const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
     const double ov = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
     if (ov > 0.0) e.elastic += 0.5 * kn(p.material[i], p.material[j]) * ov * ov;
-  }
+  });
   if (const WallContacts* w = c.findEffect<WallContacts>())
     for (std::size_t k = 0; k < w->slot.size(); ++k) {
       const int32_t i = w->slot[k];

@@ -62,39 +62,44 @@ struct BlockView {
 using ArenaView = BlockView<PairResult>;
 using HistoryView = BlockView<double>;
 
-// Step 1 of a chunk, over its range [k0, k1) of the list: the touching pairs' indices,
-// compacted into out[0..count) (the thread's scratch), where their last history is beside
-// them (last[c]: the pair's posOf of the last evaluation, 0 if it did not touch), and
-// before[k - k0] the count of touching pairs before k (k0 <= k <= k1: where a row's contacts
-// start among the chunk's); every pair's slot is reset to 0 (not touching). Returns the
-// count.
+// Step 1 of a chunk, over its particles [i0, i1) and so its rows: the touching pairs'
+// indices compacted into out[0..count) (the thread's scratch) with their owners beside them
+// (owner[c]) and where their last history is (last[c]: the pair's posOf of the last
+// evaluation, 0 if it did not touch), and before[i - i0] the count of touching pairs before
+// row i (i0 <= i <= i1: where a row's contacts start among the chunk's); every pair's slot is
+// reset to 0 (not touching). Returns the count.
 template <int kW>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
-                       int64_t k0, int64_t k1, int32_t* __restrict out,
-                       int32_t* __restrict before, int32_t* __restrict last) {
-  const int32_t* __restrict own = nl.owner.data();
+                       int64_t i0, int64_t i1, int32_t* __restrict out,
+                       int32_t* __restrict owner, int32_t* __restrict before,
+                       int32_t* __restrict last) {
   const int32_t* __restrict par = nl.partner.data();
+  const int32_t* __restrict rowStart = nl.rowStart.data();
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
   int32_t* __restrict pos = b.posOf.data();
   int64_t c = 0;
-  for (int64_t k = k0; k < k1; ++k) {
-    const int32_t i = own[k], j = par[k];
-    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-    const double rs = rad[i] + rad[j];
-    int t = dx * dx + dy * dy + dz * dz < rs * rs;
-    // t as an opaque 0/1, so the compiler keeps it a value: otherwise it branches on the
-    // distance test, and touching or not is a coin toss at rest (a mispredict per pair)
-    asm("" : "+r"(t));
-    if constexpr (kW > 0) last[c] = pos[k];  // written always, kept only when touching
-    pos[k] = 0;
-    out[c] = int32_t(k);  // written always, kept only when touching: no branch
-    before[k - k0] = int32_t(c);
-    c += t;
+  for (int64_t i = i0; i < i1; ++i) {
+    before[i - i0] = int32_t(c);
+    const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+    for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) {
+      const int32_t j = par[k];
+      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      const double rs = ri + rad[j];
+      int t = dx * dx + dy * dy + dz * dz < rs * rs;
+      // t as an opaque 0/1, so the compiler keeps it a value: otherwise it branches on the
+      // distance test, and touching or not is a coin toss at rest (a mispredict per pair)
+      asm("" : "+r"(t));
+      if constexpr (kW > 0) last[c] = pos[k];  // written always, kept only when touching
+      pos[k] = 0;
+      out[c] = k;  // written always, kept only when touching: no branch
+      owner[c] = int32_t(i);
+      c += t;
+    }
   }
-  before[k1 - k0] = int32_t(c);
+  before[i1 - i0] = int32_t(c);
   return c;
 }
 
@@ -205,7 +210,8 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
                                   PairForceBuffer& b, HistorySource last,
                                   const int32_t* __restrict lastAt, HistoryBlock& hnext,
                                   const PairTableView& table, double dt,
-                                  const int32_t* __restrict touching, int64_t count,
+                                  const int32_t* __restrict touching,
+                                  const int32_t* __restrict owner, int64_t count,
                                   PairResultArena& arena, int32_t tag,
                                   double* __restrict ownTorque) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
@@ -215,7 +221,6 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   const int64_t hcap = hnext.cap;
   const double* __restrict hin = last.src;
   const int64_t lcap = last.cap;
-  const int32_t* __restrict own = nl.owner.data();
   const int32_t* __restrict par = nl.partner.data();
   const int32_t* __restrict mat = ps.material.data();
   const PairInputs p(ps);
@@ -225,7 +230,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 #pragma GCC ivdep
   for (int64_t c = 0; c < count; ++c) {
     const int32_t k = touching[c];
-    const int32_t i = own[k], j = par[k];
+    const int32_t i = owner[c], j = par[k];
     const ContactGeometry g = pairGeometry<kRotation>(p, i, j);
     const PairParams& pp = kUniform ? uni : table.rows[mat[i] * table.nMaterials + mat[j]];
     double h[kW > 0 ? kW : 1];
@@ -385,19 +390,19 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
     for (int32_t c = b.threadChunk[t]; c < b.threadChunk[t + 1]; ++c) threadOf[c] = t;
   for (int64_t c = 0; c < nc; ++c)
     for (int32_t i = b.chunkStart[c]; i < b.chunkStart[c + 1]; ++i) chunkOf[i] = int32_t(c);
+  // the first and last chunk of each particle's pairs: its own, and its in-pairs' owners'
+  std::vector<int32_t> lo(chunkOf), hi(chunkOf);
+  nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+    lo[j] = std::min(lo[j], chunkOf[i]);
+    hi[j] = std::max(hi[j], chunkOf[i]);
+  });
   std::vector<int32_t> last(n);
   b.planStart.assign(nc + 1, 0);
   b.planDeferred.clear();
   for (int64_t i = 0; i < n; ++i) {
-    int32_t lo = chunkOf[i], hi = lo;
-    for (int32_t q = nl.inStart[i]; q < nl.inStart[i + 1]; ++q) {
-      const int32_t c = chunkOf[nl.owner[nl.inPair[q]]];
-      lo = std::min(lo, c);
-      hi = std::max(hi, c);
-    }
-    if (threadOf[lo] == threadOf[hi]) {
-      last[i] = hi;
-      ++b.planStart[hi + 1];
+    if (threadOf[lo[i]] == threadOf[hi[i]]) {
+      last[i] = hi[i];
+      ++b.planStart[hi[i] + 1];
     } else {
       last[i] = -1;
       b.planDeferred.push_back(int32_t(i));
@@ -487,13 +492,17 @@ void pairForces(PairKernelArgs& a) {
     ensureSlots(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
     views[t + 1] = {arena.data.data(), arena.cap};
     for (int64_t c = c0; c < c1; ++c) {
-      const int64_t k0 = rowStart[chunkStart[c]];
-      const int64_t k1 = rowStart[chunkStart[c + 1]];
-      if (scratch.size() < std::size_t(3 * (k1 - k0) + 1))
-        scratch.resize(std::size_t(3 * (k1 - k0) + 1));
-      int32_t* before = scratch.data() + (k1 - k0);
-      int32_t* lastAt = before + (k1 - k0 + 1);
-      const int64_t count = selectTouching<kW>(p, nl, b, k0, k1, scratch.data(), before, lastAt);
+      const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];
+      const int64_t pairsOf = rowStart[i1] - rowStart[i0];
+      // the chunk's touching pairs, their owners, where their last history is, and where
+      // each row's contacts start
+      const std::size_t need = std::size_t(3 * pairsOf + (i1 - i0) + 1);
+      if (scratch.size() < need) scratch.resize(need);
+      int32_t* owner = scratch.data() + pairsOf;
+      int32_t* lastAt = owner + pairsOf;
+      int32_t* before = lastAt + pairsOf;
+      const int64_t count =
+          selectTouching<kW>(p, nl, b, i0, i1, scratch.data(), owner, before, lastAt);
       const HistorySource last =
           kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
       if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
@@ -511,17 +520,17 @@ void pairForces(PairKernelArgs& a) {
       const int32_t* mine = scratch.data();
       if (uniform)
         contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, last, lastAt, hnext,
-                                                         a.table, a.dt, mine, count, arena, tag,
-                                                         ownTorque.data());
+                                                         a.table, a.dt, mine, owner, count,
+                                                         arena, tag, ownTorque.data());
       else
         contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, last, lastAt, hnext,
-                                                          a.table, a.dt, mine, count, arena,
-                                                          tag, ownTorque.data());
+                                                          a.table, a.dt, mine, owner, count,
+                                                          arena, tag, ownTorque.data());
       // each particle's own row: its contacts are consecutive, from the first of its row
       const PairResult* r = arena.data.data() + arena.used;
-      for (int64_t i = chunkStart[c]; i < chunkStart[c + 1]; ++i)
+      for (int64_t i = i0; i < i1; ++i)
         sumOwnRow<kRotation, kRolling>(p, i, r, arena.cap, ownTorque.data(), count,
-                                       before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
+                                       before[i - i0], before[i + 1 - i0]);
       arena.used += count;
       contacts += count;
       if (planned)

@@ -1,6 +1,8 @@
 #include "contact/pair_history.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/parallel.hpp"
 
@@ -19,23 +21,29 @@ void PairHistory::set(const std::vector<int32_t>& posOf, std::size_t k, int q, d
   b.data[std::size_t(q * b.cap + (s & kSlotMask))] = v;
 }
 
-void PairHistory::detach(const NeighborList& list, const std::vector<int32_t>& posOf,
-                         CarriedHistory& out) const {
+void PairHistory::detach(const NeighborList& list, const ParticleState& p,
+                         const std::vector<int32_t>& posOf, CarriedHistory& out) const {
   const int w = width;
-  if (w == 0 || posOf.size() != list.pairs()) return;
+  if (w == 0 || posOf.size() != list.pairs() || list.pairs() == 0) return;
+  if (!list.sameSlots(p)) {
+    std::fprintf(stderr, "dem: internal error: contact history detached from a list whose "
+                 "particles have moved slots (carry it out before a re-sort or a removal)\n");
+    std::abort();
+  }
   double h[8];
-  for (std::size_t k = 0; k < list.pairs(); ++k) {
-    if (posOf[k] == 0) continue;
+  list.forEachPair([&](std::size_t k, int32_t i, int32_t j) {
+    if (posOf[k] == 0) return;
     bool any = false;
     for (int q = 0; q < w; ++q) any |= (h[q] = value(posOf, k, q)) != 0.0;
-    if (!any) continue;
-    out.ownerId.push_back(list.ownerId(k));
-    out.partnerId.push_back(list.partnerId(k));
+    if (!any) return;
+    out.ownerId.push_back(p.id[std::size_t(i)]);
+    out.partnerId.push_back(p.id[std::size_t(j)]);
     out.data.insert(out.data.end(), h, h + w);
-  }
+  });
 }
 
 void PairHistory::attach(const CarriedHistory& carried, const NeighborList& list,
+                         const ParticleState& p,
                          std::vector<int32_t>& posOf, int64_t maxId) {
   const int w = width;
   const int64_t np = int64_t(list.pairs());
@@ -56,15 +64,18 @@ void PairHistory::attach(const CarriedHistory& carried, const NeighborList& list
   runStart.push_back(int32_t(nc));
   // each list pair's carried record, or -1
   std::vector<int32_t> from(std::size_t(np), -1);
+  const int64_t n = list.particles();
 #pragma omp parallel for schedule(static) if (np > kParallelMin)
-  for (int64_t k = 0; k < np; ++k) {
-    const int32_t r = runOfId[std::size_t(list.ownerId(std::size_t(k)))];
+  for (int64_t i = 0; i < n; ++i) {
+    const int32_t r = runOfId[std::size_t(p.id[std::size_t(i)])];
     if (r < 0) continue;
-    const int64_t pid = list.partnerId(std::size_t(k));
-    const int64_t* b = carried.partnerId.data() + runStart[r];
-    const int64_t* e = carried.partnerId.data() + runStart[r + 1];
-    const int64_t* it = std::lower_bound(b, e, pid);
-    if (it != e && *it == pid) from[std::size_t(k)] = int32_t(it - carried.partnerId.data());
+    for (int32_t k = list.rowStart[std::size_t(i)]; k < list.rowStart[std::size_t(i) + 1]; ++k) {
+      const int64_t pid = p.id[std::size_t(list.partner[std::size_t(k)])];
+      const int64_t* b = carried.partnerId.data() + runStart[r];
+      const int64_t* e = carried.partnerId.data() + runStart[r + 1];
+      const int64_t* it = std::lower_bound(b, e, pid);
+      if (it != e && *it == pid) from[std::size_t(k)] = int32_t(it - carried.partnerId.data());
+    }
   }
   assign(posOf, std::size_t(np), [&](std::size_t k, double* h) {
     const int32_t f = from[k];

@@ -55,13 +55,15 @@ struct PairHistory {
   double value(const std::vector<int32_t>& posOf, std::size_t k, int q) const;
   void set(const std::vector<int32_t>& posOf, std::size_t k, int q, double v);
   // Appends the pairs of `list` whose history is not all zero (none when posOf does not
-  // belong to `list`).
-  void detach(const NeighborList& list, const std::vector<int32_t>& posOf,
-              CarriedHistory& out) const;
-  // History for the pairs of `list`: a carried pair's values where the ids match, stored in
-  // last[0] and addressed by posOf (sized to the list's pairs); posOf 0 for the others.
-  // maxId bounds the ids (exclusive).
-  void attach(const CarriedHistory& carried, const NeighborList& list,
+  // belong to `list`). The pairs' ids are those of p's slots, which must be the list's
+  // (NeighborList::sameSlots; a re-sort or a removal carries the history out first): else
+  // the engine stops, as it would otherwise hand springs to the wrong pairs.
+  void detach(const NeighborList& list, const ParticleState& p,
+              const std::vector<int32_t>& posOf, CarriedHistory& out) const;
+  // History for the pairs of `list`, just built from p: a carried pair's values where the
+  // ids match, stored in last[0] and addressed by posOf (sized to the list's pairs); posOf 0
+  // for the others. maxId bounds the ids (exclusive).
+  void attach(const CarriedHistory& carried, const NeighborList& list, const ParticleState& p,
               std::vector<int32_t>& posOf, int64_t maxId);
   // History for the pairs 0 .. pairs - 1 of a list from a lookup: valueOf(k, h) writes pair
   // k's width doubles to h and returns true, or returns false (no history). Stored in

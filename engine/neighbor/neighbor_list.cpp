@@ -25,6 +25,16 @@ inline void forEachNearbyRange(const CellGrid& g, int cx, int cy, int cz, F&& f)
     }
 }
 
+// FNV-1a over the ids of the first n slots: changes when any of them moves or goes.
+uint64_t digestOfSlots(const ParticleState& p, int64_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (int64_t i = 0; i < n; ++i) {
+    h ^= uint64_t(p.id[std::size_t(i)]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 }  // namespace
 
 void NeighborList::storeReferencePositions(const ParticleState& p) {
@@ -51,6 +61,7 @@ double NeighborList::rebuildDisplacement() const { return std::max(0.0, 0.5 * sk
 
 void NeighborList::build(const ParticleState& p, const CellGrid& grid, double skinIn) {
   skin = skinIn;
+  gridCell = grid.cell;
   const int64_t n = int64_t(p.size());
   rowStart.assign(n + 1, 0);
   const int threads = n > kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
@@ -105,17 +116,14 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
     {
       for (int64_t i = 0; i < n; ++i) rowStart[i + 1] += rowStart[i];
       const int64_t np = rowStart[n];
-      owner.resize(np);
       partner.resize(np);
     }  // implicit barrier
     std::copy(mine.begin(), mine.begin() + used, partner.begin() + rowStart[i0]);
     std::vector<int32_t>().swap(mine);
-    for (int64_t i = i0; i < i1; ++i)
-      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) owner[k] = int32_t(i);
   }
   const int64_t np = rowStart[n];
   candidates = tested;
-  slotId = p.id;
+  slotDigest = digestOfSlots(p, n);
   // transpose: each particle's in-pairs, sorted by owner id
   inStart.assign(static_cast<std::size_t>(n) + 1, 0);
   inPair.resize(static_cast<std::size_t>(np));
@@ -125,10 +133,18 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
     std::vector<int32_t> fill(inStart.begin(), inStart.end() - 1);
     for (int64_t k = 0; k < np; ++k) inPair[fill[partner[k]]++] = int32_t(k);
   }
+  {
+    // each pair's owner slot, for the sort: the build's scratch (the found rows, as large,
+    // are already freed)
+    std::vector<int32_t> ownerOfPair(static_cast<std::size_t>(np));
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int64_t i = 0; i < n; ++i)
-    std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
-              [&](int32_t a, int32_t b) { return id[owner[a]] < id[owner[b]]; });
+    for (int64_t i = 0; i < n; ++i)
+      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) ownerOfPair[k] = int32_t(i);
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (int64_t i = 0; i < n; ++i)
+      std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
+                [&](int32_t a, int32_t b) { return id[ownerOfPair[a]] < id[ownerOfPair[b]]; });
+  }
   storeReferencePositions(p);
   material = n > 0 ? p.material[0] : -1;
   for (int64_t i = 1; i < n && material >= 0; ++i)
@@ -136,10 +152,19 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   ++builds;
 }
 
+int32_t NeighborList::ownerOf(std::size_t k) const {
+  // the last row that starts at or before k
+  return int32_t(std::upper_bound(rowStart.begin(), rowStart.end(), int32_t(k)) -
+                 rowStart.begin()) - 1;
+}
+
+bool NeighborList::sameSlots(const ParticleState& p) const {
+  return int64_t(p.size()) >= particles() && digestOfSlots(p, particles()) == slotDigest;
+}
+
 std::size_t NeighborList::bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return b(owner) + b(partner) + b(rowStart) + b(inStart) + b(inPair) + b(slotId) + b(refX) +
-         b(refY) + b(refZ);
+  return b(partner) + b(rowStart) + b(inStart) + b(inPair) + b(refX) + b(refY) + b(refZ);
 }
 
 double NeighborList::maxDisplacement2(const ParticleState& p) const {

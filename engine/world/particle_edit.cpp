@@ -18,7 +18,7 @@ std::size_t removeParticles(World& w, const std::vector<int64_t>& ids) {
       ++n;
     }
   if (n == 0) return 0;
-  c.particles.removeIf(flag);
+  c.removeParticlesIf(flag);
   c.invalidate();
   return n;
 }

@@ -37,12 +37,15 @@ void WorldCore::rebuild() {
   // list is rebuilt in place: only touching pairs are held twice, and only during the rebuild
   CarriedHistory carried = std::move(pendingHistory);
   pendingHistory = CarriedHistory{};
-  history.detach(list, pairBuffer.posOf, carried);
+  history.detach(list, particles, pairBuffer.posOf, carried);
   const double cutoff = 2.0 * [&] {
     double r = 0.0;
     for (double v : particles.radius) r = std::max(r, v);
     return r;
   }() + skin;
+  // the cell grid is the build's scratch, freed after it (8 bytes per particle and a count
+  // per cell that nothing reads between builds)
+  CellGrid grid;
   grid.build(particles, cutoff);
   // re-sort along the Morton curve every sortEvery builds, for cache locality
   const int every = model_->neighbor.sortEvery;
@@ -52,7 +55,7 @@ void WorldCore::rebuild() {
   }
   list.build(particles, grid, skin);
   resizePairBuffer(pairBuffer, list.pairs());
-  history.attach(carried, list, pairBuffer.posOf, nextId);
+  history.attach(carried, list, particles, pairBuffer.posOf, nextId);
   slotOfId.assign(nextId, -1);
   for (std::size_t i = 0; i < particles.size(); ++i) slotOfId[particles.id[i]] = int32_t(i);
   for (Effect* e : onRebuild_) e->onRebuild(*this);
@@ -61,8 +64,16 @@ void WorldCore::rebuild() {
 
 CarriedHistory WorldCore::historyByIds() const {
   CarriedHistory h = pendingHistory;
-  history.detach(list, pairBuffer.posOf, h);
+  history.detach(list, particles, pairBuffer.posOf, h);
   return h;
+}
+
+void WorldCore::removeParticlesIf(const std::vector<char>& flag) {
+  pendingHistory = historyByIds();  // (pairs of removed particles never match again)
+  history.clear();
+  resizePairBuffer(pairBuffer, 0);  // the list's pairs address nothing now
+  particles.removeIf(flag);
+  listValid = false;
 }
 
 void WorldCore::computeForces() {

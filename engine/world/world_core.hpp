@@ -25,7 +25,6 @@ class WorldCore {
   // state
   ParticleState particles;
   MaterialTable table;  // the model's table; friction may be switched during preparation
-  CellGrid grid;
   NeighborList list;
   PairHistory history;
   // history by ids that the next rebuild attaches to its list (a checkpoint's); empty else
@@ -46,6 +45,10 @@ class WorldCore {
   // The pairs' history, by ids (pendingHistory and the current list's)
   CarriedHistory historyByIds() const;
   void rebuild();
+  // Removes the particles whose flag is set (keeping the others' order and their forces of
+  // this step). Their pairs' history is carried out by ids first, as the list's slots no
+  // longer name the same particles; the list is rebuilt at the next force evaluation.
+  void removeParticlesIf(const std::vector<char>& flag);
   // pair forces + effects' addForces, for the current positions
   void computeForces();
   PairTableView tableView() const {

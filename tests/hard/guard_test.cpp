@@ -248,10 +248,10 @@ TEST_CASE("without a domain guard a far stray particle widens every grid cell (t
   w.addParticle(Vec3(0, 0, 1000.0), 0.5e-3, 0);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(1).ok());
-  const double wide = w.core().grid.cell;
+  const double wide = w.core().list.gridCell;
   w.addEffect(std::make_unique<DomainGuard>(Aabb{Vec3::Constant(-1), Vec3::Constant(1)}, 1));
   REQUIRE(w.step(2).ok());
-  const double normal = w.core().grid.cell;
+  const double normal = w.core().list.gridCell;
   std::printf("domain: grid cell %.3g m with a particle at 1 km, %.3g m after the guard removed it\n",
               wide, normal);
   CHECK(w.particleCount() == 1000);

@@ -243,9 +243,9 @@ TEST_CASE("a size ratio of 10 in one bed: the neighbour list is the brute-force 
       if (d < p.radius[i] + p.radius[j] + c.skin)
         brute.emplace_back(std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]));
     }
-  for (std::size_t k = 0; k < c.list.pairs(); ++k)
-    listed.emplace_back(std::min(c.list.ownerId(k), c.list.partnerId(k)),
-                        std::max(c.list.ownerId(k), c.list.partnerId(k)));
+  c.list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+    listed.emplace_back(std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]));
+  });
   std::sort(brute.begin(), brute.end());
   std::sort(listed.begin(), listed.end());
   std::printf("size ratio 10: %zu particles, %zu pairs within the cutoff\n", p.size(), brute.size());

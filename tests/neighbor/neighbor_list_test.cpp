@@ -65,14 +65,13 @@ TEST_CASE("the neighbour list holds every pair within r_i + r_j + skin (brute fo
   nl.build(p, g, skin);
   const PairSet expected = bruteForce(p, skin);
   PairSet got;
-  for (std::size_t k = 0; k < nl.pairs(); ++k) {
-    const int32_t i = nl.owner[k], j = nl.partner[k];
-    // owned by the smaller id, ids cached consistently
+  nl.forEachPair([&](std::size_t k, int32_t i, int32_t j) {
+    // owned by the smaller id; the owner implied by the row is the one a search finds
     CHECK(p.id[i] < p.id[j]);
-    CHECK(nl.ownerId(k) == p.id[i]);
-    CHECK(nl.partnerId(k) == p.id[j]);
+    CHECK(nl.ownerOf(k) == i);
     got.emplace(p.id[i], p.id[j]);
-  }
+  });
+  CHECK(nl.sameSlots(p));
   CHECK(nl.pairs() == got.size());  // no duplicates
   CHECK(got == expected);
   CHECK(expected.size() > 1000);  // the test is not vacuous
@@ -80,17 +79,19 @@ TEST_CASE("the neighbour list holds every pair within r_i + r_j + skin (brute fo
   // on each side; the summation order (own row, then in-pairs) is fixed by ids
   std::vector<int> seenAsPartner(nl.pairs(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
+    auto partnerId = [&](int32_t k) { return p.id[std::size_t(nl.partner[std::size_t(k)])]; };
     for (int32_t k = nl.rowStart[i] + 1; k < nl.rowStart[i + 1]; ++k)
-      CHECK(nl.partnerId(k - 1) < nl.partnerId(k));
+      CHECK(partnerId(k - 1) < partnerId(k));
     int64_t lastId = -1;
     for (int32_t q = nl.inStart[i]; q < nl.inStart[i + 1]; ++q) {
       const int32_t k = nl.inPair[q];
       ++seenAsPartner[std::size_t(k)];
       CHECK(nl.partner[k] == int32_t(i));
-      CHECK(nl.ownerId(k) > lastId);
-      lastId = nl.ownerId(k);
+      const int64_t ownerId = p.id[std::size_t(nl.ownerOf(std::size_t(k)))];
+      CHECK(ownerId > lastId);
+      lastId = ownerId;
     }
-    if (nl.rowStart[i] < nl.rowStart[i + 1]) CHECK(nl.partnerId(nl.rowStart[i]) > lastId);
+    if (nl.rowStart[i] < nl.rowStart[i + 1]) CHECK(partnerId(nl.rowStart[i]) > lastId);
   }
   CHECK(nl.inStart.back() == int32_t(nl.pairs()));
   CHECK(std::count(seenAsPartner.begin(), seenAsPartner.end(), 1) == int64_t(nl.pairs()));
@@ -107,7 +108,7 @@ TEST_CASE("a stray particle far away widens the cells instead of breaking the li
   NeighborList nl;
   nl.build(p, g, skin);
   PairSet got;
-  for (std::size_t k = 0; k < nl.pairs(); ++k) got.emplace(nl.ownerId(k), nl.partnerId(k));
+  nl.forEachPair([&](std::size_t, int32_t i, int32_t j) { got.emplace(p.id[i], p.id[j]); });
   CHECK(got == bruteForce(p, skin));
 }
 
@@ -183,8 +184,9 @@ TEST_CASE("between rebuilds the list never misses a contact (shaken polydisperse
     REQUIRE(w.step().ok());
     if (s % 20 != 0) continue;
     PairSet list;
-    for (std::size_t k = 0; k < c.list.pairs(); ++k)
-      list.emplace(c.list.ownerId(k), c.list.partnerId(k));
+    c.list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+      list.emplace(c.particles.id[i], c.particles.id[j]);
+    });
     const PairSet contacts = bruteForce(c.particles, 0.0);
     touching += int(contacts.size());
     for (const auto& pr : contacts) {
