@@ -468,14 +468,14 @@ Result<CostEstimate> estimateCost(const Model& m) {
       std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime +
                     double(f.layers - 1) * layerHoldTime(f, g)) / c.dt);
   // particles, plus about 4 list pairs per particle (a half list with a skin: 3.8-3.9 in the
-  // benchmark beds) of owner, partner, in-pair and result slots (16 B), and for the half of
-  // them that touch a result (6 doubles) and a history (up to 6 doubles, in two blocks: the
-  // last step's and this one's), each with 6% slack; per particle, the list's reference
-  // positions and ids by slot, the cell grid, wall candidates and the id map (68 B).
-  // dem_bench memory measures the same parts (docs/performance.md: 662 B per particle in all
-  // for the 10,000-particle bed, where this says 593).
-  const double perPair = 16.0 + 0.5 * 1.06 * 6 * 8.0 * (1 + 2);
-  c.memoryBytes = double(c.particles) * (double(probe.bytesPerParticle()) + 4.0 * perPair + 68.0);
+  // benchmark beds) of partner, in-pair and result slots (12 B), and for the half of them
+  // that touch a result (6 floats) and a history (up to 6 doubles, in two blocks: the last
+  // step's and this one's), each with 6% slack; per particle, the list's reference positions
+  // (3 floats) and row starts, wall candidates, the gather plan and the id map (40 B).
+  // dem_bench memory measures the same parts (docs/performance.md: 556 B per particle in all
+  // for the 10,000-particle bed, where this says 490).
+  const double perPair = 12.0 + 0.5 * 1.06 * (6 * 4.0 + 2 * 6 * 8.0);
+  c.memoryBytes = double(c.particles) * (double(probe.bytesPerParticle()) + 4.0 * perPair + 40.0);
   return c;
 }
 
