@@ -62,44 +62,56 @@ struct BlockView {
 using ArenaView = BlockView<PairResult>;
 using HistoryView = BlockView<double>;
 
-// Step 1 of a chunk, over its particles [i0, i1) and so its rows: the touching pairs'
-// indices compacted into out[0..count) (the thread's scratch) with their owners beside them
-// (owner[c]) and where their last history is (last[c]: the pair's posOf of the last
-// evaluation, 0 if it did not touch), and before[i - i0] the count of touching pairs before
-// row i (i0 <= i <= i1: where a row's contacts start among the chunk's); every pair's slot is
-// reset to 0 (not touching). Returns the count.
+// The owners of a chunk's pairs [k0, k1), own[k - k0] (m + 1 entries, m = k1 - k0), from the
+// row starts alone (the list stores no owner): a count of the rows that start at each pair,
+// then a running sum. No branch per row: a loop over the rows mispredicts at every row's end
+// (it took selectTouching from 10.7% to 13.4% of a plate drag's samples).
+void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
+                   int32_t* __restrict own) {
+  const int64_t k0 = rowStart[i0], m = rowStart[i1] - k0;
+  std::fill(own, own + m + 1, 0);
+  for (int64_t i = i0 + 1; i < i1; ++i) ++own[rowStart[i] - k0];  // (an empty last row: m)
+  int32_t cur = int32_t(i0);
+  for (int64_t k = 0; k < m; ++k) {
+    cur += own[k];
+    own[k] = cur;
+  }
+}
+
+// Step 1 of a chunk, over its range [k0, k1) of the list (owners ownChunk[k - k0]): the
+// touching pairs' indices compacted into out[0..count) (the thread's scratch) with their
+// owners beside them (owner[c]) and where their last history is (last[c]: the pair's posOf
+// of the last evaluation, 0 if it did not touch), and before[k - k0] the count of touching
+// pairs before k (k0 <= k <= k1: where a row's contacts start among the chunk's); every
+// pair's slot is reset to 0 (not touching). Returns the count.
 template <int kW>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
-                       int64_t i0, int64_t i1, int32_t* __restrict out,
-                       int32_t* __restrict owner, int32_t* __restrict before,
-                       int32_t* __restrict last) {
+                       int64_t k0, int64_t k1, const int32_t* __restrict ownChunk,
+                       int32_t* __restrict out, int32_t* __restrict owner,
+                       int32_t* __restrict before, int32_t* __restrict last) {
   const int32_t* __restrict par = nl.partner.data();
-  const int32_t* __restrict rowStart = nl.rowStart.data();
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
   int32_t* __restrict pos = b.posOf.data();
   int64_t c = 0;
-  for (int64_t i = i0; i < i1; ++i) {
-    before[i - i0] = int32_t(c);
-    const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-    for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) {
-      const int32_t j = par[k];
-      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-      const double rs = ri + rad[j];
-      int t = dx * dx + dy * dy + dz * dz < rs * rs;
-      // t as an opaque 0/1, so the compiler keeps it a value: otherwise it branches on the
-      // distance test, and touching or not is a coin toss at rest (a mispredict per pair)
-      asm("" : "+r"(t));
-      if constexpr (kW > 0) last[c] = pos[k];  // written always, kept only when touching
-      pos[k] = 0;
-      out[c] = k;  // written always, kept only when touching: no branch
-      owner[c] = int32_t(i);
-      c += t;
-    }
+  for (int64_t k = k0; k < k1; ++k) {
+    const int32_t i = ownChunk[k - k0], j = par[k];
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    const double rs = rad[i] + rad[j];
+    int t = dx * dx + dy * dy + dz * dz < rs * rs;
+    // t as an opaque 0/1, so the compiler keeps it a value: otherwise it branches on the
+    // distance test, and touching or not is a coin toss at rest (a mispredict per pair)
+    asm("" : "+r"(t));
+    if constexpr (kW > 0) last[c] = pos[k];  // written always, kept only when touching
+    pos[k] = 0;
+    out[c] = int32_t(k);  // written always, kept only when touching: no branch
+    owner[c] = i;
+    before[k - k0] = int32_t(c);
+    c += t;
   }
-  before[i1 - i0] = int32_t(c);
+  before[k1 - k0] = int32_t(c);
   return c;
 }
 
@@ -493,16 +505,19 @@ void pairForces(PairKernelArgs& a) {
     views[t + 1] = {arena.data.data(), arena.cap};
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];
-      const int64_t pairsOf = rowStart[i1] - rowStart[i0];
-      // the chunk's touching pairs, their owners, where their last history is, and where
-      // each row's contacts start
-      const std::size_t need = std::size_t(3 * pairsOf + (i1 - i0) + 1);
+      const int64_t k0 = rowStart[i0], k1 = rowStart[i1];
+      // the chunk's touching pairs, their owners, where their last history is, where each
+      // row's contacts start, and every pair's owner
+      const int64_t m = k1 - k0;
+      const std::size_t need = std::size_t(5 * m + 2);
       if (scratch.size() < need) scratch.resize(need);
-      int32_t* owner = scratch.data() + pairsOf;
-      int32_t* lastAt = owner + pairsOf;
-      int32_t* before = lastAt + pairsOf;
-      const int64_t count =
-          selectTouching<kW>(p, nl, b, i0, i1, scratch.data(), owner, before, lastAt);
+      int32_t* owner = scratch.data() + m;
+      int32_t* lastAt = owner + m;
+      int32_t* before = lastAt + m;
+      int32_t* ownChunk = before + (m + 1);
+      ownersOfChunk(rowStart, i0, i1, ownChunk);
+      const int64_t count = selectTouching<kW>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
+                                               before, lastAt);
       const HistorySource last =
           kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
       if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
@@ -530,7 +545,7 @@ void pairForces(PairKernelArgs& a) {
       const PairResult* r = arena.data.data() + arena.used;
       for (int64_t i = i0; i < i1; ++i)
         sumOwnRow<kRotation, kRolling>(p, i, r, arena.cap, ownTorque.data(), count,
-                                       before[i - i0], before[i + 1 - i0]);
+                                       before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
       arena.used += count;
       contacts += count;
       if (planned)
@@ -549,6 +564,10 @@ void pairForces(PairKernelArgs& a) {
   }
   // posOf now addresses this step's history: it becomes the last
   for (int t = 0; t < team; ++t) std::swap(hist.last[std::size_t(t)], hist.next[std::size_t(t)]);
+  // a copy of the last history is needed only in a step after the thread split moved (a
+  // rebuild's new plan, another thread count): freed, not held between steps (it is as large
+  // as a chunk's contacts' history, 19 B per particle of a 10,000-particle bed at 2 threads)
+  for (std::vector<double>& v : b.historyIn) std::vector<double>().swap(v);
   b.contacts = std::size_t(contacts);
   b.evaluated = true;
 }

@@ -25,36 +25,38 @@ inline void forEachNearbyRange(const CellGrid& g, int cx, int cy, int cz, F&& f)
     }
 }
 
-// FNV-1a over the ids of the first n slots: changes when any of them moves or goes.
+// A digest of the ids of the first n slots: changes when any of them moves or goes.
+// (a weighted sum, which vectorises: two ids that trade slots, or an id that goes, change it)
 uint64_t digestOfSlots(const ParticleState& p, int64_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (int64_t i = 0; i < n; ++i) {
-    h ^= uint64_t(p.id[std::size_t(i)]);
-    h *= 1099511628211ull;
-  }
+  const int64_t* __restrict id = p.id.data();
+  uint64_t h = uint64_t(n);
+  for (int64_t i = 0; i < n; ++i) h += uint64_t(id[i] + 1) * uint64_t(2 * i + 1);
   return h;
 }
 
 }  // namespace
 
-void NeighborList::storeReferencePositions(const ParticleState& p) {
+void NeighborList::storeReferencePositions(const ParticleState& p, const CellGrid& grid) {
   const std::size_t n = p.size();
   const std::vector<double>* const pos[3] = {&p.x, &p.y, &p.z};
   std::vector<float>* const ref[3] = {&refX, &refY, &refZ};
-  double halfExtent = 0.0;
+  double error2 = 0.0;
   for (int a = 0; a < 3; ++a) {
-    const std::vector<double>& v = *pos[a];
-    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    refOrigin[a] = n > 0 ? 0.5 * (*lo + *hi) : 0.0;
-    halfExtent = std::max(halfExtent, n > 0 ? 0.5 * (*hi - *lo) : 0.0);
+    // the grid's box holds every particle (it spans their bounding box): its centre is the
+    // origin, and no coordinate is further from it than half its width
+    const double half = 0.5 * grid.dims[a] * grid.cell;
+    refOrigin[a] = grid.lo[a] + half;
     std::vector<float>& r = *ref[a];
     r.resize(n);
+    const double* __restrict v = pos[a]->data();
+    float* __restrict out = r.data();
     const double o = refOrigin[a];
-    for (std::size_t i = 0; i < n; ++i) r[i] = float(v[i] - o);
+    for (std::size_t i = 0; i < n; ++i) out[i] = float(v[i] - o);
+    // a stored coordinate is within half an ulp of a float of magnitude <= half: 2^-24 of
+    // it, doubled for the subtraction's own rounding and any slack
+    error2 += (half * 0x1p-23) * (half * 0x1p-23);
   }
-  // each stored coordinate is within half an ulp of a float of magnitude halfExtent: 2^-24
-  // of it, doubled for the subtraction's own rounding and any slack
-  refError = std::sqrt(3.0) * halfExtent * 0x1p-23;
+  refError = std::sqrt(error2);
 }
 
 double NeighborList::rebuildDisplacement() const { return std::max(0.0, 0.5 * skin - refError); }
@@ -145,7 +147,7 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
       std::sort(inPair.begin() + inStart[i], inPair.begin() + inStart[i + 1],
                 [&](int32_t a, int32_t b) { return id[ownerOfPair[a]] < id[ownerOfPair[b]]; });
   }
-  storeReferencePositions(p);
+  storeReferencePositions(p, grid);
   material = n > 0 ? p.material[0] : -1;
   for (int64_t i = 1; i < n && material >= 0; ++i)
     if (p.material[i] != material) material = -1;

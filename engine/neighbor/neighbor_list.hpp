@@ -30,11 +30,11 @@ struct NeighborList {
   // while the slots are unchanged (WorldCore carries the history out before particles are
   // re-sorted or removed; sameSlots checks it)
   uint64_t slotDigest = 0;
-  // positions at the last build, relative to refOrigin, in single precision: the
-  // displacement criterion needs them to a small fraction of the skin, not to the last bit.
-  // refError bounds what that rounding adds to a displacement measured against them
-  // (2^-23 of the bed's half extent, times sqrt 3; for a metre-wide bed 0.1 um), and the
-  // criterion rebuilds that much early (rebuildDisplacement).
+  // positions at the last build, relative to refOrigin (the centre of the grid's box), in
+  // single precision: the displacement criterion needs them to a small fraction of the
+  // skin, not to the last bit. refError bounds what that rounding adds to a displacement
+  // measured against them (2^-23 of the box's half width per axis, in quadrature; for a
+  // metre-wide bed 0.1 um), and the criterion rebuilds that much early (rebuildDisplacement).
   std::vector<float> refX, refY, refZ;
   double refOrigin[3] = {0, 0, 0};
   double refError = 0.0;
@@ -70,7 +70,7 @@ struct NeighborList {
   std::size_t bytes() const;
 
  private:
-  void storeReferencePositions(const ParticleState& p);
+  void storeReferencePositions(const ParticleState& p, const CellGrid& grid);
 };
 
 }  // namespace dem
