@@ -73,9 +73,10 @@ struct PairForceBuffer {
   // last evaluation, and where its history is (PairHistory::last); right after a rebuild,
   // where its carried history is.
   std::vector<int32_t> posOf;
-  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most, with where
-  // their last history is), their last history copied when it lies in two threads' blocks
-  // (the thread split moved; lastHistoryOf in pair_forces.cpp), and with rolling their
+  // per thread: the touching pairs of the chunk in hand (a chunk's pairs at most, with their
+  // owners and where their last history is; and every pair's owner, from the row starts),
+  // their last history copied when it lies in two threads' blocks (the thread split moved;
+  // lastHistoryOf in pair_forces.cpp; freed after the step), and with rolling their
   // owners' torque directions (3 per contact), summed before the next chunk
   std::vector<std::vector<int32_t>> touching;
   std::vector<std::vector<double>> historyIn;
