@@ -52,19 +52,24 @@ WorldStats World::stats() const {
                                     m.gravity.z() * p.z[i]);
     s.maxSpeed = std::max(s.maxSpeed, std::sqrt(v2));
   }
-  // particle pairs, in list order (ordered by owner slot, then partner id)
+  // particle pairs in id order too: owners by id, each row's partners by id (the list's order)
   if (c.listValid) {
     const NeighborList& nl = c.list;
     const int nm = int(c.table.size());
-    nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
-      const double ov = pairOverlap(p, i, j);
-      if (ov <= 0.0) return;
-      ++s.contacts;
-      s.elasticContact += 0.5 * c.tableView().rows[p.material[i] * nm + p.material[j]].kn * ov * ov;
-      s.maxOverlap = std::max(s.maxOverlap, ov);
-      s.maxOverlapRelative =
-          std::max(s.maxOverlapRelative, ov / (2.0 * std::min(p.radius[i], p.radius[j])));
-    });
+    for (const int32_t i : byId) {
+      if (i < 0) continue;
+      for (int32_t k = nl.rowStart[i]; k < nl.rowStart[i + 1]; ++k) {
+        const int32_t j = nl.partner[k];
+        const double ov = pairOverlap(p, i, j);
+        if (ov <= 0.0) continue;
+        ++s.contacts;
+        s.elasticContact +=
+            0.5 * c.tableView().rows[p.material[i] * nm + p.material[j]].kn * ov * ov;
+        s.maxOverlap = std::max(s.maxOverlap, ov);
+        s.maxOverlapRelative =
+            std::max(s.maxOverlapRelative, ov / (2.0 * std::min(p.radius[i], p.radius[j])));
+      }
+    }
     if (const WallContacts* w = c.findEffect<WallContacts>()) {
       for (std::size_t k = 0; k < w->slot.size(); ++k) {
         const int32_t i = w->slot[k];

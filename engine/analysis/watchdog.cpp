@@ -107,11 +107,16 @@ EnergyParts energyOf(const WorldCore& c) {
   auto kn = [&](int a, int b) { return c.table.pair(a, b).kn; };
   // candidates' slots are those of the last rebuild: stale while the list is invalid
   if (!c.listValid) return e;
-  c.list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
-    const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-    const double ov = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-    if (ov > 0.0) e.elastic += 0.5 * kn(p.material[i], p.material[j]) * ov * ov;
-  });
+  // in id order, as the particle terms: owners by id, each row's partners by id
+  for (const int32_t i : byId) {
+    if (i < 0) continue;
+    for (int32_t k = c.list.rowStart[i]; k < c.list.rowStart[i + 1]; ++k) {
+      const int32_t j = c.list.partner[k];
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const double ov = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (ov > 0.0) e.elastic += 0.5 * kn(p.material[i], p.material[j]) * ov * ov;
+    }
+  }
   if (const WallContacts* w = c.findEffect<WallContacts>())
     for (std::size_t k = 0; k < w->slot.size(); ++k) {
       const int32_t i = w->slot[k];
