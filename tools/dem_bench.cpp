@@ -681,7 +681,7 @@ int runPhases(const Args& a) {
   for (double r : c.particles.radius) rmax = std::max(rmax, r);
   const double cutoff = 2.0 * rmax + c.skin;
   const Vec3 g = c.model().gravity;
-  CellGrid grid;  // the rebuild's scratch, built by the rebuild_grid phase before the others use it
+  CellGrid grid;  // the rebuild's scratch (WorldCore::rebuild frees its own): built here once
   grid.build(c.particles, cutoff);
   // what each phase does, per call
   std::vector<std::pair<std::string, std::function<void()>>> phases = {
