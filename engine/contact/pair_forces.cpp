@@ -78,6 +78,24 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
   }
 }
 
+// Software prefetch of the partners' state (docs/performance.md, change 8). A chunk's
+// partners beyond its own particles lie where the Morton curve comes back to their region,
+// often far ahead in the arrays; on a bed larger than the caches each such partner misses in
+// every array the kernels read, and the misses of the law's AVX-512 gathers do not overlap
+// (the loop waits on each). Prefetching them a little ahead lets the misses overlap. The
+// distance test reads the partner's position and radius: prefetched kSelectPrefetch pairs
+// ahead. The law reads its velocity, spin and inverse mass, and the contact's last history:
+// prefetched one block of kLawPrefetchBlock contacts ahead, the law running block by block.
+// A prefetch changes no value, so results are the same bit for bit.
+inline constexpr int64_t kSelectPrefetch = 32;
+inline constexpr int64_t kLawPrefetchBlock = 64;
+// One prefetch. The empty asm keeps a loop of them scalar: GCC's vectoriser drops the
+// prefetches of a loop it vectorises.
+[[gnu::always_inline]] inline void prefetchLine(const void* address) {
+  __builtin_prefetch(address);
+  asm volatile("");
+}
+
 // Step 1 of a chunk, over its range [k0, k1) of the list (owners ownChunk[k - k0]): the
 // touching pairs' indices compacted into out[0..count) (the thread's scratch) with their
 // owners beside them (owner[c]) and where their last history is (last[c]: the pair's posOf
@@ -97,6 +115,13 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
   int32_t* __restrict pos = b.posOf.data();
   int64_t c = 0;
   for (int64_t k = k0; k < k1; ++k) {
+    {  // the partner kSelectPrefetch pairs ahead (see kSelectPrefetch)
+      const int32_t ahead = par[std::min<int64_t>(k + kSelectPrefetch, k1 - 1)];
+      prefetchLine(x + ahead);
+      prefetchLine(y + ahead);
+      prefetchLine(z + ahead);
+      prefetchLine(rad + ahead);
+    }
     const int32_t i = ownChunk[k - k0], j = par[k];
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
     const double rs = rad[i] + rad[j];
@@ -239,33 +264,53 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   int32_t* __restrict pos = b.posOf.data();
   // one material for every particle (the usual bed): its row, read once
   const PairParams uni = table.rows[(kUniform ? nl.material : 0) * (table.nMaterials + 1)];
+  // the state the law reads of contact c's partner, and c's last history (kLawPrefetchBlock)
+  const auto prefetch = [&](int64_t c) {
+    const int32_t j = par[touching[c]];
+    prefetchLine(p.vx + j);
+    prefetchLine(p.vy + j);
+    prefetchLine(p.vz + j);
+    prefetchLine(p.im + j);
+    if constexpr (kRotation) {
+      prefetchLine(p.wx + j);
+      prefetchLine(p.wy + j);
+      prefetchLine(p.wz + j);
+    }
+    for (int q = 0; q < kW; ++q) prefetchLine(hin + q * lcap + lastAt[c]);
+  };
+  for (int64_t c = 0; c < std::min(count, kLawPrefetchBlock); ++c) prefetch(c);
+  for (int64_t c0 = 0; c0 < count; c0 += kLawPrefetchBlock) {
+    const int64_t c1 = std::min(count, c0 + kLawPrefetchBlock);
+    for (int64_t c = c1; c < std::min(count, c1 + kLawPrefetchBlock); ++c) prefetch(c);
+    // the law for contacts [c0, c1): one branch-free loop that vectorises
 #pragma GCC ivdep
-  for (int64_t c = 0; c < count; ++c) {
-    const int32_t k = touching[c];
-    const int32_t i = owner[c], j = par[k];
-    const ContactGeometry g = pairGeometry<kRotation>(p, i, j);
-    const PairParams& pp = kUniform ? uni : table.rows[mat[i] * table.nMaterials + mat[j]];
-    double h[kW > 0 ? kW : 1];
-    for (int q = 0; q < kW; ++q) h[q] = hin[q * lcap + lastAt[c]];
-    const ContactForce f =
-        contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
-    for (int q = 0; q < kW; ++q) hout[q * hcap + c] = h[q];
-    pos[k] = tag | int32_t(slot0 + c);
-    out[c] = PairResult(f.fx);
-    out[cap + c] = PairResult(f.fy);
-    out[2 * cap + c] = PairResult(f.fz);
-    // (rolling implies rotation, Model::validate)
-    if constexpr (kRolling) {
-      out[3 * cap + c] = PairResult(f.utx - f.urx);  // the partner's
-      out[4 * cap + c] = PairResult(f.uty - f.ury);
-      out[5 * cap + c] = PairResult(f.utz - f.urz);
-      ownTorque[c] = f.utx + f.urx;  // the owner's, summed at once (chunk scratch)
-      ownTorque[count + c] = f.uty + f.ury;
-      ownTorque[2 * count + c] = f.utz + f.urz;
-    } else if constexpr (kRotation) {
-      out[3 * cap + c] = PairResult(f.utx);  // both sides'
-      out[4 * cap + c] = PairResult(f.uty);
-      out[5 * cap + c] = PairResult(f.utz);
+    for (int64_t c = c0; c < c1; ++c) {
+      const int32_t k = touching[c];
+      const int32_t i = owner[c], j = par[k];
+      const ContactGeometry g = pairGeometry<kRotation>(p, i, j);
+      const PairParams& pp = kUniform ? uni : table.rows[mat[i] * table.nMaterials + mat[j]];
+      double h[kW > 0 ? kW : 1];
+      for (int q = 0; q < kW; ++q) h[q] = hin[q * lcap + lastAt[c]];
+      const ContactForce f =
+          contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
+      for (int q = 0; q < kW; ++q) hout[q * hcap + c] = h[q];
+      pos[k] = tag | int32_t(slot0 + c);
+      out[c] = PairResult(f.fx);
+      out[cap + c] = PairResult(f.fy);
+      out[2 * cap + c] = PairResult(f.fz);
+      // (rolling implies rotation, Model::validate)
+      if constexpr (kRolling) {
+        out[3 * cap + c] = PairResult(f.utx - f.urx);  // the partner's
+        out[4 * cap + c] = PairResult(f.uty - f.ury);
+        out[5 * cap + c] = PairResult(f.utz - f.urz);
+        ownTorque[c] = f.utx + f.urx;  // the owner's, summed at once (chunk scratch)
+        ownTorque[count + c] = f.uty + f.ury;
+        ownTorque[2 * count + c] = f.utz + f.urz;
+      } else if constexpr (kRotation) {
+        out[3 * cap + c] = PairResult(f.utx);  // both sides'
+        out[4 * cap + c] = PairResult(f.uty);
+        out[5 * cap + c] = PairResult(f.utz);
+      }
     }
   }
 }
