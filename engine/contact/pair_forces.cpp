@@ -86,9 +86,13 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
 // distance test reads the partner's position and radius: prefetched kSelectPrefetch pairs
 // ahead. The law reads its velocity, spin and inverse mass, and the contact's last history:
 // prefetched one block of kLawPrefetchBlock contacts ahead, the law running block by block.
-// A prefetch changes no value, so results are the same bit for bit.
+// A prefetch changes no value, so results are the same bit for bit. On a bed that fits in
+// the caches it only costs instructions: the plate drag of 8,500 particles ran 5% slower
+// with it (change 8), so it runs from kPrefetchMinParticles up, a size between the 15,000
+// (no gain measured) and the 1e5 (0.65x the pair forces' time) of the measurements.
 inline constexpr int64_t kSelectPrefetch = 32;
 inline constexpr int64_t kLawPrefetchBlock = 64;
+inline constexpr int64_t kPrefetchMinParticles = 32768;
 // One prefetch. The empty asm keeps a loop of them scalar: GCC's vectoriser drops the
 // prefetches of a loop it vectorises.
 [[gnu::always_inline]] inline void prefetchLine(const void* address) {
@@ -102,7 +106,7 @@ inline constexpr int64_t kLawPrefetchBlock = 64;
 // of the last evaluation, 0 if it did not touch), and before[k - k0] the count of touching
 // pairs before k (k0 <= k <= k1: where a row's contacts start among the chunk's); every
 // pair's slot is reset to 0 (not touching). Returns the count.
-template <int kW>
+template <int kW, bool kPrefetch>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
                        int64_t k0, int64_t k1, const int32_t* __restrict ownChunk,
                        int32_t* __restrict out, int32_t* __restrict owner,
@@ -115,7 +119,7 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
   int32_t* __restrict pos = b.posOf.data();
   int64_t c = 0;
   for (int64_t k = k0; k < k1; ++k) {
-    {  // the partner kSelectPrefetch pairs ahead (see kSelectPrefetch)
+    if constexpr (kPrefetch) {  // the partner kSelectPrefetch pairs ahead
       const int32_t ahead = par[std::min<int64_t>(k + kSelectPrefetch, k1 - 1)];
       prefetchLine(x + ahead);
       prefetchLine(y + ahead);
@@ -250,7 +254,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
                                   const int32_t* __restrict touching,
                                   const int32_t* __restrict owner, int64_t count,
                                   PairResultArena& arena, int32_t tag,
-                                  double* __restrict ownTorque) {
+                                  double* __restrict ownTorque, bool prefetchAhead) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
   PairResult* __restrict out = arena.data.data() + slot0;
@@ -278,10 +282,14 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
     }
     for (int q = 0; q < kW; ++q) prefetchLine(hin + q * lcap + lastAt[c]);
   };
-  for (int64_t c = 0; c < std::min(count, kLawPrefetchBlock); ++c) prefetch(c);
-  for (int64_t c0 = 0; c0 < count; c0 += kLawPrefetchBlock) {
-    const int64_t c1 = std::min(count, c0 + kLawPrefetchBlock);
-    for (int64_t c = c1; c < std::min(count, c1 + kLawPrefetchBlock); ++c) prefetch(c);
+  // without the prefetch (a bed in cache), one block
+  const int64_t block = prefetchAhead ? kLawPrefetchBlock : std::max<int64_t>(count, 1);
+  if (prefetchAhead)
+    for (int64_t c = 0; c < std::min(count, block); ++c) prefetch(c);
+  for (int64_t c0 = 0; c0 < count; c0 += block) {
+    const int64_t c1 = std::min(count, c0 + block);
+    if (prefetchAhead)
+      for (int64_t c = c1; c < std::min(count, c1 + block); ++c) prefetch(c);
     // the law for contacts [c0, c1): one branch-free loop that vectorises
 #pragma GCC ivdep
     for (int64_t c = c0; c < c1; ++c) {
@@ -522,6 +530,7 @@ void pairForces(PairKernelArgs& a) {
   ArenaView views[kMaxPairThreads + 1] = {};
   views[0] = {kZeroResult, 0};
   const GatherView view(p, nl, b, views);
+  const bool prefetch = n >= kPrefetchMinParticles;  // a bed larger than the caches
   const int32_t* rowStart = nl.rowStart.data();
   int64_t contacts = 0;
   int team = 1;
@@ -561,8 +570,11 @@ void pairForces(PairKernelArgs& a) {
       int32_t* before = lastAt + m;
       int32_t* ownChunk = before + (m + 1);
       ownersOfChunk(rowStart, i0, i1, ownChunk);
-      const int64_t count = selectTouching<kW>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
-                                               before, lastAt);
+      const int64_t count =
+          prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
+                                              before, lastAt)
+                   : selectTouching<kW, false>(p, nl, b, k0, k1, ownChunk, scratch.data(),
+                                               owner, before, lastAt);
       const HistorySource last =
           kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
       if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
@@ -581,11 +593,11 @@ void pairForces(PairKernelArgs& a) {
       if (uniform)
         contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, last, lastAt, hnext,
                                                          a.table, a.dt, mine, owner, count,
-                                                         arena, tag, ownTorque.data());
+                                                         arena, tag, ownTorque.data(), prefetch);
       else
         contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, last, lastAt, hnext,
                                                           a.table, a.dt, mine, owner, count,
-                                                          arena, tag, ownTorque.data());
+                                                          arena, tag, ownTorque.data(), prefetch);
       // each particle's own row: its contacts are consecutive, from the first of its row
       const PairResult* r = arena.data.data() + arena.used;
       for (int64_t i = i0; i < i1; ++i)
