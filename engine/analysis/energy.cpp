@@ -70,8 +70,9 @@ WorldStats World::stats() const {
             std::max(s.maxOverlapRelative, ov / (2.0 * std::min(p.radius[i], p.radius[j])));
       }
     }
+    // wall contacts by particle id as well (the candidates are in slot order)
     if (const WallContacts* w = c.findEffect<WallContacts>()) {
-      for (std::size_t k = 0; k < w->slot.size(); ++k) {
+      for (const int32_t k : p.entriesInIdOrder(w->slot)) {
         const int32_t i = w->slot[k];
         const Wall& wl = m.walls[w->wall[k]];
         const double ov = wallOverlap(p, i, wl);

@@ -117,8 +117,9 @@ EnergyParts energyOf(const WorldCore& c) {
       if (ov > 0.0) e.elastic += 0.5 * kn(p.material[i], p.material[j]) * ov * ov;
     }
   }
+  // wall and tool contacts by particle id as well (their candidates are in slot order)
   if (const WallContacts* w = c.findEffect<WallContacts>())
-    for (std::size_t k = 0; k < w->slot.size(); ++k) {
+    for (const int32_t k : p.entriesInIdOrder(w->slot)) {
       const int32_t i = w->slot[k];
       const Wall& wl = m.walls[w->wall[k]];
       const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
@@ -130,11 +131,13 @@ EnergyParts energyOf(const WorldCore& c) {
     }
   for (const auto& ef : c.effects())
     if (const auto* t = dynamic_cast<const ToolEffect*>(ef.get()))
-      for (std::size_t k = 0; k < t->slot.size() && k < t->count.size(); ++k)
+      for (const int32_t k : p.entriesInIdOrder(t->slot)) {
+        if (std::size_t(k) >= t->count.size()) continue;
         for (int s = 0; s < t->count[k]; ++s) {
           const double ov = t->cover[k * ToolEffect::kSlots + s];
           if (ov > 0.0) e.elastic += 0.5 * kn(p.material[t->slot[k]], t->spec().material) * ov * ov;
         }
+      }
   return e;
 }
 

@@ -67,6 +67,18 @@ std::vector<int32_t> ParticleState::slotsInIdOrder() const {
   return s;
 }
 
+std::vector<int32_t> ParticleState::entriesInIdOrder(const std::vector<int32_t>& slots) const {
+  std::vector<int32_t> k(slots.size());
+  std::iota(k.begin(), k.end(), 0);
+  // (an entry naming no particle, a stale slot, goes last)
+  const auto key = [&](int32_t e) {
+    const int32_t s = slots[std::size_t(e)];
+    return s >= 0 && std::size_t(s) < size() ? id[std::size_t(s)] : INT64_MAX;
+  };
+  std::stable_sort(k.begin(), k.end(), [&](int32_t a, int32_t b) { return key(a) < key(b); });
+  return k;
+}
+
 double ParticleState::meanDiameter() const {
   double s = 0.0;
   for (const int32_t i : slotsInIdOrder()) s += 2.0 * radius[std::size_t(i)];

@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -248,4 +249,42 @@ TEST_CASE("bed measures are sums in id order: the same, bit for bit, in any slot
   CHECK(std::memcmp(&a.surface, &b.surface, sizeof(double)) == 0);
   const double dB = w.particles().meanDiameter();
   CHECK(std::memcmp(&dA, &dB, sizeof(double)) == 0);
+}
+
+TEST_CASE("the stats' contact energy sums in id order: the same, bit for bit, in any slot order",
+          "[world][determinism]") {
+  // the pair terms go by owner id and partner id; the wall candidates are collected in slot
+  // order, so their terms must be put in id order too, or a restart moves the last bits.
+  // Beads pressed into the floor and apart from each other: the energy is the wall terms'.
+  auto m = std::make_shared<Model>(*settlingModel());
+  m->neighbor.sortEvery = 0;  // keep the slot order this test sets
+  World w(m);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i) {
+      const double r = 0.5e-3 * (1 + 0.1 * u(rng));
+      // overlaps from 1e-8 to 1e-5 m: terms of many magnitudes, whose sum the order changes
+      const double overlap = 1e-8 * std::pow(10.0, 3 * u(rng));
+      w.addParticle(Vec3((i + 0.6) * 1.25e-3, (j + 0.6) * 1.25e-3, r - overlap), r, 0,
+                    Vec3::Zero());
+    }
+  REQUIRE(w.resolveTimeStep().ok());
+  REQUIRE(w.step(1).ok());
+  const WorldStats a = w.stats();
+  REQUIRE(a.wallContacts == 100);
+  REQUIRE(a.contacts == 0);
+  WorldCore& c = w.core();
+  c.removeParticlesIf(std::vector<char>(c.particles.size(), 0));  // carries the history out
+  std::vector<int32_t> order(c.particles.size());
+  std::iota(order.rbegin(), order.rend(), 0);  // reversed
+  std::mt19937 shuffle(5);
+  std::shuffle(order.begin(), order.begin() + std::ptrdiff_t(order.size() / 2), shuffle);
+  c.particles.permute(order);
+  c.rebuild();
+  REQUIRE(c.listValid);
+  const WorldStats b = w.stats();
+  CHECK(b.wallContacts == 100);
+  CHECK(std::memcmp(&a.elasticContact, &b.elasticContact, sizeof(double)) == 0);
+  CHECK(std::memcmp(&a.kineticTranslational, &b.kineticTranslational, sizeof(double)) == 0);
 }

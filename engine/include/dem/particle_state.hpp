@@ -41,6 +41,11 @@ struct ParticleState {
   // The slots in ascending id order. A sum over particles taken in this order is the same,
   // bit for bit, whatever the slot order (which a re-sort or a restart changes).
   std::vector<int32_t> slotsInIdOrder() const;
+  // The indices k of a list of entries that name particle slots[k] (wall or tool contact
+  // candidates), ordered by the particles' ids; a particle's entries keep their order, and
+  // an entry whose slot names no particle goes last. A sum over the entries in this order
+  // is independent of the slot order too.
+  std::vector<int32_t> entriesInIdOrder(const std::vector<int32_t>& slots) const;
   // The mean diameter, summed in id order (0 for no particles).
   double meanDiameter() const;
 };
