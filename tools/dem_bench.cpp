@@ -474,7 +474,6 @@ Memory measureMemory(const World& w) {
   m.grid = 0;  // the grid is the rebuild's scratch (WorldCore::rebuild), freed after it
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);
-    for (auto* v : {&wc->fx, &wc->fy, &wc->fz, &wc->tx, &wc->ty, &wc->tz}) m.walls += bytesOf(*v);
   }
   m.other = bytesOf(c.slotOfId);
   return m;

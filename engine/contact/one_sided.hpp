@@ -1,10 +1,13 @@
 #pragma once
-// One-sided contacts (a particle against a wall or a tool): each candidate's force and torque
-// are computed in parallel into its own slot, then added to its particle here, in candidate
-// order, so the sums do not depend on the thread count.
+// One-sided contacts (a particle against a wall or a tool), added to their particles in
+// candidate order, so the sums do not depend on the thread count. Tools compute each
+// candidate's force into its own slot in parallel, then add them here on one thread; walls,
+// whose candidates are sorted by particle, split them into runs of whole particles
+// (particleAlignedRun) and add each force as it is computed.
 #include <omp.h>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/parallel.hpp"
@@ -41,31 +44,17 @@ inline void addCandidateForces(ParticleState& p, const std::vector<int32_t>& slo
   addCandidateRange<kRotation>(p, slot, fx, fy, fz, tx, ty, tz, 0, slot.size());
 }
 
-// All candidates of a list sorted by particle slot (walls: collected particle by particle),
-// in parallel: each thread takes a run of whole particles, so each particle still adds its
-// candidates in candidate order, on one thread. (Serial, this was 1.4% of a 2-thread plate
-// drag's samples, with the other thread waiting.)
-template <bool kRotation>
-inline void addSortedCandidateForces(ParticleState& p, const std::vector<int32_t>& slot,
-                                     const std::vector<double>& fx,
-                                     const std::vector<double>& fy,
-                                     const std::vector<double>& fz,
-                                     const std::vector<double>& tx,
-                                     const std::vector<double>& ty,
-                                     const std::vector<double>& tz) {
+// The run [k0, k1) of candidates that thread t of nt takes in a list sorted by particle slot
+// (walls: collected particle by particle): an even split with both ends moved forward to a
+// particle's first candidate, so each particle's candidates are on one thread, in order.
+inline std::pair<std::size_t, std::size_t> particleAlignedRun(const std::vector<int32_t>& slot,
+                                                              std::size_t t, std::size_t nt) {
   const std::size_t n = slot.size();
-#pragma omp parallel if (n > std::size_t(kParallelMin))
-  {
-    const std::size_t nt = std::size_t(omp_get_num_threads());
-    const std::size_t t = std::size_t(omp_get_thread_num());
-    // the run [k0, k1) of thread t, both ends moved forward to a particle's first candidate
-    auto start = [&](std::size_t k) {
-      while (k > 0 && k < n && slot[k] == slot[k - 1]) ++k;
-      return k;
-    };
-    const std::size_t k0 = start(n * t / nt), k1 = start(n * (t + 1) / nt);
-    addCandidateRange<kRotation>(p, slot, fx, fy, fz, tx, ty, tz, k0, k1);
-  }
+  auto start = [&](std::size_t k) {
+    while (k > 0 && k < n && slot[k] == slot[k - 1]) ++k;
+    return k;
+  };
+  return {start(n * t / nt), start(n * (t + 1) / nt)};
 }
 
 }  // namespace dem

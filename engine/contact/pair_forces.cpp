@@ -54,6 +54,15 @@ void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int
 // entry 0 is the zero result, or the zero history): planned sums read their own thread's
 // arena (its entry is refreshed when the arena grows) and the zero result, deferred sums any
 // arena after the barrier; the last history is read from any thread's block.
+// Grows a scratch vector to at least n elements, to exactly n (resize alone would double
+// the capacity: a thread's chunk scratch, sized by its largest chunk, held twice over).
+template <class T>
+void growExactly(std::vector<T>& v, std::size_t n) {
+  if (v.size() >= n) return;
+  v.reserve(n);
+  v.resize(n);
+}
+
 template <class T>
 struct BlockView {
   const T* base;
@@ -557,14 +566,17 @@ void pairForces(PairKernelArgs& a) {
     const int64_t pairsHere = rowStart[chunkStart[c1]] - rowStart[chunkStart[c0]];
     ensureSlots(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
     views[t + 1] = {arena.data.data(), arena.cap};
+    // the scratch for this thread's largest chunk, allocated once
+    int64_t mostPairs = 0;
+    for (int64_t c = c0; c < c1; ++c)
+      mostPairs = std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
+    growExactly(scratch, std::size_t(5 * mostPairs + 2));
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];
       const int64_t k0 = rowStart[i0], k1 = rowStart[i1];
       // the chunk's touching pairs, their owners, where their last history is, where each
       // row's contacts start, and every pair's owner
       const int64_t m = k1 - k0;
-      const std::size_t need = std::size_t(5 * m + 2);
-      if (scratch.size() < need) scratch.resize(need);
       int32_t* owner = scratch.data() + m;
       int32_t* lastAt = owner + m;
       int32_t* before = lastAt + m;
@@ -588,7 +600,7 @@ void pairForces(PairKernelArgs& a) {
         views[t + 1] = {arena.data.data(), arena.cap};
       }
       if (kRolling && ownTorque.size() < std::size_t(3 * count))
-        ownTorque.resize(std::size_t(3 * count + 3 * count / 8 + 64));
+        growExactly(ownTorque, std::size_t(3 * count + 3 * count / 8 + 64));
       const int32_t* mine = scratch.data();
       if (uniform)
         contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, last, lastAt, hnext,

@@ -1,12 +1,14 @@
-#include "contact/one_sided.hpp"
-#include "core/parallel.hpp"
 #include "contact/wall_forces.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "contact/contact_law.hpp"
+#include "contact/one_sided.hpp"
+#include "core/parallel.hpp"
 #include "world/world_core.hpp"
 
 namespace dem {
@@ -16,61 +18,65 @@ namespace {
 template <bool kFriction, bool kRolling, bool kRotation>
 void wallKernel(WallContacts& c, WorldCore& w) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
-  const ParticleState& p = w.particles;
+  ParticleState& p = w.particles;
   const std::vector<Wall>& walls = w.model().walls;
   const PairTableView t = w.tableView();
-  const int64_t n = int64_t(c.slot.size());
+  const std::size_t n = c.slot.size();
   const double dt = w.dt;
-  // forces per candidate, in parallel, each into its own slot
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int64_t k = 0; k < n; ++k) {
-    const int32_t i = c.slot[k];
-    const Wall& wl = walls[c.wall[k]];
-    const double r = p.radius[i];
-    const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
-                        (p.y[i] - wl.point.y()) * wl.normal.y() +
-                        (p.z[i] - wl.point.z()) * wl.normal.z();
-    if (dist >= r) {
-      c.fx[k] = c.fy[k] = c.fz[k] = c.tx[k] = c.ty[k] = c.tz[k] = 0.0;
-      if constexpr (kW > 0)
-        for (int q = 0; q < kW; ++q) c.hist[k * kW + q] = 0.0;
-      continue;
+  // each thread a run of whole particles, each particle's candidates added in candidate order
+  // (wall index): the sums do not depend on the thread count, and need no per-candidate store
+#pragma omp parallel if (n > std::size_t(kParallelMin))
+  {
+    const auto [k0, k1] = particleAlignedRun(c.slot, std::size_t(omp_get_thread_num()),
+                                             std::size_t(omp_get_num_threads()));
+    for (std::size_t k = k0; k < k1; ++k) {
+      const int32_t i = c.slot[k];
+      const Wall& wl = walls[c.wall[k]];
+      const double r = p.radius[i];
+      const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
+                          (p.y[i] - wl.point.y()) * wl.normal.y() +
+                          (p.z[i] - wl.point.z()) * wl.normal.z();
+      if (dist >= r) {
+        if constexpr (kW > 0)
+          for (int q = 0; q < kW; ++q) c.hist[k * kW + q] = 0.0;
+        continue;
+      }
+      ContactGeometry g;
+      g.nx = wl.normal.x();
+      g.ny = wl.normal.y();
+      g.nz = wl.normal.z();
+      g.overlap = r - dist;
+      // contact-point velocity v_i + w_i x (-r n); the wall is at rest
+      double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
+      if constexpr (kRotation) {
+        vx -= r * (p.wy[i] * g.nz - p.wz[i] * g.ny);
+        vy -= r * (p.wz[i] * g.nx - p.wx[i] * g.nz);
+        vz -= r * (p.wx[i] * g.ny - p.wy[i] * g.nx);
+        g.dwx = p.wx[i];
+        g.dwy = p.wy[i];
+        g.dwz = p.wz[i];
+      } else {
+        g.dwx = g.dwy = g.dwz = 0.0;
+      }
+      g.vx = vx;
+      g.vy = vy;
+      g.vz = vz;
+      g.sqrtMass = 1.0 / std::sqrt(p.invMass[i]);  // wall contact: damping mass m_i
+      g.rollRadius = r;
+      const PairParams& pp = t.rows[p.material[i] * t.nMaterials + wl.material];
+      double* h = kW > 0 ? c.hist.data() + k * kW : nullptr;
+      const ContactForce f =
+          contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
+      p.fx[i] += f.fx;
+      p.fy[i] += f.fy;
+      p.fz[i] += f.fz;
+      if constexpr (kRotation) {
+        p.tx[i] += r * (f.utx + f.urx);
+        p.ty[i] += r * (f.uty + f.ury);
+        p.tz[i] += r * (f.utz + f.urz);
+      }
     }
-    ContactGeometry g;
-    g.nx = wl.normal.x();
-    g.ny = wl.normal.y();
-    g.nz = wl.normal.z();
-    g.overlap = r - dist;
-    // contact-point velocity v_i + w_i x (-r n); the wall is at rest
-    double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
-    if constexpr (kRotation) {
-      vx -= r * (p.wy[i] * g.nz - p.wz[i] * g.ny);
-      vy -= r * (p.wz[i] * g.nx - p.wx[i] * g.nz);
-      vz -= r * (p.wx[i] * g.ny - p.wy[i] * g.nx);
-      g.dwx = p.wx[i];
-      g.dwy = p.wy[i];
-      g.dwz = p.wz[i];
-    } else {
-      g.dwx = g.dwy = g.dwz = 0.0;
-    }
-    g.vx = vx;
-    g.vy = vy;
-    g.vz = vz;
-    g.sqrtMass = 1.0 / std::sqrt(p.invMass[i]);  // wall contact: damping mass m_i
-    g.rollRadius = r;
-    const PairParams& pp = t.rows[p.material[i] * t.nMaterials + wl.material];
-    double* h = kW > 0 ? c.hist.data() + k * kW : nullptr;
-    const ContactForce f =
-        contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
-    c.fx[k] = f.fx;
-    c.fy[k] = f.fy;
-    c.fz[k] = f.fz;
-    c.tx[k] = r * (f.utx + f.urx);
-    c.ty[k] = r * (f.uty + f.ury);
-    c.tz[k] = r * (f.utz + f.urz);
   }
-  // apply in candidate order (particle slot, then wall index): deterministic
-  addSortedCandidateForces<kRotation>(w.particles, c.slot, c.fx, c.fy, c.fz, c.tx, c.ty, c.tz);
 }
 
 template <bool F, bool R, bool W>
@@ -116,6 +122,11 @@ void WallContacts::onRebuild(WorldCore& w) {
         nwall.push_back(q);
       }
     }
+  // to their size: push_back leaves up to twice the candidates' memory, held until the next
+  // rebuild
+  nslot.shrink_to_fit();
+  npid.shrink_to_fit();
+  nwall.shrink_to_fit();
   std::vector<double> nhist(nslot.size() * width_, 0.0);
   if (width_ > 0)
     for (std::size_t k = 0; k < nslot.size(); ++k) {
@@ -128,7 +139,6 @@ void WallContacts::onRebuild(WorldCore& w) {
   pid.swap(npid);
   wall.swap(nwall);
   hist.swap(nhist);
-  for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) v->assign(slot.size(), 0.0);
 }
 
 void WallContacts::addForces(WorldCore& w) { kernel_(*this, w); }

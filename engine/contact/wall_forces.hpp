@@ -27,7 +27,6 @@ class WallContacts : public Effect {
   std::vector<int64_t> pid;    // particle id
   std::vector<int32_t> wall;   // wall index
   std::vector<double> hist;    // width doubles per candidate
-  std::vector<double> fx, fy, fz, tx, ty, tz;  // per-candidate force and torque on the particle
 
   using Kernel = void (*)(WallContacts&, WorldCore&);
 
