@@ -108,17 +108,21 @@ def machine_block(name):
     # memory
     if memory:
         out.append("Memory, bytes per particle (from vector capacities after the run; peak RSS "
-                   "from VmHWM, one World per process, minus the RSS before the bed was built).")
+                   "from VmHWM, one World per process, minus the RSS before the bed was built). "
+                   "The cell grid is held only while the list is rebuilt: it is not in the "
+                   "totals (the peak RSS has it).")
         out.append("")
         out.append("| particles | particle state | neighbour list | pair buffer | contact history "
-                   "| cell grid + walls + other | total | total without history | peak RSS |")
-        out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+                   "| walls + other | total | total without history | cell grid (rebuild) "
+                   "| peak RSS |")
+        out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
         for r in sorted(memory, key=lambda r: int(r["n"])):
-            rest = float(r["cell_grid_B"]) + float(r["walls_B"]) + float(r["other_B"])
+            rest = float(r["walls_B"]) + float(r["other_B"])
             out.append(f"| {int(r['n']):,} | {float(r['state_B']):.0f} | "
                        f"{float(r['neighbor_list_B']):.0f} | {float(r['pair_buffer_B']):.0f} | "
                        f"{float(r['history_B']):.0f} | {rest:.0f} | {float(r['total_B']):.0f} | "
                        f"{float(r['total_without_history_B']):.0f} | "
+                       f"{float(r['rebuild_grid_B']):.0f} | "
                        f"{float(r['peak_rss_B_per_particle']):.0f} |")
         out.append("")
 

@@ -455,8 +455,9 @@ std::size_t bytesOf(const V& v) {
 }
 
 struct Memory {
-  std::size_t particles = 0, list = 0, history = 0, buffer = 0, grid = 0, walls = 0, other = 0;
-  std::size_t total() const { return particles + list + history + buffer + grid + walls + other; }
+  std::size_t particles = 0, list = 0, history = 0, buffer = 0, walls = 0, other = 0;
+  std::size_t rebuildGrid = 0;  // held only during a rebuild, not in total()
+  std::size_t total() const { return particles + list + history + buffer + walls + other; }
 };
 
 Memory measureMemory(const World& w) {
@@ -471,7 +472,14 @@ Memory measureMemory(const World& w) {
   m.history = c.history.bytes();
   const PairForceBuffer& b = c.pairBuffer;
   m.buffer = b.bytes();
-  m.grid = 0;  // the grid is the rebuild's scratch (WorldCore::rebuild), freed after it
+  {  // the cell grid is the rebuild's scratch (WorldCore::rebuild), freed after it: built
+     // here the same way, for its size
+    double rmax = 0.0;
+    for (double r : p.radius) rmax = std::max(rmax, r);
+    CellGrid grid;
+    grid.build(p, 2.0 * rmax + c.skin);
+    m.rebuildGrid = bytesOf(grid.cellStart) + bytesOf(grid.cellItems) + bytesOf(grid.cellOf);
+  }
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);
   }
@@ -642,14 +650,14 @@ int runMemory(const Args& a) {
   row << bedKind << ',' << n << ',' << a.get("variant", "full") << ','
       << fmt("%.3f", pairsPerParticle(*w)) << ',' << fmt("%.1f", m.particles / dn) << ','
       << fmt("%.1f", m.list / dn) << ',' << fmt("%.1f", m.history / dn) << ','
-      << fmt("%.1f", m.buffer / dn) << ',' << fmt("%.1f", m.grid / dn) << ','
+      << fmt("%.1f", m.buffer / dn) << ',' << fmt("%.1f", m.rebuildGrid / dn) << ','
       << fmt("%.1f", m.walls / dn) << ',' << fmt("%.1f", m.other / dn) << ','
       << fmt("%.1f", m.total() / dn) << ',' << fmt("%.1f", (m.total() - m.history) / dn) << ','
       << hwm << ',' << fmt("%.1f", (hwm - rss0) * 1024.0 / dn);
   std::fprintf(stderr, "memory n=%lld: %s\n", (long long)n, row.str().c_str());
   appendCsv(a.get("csv", "memory.csv"),
             "bed,n,variant,pairs_per_particle,state_B,neighbor_list_B,history_B,pair_buffer_B,"
-            "cell_grid_B,walls_B,other_B,total_B,total_without_history_B,vmhwm_kB,"
+            "rebuild_grid_B,walls_B,other_B,total_B,total_without_history_B,vmhwm_kB,"
             "peak_rss_B_per_particle",
             {row.str()});
   return 0;

@@ -263,7 +263,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
                                   const int32_t* __restrict touching,
                                   const int32_t* __restrict owner, int64_t count,
                                   PairResultArena& arena, int32_t tag,
-                                  double* __restrict ownTorque, bool prefetchAhead) {
+                                  PairResult* __restrict ownTorque, bool prefetchAhead) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
   PairResult* __restrict out = arena.data.data() + slot0;
@@ -320,9 +320,9 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
         out[3 * cap + c] = PairResult(f.utx - f.urx);  // the partner's
         out[4 * cap + c] = PairResult(f.uty - f.ury);
         out[5 * cap + c] = PairResult(f.utz - f.urz);
-        ownTorque[c] = f.utx + f.urx;  // the owner's, summed at once (chunk scratch)
-        ownTorque[count + c] = f.uty + f.ury;
-        ownTorque[2 * count + c] = f.utz + f.urz;
+        ownTorque[c] = PairResult(f.utx + f.urx);  // the owner's, summed at once (scratch)
+        ownTorque[count + c] = PairResult(f.uty + f.ury);
+        ownTorque[2 * count + c] = PairResult(f.utz + f.urz);
       } else if constexpr (kRotation) {
         out[3 * cap + c] = PairResult(f.utx);  // both sides'
         out[4 * cap + c] = PairResult(f.uty);
@@ -337,7 +337,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 // its torque: the first part of its sum (see gatherInPairs).
 template <bool kRotation, bool kRolling>
 [[gnu::always_inline]] inline void sumOwnRow(ParticleState& p, int64_t i, const PairResult* r,
-                                             int64_t cap, const double* ownTorque,
+                                             int64_t cap, const PairResult* ownTorque,
                                              int64_t count, int32_t first, int32_t last) {
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
   for (int32_t c = first; c < last; ++c) {
@@ -552,7 +552,7 @@ void pairForces(PairKernelArgs& a) {
     if (t == 0) team = nt;
     const bool planned = nt == b.planThreads;  // same for every thread of the team
     std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
-    std::vector<double>& ownTorque = b.ownTorque[std::size_t(t)];
+    std::vector<PairResult>& ownTorque = b.ownTorque[std::size_t(t)];
     PairResultArena& arena = b.arenas[std::size_t(t)];
     HistoryBlock& hnext = hist.next[std::size_t(t)];
     std::vector<double>& hin = b.historyIn[std::size_t(t)];
@@ -663,7 +663,7 @@ PairKernelChoice selectPairKernel(const EffectSet& e) {
 std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
   for (const auto& a : arenas) s += a.data.capacity() * sizeof(PairResult);
-  for (const auto& v : ownTorque) s += v.capacity() * sizeof(double);
+  for (const auto& v : ownTorque) s += v.capacity() * sizeof(PairResult);
   for (const auto& v : historyIn) s += v.capacity() * sizeof(double);
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
                         &planDeferred})

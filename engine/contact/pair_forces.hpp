@@ -32,8 +32,10 @@
 namespace dem {
 
 // Particles per chunk at most: a chunk's particles, pairs, history and results fit in a
-// core's L2.
-inline constexpr int64_t kPairChunk = 1024;
+// core's L2. Each thread holds scratch for one chunk (its pair lists and, with rolling, its
+// owners' torques): at 1024 that was 28 B per particle of a 10,000-particle bed at 2 threads,
+// at 512 it is half, for the same speed within the noise (docs/performance.md, memory).
+inline constexpr int64_t kPairChunk = 512;
 
 // A contact's results are stored in single precision and summed in double (the "mixed"
 // precision of LAMMPS's GPU package). The law itself, the history and every sum stay double;
@@ -41,7 +43,8 @@ inline constexpr int64_t kPairChunk = 1024;
 // and both sides of a contact read the same rounded value, so momentum stays exactly
 // conserved. Half the bytes of a double result: the arenas are the largest per-particle
 // cost after the state, and on a bed larger than the caches their traffic is the step's
-// (docs/performance.md, change 7).
+// (docs/performance.md, change 7). The owner's torque direction with rolling, which lives
+// only in a chunk's scratch, is rounded the same way, like the partner's in the arena.
 using PairResult = float;
 
 // Per-contact results of one thread, sized by its contacts (not its list pairs): component
@@ -80,7 +83,7 @@ struct PairForceBuffer {
   // owners' torque directions (3 per contact), summed before the next chunk
   std::vector<std::vector<int32_t>> touching;
   std::vector<std::vector<double>> historyIn;
-  std::vector<std::vector<double>> ownTorque;
+  std::vector<std::vector<PairResult>> ownTorque;
   std::size_t contacts = 0;  // touching pairs at the last compute
   // the plan for planThreads threads (0: none yet), rebuilt with the list: chunk c is
   // particles [chunkStart[c], chunkStart[c + 1]); thread t takes chunks [threadChunk[t],
