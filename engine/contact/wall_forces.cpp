@@ -15,65 +15,124 @@ namespace dem {
 
 namespace {
 
+// Candidates per block: the law runs over a block in one branch-free loop that vectorises
+// (a candidate out of contact computes a value it then drops), then the block's forces are
+// added to their particles in candidate order.
+inline constexpr std::size_t kWallBlock = 64;
+
+// A wall as the loop reads it: plain doubles (Wall holds a name and Eigen vectors).
+struct FlatWall {
+  double px, py, pz, nx, ny, nz;
+  int32_t material;
+};
+
+// The law for candidates [b0, b1) of one block, forces and torques into blk[q][k - b0] (zero
+// out of contact), the history updated in place (dropped out of contact). Not inlined, so
+// that its pointers are its own (restrict) and not the parallel region's shared variables,
+// which kept GCC from vectorising the loop.
+template <bool kFriction, bool kRolling, bool kRotation>
+[[gnu::noinline]] void wallBlockLaw(const ParticleState& ps, const FlatWall* __restrict walls,
+                                    const PairTableView& t, double dt,
+                                    const int32_t* __restrict slot,
+                                    const int32_t* __restrict wallOf, double* __restrict hist,
+                                    std::size_t b0, std::size_t b1,
+                                    double (*__restrict blk)[kWallBlock]) {
+  constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
+  const double *__restrict x = ps.x.data(), *__restrict y = ps.y.data(), *__restrict z = ps.z.data();
+  const double *__restrict vxs = ps.vx.data(), *__restrict vys = ps.vy.data(),
+               *__restrict vzs = ps.vz.data();
+  const double *__restrict wxs = ps.wx.data(), *__restrict wys = ps.wy.data(),
+               *__restrict wzs = ps.wz.data();
+  const double *__restrict rad = ps.radius.data(), *__restrict im = ps.invMass.data();
+  const int32_t* __restrict mat = ps.material.data();
+  const PairParams* __restrict rows = t.rows;
+  const int nm = t.nMaterials;
+  // the block's history by component: the law's loop reads and writes it contiguously (six
+  // interleaved doubles per candidate kept GCC from vectorising the full model)
+  double hb[kW > 0 ? kW : 1][kWallBlock];
+  for (std::size_t k = b0; k < b1; ++k)
+    for (int q = 0; q < kW; ++q) hb[q][k - b0] = hist[k * kW + q];
+#pragma GCC ivdep
+  for (std::size_t k = b0; k < b1; ++k) {
+    const int32_t i = slot[k];
+    const FlatWall& wl = walls[wallOf[k]];
+    const double r = rad[i];
+    const double dist = (x[i] - wl.px) * wl.nx + (y[i] - wl.py) * wl.ny + (z[i] - wl.pz) * wl.nz;
+    const bool touching = dist < r;
+    ContactGeometry g;
+    g.nx = wl.nx;
+    g.ny = wl.ny;
+    g.nz = wl.nz;
+    g.overlap = r - dist;
+    // contact-point velocity v_i + w_i x (-r n); the wall is at rest
+    double vx = vxs[i], vy = vys[i], vz = vzs[i];
+    if constexpr (kRotation) {
+      vx -= r * (wys[i] * g.nz - wzs[i] * g.ny);
+      vy -= r * (wzs[i] * g.nx - wxs[i] * g.nz);
+      vz -= r * (wxs[i] * g.ny - wys[i] * g.nx);
+      g.dwx = wxs[i];
+      g.dwy = wys[i];
+      g.dwz = wzs[i];
+    } else {
+      g.dwx = g.dwy = g.dwz = 0.0;
+    }
+    g.vx = vx;
+    g.vy = vy;
+    g.vz = vz;
+    g.sqrtMass = 1.0 / std::sqrt(im[i]);  // wall contact: damping mass m_i
+    g.rollRadius = r;
+    const PairParams& pp = rows[mat[i] * nm + wl.material];
+    double h[kW > 0 ? kW : 1];
+    const std::size_t b = k - b0;
+    for (int q = 0; q < kW; ++q) h[q] = hb[q][b];
+    const ContactForce f =
+        contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
+    for (int q = 0; q < kW; ++q) hb[q][b] = touching ? h[q] : 0.0;
+    blk[0][b] = touching ? f.fx : 0.0;
+    blk[1][b] = touching ? f.fy : 0.0;
+    blk[2][b] = touching ? f.fz : 0.0;
+    if constexpr (kRotation) {
+      blk[3][b] = touching ? r * (f.utx + f.urx) : 0.0;
+      blk[4][b] = touching ? r * (f.uty + f.ury) : 0.0;
+      blk[5][b] = touching ? r * (f.utz + f.urz) : 0.0;
+    }
+  }
+  for (std::size_t k = b0; k < b1; ++k)
+    for (int q = 0; q < kW; ++q) hist[k * kW + q] = hb[q][k - b0];
+}
+
 template <bool kFriction, bool kRolling, bool kRotation>
 void wallKernel(WallContacts& c, WorldCore& w) {
-  constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   ParticleState& p = w.particles;
-  const std::vector<Wall>& walls = w.model().walls;
+  const std::vector<Wall>& model = w.model().walls;
+  std::vector<FlatWall> flat(model.size());
+  for (std::size_t q = 0; q < model.size(); ++q)
+    flat[q] = {model[q].point.x(),  model[q].point.y(),  model[q].point.z(), model[q].normal.x(),
+               model[q].normal.y(), model[q].normal.z(), model[q].material};
   const PairTableView t = w.tableView();
   const std::size_t n = c.slot.size();
-  const double dt = w.dt;
   // each thread a run of whole particles, each particle's candidates added in candidate order
   // (wall index): the sums do not depend on the thread count, and need no per-candidate store
 #pragma omp parallel if (n > std::size_t(kParallelMin))
   {
     const auto [k0, k1] = particleAlignedRun(c.slot, std::size_t(omp_get_thread_num()),
                                              std::size_t(omp_get_num_threads()));
-    for (std::size_t k = k0; k < k1; ++k) {
-      const int32_t i = c.slot[k];
-      const Wall& wl = walls[c.wall[k]];
-      const double r = p.radius[i];
-      const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
-                          (p.y[i] - wl.point.y()) * wl.normal.y() +
-                          (p.z[i] - wl.point.z()) * wl.normal.z();
-      if (dist >= r) {
-        if constexpr (kW > 0)
-          for (int q = 0; q < kW; ++q) c.hist[k * kW + q] = 0.0;
-        continue;
-      }
-      ContactGeometry g;
-      g.nx = wl.normal.x();
-      g.ny = wl.normal.y();
-      g.nz = wl.normal.z();
-      g.overlap = r - dist;
-      // contact-point velocity v_i + w_i x (-r n); the wall is at rest
-      double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
-      if constexpr (kRotation) {
-        vx -= r * (p.wy[i] * g.nz - p.wz[i] * g.ny);
-        vy -= r * (p.wz[i] * g.nx - p.wx[i] * g.nz);
-        vz -= r * (p.wx[i] * g.ny - p.wy[i] * g.nx);
-        g.dwx = p.wx[i];
-        g.dwy = p.wy[i];
-        g.dwz = p.wz[i];
-      } else {
-        g.dwx = g.dwy = g.dwz = 0.0;
-      }
-      g.vx = vx;
-      g.vy = vy;
-      g.vz = vz;
-      g.sqrtMass = 1.0 / std::sqrt(p.invMass[i]);  // wall contact: damping mass m_i
-      g.rollRadius = r;
-      const PairParams& pp = t.rows[p.material[i] * t.nMaterials + wl.material];
-      double* h = kW > 0 ? c.hist.data() + k * kW : nullptr;
-      const ContactForce f =
-          contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
-      p.fx[i] += f.fx;
-      p.fy[i] += f.fy;
-      p.fz[i] += f.fz;
-      if constexpr (kRotation) {
-        p.tx[i] += r * (f.utx + f.urx);
-        p.ty[i] += r * (f.uty + f.ury);
-        p.tz[i] += r * (f.utz + f.urz);
+    double blk[6][kWallBlock];
+    for (std::size_t b0 = k0; b0 < k1; b0 += kWallBlock) {
+      const std::size_t b1 = std::min(k1, b0 + kWallBlock);
+      wallBlockLaw<kFriction, kRolling, kRotation>(p, flat.data(), t, w.dt, c.slot.data(),
+                                                   c.wall.data(), c.hist.data(), b0, b1, blk);
+      for (std::size_t k = b0; k < b1; ++k) {
+        const int32_t i = c.slot[k];
+        const std::size_t b = k - b0;
+        p.fx[i] += blk[0][b];
+        p.fy[i] += blk[1][b];
+        p.fz[i] += blk[2][b];
+        if constexpr (kRotation) {
+          p.tx[i] += blk[3][b];
+          p.ty[i] += blk[4][b];
+          p.tz[i] += blk[5][b];
+        }
       }
     }
   }
