@@ -1,5 +1,6 @@
 # The engine library. Each folder holds one layer; sources are listed explicitly.
 set(DEM_ENGINE_SOURCES
+  core/stop_request.cpp
   state/particle_state.cpp
   model/material_table.cpp
   model/size_distribution.cpp

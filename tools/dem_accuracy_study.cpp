@@ -8,7 +8,10 @@
 // most --jobs at a time, then writes <out>/study.csv, study.json and accuracy.png. Started
 // again, it keeps the finished points and resumes the others. --list prints the points and
 // their rough cost; --collect only rewrites the tables and the plot from the points there;
-// --point runs one point in this process (what each child does).
+// --point runs one point in this process (what each child does). Ctrl-C (SIGINT or SIGTERM
+// to the process group) stops the running points with their checkpoints and starts no more:
+// exit status 3, and the same command resumes.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,11 +25,15 @@
 #include <thread>
 #include <vector>
 
+#include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// The exit status of a point (and of the study) stopped with its checkpoint on request.
+constexpr int kStoppedExit = 3;
 
 int usage() {
   std::fprintf(stderr,
@@ -67,6 +74,7 @@ void plot(const char* argv0, const std::string& dir) {
 
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
+  dem::installStopOnSignals();
   std::string file, out, only;
   int jobs = 1, threads = 1;
   bool list = false, collectOnly = false, plots = true, quiet = false;
@@ -104,7 +112,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "dem_accuracy_study: %s\n", r.error().message.c_str());
         return 1;
       }
-      return 0;
+      return r->interrupted ? kStoppedExit : 0;
     }
     std::fprintf(stderr, "dem_accuracy_study: no point named '%s' (--list shows them)\n", only.c_str());
     return 1;
@@ -130,6 +138,7 @@ int main(int argc, char** argv) {
   }
 
   bool failed = false;
+  std::atomic<bool> stopped{false};  // a point stopped with its checkpoint: start no more
   if (!collectOnly) {
     const std::string exe = selfExe(argv[0]);
     const dem::AccuracyPoint& ref = dem::referencePoint(study);
@@ -142,6 +151,7 @@ int main(int argc, char** argv) {
     auto worker = [&]() {
       for (;;) {
         int pick = -1;
+        if (stopped || dem::stopRequested()) return;
         {
           std::lock_guard<std::mutex> lock(mu);
           bool left = false;
@@ -176,6 +186,12 @@ int main(int argc, char** argv) {
         }
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
         std::lock_guard<std::mutex> lock(mu);
+        if (rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == kStoppedExit) {
+          std::fprintf(stderr, "dem_accuracy_study: %s stopped with its checkpoint after %.0f s\n",
+                       p.name.c_str(), s);
+          stopped = true;
+          continue;
+        }
         ++done;
         if (rc != 0) {
           failed = true;
@@ -202,6 +218,11 @@ int main(int argc, char** argv) {
               study.outDir.c_str(), sum->finished, study.points.size(), sum->noiseRepeats);
   for (const std::string& m : sum->missing) std::printf("missing      %s\n", m.c_str());
   std::printf("results      %s/study.csv, study.json\n", study.outDir.c_str());
+  if (stopped || dem::stopRequested()) {
+    std::printf("stopped      with checkpoints; run the same command to resume\n");
+    std::fflush(stdout);
+    return kStoppedExit;
+  }
   std::fflush(stdout);
   if (plots) plot(argv[0], study.outDir);
   return failed || !sum->missing.empty() ? 1 : 0;

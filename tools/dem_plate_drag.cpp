@@ -10,7 +10,8 @@
 // did not study the value. Then prepares the bed (once; reused later), drags the
 // plate and writes drag.csv, surface profiles, summary.json and plots into the output folder.
 // --sweep runs every packing of the scene's sweep: section and fits phi_c. --estimate stops
-// after the estimate. An interrupted run resumes from its last checkpoint when started again.
+// after the estimate. An interrupted run resumes from its last checkpoint when started again;
+// Ctrl-C (or SIGTERM) stops it with a checkpoint first, exit status 3, as --wall-limit does.
 // --packings K,L runs only those packings of the sweep (to split it across processes or
 // machines) and writes no fit; a later full --sweep reads them back and fits phi_c.
 // --collect runs nothing: it fits the sweep's finished packings and lists the others as
@@ -24,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
 #include "study/plate_drag.hpp"
 
@@ -104,6 +106,7 @@ bool parsePackings(const std::string& text, std::vector<int>& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dem::installStopOnSignals();
   if (argc < 2) return usage();
   std::string scene, out, accuracy;
   bool sweep = false, estimateOnly = false, plots = true;
@@ -188,7 +191,7 @@ int main(int argc, char** argv) {
     }
     const std::string dir = out.empty() ? cfg->model->output.directory : out;
     if (r->interrupted) {
-      std::printf("stopped at the wall-clock limit in %s; run the same command to resume\n",
+      std::printf("stopped with a checkpoint in %s; run the same command to resume\n",
                   r->runs.back().outDir.c_str());
       return 3;
     }
@@ -210,7 +213,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (r->interrupted) {
-    std::printf("stopped at the wall-clock limit in %s; run the same command to resume\n",
+    std::printf("stopped with a checkpoint in %s; run the same command to resume\n",
                 r->outDir.c_str());
     return 3;
   }

@@ -3,13 +3,15 @@
 //
 //   dem_run SCENE.yaml [--out DIR] [--resume] [--overwrite] [--threads N] [--quiet]
 //
-// Exit status 0 on success, 1 on any error (the message goes to stderr), 2 on bad usage.
+// Exit status 0 on success, 1 on any error (the message goes to stderr), 2 on bad usage, 3
+// when stopped with a checkpoint (Ctrl-C or SIGTERM: the same command resumes the run).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
 #include "dem/model.hpp"
+#include "core/stop_request.hpp"
 #include "run/scene_runner.hpp"
 
 namespace {
@@ -37,6 +39,7 @@ std::string bytes(double b) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dem::installStopOnSignals();
   std::string scene;
   dem::RunOptions opt;
   for (int i = 1; i < argc; ++i) {
@@ -124,6 +127,11 @@ int main(int argc, char** argv) {
   if (r.alreadyFinished) {
     std::printf("%s: finished earlier (summary.json kept)\n", r.outDir.c_str());
     return 0;
+  }
+  if (r.stoppedOnRequest || r.bedInterrupted) {
+    std::printf("%s: stopped with a checkpoint; run the same command to resume\n",
+                r.outDir.c_str());
+    return 3;
   }
   std::printf("%s: %lld particles, phi0 %.4f, Z %.2f, %lld steps of %.4g s, %.1f s wall, "
               "%.3g particle-steps/s%s\n",

@@ -112,6 +112,14 @@ void OutputEffect::endOfStep(WorldCore& core) {
   }
 }
 
+Status OutputEffect::checkpointNow() {
+  if (!error_) return error_;
+  if (!world_) return Error{"output: no run to checkpoint (begin or resume first)"};
+  if (Status s = world_->saveCheckpoint(path(kRunCheckpoint)); !s) return s;
+  ++checkpoints_;
+  return {};
+}
+
 std::string OutputEffect::saveState() const {
   io::ByteWriter w;
   w.put(kStateVersion);

@@ -49,6 +49,8 @@ class OutputEffect : public Effect {
   Status resume(World& world, int64_t endStep);
   // The end of the run: a snapshot and a row for the last step unless it already has them.
   Status finish();
+  // The run checkpoint now, between steps (a stop request: the run resumes from here).
+  Status checkpointNow();
 
   // The first write error, if any (endOfStep cannot return one; the host checks this after
   // each batch of steps and stops).

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/stop_request.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
 
@@ -162,10 +163,12 @@ Result<PhaseEnd> runUntilQuiet(World& w, PrepState& st, int layers, double minTi
     if (!s) return s.error();
     ke = kineticPerParticle(w);
     if (progress) progress(label.c_str(), w.time() - t0, tMax, ke);
-    if (c && interval > 0.0 && w.time() - lastSave >= interval) {
+    // a stop request (stop_request.hpp) saves now; otherwise every interval
+    const bool stopNow = c && stopRequested();
+    if (c && ((interval > 0.0 && w.time() - lastSave >= interval) || stopNow)) {
       if (Status sv = saveState(w, *c, st); !sv) return sv.error();
       lastSave = w.time();
-      if (c->stop && c->stop()) return PhaseEnd{w.time() - t0, false, true};
+      if (stopNow || (c->stop && c->stop())) return PhaseEnd{w.time() - t0, false, true};
     }
   }
 }

@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include "analysis/packing.hpp"
+#include "core/stop_request.hpp"
 #include "integrate/time_step.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
@@ -412,6 +413,11 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
     if (Status s = w.step(n); !s) return s.error();
     if (!out->status()) return out->status().error();
     progress.update(w.stepCount(), double(w.stepCount() - start) * rep.dt);
+    if (stopRequested() && w.stepCount() < endStep) {  // core/stop_request.hpp
+      if (Status s = out->checkpointNow(); !s) return s.error();
+      rep.stoppedOnRequest = true;
+      break;
+    }
   }
   progress.finishPhase();
   const double runWall = secondsSince(runStart);
@@ -424,7 +430,8 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
         double(rep.particles) * double(rep.prepareSteps) / rep.prepareWallTime;
   if (w.stepCount() < endStep) {  // stopped early on request: leave it resumable
     rep.wallTime = secondsSince(t0);
-    note("stopped at step " + std::to_string(w.stepCount()) + " of " + std::to_string(endStep));
+    note("stopped at step " + std::to_string(w.stepCount()) + " of " + std::to_string(endStep) +
+         (rep.stoppedOnRequest ? " on request, with a checkpoint (" + runCkpt + ")" : ""));
     return rep;
   }
 

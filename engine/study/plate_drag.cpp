@@ -14,6 +14,7 @@
 
 #include "analysis/drag_series.hpp"
 #include "analysis/packing.hpp"
+#include "core/stop_request.hpp"
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
@@ -472,11 +473,15 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
       nextCk += ckEvery;
     }
     progress.update(w.stepCount(), w.time() - (st.tStart - d.relaxTime));
-    if (opt.wallLimit >= 0.0 &&
-        std::chrono::duration<double>(Clock::now() - tRun).count() >= opt.wallLimit) {
+    const bool signalled = stopRequested();  // core/stop_request.hpp
+    if (signalled || (opt.wallLimit >= 0.0 &&
+                      std::chrono::duration<double>(Clock::now() - tRun).count() >= opt.wallLimit)) {
       progress.finishPhase();
       if (Status c = checkpoint(); !c) return c.error();
-      if (!opt.quiet)
+      if (!opt.quiet && signalled)
+        std::fprintf(stderr, "dem: stopped on request at step %lld; checkpoint %s written, run "
+                     "again to resume\n", (long long)w.stepCount(), ckpt.c_str());
+      else if (!opt.quiet)
         std::fprintf(stderr, "dem: wall-clock limit of %g s reached at step %lld; checkpoint %s "
                      "written, run again to resume\n", opt.wallLimit, (long long)w.stepCount(),
                      ckpt.c_str());

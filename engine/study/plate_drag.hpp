@@ -81,7 +81,8 @@ struct PlateDragOptions {
   std::vector<int> packings;
   // Wall-clock seconds this call may spend dragging (< 0: no limit). Past it the run writes
   // its checkpoint and returns with `interrupted` set; the same call again resumes it (a
-  // batch queue's time limit, or a test of the resume).
+  // batch queue's time limit, or a test of the resume). A stop request (SIGINT or SIGTERM in
+  // the tools: core/stop_request.hpp) does the same at the next step.
   double wallLimit = -1.0;
   // Sweep only: run nothing; fit the packings that have finished (summary.json) and list the
   // others as missing in sweep_fit.json (a sweep still running elsewhere, or cut short).
@@ -91,7 +92,7 @@ struct PlateDragOptions {
 struct PlateDragResult {
   std::string outDir;
   bool alreadyFinished = false;
-  bool interrupted = false;  // stopped at opt.wallLimit with a checkpoint; no summary yet
+  bool interrupted = false;  // stopped at opt.wallLimit or on request with a checkpoint; no summary
   int64_t particles = 0;
   double dt = 0.0;
   int64_t steps = 0;        // drag steps (insertion relax included)
@@ -118,7 +119,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 
 struct SweepResult {
   std::vector<PlateDragResult> runs;
-  bool interrupted = false;  // the last run stopped at the wall limit; no fit
+  bool interrupted = false;  // the last run stopped (wall limit, stop request); no fit
   std::vector<int> missing;  // collectOnly: packings without a finished run
   double phiC = 0.0, phiCErr = 0.0;
 };

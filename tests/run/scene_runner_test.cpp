@@ -3,10 +3,12 @@
 // that never stopped.
 #include <catch2/catch.hpp>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include "core/stop_request.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "output/output_effect.hpp"
@@ -248,4 +250,88 @@ TEST_CASE("the ETA of a resumed phase counts only this run's progress", "[run]")
   CHECK(Progress::etaSeconds(10.0, 0.5, 0.6, 1.0) == Approx(40.0));
   CHECK(Progress::etaSeconds(10.0, 0.5, 0.5, 1.0) < 0.0);  // no progress yet: unknown
   CHECK(Progress::etaSeconds(10.0, 0.5, 1.0, 1.0) == 0.0);   // done
+}
+
+TEST_CASE("a stop request ends a run with a checkpoint at the step in hand, and the same call "
+          "resumes it bit for bit", "[run]") {
+  const auto model = tinyBox(0.01);
+  const std::string a = freshDir("stop_a"), b = freshDir("stop_b");
+  RunOptions opt;
+  opt.quiet = true;
+  opt.threads = 1;
+  opt.outDir = a;
+  auto ra = runScene(model, opt);  // uninterrupted
+  REQUIRE(ra.ok());
+  REQUIRE(ra->finished);
+
+  // requested before the call: the bed's preparation stops at its first check with its own
+  // checkpoint, then the run (started on the next call) at its first
+  RunOptions ob = opt;
+  ob.outDir = b;
+  ob.resume = true;
+  requestStop();
+  auto r1 = runScene(model, ob);
+  REQUIRE(r1.ok());
+  CHECK(r1->bedInterrupted);
+  CHECK_FALSE(r1->finished);
+  CHECK(fs::exists(fs::path(b) / "bed.partial.ckpt"));
+  CHECK_FALSE(fs::exists(fs::path(b) / "bed.ckpt"));
+  clearStopRequest();
+  // the bed resumes and finishes; the run is stopped after its first batch of steps
+  int64_t stopAt = -1;
+  {
+    RunOptions stopSoon = ob;
+    stopSoon.stopAfter = 0.0;  // prepare only: the bed.ckpt of the resumed preparation
+    auto r2 = runScene(model, stopSoon);
+    REQUIRE(r2.ok());
+    CHECK(r2->bedResumed);
+    CHECK(fs::exists(fs::path(b) / "bed.ckpt"));
+    requestStop();
+    auto r3 = runScene(model, ob);
+    clearStopRequest();
+    REQUIRE(r3.ok());
+    CHECK(r3->stoppedOnRequest);
+    CHECK_FALSE(r3->finished);
+    CHECK(fs::exists(fs::path(b) / "run.ckpt"));
+    CHECK_FALSE(fs::exists(fs::path(b) / "summary.json"));
+    auto at = loadRunCheckpoint(model, (fs::path(b) / "run.ckpt").string());
+    REQUIRE(at.ok());
+    stopAt = at->stepCount();
+    CHECK(stopAt > r3->runStartStep);  // the checkpoint is the step it stopped at, not the start
+  }
+  auto r4 = runScene(model, ob);
+  REQUIRE(r4.ok());
+  CHECK(r4->finished);
+  CHECK(r4->resumed);
+  CHECK(r4->resumedFromStep == stopAt);
+  auto fa = loadRunCheckpoint(model, (fs::path(a) / "final.ckpt").string());
+  auto fb = loadRunCheckpoint(model, (fs::path(b) / "final.ckpt").string());
+  REQUIRE(fa.ok());
+  REQUIRE(fb.ok());
+  CHECK(fa->stepCount() == fb->stepCount());
+  // the same state particle by particle (the slots may be sorted in another order: a resumed
+  // run rebuilds its list at the load, so its Morton re-sorts fall on other steps)
+  const ParticleState &pa = fa->particles(), &pb = fb->particles();
+  REQUIRE(pa.size() == pb.size());
+  const std::vector<int32_t> ia = pa.slotsInIdOrder(), ib = pb.slotsInIdOrder();
+  bool same = true;
+  for (std::size_t k = 0; k < ia.size(); ++k) {
+    const int32_t i = ia[k], j = ib[k];
+    same = same && pa.id[i] == pb.id[j] && pa.x[i] == pb.x[j] && pa.y[i] == pb.y[j] &&
+           pa.z[i] == pb.z[j] && pa.vx[i] == pb.vx[j] && pa.vz[i] == pb.vz[j] &&
+           pa.wy[i] == pb.wy[j];
+  }
+  CHECK(same);
+  CHECK(file(a, "series.csv") == file(b, "series.csv"));
+}
+
+TEST_CASE("SIGTERM sets the stop request once the handlers are installed", "[run]") {
+  clearStopRequest();
+  installStopOnSignals();
+  CHECK_FALSE(stopRequested());
+  std::raise(SIGTERM);  // the handler notes it and restores the default action
+  CHECK(stopRequested());
+  clearStopRequest();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
 }
