@@ -169,6 +169,9 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
     if (!added) return added.error();
     Status ts = w.resolveTimeStep();
     if (!ts) return ts;
+    // the neighbour list, which no step has built yet: Z below counts its touching pairs
+    // (without it a file bed reported Z = 0)
+    w.core().rebuild();
     bed.particles = int64_t(w.particleCount());
     bed.settled = true;
   } else {

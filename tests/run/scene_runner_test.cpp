@@ -11,6 +11,7 @@
 #include "core/stop_request.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
+#include "io/particle_file.hpp"
 #include "output/output_effect.hpp"
 #include "run/progress.hpp"
 #include "run/scene_runner.hpp"
@@ -334,4 +335,35 @@ TEST_CASE("SIGTERM sets the stop request once the handlers are installed", "[run
   clearStopRequest();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+}
+
+TEST_CASE("a bed read from a particle file reports its packing and coordination", "[run]") {
+  // the poured bed of tinyBox, written to a file and read back as a file bed: the same
+  // positions, so the same phi_0 and the same contacts (a file bed once reported Z = 0: no
+  // step had built its neighbour list)
+  const auto poured = tinyBox(0.0);
+  const std::string a = freshDir("file_bed_a"), b = freshDir("file_bed_b");
+  RunOptions opt;
+  opt.quiet = true;
+  opt.threads = 1;
+  opt.outDir = a;
+  auto ra = runScene(poured, opt);
+  REQUIRE(ra.ok());
+  REQUIRE(ra->coordination > 2.5);
+  auto bed = World::loadCheckpoint(poured, (fs::path(a) / "bed.ckpt").string());
+  REQUIRE(bed.ok());
+  const std::string csv = (fs::path(b) / "bed.csv").string();
+  fs::create_directories(b);
+  REQUIRE(io::writeParticleFile(csv, *bed).ok());
+  auto m = std::make_shared<Model>(*poured);
+  m->bed.source = BedSpec::Source::File;
+  m->bed.file.path = csv;
+  m->bed.file.material = m->bed.falling.material;
+  REQUIRE(m->validate().ok());
+  opt.outDir = b;
+  auto rb = runScene(m, opt);
+  REQUIRE(rb.ok());
+  CHECK(rb->particles == ra->particles);
+  CHECK(rb->phi0 == Approx(ra->phi0).epsilon(1e-9));
+  CHECK(rb->coordination == Approx(ra->coordination).epsilon(1e-9));
 }
