@@ -292,9 +292,11 @@ def main():
     L.append("```")
     L.append("")
     L.append("The same study on the medium scene is `configs/accuracy_medium.yaml` "
-             "(`build/tools/dem_accuracy_study configs/accuracy_medium.yaml --jobs 2 --threads 1`). It has not "
-             "been run: its points cost far more than the small scene's (`dem_plate_drag "
-             "configs/plate_drag_medium.yaml --estimate` prints the projection for one), hours for the study.")
+             "(`nice -n 19 build/tools/dem_accuracy_study configs/accuracy_medium.yaml --jobs 1 --threads 2`; "
+             "every point drags 60 mm). Its 18 points are at most 4.4e11 particle-steps (`--list`), about "
+             "12 hours of this machine's two cores, so it runs over several sessions: the study resumes its "
+             "unfinished points from their checkpoints, and Ctrl-C stops it with them. Its results are not "
+             "in this page yet.")
     L.append("")
     with open(a.out, "w") as f:
         f.write("\n".join(L))
