@@ -20,18 +20,13 @@ namespace {
 // added to their particles in candidate order.
 inline constexpr std::size_t kWallBlock = 64;
 
-// A wall as the loop reads it: plain doubles (Wall holds a name and Eigen vectors).
-struct FlatWall {
-  double px, py, pz, nx, ny, nz;
-  int32_t material;
-};
-
 // The law for candidates [b0, b1) of one block, forces and torques into blk[q][k - b0] (zero
 // out of contact), the history updated in place (dropped out of contact). Not inlined, so
 // that its pointers are its own (restrict) and not the parallel region's shared variables,
 // which kept GCC from vectorising the loop.
 template <bool kFriction, bool kRolling, bool kRotation>
-[[gnu::noinline]] void wallBlockLaw(const ParticleState& ps, const FlatWall* __restrict walls,
+[[gnu::noinline]] void wallBlockLaw(const ParticleState& ps,
+                                    const WallContacts::Plane* __restrict walls,
                                     const PairTableView& t, double dt,
                                     const int32_t* __restrict slot,
                                     const int32_t* __restrict wallOf, double* __restrict hist,
@@ -55,7 +50,7 @@ template <bool kFriction, bool kRolling, bool kRotation>
 #pragma GCC ivdep
   for (std::size_t k = b0; k < b1; ++k) {
     const int32_t i = slot[k];
-    const FlatWall& wl = walls[wallOf[k]];
+    const WallContacts::Plane& wl = walls[wallOf[k]];
     const double r = rad[i];
     const double dist = (x[i] - wl.px) * wl.nx + (y[i] - wl.py) * wl.ny + (z[i] - wl.pz) * wl.nz;
     const bool touching = dist < r;
@@ -104,11 +99,7 @@ template <bool kFriction, bool kRolling, bool kRotation>
 template <bool kFriction, bool kRolling, bool kRotation>
 void wallKernel(WallContacts& c, WorldCore& w) {
   ParticleState& p = w.particles;
-  const std::vector<Wall>& model = w.model().walls;
-  std::vector<FlatWall> flat(model.size());
-  for (std::size_t q = 0; q < model.size(); ++q)
-    flat[q] = {model[q].point.x(),  model[q].point.y(),  model[q].point.z(), model[q].normal.x(),
-               model[q].normal.y(), model[q].normal.z(), model[q].material};
+  const WallContacts::Plane* planes = c.planes().data();
   const PairTableView t = w.tableView();
   const std::size_t n = c.slot.size();
   // each thread a run of whole particles, each particle's candidates added in candidate order
@@ -120,7 +111,7 @@ void wallKernel(WallContacts& c, WorldCore& w) {
     double blk[6][kWallBlock];
     for (std::size_t b0 = k0; b0 < k1; b0 += kWallBlock) {
       const std::size_t b1 = std::min(k1, b0 + kWallBlock);
-      wallBlockLaw<kFriction, kRolling, kRotation>(p, flat.data(), t, w.dt, c.slot.data(),
+      wallBlockLaw<kFriction, kRolling, kRotation>(p, planes, t, w.dt, c.slot.data(),
                                                    c.wall.data(), c.hist.data(), b0, b1, blk);
       for (std::size_t k = b0; k < b1; ++k) {
         const int32_t i = c.slot[k];
@@ -152,6 +143,9 @@ constexpr WallContacts::Kernel kTable[2][2][2] = {
 }  // namespace
 
 WallContacts::WallContacts(const Model& model) : walls_(model.walls) {
+  for (const Wall& wl : walls_)
+    planes_.push_back({wl.point.x(), wl.point.y(), wl.point.z(), wl.normal.x(), wl.normal.y(),
+                       wl.normal.z(), wl.material});
   const EffectSet& e = model.effects;
   width_ = (e.friction ? 3 : 0) + (e.rolling ? 3 : 0);
   kernel_ = kTable[e.friction][e.rolling][e.rotation];

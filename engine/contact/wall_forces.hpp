@@ -28,9 +28,17 @@ class WallContacts : public Effect {
   std::vector<int32_t> wall;   // wall index
   std::vector<double> hist;    // width doubles per candidate
 
+  // a wall as the kernel's loop reads it: plain doubles (Wall holds a name and Eigen vectors)
+  struct Plane {
+    double px, py, pz, nx, ny, nz;
+    int32_t material;
+  };
+  const std::vector<Plane>& planes() const { return planes_; }
+
   using Kernel = void (*)(WallContacts&, WorldCore&);
 
  private:
+  std::vector<Plane> planes_;  // walls_, flat, built once
   std::vector<Wall> walls_;
   int width_ = 0;
   Kernel kernel_ = nullptr;
