@@ -4,13 +4,10 @@
 // candidate's force into its own slot in parallel, then add them here on one thread; walls,
 // whose candidates are sorted by particle, split them into runs of whole particles
 // (particleAlignedRun) and add each force as it is computed.
-#include <omp.h>
-
 #include <cstdint>
 #include <utility>
 #include <vector>
 
-#include "core/parallel.hpp"
 #include "dem/particle_state.hpp"
 
 namespace dem {

@@ -50,10 +50,6 @@ void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int
   }
 }
 
-// Where each thread's arena (or history block) is, for the gather (entry t + 1 for thread t;
-// entry 0 is the zero result, or the zero history): planned sums read their own thread's
-// arena (its entry is refreshed when the arena grows) and the zero result, deferred sums any
-// arena after the barrier; the last history is read from any thread's block.
 // Grows a scratch vector to at least n elements, to exactly n (resize alone would double
 // the capacity: a thread's chunk scratch, sized by its largest chunk, held twice over).
 template <class T>
@@ -63,6 +59,10 @@ void growExactly(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
+// Where each thread's arena (or history block) is, for the gather (entry t + 1 for thread t;
+// entry 0 is the zero result, or the zero history): planned sums read their own thread's
+// arena (its entry is refreshed when the arena grows) and the zero result, deferred sums any
+// arena after the barrier; the last history is read from any thread's block.
 template <class T>
 struct BlockView {
   const T* base;
@@ -569,7 +569,8 @@ void pairForces(PairKernelArgs& a) {
     // the scratch for this thread's largest chunk, allocated once
     int64_t mostPairs = 0;
     for (int64_t c = c0; c < c1; ++c)
-      mostPairs = std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
+      mostPairs =
+          std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
     growExactly(scratch, std::size_t(5 * mostPairs + 2));
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];

@@ -33,7 +33,8 @@ template <bool kFriction, bool kRolling, bool kRotation>
                                     std::size_t b0, std::size_t b1,
                                     double (*__restrict blk)[kWallBlock]) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
-  const double *__restrict x = ps.x.data(), *__restrict y = ps.y.data(), *__restrict z = ps.z.data();
+  const double *__restrict x = ps.x.data(), *__restrict y = ps.y.data(),
+               *__restrict z = ps.z.data();
   const double *__restrict vxs = ps.vx.data(), *__restrict vys = ps.vy.data(),
                *__restrict vzs = ps.vz.data();
   const double *__restrict wxs = ps.wx.data(), *__restrict wys = ps.wy.data(),
