@@ -665,8 +665,12 @@ int runMemory(const Args& a) {
 
 // ---------------------------------------------------------------- mode: phases
 
-// Times each part of the step on its own, on a copy of the bed used for nothing else
-// (repeated pair passes add u dt to the history; at rest u ~ 0, so the state barely moves).
+// Times each part of the step on its own, on a copy of the bed that never steps after its
+// warm-up (repeated pair passes add u dt to the history; at rest u ~ 0, so the state barely
+// moves, and the run checks that its contacts stayed put). The whole step is timed on a
+// second copy: a bed at rest still breathes (its contacts per particle went 4.07, 3.58,
+// 3.81 after 100, 1000 and 4000 steps at 15,000), and stepping the phases' copy had them
+// time a bed that changed under them.
 int runPhases(const Args& a) {
   const std::string bedKind = a.get("bed", "rest");
   const int64_t n = a.num("n", 15000);
@@ -676,11 +680,12 @@ int runPhases(const Args& a) {
   std::vector<int> threads;
   for (const std::string& t : split(a.get("threads", "1,2"))) threads.push_back(std::atoi(t.c_str()));
   const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
-  std::unique_ptr<World> world = makeWorld(bed, v);
+  std::unique_ptr<World> world = makeWorld(bed, v), stepped = makeWorld(bed, v);
   World& w = *world;
   WorldCore& c = w.core();
   omp_set_num_threads(threads.front());
   stepOrDie(w, 20);
+  stepOrDie(*stepped, 20);
   const PairKernelChoice kernel = selectPairKernel(c.model().effects);
   const KickKernel kick = selectKick(c.model().effects.gravity, c.model().effects.rotation);
   WallContacts* walls = c.findEffect<WallContacts>();
@@ -692,7 +697,7 @@ int runPhases(const Args& a) {
   grid.build(c.particles, cutoff);
   // what each phase does, per call
   std::vector<std::pair<std::string, std::function<void()>>> phases = {
-      {"step_total", [&] { stepOrDie(w, 1); }},
+      {"step_total", [&] { stepOrDie(*stepped, 1); }},
       {"pair_forces", [&] {  // evaluate and sum, chunk by chunk (pair_forces.hpp)
          PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
          kernel.forces(args);
@@ -716,6 +721,7 @@ int runPhases(const Args& a) {
   };
   // the integration runs with zero step so positions stay put; its cost does not depend on dt
   std::map<std::pair<std::string, int>, std::vector<double>> secs;
+  const std::size_t contacts0 = c.pairBuffer.contacts;
   for (int r = 0; r < reps; ++r)
     for (int t : threads) {
       omp_set_num_threads(t);
@@ -727,11 +733,23 @@ int runPhases(const Args& a) {
         secs[{name, t}].push_back((now() - t0) / double(calls));
       }
     }
+  // every repeat must time the same bed: one whose contacts changed (a phase that disturbed
+  // it) times a different problem, and the numbers would say nothing
+  phases[1].second();  // the pair forces: this bed's contacts now
+  const double drift = std::abs(double(c.pairBuffer.contacts) - double(contacts0)) /
+                       std::max(1.0, double(contacts0));
+  if (drift > 0.01) {
+    std::fprintf(stderr, "dem_bench phases: the bed's contacts went from %zu to %zu during the "
+                 "timing (more than 1%%); the phases are not measured on one bed\n",
+                 contacts0, c.pairBuffer.contacts);
+    return 1;
+  }
   // rebuilds per step, from an ordinary run
-  const int64_t b0 = c.list.builds, s0 = w.stepCount();
+  const int64_t b0 = stepped->core().list.builds, s0 = stepped->stepCount();
   omp_set_num_threads(threads.front());
-  stepOrDie(w, steps);
-  const double buildsPerStep = double(c.list.builds - b0) / double(w.stepCount() - s0);
+  stepOrDie(*stepped, steps);
+  const double buildsPerStep =
+      double(stepped->core().list.builds - b0) / double(stepped->stepCount() - s0);
   std::vector<std::string> rows;
   for (int t : threads) {
     const double total = median(secs[{"step_total", t}]);
