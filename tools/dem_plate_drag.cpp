@@ -5,8 +5,8 @@
 //                  [--packings K,L,...] [--wall-limit SECONDS] [--collect]
 //
 // Prints the scene's cost estimate and where its settings sit on the accuracy study's
-// results (docs/accuracy.md; the study.csv shipped in docs/accuracy_data/small/, or the one
-// --accuracy names), warning where the study measured a deviation above the noise floor or
+// results (docs/accuracy.md; of the studies shipped in docs/accuracy_data/*/, the one made on
+// this scene or else on the nearest bed size, or the one --accuracy names), warning where the study measured a deviation above the noise floor or
 // did not study the value. Then prepares the bed (once; reused later), drags the
 // plate and writes drag.csv, surface profiles, summary.json and plots into the output folder.
 // --sweep runs every packing of the scene's sweep: section and fits phi_c. --estimate stops
@@ -18,6 +18,7 @@
 // missing in sweep_fit.json. --wall-limit S stops at the first checkpoint after S wall-clock
 // seconds, in the bed's preparation (bed.falling.checkpoint_interval) or in the drag
 // (plate_drag.checkpoint_interval), with exit code 3; the same command again resumes it.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -59,21 +60,35 @@ void plot(const char* argv0, const char* what, const std::string& dir) {
   std::fprintf(stderr, "dem_plate_drag: tools/plot_plate_drag.py not found; no plots\n");
 }
 
-// The accuracy study's results: the file --accuracy names, else the one shipped with the
-// sources (docs/accuracy_data/small/study.csv beside the build, or under the current folder).
-std::string findStudy(const char* argv0, const std::string& given) {
+// The studies in the repository's docs/accuracy_data/*/study.csv (beside the build, else
+// under the working directory), in name order; the one given with --accuracy instead.
+std::vector<std::string> studyFiles(const char* argv0, const std::string& given) {
   namespace fs = std::filesystem;
-  if (!given.empty()) return given;
+  if (!given.empty()) return {given};
   const fs::path exe = fs::weakly_canonical(fs::path(argv0));
-  const fs::path rel = "docs/accuracy_data/small/study.csv";
-  for (const fs::path& p : {exe.parent_path().parent_path().parent_path() / rel, rel})
-    if (fs::exists(p)) return p.string();
-  return rel.string();
+  const fs::path rel = "docs/accuracy_data";
+  std::vector<std::string> out;
+  for (const fs::path& dir : {exe.parent_path().parent_path().parent_path() / rel, rel}) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+      if (fs::exists(e.path() / "study.csv", ec)) out.push_back((e.path() / "study.csv").string());
+    if (!out.empty()) break;
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 // Where the scene's settings sit on the study: one line each; never silent.
-void placeOnStudy(const dem::PlateDragConfig& cfg, const std::string& path) {
-  auto notes = dem::placeOnAccuracyStudy(cfg, path);
+void placeOnStudy(const dem::PlateDragConfig& cfg, int64_t particles,
+                  const std::vector<std::string>& studies) {
+  auto choice = dem::chooseAccuracyStudy(cfg.model->name, particles, studies);
+  if (!choice) {
+    std::printf("accuracy     not placed: %s (tools/dem_accuracy_study makes the study)\n",
+                choice.error().message.c_str());
+    return;
+  }
+  auto notes = dem::placeOnAccuracyStudy(cfg, choice->path);
   if (!notes) {
     std::printf("accuracy     not placed: %s (tools/dem_accuracy_study makes the study)\n",
                 notes.error().message.c_str());
@@ -83,6 +98,7 @@ void placeOnStudy(const dem::PlateDragConfig& cfg, const std::string& path) {
   for (const dem::AccuracyNote& n : *notes) {
     std::printf("%s %s\n", n.warning ? "WARNING     " : first ? "accuracy    " : "            ",
                 n.text.c_str());
+    if (first && studies.size() > 1) std::printf("             chosen as %s\n", choice->why.c_str());
     first = false;
   }
 }
@@ -178,7 +194,7 @@ int main(int argc, char** argv) {
       const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
       std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
     }
-    placeOnStudy(*cfg, findStudy(argv[0], accuracy));
+    placeOnStudy(*cfg, e.available ? e.particles : 0, studyFiles(argv[0], accuracy));
   }
   std::fflush(stdout);
   if (estimateOnly) return 0;

@@ -559,6 +559,63 @@ Result<AccuracySummary> runAccuracyStudy(const AccuracyStudy& study, int threads
 
 // ---------------------------------------------------------------- placing a scene
 
+Result<StudyChoice> chooseAccuracyStudy(const std::string& sceneName, int64_t particles,
+                                        const std::vector<std::string>& studyCsvs) {
+  struct Candidate {
+    std::string path, scene;
+    double particles;
+  };
+  std::vector<Candidate> readable;
+  std::string skipped;
+  for (const std::string& path : studyCsvs) {
+    std::ifstream in(path);
+    std::string line;
+    if (!in || !std::getline(in, line)) {
+      skipped += " " + path + " (not readable)";
+      continue;
+    }
+    Csv csv;
+    csv.header = splitCsv(line);
+    const int isRef = csv.col("is_reference"), scene = csv.col("scene"),
+              count = csv.col("particles");
+    if (isRef < 0 || scene < 0 || count < 0) {
+      skipped += " " + path + " (not a study.csv)";
+      continue;
+    }
+    bool found = false;
+    while (std::getline(in, line)) {
+      const std::vector<std::string> r = splitCsv(line);
+      const int need = std::max({isRef, scene, count});
+      if (int(r.size()) > need && r[std::size_t(isRef)] == "1") {
+        readable.push_back({path, r[std::size_t(scene)], std::strtod(r[std::size_t(count)].c_str(), nullptr)});
+        found = true;
+        break;
+      }
+    }
+    if (!found) skipped += " " + path + " (no reference run)";
+  }
+  if (readable.empty())
+    return Error{"no accuracy study to place the scene on" +
+                 (skipped.empty() ? std::string(" (none given)") : ":" + skipped)};
+  for (const Candidate& c : readable)
+    if (c.scene == sceneName) return StudyChoice{c.path, "made on this scene (" + sceneName + ")"};
+  const Candidate* best = &readable.front();
+  if (particles > 0) {
+    auto distance = [&](const Candidate& c) {
+      return c.particles > 0 ? std::abs(std::log(c.particles / double(particles))) : 1e300;
+    };
+    for (const Candidate& c : readable)
+      if (distance(c) < distance(*best)) best = &c;
+  }
+  char b[256];
+  if (particles > 0)
+    std::snprintf(b, sizeof b, "the nearest bed size: %.0f particles against this scene's %lld",
+                  best->particles, (long long)particles);
+  else
+    std::snprintf(b, sizeof b, "the first study (this scene's particle count is not known)");
+  return StudyChoice{best->path, std::string(b) + "; made on " + best->scene};
+}
+
 Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& scene,
                                                        const std::string& studyCsv) {
   std::ifstream in(studyCsv);

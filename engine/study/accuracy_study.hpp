@@ -98,4 +98,16 @@ struct AccuracyNote {
 Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& scene,
                                                        const std::string& studyCsv);
 
+// Which of several studies (study.csv files) speaks for a scene: the one made on a scene of
+// the same name; else the one whose reference bed is nearest in particle count (by ratio;
+// `particles` is the scene's, from its estimate, 0 when not known, which picks the first
+// readable study); files that are not readable studies are skipped. An error only when none
+// is readable. `why` says why the choice fell where it did, for the user.
+struct StudyChoice {
+  std::string path;
+  std::string why;
+};
+Result<StudyChoice> chooseAccuracyStudy(const std::string& sceneName, int64_t particles,
+                                        const std::vector<std::string>& studyCsvs);
+
 }  // namespace dem

@@ -178,3 +178,48 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   // a missing study file is an error the CLI reports in one line
   CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, (out / "none.csv").string()).ok());
 }
+
+TEST_CASE("a scene is placed on the study of its own scene, else on the nearest bed size",
+          "[study]") {
+  const fs::path dir = fs::temp_directory_path() / "dem_choose_study_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // a study.csv with its reference row (and a non-reference row before it)
+  auto study = [&](const std::string& name, const std::string& scene, long particles) {
+    const std::string p = (dir / (name + ".csv")).string();
+    std::ofstream o(p);
+    o << "point,scene,is_reference,particles\n"
+      << "dt_0.3," << scene << ",0,1\n"
+      << "reference_seed_1," << scene << ",1," << particles << "\n";
+    return p;
+  };
+  const std::string small = study("small", "plate-drag-small", 8489);
+  const std::string medium = study("medium", "plate-drag-medium", 89320);
+  const std::string junk = (dir / "junk.csv").string();
+  std::ofstream(junk) << "a,b\n1,2\n";
+  const std::vector<std::string> all{junk, small, medium, (dir / "missing.csv").string()};
+
+  // the same scene wins whatever the bed size
+  auto same = dem::chooseAccuracyStudy("plate-drag-medium", 1000, all);
+  REQUIRE(same.ok());
+  CHECK(same->path == medium);
+  CHECK(same->why.find("this scene") != std::string::npos);
+  // another scene: the nearest bed by ratio (30,000 is 3.5x from 8,489 and 3.0x from 89,320)
+  auto near = dem::chooseAccuracyStudy("my-blade", 30000, all);
+  REQUIRE(near.ok());
+  CHECK(near->path == medium);
+  CHECK(near->why.find("89320 particles") != std::string::npos);
+  auto nearSmall = dem::chooseAccuracyStudy("my-blade", 20000, all);
+  REQUIRE(nearSmall.ok());
+  CHECK(nearSmall->path == small);
+  // no particle count: the first readable study, and the junk is skipped, not chosen
+  auto first = dem::chooseAccuracyStudy("my-blade", 0, all);
+  REQUIRE(first.ok());
+  CHECK(first->path == small);
+  // nothing readable: an error that names each file and why it was skipped
+  auto none = dem::chooseAccuracyStudy("my-blade", 100, {junk, (dir / "missing.csv").string()});
+  REQUIRE_FALSE(none.ok());
+  CHECK(none.error().message.find("junk.csv (not a study.csv)") != std::string::npos);
+  CHECK(none.error().message.find("missing.csv (not readable)") != std::string::npos);
+  fs::remove_all(dir);
+}
