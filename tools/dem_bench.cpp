@@ -725,6 +725,11 @@ int runPhases(const Args& a) {
   for (int r = 0; r < reps; ++r)
     for (int t : threads) {
       omp_set_num_threads(t);
+      // untimed: the first evaluation after a rebuild (the last repeat's rebuild phases) or
+      // for another team makes the plan by pairs, the second by contacts; a run does that
+      // once per rebuild, not per call (on the stepped copy: once per change of team)
+      for (int k = 0; k < 2; ++k) phases[1].second();
+      stepOrDie(*stepped, 2);
       for (auto& [name, f] : phases) {
         const bool rebuild = name.rfind("rebuild", 0) == 0;
         const int64_t calls = rebuild ? std::max<int64_t>(1, steps / 20) : steps;

@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import os
+import shlex
 import shutil
 
 MEASURES = [
@@ -100,7 +101,22 @@ def main():
     ap.add_argument("--study", help="a study's output folder to copy into --data first")
     ap.add_argument("--data", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--how-run", default="one core per point, at most two points at a time, on a 2-core "
+                    "machine shared with other jobs that kept its load well above two",
+                    help="how the points ran, for the wall-time caveat")
+    ap.add_argument("--speed", type=float,
+                    help="particle-steps/s that turns work into wall time (default: the reference run's)")
+    ap.add_argument("--speed-source", default="",
+                    help="where --speed was measured (the command), printed beside it")
+    ap.add_argument("--run-command", default="nice -n 5 build/tools/dem_accuracy_study %s --jobs 2 --threads 1",
+                    help="the study's command line for the Reproducing section (%%s: the study file)")
     a = ap.parse_args()
+    # the options beyond --study/--data/--out, repeated in the Reproducing section's command
+    a.doc_options = "".join(" --%s %s" % (k.replace("_", "-"), shlex.quote(str(v))) for k, v in
+                            (("how_run", a.how_run if a.how_run != ap.get_default("how_run") else None),
+                             ("speed", a.speed), ("speed_source", a.speed_source or None),
+                             ("run_command", a.run_command if a.run_command != ap.get_default("run_command") else None))
+                            if v is not None)
     if a.study:
         os.makedirs(a.data, exist_ok=True)
         for f in ("study.csv", "study.json", "accuracy.png"):
@@ -111,6 +127,7 @@ def main():
     with open(os.path.join(a.data, "study.json")) as f:
         meta = json.load(f)
     ref = next((r for r in rows if r["is_reference"] == "1"), None)
+    small = meta.get("scene") == "plate-drag-small"
     thr = meta.get("error_threshold_spreads", 2.0)
     n = meta.get("noise_repeats", 0)
     rel_data = os.path.relpath(a.data, os.path.dirname(os.path.abspath(a.out)) or ".")
@@ -166,18 +183,20 @@ def main():
              "that many more (or fewer) diameters deep.")
     L.append("- The largest stable step is the largest two-digit fraction of t_c that the engine accepts "
              "(its stability limit is %s t_c: `World::setTimeStep` refuses more)." % g(meta.get("largest_stable_dt_fraction")))
-    L.append("- Cost: the drag's work, particles x steps, which the machine's load does not change; the "
-             "reference run's measured speed turns it into wall time. The measured wall times (one core per "
-             "point, at most two points at a time, on a 2-core machine shared with other jobs that kept its load "
-             "well above two) are listed too, but they move with the load by more than most settings move the "
-             "work: compare them only roughly. The skin changes the cost per step, not the steps: its effect is "
+    L.append("- Cost: the drag's work, particles x steps, which the machine's load does not change; "
+             "%s turns it into wall time. The measured wall times (%s) are listed too, but they move with the "
+             "load by more than most settings move the work: compare them only roughly. The skin changes the cost per step, not the steps: its effect is "
              "in the measured particle-steps/s, within that load noise. `wall_s` adds the bed preparation where "
-             "the point prepared one; `drag_wall_s` is the drag alone.")
+             "the point prepared one; `drag_wall_s` is the drag alone."
+             % ("a speed of %s particle-steps/s (%s)" % (g(a.speed), a.speed_source) if a.speed
+                else "the reference run's measured speed", a.how_run))
     L.append("- Maximum overlap: sampled every 50 steps during the drag over particle pairs, walls and the "
              "plate, divided by the mean diameter. Peak memory: the resident high-water mark (VmHWM) of the "
              "process that ran the point.")
     if meta.get("missing"):
-        L.append("- **Not finished**: %s (the study resumes them when run again)." % meta["missing"])
+        missing = str(meta["missing"]).split()  # study.json: names separated by spaces
+        L.append("- **Not finished**: %d of %d points, %s (the study resumes them when run again)."
+                 % (len(missing), len(missing) + len(rows), ", ".join(m.strip() for m in missing)))
     L.append("")
 
     L.append("## Reading")
@@ -188,6 +207,10 @@ def main():
                  % (g(num(ref["mean_drag_N"]), 4), g(num(ref["sigma_drag_N"])), g(num(ref["fmax_over_f10"])),
                     g(num(ref["phi_f"])), ref["particles"], ref["steps"], g(ref_drag), g(num(ref["particle_steps_per_s"])),
                     g((num(ref["peak_memory_bytes"]) or 0) / 1e6), g(num(ref["max_overlap_over_d"]))))
+        if a.speed:
+            L.append("")
+            L.append("Wall time from work on this page uses %s particle-steps/s (%s), not the reference "
+                     "run's own rate above." % (g(a.speed), a.speed_source))
         L.append("")
         spreads = []
         for key, name, rel in MEASURES:
@@ -272,9 +295,10 @@ def main():
         L.append("")
     L.append("## Caveats")
     L.append("")
-    L.append("- phi_f in the small scene is not trustworthy as a physical number (docs/results.md: the pile "
-             "the plate pushes reaches the container's end wall); its deviations still say how much a setting "
-             "moves it.")
+    if small:
+        L.append("- phi_f in the small scene is not trustworthy as a physical number (docs/results.md: the pile "
+                 "the plate pushes reaches the container's end wall); its deviations still say how much a setting "
+                 "moves it.")
     L.append("- With only %d packings the spread itself is uncertain: the relative standard error of a sample "
              "standard deviation from n values is about 1/sqrt(2 (n - 1)), here %.0f%%; a deviation near the "
              "threshold is not decisive." % (n, 100 / math.sqrt(2 * (n - 1)))
@@ -283,21 +307,21 @@ def main():
              "effect on one packing plus the chaotic divergence of the drag; the size, skin and effect points "
              "also carry a new packing.")
     L.append("")
-    L.append("## Reproducing, and the medium scene")
+    L.append("## Reproducing%s" % (", and the medium scene" if small else ""))
     L.append("")
     L.append("```sh")
-    L.append("nice -n 5 build/tools/dem_accuracy_study %s --jobs 2 --threads 1" % meta.get("study_file"))
-    L.append("/usr/bin/python3 tools/make_accuracy_doc.py --study <its output folder> --data %s --out %s"
-             % (rel_data if rel_data.startswith("docs") else "docs/accuracy_data/small", "docs/accuracy.md"))
+    L.append(a.run_command % meta.get("study_file"))
+    L.append("/usr/bin/python3 tools/make_accuracy_doc.py --study <its output folder> --data %s --out %s%s"
+             % ("docs/" + rel_data, "docs/" + os.path.basename(a.out), a.doc_options))
     L.append("```")
     L.append("")
-    L.append("The same study on the medium scene is `configs/accuracy_medium.yaml` "
-             "(`nice -n 19 build/tools/dem_accuracy_study configs/accuracy_medium.yaml --jobs 1 --threads 2`; "
-             "every point drags 60 mm). Its 18 points are at most 4.4e11 particle-steps (`--list`), about "
-             "12 hours of this machine's two cores, so it runs over several sessions: the study resumes its "
-             "unfinished points from their checkpoints, and Ctrl-C stops it with them. Its results are not "
-             "in this page yet.")
-    L.append("")
+    if small:
+        L.append("The same study on the medium scene is `configs/accuracy_medium.yaml`, in "
+                 "[accuracy_medium.md](accuracy_medium.md) (every point drags 60 mm). Its 18 points are at most "
+                 "4.4e11 particle-steps (`--list`), about 12 hours of this machine's two cores, so it runs over "
+                 "several sessions: the study resumes its unfinished points from their checkpoints, and Ctrl-C "
+                 "stops it with them.")
+        L.append("")
     with open(a.out, "w") as f:
         f.write("\n".join(L))
     print("wrote", a.out)

@@ -4,7 +4,7 @@ drag's cost (its particle-steps, which the machine's load does not change; the r
 measured speed converts them to wall time), one curve per swept setting, the noise floor as a
 band.
 
-    /usr/bin/python3 tools/plot_accuracy.py STUDY_DIR [--out PNG]
+    /usr/bin/python3 tools/plot_accuracy.py STUDY_DIR [--out PNG] [--speed RATE --speed-source TEXT]
 
 Reads STUDY_DIR/study.csv and study.json (written by dem_accuracy_study) and writes
 STUDY_DIR/accuracy.png unless --out says otherwise. Needs matplotlib (Debian's
@@ -47,6 +47,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("study_dir")
     ap.add_argument("--out")
+    ap.add_argument("--speed", type=float, help="particle-steps/s for the wall-time note (default: the reference run's)")
+    ap.add_argument("--speed-source", default="", help="where --speed was measured")
     a = ap.parse_args()
     with open(os.path.join(a.study_dir, "study.csv")) as f:
         rows = list(csv.DictReader(f))
@@ -97,10 +99,11 @@ def main():
         ax.set_title(label)
         ax.grid(True, which="both", alpha=0.3)
     axes.flat[0].legend(fontsize=7, loc="upper left")
-    speed = num(ref["particle_steps_per_s"]) if ref is not None else None
+    speed = a.speed or (num(ref["particle_steps_per_s"]) if ref is not None else None)
+    source = a.speed_source or "the reference's measured speed on one core"
     fig.suptitle("Accuracy against cost: %s, one setting at a time from the reference%s" % (
         meta.get("scene", ""),
-        "\n(wall time = particle-steps / %.3g, the reference's measured speed on one core)" % speed if speed else ""))
+        "\n(wall time = particle-steps / %.3g, %s)" % (speed, source) if speed else ""))
     fig.tight_layout()
     out = a.out or os.path.join(a.study_dir, "accuracy.png")
     fig.savefig(out, dpi=110)
