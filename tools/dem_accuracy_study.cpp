@@ -19,7 +19,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -179,9 +181,19 @@ int main(int argc, char** argv) {
         if (p.reuseBed && refFailed) {
           std::fprintf(stderr, "dem_accuracy_study: %s skipped: the reference run failed\n", p.name.c_str());
         } else {
+          // the log is appended to, never truncated: a resumed point keeps the log of its
+          // earlier parts (and a finished one its whole log), each part under a line that
+          // says when it started
+          {
+            const std::time_t now = std::time(nullptr);
+            char when[32];
+            std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+            std::ofstream(dir + "/log.txt", std::ios::app)
+                << "---- dem_accuracy_study: " << p.name << ", run started " << when << "\n";
+          }
           const std::string cmd = quote(exe) + " " + quote(file) + " --point " + quote(p.name) +
                                   " --threads " + std::to_string(threads) + " --out " +
-                                  quote(study.outDir) + " > " + quote(dir + "/log.txt") + " 2>&1";
+                                  quote(study.outDir) + " >> " + quote(dir + "/log.txt") + " 2>&1";
           rc = std::system(cmd.c_str());
         }
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();

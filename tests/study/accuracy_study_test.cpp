@@ -138,10 +138,17 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
     for (const char* p : points) CHECK(text.find(p) != std::string::npos);
   }
 
-  // a second call keeps every finished point
+  // a second call keeps every finished point, and its log: the second run's lines are added
+  // under their own heading, after the first run's
   const std::string before = slurp((out / "reference_seed_1/summary.json").string());
+  const std::string logBefore = slurp((out / "reference_seed_1/log.txt").string());
+  REQUIRE(logBefore.find("run started") != std::string::npos);
   REQUIRE(study(log + "2") == 0);
   CHECK(slurp((out / "reference_seed_1/summary.json").string()) == before);
+  const std::string logAfter = slurp((out / "reference_seed_1/log.txt").string());
+  CHECK(logAfter.rfind(logBefore, 0) == 0);
+  CHECK(logAfter.size() > logBefore.size());
+  CHECK(logAfter.find("run started", logBefore.size()) != std::string::npos);
 
   // placing scenes on the study: the reference is at the reference, a stiffer k_n is outside
   auto st = dem::loadAccuracyStudy(kStudy);
