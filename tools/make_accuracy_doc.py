@@ -128,6 +128,13 @@ def main():
         meta = json.load(f)
     ref = next((r for r in rows if r["is_reference"] == "1"), None)
     small = meta.get("scene") == "plate-drag-small"
+    # the speed that turns work into wall time: --speed, else the reference's CPU-time rate
+    # times its threads (what it runs at on cores of its own; study.csv from dem_accuracy_study
+    # after session 11), else its wall-clock rate
+    if not a.speed and ref is not None and num(ref.get("particle_steps_per_cpu_s")) and num(ref.get("threads")):
+        a.speed = num(ref["particle_steps_per_cpu_s"]) * num(ref["threads"])
+        a.speed_source = ("the reference run's particle-steps per CPU-second times its %d threads: the time it "
+                          "was stopped or waiting for a core does not count" % num(ref["threads"]))
     thr = meta.get("error_threshold_spreads", 2.0)
     n = meta.get("noise_repeats", 0)
     rel_data = os.path.relpath(a.data, os.path.dirname(os.path.abspath(a.out)) or ".")

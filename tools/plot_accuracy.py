@@ -99,8 +99,13 @@ def main():
         ax.set_title(label)
         ax.grid(True, which="both", alpha=0.3)
     axes.flat[0].legend(fontsize=7, loc="upper left")
-    speed = a.speed or (num(ref["particle_steps_per_s"]) if ref is not None else None)
-    source = a.speed_source or "the reference's measured speed on one core"
+    speed, source = a.speed, a.speed_source
+    if not speed and ref is not None and num(ref.get("particle_steps_per_cpu_s")) and num(ref.get("threads")):
+        speed = num(ref["particle_steps_per_cpu_s"]) * num(ref["threads"])
+        source = source or "the reference's rate per CPU-second x its %d threads" % num(ref["threads"])
+    elif not speed and ref is not None:
+        speed = num(ref["particle_steps_per_s"])
+        source = source or "the reference's measured speed on one core"
     fig.suptitle("Accuracy against cost: %s, one setting at a time from the reference%s" % (
         meta.get("scene", ""),
         "\n(wall time = particle-steps / %.3g, %s)" % (speed, source) if speed else ""))

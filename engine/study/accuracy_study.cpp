@@ -448,7 +448,8 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
   std::ostringstream csv;
   csv << "point,scene,setting,value,seed,is_reference,bed_reused,dt_fraction,dt_s,kn_N_per_m,"
          "size_scale,d50_m,skin_fraction,rolling,rotation,particles,steps,wall_s,drag_wall_s,"
-         "bed_wall_s,estimated_s,wall_over_estimate,particle_steps_per_s,peak_memory_bytes,"
+         "bed_wall_s,estimated_s,wall_over_estimate,particle_steps_per_s,particle_steps_per_cpu_s,"
+         "threads,peak_memory_bytes,"
          "estimated_memory_bytes,max_overlap_over_d,phi0,Z,mean_drag_N,sigma_drag_N,"
          "fmax_over_f10,phi_f";
   for (std::size_t k = 0; k < ranges; ++k) csv << ",phi_f_" << k;
@@ -474,6 +475,8 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
         << num(io::jsonNumber(s, "bed_wall_time_s")) << ',' << num(est) << ','
         << num(est > 0.0 ? wall / est : std::nan("")) << ','
         << num(io::jsonNumber(s, "particle_steps_per_s")) << ','
+        << num(io::jsonNumber(s, "particle_steps_per_cpu_s", std::nan(""))) << ','
+        << num(io::jsonNumber(s, "threads", std::nan(""))) << ','
         << num(io::jsonNumber(s, "peak_memory_bytes")) << ','
         << num(io::jsonNumber(j, "estimated_memory_bytes")) << ','
         << num(io::jsonNumber(s, "max_overlap_over_d")) << ',' << num(io::jsonNumber(s, "phi0"))

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include "analysis/drag_series.hpp"
 #include "analysis/packing.hpp"
@@ -224,6 +225,13 @@ bool readState(const std::string& path, DragState& s) {
 }
 
 // Peak resident memory of this process: VmHWM from /proc/self/status, else getrusage.
+// CPU seconds of the whole process (every thread) so far.
+double processCpuSeconds() {
+  timespec t{};
+  return clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) == 0 ? double(t.tv_sec) + 1e-9 * double(t.tv_nsec)
+                                                         : 0.0;
+}
+
 double peakMemoryBytes() {
   std::ifstream in("/proc/self/status");
   std::string line;
@@ -291,6 +299,10 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
       res.sigmaDrag = io::jsonNumber(*t, "sigma_drag_N");
       res.wallTime = io::jsonNumber(*t, "wall_time_s");
       res.particleStepsPerSecond = io::jsonNumber(*t, "particle_steps_per_s");
+      if (t->find("\"particle_steps_per_cpu_s\"") != std::string::npos) {
+        res.particleStepsPerCpuSecond = io::jsonNumber(*t, "particle_steps_per_cpu_s");
+        res.threads = int(io::jsonNumber(*t, "threads"));
+      }
       res.maxOverlapOverD = io::jsonNumber(*t, "max_overlap_over_d");
       res.peakMemoryBytes = io::jsonNumber(*t, "peak_memory_bytes");
       res.dragWallTime = io::jsonNumber(*t, "drag_wall_time_s");
@@ -431,6 +443,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 
   const double wallBefore = st.wallBefore, dragWallBefore = st.dragWallBefore;
   const auto tRun = Clock::now();
+  const double cpuRun = processCpuSeconds();
   auto checkpoint = [&]() -> Status {
     st.partial = avg.partial();
     if (wallBefore >= 0.0) {
@@ -493,6 +506,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   if (probe)
     if (Status f = probe->finish(); !f) return f.error();
   const double runSeconds = std::chrono::duration<double>(Clock::now() - tRun).count();
+  const double runCpuSeconds = processCpuSeconds() - cpuRun;
   // the whole drag's steps, resumed or not (dt is fixed during the drag); the rate below is
   // this call's own
   const int64_t stepsThisCall = w.stepCount() - stepsStart;
@@ -545,6 +559,11 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   res.wallTime = std::chrono::duration<double>(Clock::now() - t0).count() + std::max(0.0, wallBefore);
   res.particleStepsPerSecond =
       runSeconds > 0.0 ? double(res.particles) * double(stepsThisCall) / runSeconds : 0.0;
+  res.threads = omp_get_max_threads();
+  res.particleStepsPerCpuSecond =
+      runCpuSeconds > 0.0
+          ? double(res.particles) * double(stepsThisCall) / runCpuSeconds
+          : 0.0;
   res.peakMemoryBytes = peakMemoryBytes();
 
   // 7. outputs; summary.json last
@@ -573,6 +592,8 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   }
   j.number("wall_time_s", res.wallTime);
   j.number("particle_steps_per_s", res.particleStepsPerSecond);
+  j.number("particle_steps_per_cpu_s", res.particleStepsPerCpuSecond);
+  j.integer("threads", res.threads);
   j.number("yield_distance_m", d.yieldDistance);
   j.number("tip_depth_m", d.depth);
   j.number("speed_m_per_s", d.speed);

@@ -104,6 +104,13 @@ struct PlateDragResult {
   // (volumeFractionAfterDragCounted); empty for a run resumed from files without the count
   std::vector<double> phiFCounted;
   double wallTime = 0.0, particleStepsPerSecond = 0.0;
+  // This call's drag particle-steps per second of the process's CPU time (all its threads).
+  // Time the process was stopped or waiting for a core does not count, as it does in the
+  // wall-clock rate above, so on a shared machine this is the one to compare. With `threads`
+  // threads that keep their cores busy (OpenMP's threads spin at its barriers) the drag's
+  // rate on cores of its own is about threads x this. 0 where not measured.
+  double particleStepsPerCpuSecond = 0.0;
+  int threads = 0;
   int64_t removedForInsertion = 0;
   double dragWallTime = 0.0;       // s, the drag loop alone (wallTime includes the bed)
   double bedWallTime = 0.0;        // s, preparing the bed in this call (0: reused)

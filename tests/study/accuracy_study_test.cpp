@@ -88,6 +88,11 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
     CHECK(jsonNumber(s, "max_overlap_over_d") < 0.05);
     CHECK(jsonNumber(s, "peak_memory_bytes") > 1e6);
     CHECK(jsonNumber(s, "drag_wall_time_s") > 0.0);
+    // the CPU-time rate: the process's threads at most keep their cores busy, so it is at
+    // least the wall-clock rate over the threads (1 here), and a sane rate
+    CHECK(jsonNumber(s, "threads") == 1);
+    CHECK(jsonNumber(s, "particle_steps_per_cpu_s") >= 0.9 * jsonNumber(s, "particle_steps_per_s"));
+    CHECK(jsonNumber(s, "particle_steps_per_cpu_s") < 1e9);
   }
   // the dt point dragged through the reference bed; the skin point prepared its own
   CHECK(fs::exists(out / "reference_seed_1/bed/bed.ckpt"));
@@ -100,6 +105,7 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   for (const auto& r : rows) {
     INFO(r.at("point"));
     for (const char* c : {"wall_s", "drag_wall_s", "estimated_s", "particle_steps_per_s",
+                          "particle_steps_per_cpu_s", "threads",
                           "peak_memory_bytes", "max_overlap_over_d", "mean_drag_N", "sigma_drag_N",
                           "fmax_over_f10", "phi_f", "dev_mean_drag_N", "z_mean_drag_N",
                           "z_sigma_drag_N", "z_fmax_over_f10", "z_phi_f"})
