@@ -32,6 +32,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -655,6 +656,35 @@ int runMemory(const Args& a) {
       << fmt("%.1f", m.total() / dn) << ',' << fmt("%.1f", (m.total() - m.history) / dn) << ','
       << hwm << ',' << fmt("%.1f", (hwm - rss0) * 1024.0 / dn);
   std::fprintf(stderr, "memory n=%lld: %s\n", (long long)n, row.str().c_str());
+  if (const std::string ck = a.get("checkpoint", ""); !ck.empty()) {
+    // what writing and reading a checkpoint adds to the resident memory at its peak (the
+    // high-water mark reset first: /proc/self/clear_refs, 5)
+    auto resetPeak = [] { std::ofstream("/proc/self/clear_refs") << "5"; };
+    resetPeak();
+    const long before = procStatusKb("VmRSS");
+    if (Status st = w->saveCheckpoint(ck); !st) {
+      std::fprintf(stderr, "dem_bench: %s\n", st.error().message.c_str());
+      return 1;
+    }
+    const long writePeak = procStatusKb("VmHWM") - before;
+    resetPeak();
+    const long before2 = procStatusKb("VmRSS");
+    {
+      auto r = World::loadCheckpoint(w->core().modelPtr(), ck);
+      if (!r) {
+        std::fprintf(stderr, "dem_bench: %s\n", r.error().message.c_str());
+        return 1;
+      }
+    }
+    const long readPeak = procStatusKb("VmHWM") - before;
+    (void)before2;
+    std::fprintf(stderr, "checkpoint n=%lld: file %.1f B/particle; peak resident memory added by "
+                 "writing it %.1f B/particle, by reading it into a second World %.1f B/particle (both "
+                 "above the resident memory before the write)\n",
+                 (long long)n, double(std::filesystem::file_size(ck)) / dn, writePeak * 1024.0 / dn,
+                 readPeak * 1024.0 / dn);
+    std::filesystem::remove(ck);
+  }
   appendCsv(a.get("csv", "memory.csv"),
             "bed,n,variant,pairs_per_particle,state_B,neighbor_list_B,history_B,pair_buffer_B,"
             "rebuild_grid_B,walls_B,other_B,total_B,total_without_history_B,vmhwm_kB,"
@@ -831,7 +861,8 @@ void usage() {
                "usage: dem_bench speed|memory|phases|run|hash|tile [--bed rest|settle] [--n N]\n"
                "  [--variants full,norolling,norotation,nofriction] [--variant full]\n"
                "  [--threads 1,2] [--reps R] [--steps S] [--warmup W] [--csv file]\n"
-               "  [--cache dir]   (rest beds need N a multiple of %d)\n",
+               "  [--cache dir]   (rest beds need N a multiple of %d)\n"
+               "  memory --checkpoint FILE: also the peak memory of writing and reading one\n",
                kTileCount);
 }
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -39,6 +40,8 @@ Status writeFileAtomic(const std::string& path, const std::string& bytes) {
 }
 
 Result<std::string> readFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return Error{path + ": is a folder, not a file"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path + ": cannot open (missing or unreadable)"};
   std::ostringstream s;

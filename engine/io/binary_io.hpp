@@ -13,6 +13,14 @@ namespace dem::io {
 
 class ByteWriter {
  public:
+  // A writer that only counts (countOnly): run a serialisation through one first, then
+  // reserve() the real writer's buffer, which is then allocated once. A buffer grown by
+  // appends holds the old and the new buffer at its last reallocation: a checkpoint of 1e5
+  // particles (292 B each) added 700 B per particle to the resident peak that way, 521 now
+  // (`dem_bench memory --checkpoint FILE`).
+  explicit ByteWriter(bool countOnly = false) : countOnly_(countOnly) {}
+  std::size_t size() const { return countOnly_ ? counted_ : bytes.size(); }
+  void reserve(std::size_t n) { bytes.reserve(n); }
   template <class T>
   void put(const T& v) {
     append(&v, sizeof(T));
@@ -27,9 +35,16 @@ class ByteWriter {
     append(s.data(), s.size());
   }
   void append(const void* d, std::size_t n) {
-    bytes.append(static_cast<const char*>(d), n);
+    if (countOnly_)
+      counted_ += n;
+    else
+      bytes.append(static_cast<const char*>(d), n);
   }
   std::string bytes;
+
+ private:
+  bool countOnly_ = false;
+  std::size_t counted_ = 0;
 };
 
 class ByteReader {

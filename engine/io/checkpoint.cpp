@@ -58,42 +58,46 @@ void forEachParticleArray(ParticleState& s, F&& f, std::vector<double>* legacyIn
 
 Status World::saveCheckpoint(const std::string& path) const {
   const WorldCore& c = *core_;
-  io::ByteWriter w;
-  w.append(kMagic, sizeof kMagic);
-  w.put(kVersion);
-  w.put(modelFingerprint(c.model()));
-  w.put(c.step);
-  w.put(c.time);
-  w.put(c.dt);
-  w.put(c.skin);
-  w.put(c.nextId);
-  w.put(c.list.builds);
-  w.put<uint8_t>(c.forcesValid);
-  forEachParticleArray(const_cast<ParticleState&>(c.particles), [&](auto& a) { w.putVector(a); });
-  // active friction per pair row
-  const std::size_t nm = c.table.size();
-  w.put<uint64_t>(nm);
-  for (std::size_t a = 0; a < nm; ++a)
-    for (std::size_t b = 0; b < nm; ++b) {
-      w.put(c.table.pair(int(a), int(b)).muS);
-      w.put(c.table.pair(int(a), int(b)).muR);
-    }
-  // pair history of pairs that carry any (touching pairs)
-  const int hw = c.history.width;
-  w.put<int32_t>(hw);
+  // pair history of pairs that carry any (touching pairs), and the effects' own state
   const CarriedHistory carried = c.historyByIds();
-  const std::vector<int64_t>& own = carried.ownerId;
-  const std::vector<int64_t>& par = carried.partnerId;
-  const std::vector<double>& h = carried.data;
-  w.putVector(own);
-  w.putVector(par);
-  w.putVector(h);
-  // effects' own state
-  w.put<uint64_t>(c.effects().size());
-  for (const auto& e : c.effects()) {
-    w.putString(e->name());
-    w.putString(e->saveState());
-  }
+  std::vector<std::pair<std::string, std::string>> states;
+  for (const auto& e : c.effects()) states.emplace_back(e->name(), e->saveState());
+  auto serialise = [&](io::ByteWriter& w) {
+    w.append(kMagic, sizeof kMagic);
+    w.put(kVersion);
+    w.put(modelFingerprint(c.model()));
+    w.put(c.step);
+    w.put(c.time);
+    w.put(c.dt);
+    w.put(c.skin);
+    w.put(c.nextId);
+    w.put(c.list.builds);
+    w.put<uint8_t>(c.forcesValid);
+    forEachParticleArray(const_cast<ParticleState&>(c.particles), [&](auto& a) { w.putVector(a); });
+    // active friction per pair row
+    const std::size_t nm = c.table.size();
+    w.put<uint64_t>(nm);
+    for (std::size_t a = 0; a < nm; ++a)
+      for (std::size_t b = 0; b < nm; ++b) {
+        w.put(c.table.pair(int(a), int(b)).muS);
+        w.put(c.table.pair(int(a), int(b)).muR);
+      }
+    w.put<int32_t>(c.history.width);
+    w.putVector(carried.ownerId);
+    w.putVector(carried.partnerId);
+    w.putVector(carried.data);
+    w.put<uint64_t>(states.size());
+    for (const auto& [name, state] : states) {
+      w.putString(name);
+      w.putString(state);
+    }
+  };
+  // the file's size first, so that its buffer is allocated once (ByteWriter)
+  io::ByteWriter count(true);
+  serialise(count);
+  io::ByteWriter w;
+  w.reserve(count.size() + sizeof(uint64_t));
+  serialise(w);
   const uint64_t sum = io::fnv1a64(w.bytes.data(), w.bytes.size());
   w.put(sum);
   return io::writeFileAtomic(path, w.bytes);

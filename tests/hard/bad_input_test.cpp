@@ -423,7 +423,7 @@ TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, 
     CHECK(has(r.error().message, "none.ckpt: cannot open"));
     Result<World> d = World::loadCheckpoint(m, dir);
     REQUIRE_FALSE(d.ok());
-    INFO(d.error().message);
+    CHECK(has(d.error().message, "is a folder, not a file"));
   }
   CHECK(has(errorOfBytes(""), "no checkpoint header"));
   CHECK(has(errorOfBytes("DEMCKPT1"), "no checkpoint header"));
