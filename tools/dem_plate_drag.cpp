@@ -192,7 +192,12 @@ int main(int argc, char** argv) {
                           : !opt.packings.empty() ? double(opt.packings.size())
                                                   : double(std::max<std::size_t>(1, cfg->sweep.size()));
       const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
-      std::printf("projected    at most %.3g s (%.3g h) of wall time\n", projected, projected / 3600);
+      // the steps are an upper bound (the bed's relaxation at its limit), the speed is not:
+      // the calibration block has no plate, walls or gravity and fewer lasting contacts than
+      // a bed: 2.2e7 particle-steps/s on 2 threads for the medium scene, whose drag runs at
+      // 1.0e7 (configs/accuracy_medium.yaml)
+      std::printf("projected    %.3g s (%.3g h) of wall time; the block runs faster than a real "
+                  "drag, which can take up to about twice this\n", projected, projected / 3600);
     }
     placeOnStudy(*cfg, e.available ? e.particles : 0, studyFiles(argv[0], accuracy));
   }

@@ -3,6 +3,7 @@
 // calibration run of the scene's own contact model.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -16,7 +17,7 @@ namespace dem {
 namespace {
 
 // Particle-steps per second of the scene's contact law (materials, effects, time step) on a
-// block of 4000 particles of the scene's sizes on a face-centred cubic lattice whose nearest
+// block of the scene's size (4,000 to 108,000 particles) of its sizes on a face-centred cubic lattice whose nearest
 // neighbours are one largest diameter apart (twelve neighbours each, as many as in a dense
 // random packing, and nothing overlapping), every particle moving at the drag speed in a
 // random direction: they collide, form and break contacts and move the lists to rebuilds, as
@@ -41,7 +42,13 @@ double calibrate(const Model& scene, double dt, double speed) {
     const Vec3 u = Vec3(g(rng), g(rng), g(rng)).normalized();
     w.addParticle(x, 0.5 * f.sizes.sample(rng), f.material, speed * u);
   };
-  const int n = 10;
+  // as many particles as the scene, up to about 1e5: a bed larger than the caches runs
+  // slower per particle than one inside them (the core benchmark: 82 ns per particle-step at
+  // 1e4, 123 at 1e5), and a 4,000-particle block measured the 90,000-particle medium drag
+  // at twice its speed. Past 1e5 the cost per particle-step grows little, and the
+  // calibration stays a few seconds.
+  const double target = std::clamp(double(scene.bed.falling.count), 4000.0, 108000.0);
+  const int n = std::max(10, int(std::lround(std::cbrt(target / 4.0))));
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k) {
