@@ -6,9 +6,10 @@
 //
 // Prints the scene's cost estimate and where its settings sit on the accuracy study's
 // results (docs/accuracy.md; of the studies shipped in docs/accuracy_data/*/, the one made on
-// this scene or else on the nearest bed size, or the one --accuracy names), warning where the study measured a deviation above the noise floor or
-// did not study the value. Then prepares the bed (once; reused later), drags the
-// plate and writes drag.csv, surface profiles, summary.json and plots into the output folder.
+// this scene or else on the nearest bed size, or the one --accuracy names), warning where the
+// study measured a deviation above the noise floor or did not study the value. Then prepares
+// the bed (once; reused later), drags the plate and writes drag.csv, surface profiles,
+// summary.json and plots into the output folder.
 // --sweep runs every packing of the scene's sweep: section and fits phi_c. --estimate stops
 // after the estimate. An interrupted run resumes from its last checkpoint when started again;
 // Ctrl-C (or SIGTERM) stops it with a checkpoint first, exit status 3, as --wall-limit does.
@@ -98,7 +99,7 @@ void placeOnStudy(const dem::PlateDragConfig& cfg, int64_t particles,
   for (const dem::AccuracyNote& n : *notes) {
     std::printf("%s %s\n", n.warning ? "WARNING     " : first ? "accuracy    " : "            ",
                 n.text.c_str());
-    if (first && studies.size() > 1) std::printf("             chosen as %s\n", choice->why.c_str());
+    if (first && studies.size() > 1) std::printf("             chosen: %s\n", choice->why.c_str());
     first = false;
   }
 }

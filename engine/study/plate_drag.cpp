@@ -224,7 +224,6 @@ bool readState(const std::string& path, DragState& s) {
   return true;
 }
 
-// Peak resident memory of this process: VmHWM from /proc/self/status, else getrusage.
 // CPU seconds of the whole process (every thread) so far.
 double processCpuSeconds() {
   timespec t{};
@@ -232,6 +231,7 @@ double processCpuSeconds() {
                                                          : 0.0;
 }
 
+// Peak resident memory of this process: VmHWM from /proc/self/status, else getrusage.
 double peakMemoryBytes() {
   std::ifstream in("/proc/self/status");
   std::string line;

@@ -17,8 +17,8 @@ namespace dem {
 namespace {
 
 // Particle-steps per second of the scene's contact law (materials, effects, time step) on a
-// block of the scene's size (4,000 to 108,000 particles) of its sizes on a face-centred cubic lattice whose nearest
-// neighbours are one largest diameter apart (twelve neighbours each, as many as in a dense
+// block as large as the scene (4,000 to 108,000 particles) of its sizes on a face-centred
+// cubic lattice whose nearest neighbours are one largest diameter apart (twelve neighbours each, as many as in a dense
 // random packing, and nothing overlapping), every particle moving at the drag speed in a
 // random direction: they collide, form and break contacts and move the lists to rebuilds, as
 // the flowing part of a dragged bed does. It does not see the tool, the walls or gravity.
@@ -43,10 +43,10 @@ double calibrate(const Model& scene, double dt, double speed) {
     w.addParticle(x, 0.5 * f.sizes.sample(rng), f.material, speed * u);
   };
   // as many particles as the scene, up to about 1e5: a bed larger than the caches runs
-  // slower per particle than one inside them (the core benchmark: 82 ns per particle-step at
-  // 1e4, 123 at 1e5), and a 4,000-particle block measured the 90,000-particle medium drag
-  // at twice its speed. Past 1e5 the cost per particle-step grows little, and the
-  // calibration stays a few seconds.
+  // slower per particle than one inside them (the core benchmark: 86 ns per particle-step at
+  // 1e4, 123 at 1e5). For the 90,000-particle medium scene on 2 threads a 4,000-particle
+  // block measured 2.83e7 particle-steps/s, this one 2.18e7; its drag runs at 1.0e7. The cap
+  // keeps the calibration to a few seconds (a 1e6 bed costs another 1.2-1.4x per step).
   const double target = std::clamp(double(scene.bed.falling.count), 4000.0, 108000.0);
   const int n = std::max(10, int(std::lround(std::cbrt(target / 4.0))));
   for (int i = 0; i < n; ++i)
