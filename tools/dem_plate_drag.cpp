@@ -186,7 +186,10 @@ int main(int argc, char** argv) {
       std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
                   (long long)e.prepareSteps, (long long)e.dragSteps,
                   cfg->sweep.empty() || !sweep ? "" : " (per packing)");
-      std::printf("memory       about %.3g MB\n", e.memoryBytes / 1e6);
+      // the engine's state; a checkpoint's write holds about as much again (1e5 particles:
+      // state 498 B, write 521 B per particle; docs/performance.md, Checkpoints)
+      std::printf("memory       about %.3g MB of engine state; up to about twice that while a "
+                  "checkpoint is written, plus the program's own\n", e.memoryBytes / 1e6);
       std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
                   e.measuredParticleStepsPerSecond);
       const double runs = !sweep ? 1.0
