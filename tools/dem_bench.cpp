@@ -725,13 +725,15 @@ int runPhases(const Args& a) {
   const Vec3 g = c.model().gravity;
   CellGrid grid;  // the rebuild's scratch (WorldCore::rebuild frees its own): built here once
   grid.build(c.particles, cutoff);
+  // evaluate and sum, chunk by chunk (pair_forces.hpp), on the bed that does not step
+  auto pairForces = [&] {
+    PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
+    kernel.forces(args);
+  };
   // what each phase does, per call
   std::vector<std::pair<std::string, std::function<void()>>> phases = {
       {"step_total", [&] { stepOrDie(*stepped, 1); }},
-      {"pair_forces", [&] {  // evaluate and sum, chunk by chunk (pair_forces.hpp)
-         PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
-         kernel.forces(args);
-       }},
+      {"pair_forces", pairForces},
       {"walls", [&] { walls->addForces(c); }},
       {"integrate", [&] {  // two half-kicks, the drift and the displacement check of one step
          kick(c.particles, 0.0, g);
@@ -758,7 +760,7 @@ int runPhases(const Args& a) {
       // untimed: the first evaluation after a rebuild (the last repeat's rebuild phases) or
       // for another team makes the plan by pairs, the second by contacts; a run does that
       // once per rebuild, not per call (on the stepped copy: once per change of team)
-      for (int k = 0; k < 2; ++k) phases[1].second();
+      for (int k = 0; k < 2; ++k) pairForces();
       stepOrDie(*stepped, 2);
       for (auto& [name, f] : phases) {
         const bool rebuild = name.rfind("rebuild", 0) == 0;
@@ -770,7 +772,7 @@ int runPhases(const Args& a) {
     }
   // every repeat must time the same bed: one whose contacts changed (a phase that disturbed
   // it) times a different problem, and the numbers would say nothing
-  phases[1].second();  // the pair forces: this bed's contacts now
+  pairForces();  // this bed's contacts now
   const double drift = std::abs(double(c.pairBuffer.contacts) - double(contacts0)) /
                        std::max(1.0, double(contacts0));
   if (drift > 0.01) {
