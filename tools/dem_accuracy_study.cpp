@@ -186,8 +186,10 @@ int main(int argc, char** argv) {
           // says when it started
           {
             const std::time_t now = std::time(nullptr);
+            std::tm utc{};
+            gmtime_r(&now, &utc);  // the workers run side by side: not gmtime's shared buffer
             char when[32];
-            std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+            std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
             std::ofstream(dir + "/log.txt", std::ios::app)
                 << "---- dem_accuracy_study: " << p.name << ", run started " << when << "\n";
           }
