@@ -81,15 +81,21 @@ std::string file(const std::string& dir, const std::string& f) {
   return r ? *r : std::string("<missing " + f + ">");
 }
 
+// A quiet single-thread run into dir (the runs these tests compare bit for bit).
+RunOptions quietRunInto(const std::string& dir) {
+  RunOptions opt;
+  opt.quiet = true;
+  opt.threads = 1;
+  opt.outDir = dir;
+  return opt;
+}
+
 }  // namespace
 
 TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bit", "[run]") {
   const auto model = tinyBox(0.02);
   const std::string a = freshDir("runner_a"), b = freshDir("runner_b");
-  RunOptions opt;
-  opt.quiet = true;
-  opt.outDir = a;
-  opt.threads = 1;
+  RunOptions opt = quietRunInto(a);
   auto ra = runScene(model, opt);
   REQUIRE(ra.ok());
   CHECK(ra->finished);
@@ -257,10 +263,7 @@ TEST_CASE("a stop request ends a run with a checkpoint at the step in hand, and 
           "resumes it bit for bit", "[run]") {
   const auto model = tinyBox(0.01);
   const std::string a = freshDir("stop_a"), b = freshDir("stop_b");
-  RunOptions opt;
-  opt.quiet = true;
-  opt.threads = 1;
-  opt.outDir = a;
+  RunOptions opt = quietRunInto(a);
   auto ra = runScene(model, opt);  // uninterrupted
   REQUIRE(ra.ok());
   REQUIRE(ra->finished);
@@ -343,10 +346,7 @@ TEST_CASE("a bed read from a particle file reports its packing and coordination"
   // step had built its neighbour list)
   const auto poured = tinyBox(0.0);
   const std::string a = freshDir("file_bed_a"), b = freshDir("file_bed_b");
-  RunOptions opt;
-  opt.quiet = true;
-  opt.threads = 1;
-  opt.outDir = a;
+  RunOptions opt = quietRunInto(a);
   auto ra = runScene(poured, opt);
   REQUIRE(ra.ok());
   REQUIRE(ra->coordination > 2.5);
