@@ -190,18 +190,19 @@ int main(int argc, char** argv) {
       // state 498 B, write 521 B per particle; docs/performance.md, Checkpoints)
       std::printf("memory       about %.3g MB of engine state; up to about twice that while a "
                   "checkpoint is written, plus the program's own\n", e.memoryBytes / 1e6);
-      std::printf("speed        %.3g particle-steps/s measured here on a calibration block\n",
-                  e.measuredParticleStepsPerSecond);
+      std::printf("speed        %.3g particle-steps/s measured here on a calibration block "
+                  "(a bed at rest of %lld particles)\n",
+                  e.measuredParticleStepsPerSecond, (long long)e.calibrationParticles);
       const double runs = !sweep ? 1.0
                           : !opt.packings.empty() ? double(opt.packings.size())
                                                   : double(std::max<std::size_t>(1, cfg->sweep.size()));
       const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
       // the steps are an upper bound (the bed's relaxation at its limit), the speed is not:
-      // the calibration block has no plate, walls or gravity and fewer lasting contacts than
-      // a bed: 2.2e7 particle-steps/s on 2 threads for the medium scene, whose drag runs at
-      // 1.0e7 (configs/accuracy_medium.yaml)
+      // side by side with the block, real drags ran at 0.70-0.74 of its speed (small scene, 1
+      // and 2 threads) and 0.59 (medium, 2 threads); the block has no plate, no rebuilds and
+      // a regular lattice's neighbours (plate_drag_estimate.cpp)
       std::printf("projected    %.3g s (%.3g h) of wall time; the block runs faster than a real "
-                  "drag, which can take up to about twice this\n", projected, projected / 3600);
+                  "drag, which can take up to about 1.7 times this\n", projected, projected / 3600);
     }
     placeOnStudy(*cfg, e.available ? e.particles : 0, studyFiles(argv[0], accuracy));
   }

@@ -31,6 +31,27 @@ SETTING_WORDS = {
 }
 
 
+BLOCKS = {
+    # plate_drag_estimate.cpp: the block the estimate of a point was timed on (study.csv
+    # calibration_block; points estimated before it had a name used the moving lattice)
+    "moving_fcc": "a lattice of particles moving at the drag speed, without the plate, walls or "
+                  "gravity, which has fewer lasting contacts than a bed and ran up to about twice "
+                  "as fast as a real drag",
+    "rest_layers": "a bed at rest of about the scene's size (square layers in lasting contact "
+                   "between four walls; no plate, gravity or rebuilds), which ran 1.4-1.7 times "
+                   "as fast as real drags beside it",
+}
+
+
+def block_words(rows):
+    names = sorted(set((r.get("calibration_block") or "moving_fcc") for r in rows))
+    words = [BLOCKS.get(n, n) for n in names]
+    if len(words) == 1:
+        return words[0]
+    return "; ".join("%s (%d points)" % (w, sum(1 for r in rows if (r.get("calibration_block") or "moving_fcc") == n))
+                     for n, w in zip(names, words))
+
+
 def num(s):
     try:
         v = float(s)
@@ -264,8 +285,8 @@ def main():
                  "its run, so the ratio mixes the estimator's error with the load; the back-to-back check "
                  "is the test `tests/study/accuracy_study_test.cpp` (within a factor of two on a tiny "
                  "scene). The estimate counts the bed's preparation at its longest (settle plus the full "
-                 "relax limit), and calibrates its speed on a block without the plate, walls or gravity, "
-                 "which runs faster than a real drag." % (g(min(ratios), 2), g(max(ratios), 2), len(ratios)))
+                 "relax limit), and calibrates its speed on %s." % (g(min(ratios), 2), g(max(ratios), 2),
+                                                                   len(ratios), block_words(rows)))
         L.append("")
     ov = [(num(r["max_overlap_over_d"]), r) for r in rows if num(r["max_overlap_over_d"]) is not None]
     if ov:

@@ -401,6 +401,7 @@ Result<PlateDragResult> runAccuracyPoint(const AccuracyStudy& study, const Accur
     j.integer("estimated_drag_steps", est->dragSteps);
     j.number("estimated_memory_bytes", est->memoryBytes);
     j.number("calibration_particle_steps_per_s", est->measuredParticleStepsPerSecond);
+    j.string("calibration_block", kCalibrationBlock);
     j.number("estimated_wall_s", projected);
     if (Status s = io::writeFileAtomic(pointJson, j.text()); !s) return s.error();
     if (!quiet)
@@ -449,7 +450,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
   csv << "point,scene,setting,value,seed,is_reference,bed_reused,dt_fraction,dt_s,kn_N_per_m,"
          "size_scale,d50_m,skin_fraction,rolling,rotation,particles,steps,wall_s,drag_wall_s,"
          "bed_wall_s,estimated_s,wall_over_estimate,particle_steps_per_s,particle_steps_per_cpu_s,"
-         "threads,peak_memory_bytes,"
+         "threads,calibration_block,peak_memory_bytes,"
          "estimated_memory_bytes,max_overlap_over_d,phi0,Z,mean_drag_N,sigma_drag_N,"
          "fmax_over_f10,phi_f";
   for (std::size_t k = 0; k < ranges; ++k) csv << ",phi_f_" << k;
@@ -477,7 +478,9 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
         << num(io::jsonNumber(s, "particle_steps_per_s")) << ','
         << num(io::jsonNumber(s, "particle_steps_per_cpu_s", std::nan(""))) << ','
         << num(io::jsonNumber(s, "threads", std::nan(""))) << ','
-        << num(io::jsonNumber(s, "peak_memory_bytes")) << ','
+        // points estimated before the block had a name were timed on the moving lattice
+        << (js(j, "calibration_block").empty() ? std::string("moving_fcc") : js(j, "calibration_block"))
+        << ',' << num(io::jsonNumber(s, "peak_memory_bytes")) << ','
         << num(io::jsonNumber(j, "estimated_memory_bytes")) << ','
         << num(io::jsonNumber(s, "max_overlap_over_d")) << ',' << num(io::jsonNumber(s, "phi0"))
         << ',' << num(io::jsonNumber(s, "Z"));

@@ -145,9 +145,16 @@ struct PlateDragEstimate {
   double memoryBytes = 0.0;
   double measuredParticleStepsPerSecond = 0.0;
   double projectedSeconds = 0.0;
+  // the calibration block (a bed at rest; plate_drag_estimate.cpp): its particles and its
+  // touching pairs after the warm-up and after the timed steps (they should not change)
+  int64_t calibrationParticles = 0;
+  std::size_t calibrationContactsBefore = 0, calibrationContactsAfter = 0;
   bool available = true;       // false: no estimate before running (unavailableWhy says why)
   std::string unavailableWhy;
 };
+// The name of the calibration block in point.json and study.csv: "rest_layers" (a bed at
+// rest; "moving_fcc", the block before it, in studies estimated earlier)
+inline constexpr const char* kCalibrationBlock = "rest_layers";
 Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads);
 
 }  // namespace dem

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <random>
 
 #include "dem/world.hpp"
 #include "run/scene_runner.hpp"
@@ -17,54 +16,63 @@ namespace dem {
 namespace {
 
 // Particle-steps per second of the scene's contact law (materials, effects, time step) on a
-// block as large as the scene (4,000 to 108,000 particles) of its sizes on a face-centred
-// cubic lattice whose nearest neighbours are one largest diameter apart (twelve neighbours each, as many as in a dense
-// random packing, and nothing overlapping), every particle moving at the drag speed in a
-// random direction: they collide, form and break contacts and move the lists to rebuilds, as
-// the flowing part of a dragged bed does. It does not see the tool, the walls or gravity.
-// (Earlier blocks: a simple cubic lattice one median diameter apart overlapped the larger
-// pairs by several percent of d, burst apart and rebuilt its lists every step; a simple cubic
-// lattice one largest diameter apart had half the neighbours of a bed and measured up to
-// ten times a real drag's speed.)
-double calibrate(const Model& scene, double dt, double speed) {
+// block of about the scene's particle count (4,000 to 108,000) that is a bed at rest, as most
+// of a dragged bed is at any time: particles of the scene's median size in square layers,
+// each touching its four in-layer neighbours with an overlap of 1e-3 d (so Z = 4, as in a
+// settled bed: the core benchmark's tile has 3.9-4.3) and the layers d/100 apart, so that
+// the list also holds the pairs across them (3 list pairs and 2 contacts per particle, a
+// settled bed 3.8 and 1.9-2.2). Four walls of the bed's own material press the outer
+// particles with the same overlap, so every particle's forces cancel and the contacts last.
+// No gravity (it would drag the layers along the walls), no tool. Its contacts neither open
+// nor form, so it times the same problem in every run (tests/study/plate_drag_estimate_test).
+// It is still lighter than a drag: no plate, no rebuilds, and a lattice's regular neighbours.
+// Side by side in one sitting (session 12), real drags ran at 0.70-0.74 of its speed on the
+// small scene (1.45e7 block, 1.06e7 drag on 1 thread; 2.6-2.8e7 and 1.9e7 on 2) and at 0.59
+// on the medium scene (2.4e7, 1.4e7 on 2 threads).
+// The block before it, a face-centred cubic lattice one largest diameter apart with every
+// particle moving at the drag speed, collided, formed and broke contacts, so what it timed
+// changed from run to run; a simple cubic lattice one median diameter apart overlapped the
+// larger pairs by several percent of d and burst apart.
+void calibrate(const Model& scene, double dt, PlateDragEstimate& e) {
   auto m = std::make_shared<Model>(scene);
+  const FallingBedSpec& f = scene.bed.falling;
   m->tools.clear();
-  m->walls.clear();
-  m->effects.walls = m->effects.tools = false;
+  m->effects.tools = false;
   m->effects.gravity = false;
   m->output = OutputSpec{};
-  World w(m);
-  const FallingBedSpec& f = scene.bed.falling;
-  const double a = f.sizes.maxDiameter() * std::sqrt(2.0);  // the cubic cell
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> g(0.0, 1.0);
-  auto add = [&](const Vec3& x) {
-    const Vec3 u = Vec3(g(rng), g(rng), g(rng)).normalized();
-    w.addParticle(x, 0.5 * f.sizes.sample(rng), f.material, speed * u);
+  const double d = f.sizes.median();
+  const double pitch = d * (1.0 - 1e-3);  // in-layer spacing: overlap 1e-3 d
+  const double layerGap = d * 1.01;       // across layers: in the list, not touching
+  const int64_t target = std::clamp<int64_t>(f.count, 4000, 108000);
+  const int nxy = std::max(10, int(std::lround(std::cbrt(double(target)))));
+  const int nz = std::max(2, int(std::lround(double(target) / (double(nxy) * nxy))));
+  // walls through the outer particles' centres, moved out by r - 1e-3 d
+  const double off = 0.5 * d - 1e-3 * d;
+  const double hi = (nxy - 1) * pitch;
+  m->walls.clear();
+  auto wall = [&](const char* name, Vec3 point, Vec3 normal) {
+    m->walls.push_back(Wall{name, point, normal, f.material});
   };
-  // as many particles as the scene, up to about 1e5: a bed larger than the caches runs
-  // slower per particle than one inside them (the core benchmark: 86 ns per particle-step at
-  // 1e4, 123 at 1e5). For the 90,000-particle medium scene on 2 threads a 4,000-particle
-  // block measured 2.83e7 particle-steps/s, this one 2.18e7; its drag runs at 1.0e7. The cap
-  // keeps the calibration to a few seconds (a 1e6 bed costs another 1.2-1.4x per step).
-  const double target = std::clamp(double(scene.bed.falling.count), 4000.0, 108000.0);
-  const int n = std::max(10, int(std::lround(std::cbrt(target / 4.0))));
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        const Vec3 o(i * a, j * a, k * a);
-        add(o);
-        add(o + Vec3(0.5 * a, 0.5 * a, 0.0));
-        add(o + Vec3(0.5 * a, 0.0, 0.5 * a));
-        add(o + Vec3(0.0, 0.5 * a, 0.5 * a));
-      }
-  if (!w.setTimeStep(dt)) return 0.0;
-  w.step(20);  // warm up: lists, first rebuilds
+  wall("x-", Vec3(-off, 0, 0), Vec3::UnitX());
+  wall("x+", Vec3(hi + off, 0, 0), -Vec3::UnitX());
+  wall("y-", Vec3(0, -off, 0), Vec3::UnitY());
+  wall("y+", Vec3(0, hi + off, 0), -Vec3::UnitY());
+  m->effects.walls = true;
+  World w(m);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nxy; ++j)
+      for (int i = 0; i < nxy; ++i)
+        w.addParticle(Vec3(i * pitch, j * pitch, k * layerGap), 0.5 * d, f.material, Vec3::Zero());
+  if (!w.setTimeStep(dt)) return;
+  w.step(20);  // warm up: the list, the thread split
+  e.calibrationParticles = int64_t(w.particleCount());
+  e.calibrationContactsBefore = w.stats().contacts;
   const auto t0 = std::chrono::steady_clock::now();
   const int steps = 300;
   for (int k = 0; k < steps; ++k) w.step(1);  // one call per step, as the drag does
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return s > 0.0 ? double(w.particleCount()) * steps / s : 0.0;
+  e.calibrationContactsAfter = w.stats().contacts;
+  e.measuredParticleStepsPerSecond = s > 0.0 ? double(w.particleCount()) * steps / s : 0.0;
 }
 
 }  // namespace
@@ -92,7 +100,7 @@ Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int thre
   const double runs = std::max<std::size_t>(1, cfg.sweep.size());
   e.particleSteps = double(e.particles) * double(e.prepareSteps + e.dragSteps) * runs;
   e.memoryBytes = c->memoryBytes;
-  e.measuredParticleStepsPerSecond = calibrate(*cfg.model, c->dt, cfg.drag.speed);
+  calibrate(*cfg.model, c->dt, e);
   e.projectedSeconds = e.measuredParticleStepsPerSecond > 0.0
                            ? e.particleSteps / e.measuredParticleStepsPerSecond
                            : 0.0;

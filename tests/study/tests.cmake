@@ -2,3 +2,4 @@ dem_add_test(study_accuracy_study_test study/accuracy_study_test.cpp)
 target_compile_definitions(study_accuracy_study_test PRIVATE
   DEM_ACCURACY_STUDY_EXE="$<TARGET_FILE:dem_accuracy_study>")
 add_dependencies(study_accuracy_study_test dem_accuracy_study)
+dem_add_test(study_plate_drag_estimate_test study/plate_drag_estimate_test.cpp)

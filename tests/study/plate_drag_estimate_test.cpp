@@ -1,0 +1,34 @@
+// The cost estimate's calibration block (engine/study/plate_drag_estimate.cpp) is a bed at
+// rest: its contacts neither open nor multiply while it is timed, and it has about a settled
+// bed's coordination. A block that burst apart or kept colliding would time another problem
+// than the drag it stands for (the earlier moving block measured up to 2x a drag's speed).
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "study/plate_drag.hpp"
+
+namespace {
+const std::string kScene = std::string(DEM_SOURCE_DIR) + "/tests/study/tiny_scene.yaml";
+}
+
+TEST_CASE("the estimate's calibration block is a bed at rest whose contacts last") {
+  auto cfg = dem::loadPlateDragConfig(kScene);
+  REQUIRE(cfg.ok());
+  auto e = dem::estimatePlateDrag(*cfg, 1);
+  REQUIRE(e.ok());
+  REQUIRE(e->available);
+  // the scene has 700 particles: the block is at least 4,000, about a cube
+  CHECK(e->calibrationParticles >= 4000);
+  CHECK(e->calibrationParticles < 4500);
+  const double n = double(e->calibrationParticles);
+  const double zBefore = 2.0 * double(e->calibrationContactsBefore) / n;
+  const double zAfter = 2.0 * double(e->calibrationContactsAfter) / n;
+  INFO("Z before " << zBefore << ", after " << zAfter);
+  // four in-layer neighbours inside, three or two at the walls (16 x 16 layers: 3.75)
+  CHECK(zBefore > 3.5);
+  CHECK(zBefore <= 4.0);
+  CHECK(e->calibrationContactsAfter == e->calibrationContactsBefore);
+  CHECK(e->measuredParticleStepsPerSecond > 0.0);
+  CHECK(e->projectedSeconds > 0.0);
+}
