@@ -35,8 +35,9 @@ BLOCKS = {
     # plate_drag_estimate.cpp: the block the estimate of a point was timed on (study.csv
     # calibration_block; points estimated before it had a name used the moving lattice)
     "moving_fcc": "a lattice of particles moving at the drag speed, without the plate, walls or "
-                  "gravity, which has fewer lasting contacts than a bed and ran up to about twice "
-                  "as fast as a real drag",
+                  "gravity, which has fewer lasting contacts than a bed and ran faster than a real "
+                  "drag (for the medium scene 2.2e7-2.8e7 particle-steps/s on 2 threads, where "
+                  "its drag ran at 1.0e7-1.6e7)",
     "rest_layers": "a bed at rest of about the scene's size (square layers in lasting contact "
                    "between four walls; no plate, gravity or rebuilds), which ran 1.4-1.7 times "
                    "as fast as real drags beside it",
