@@ -44,13 +44,16 @@ BLOCKS = {
 }
 
 
+def block_of(row):
+    return row.get("calibration_block") or "moving_fcc"
+
+
 def block_words(rows):
-    names = sorted(set((r.get("calibration_block") or "moving_fcc") for r in rows))
-    words = [BLOCKS.get(n, n) for n in names]
-    if len(words) == 1:
-        return words[0]
-    return "; ".join("%s (%d points)" % (w, sum(1 for r in rows if (r.get("calibration_block") or "moving_fcc") == n))
-                     for n, w in zip(names, words))
+    names = sorted(set(block_of(r) for r in rows))
+    if len(names) == 1:
+        return BLOCKS.get(names[0], names[0])
+    return "; ".join("%s (%d points)" % (BLOCKS.get(n, n), sum(1 for r in rows if block_of(r) == n))
+                     for n in names)
 
 
 def num(s):
