@@ -418,9 +418,13 @@ template <bool kRotation>
 // The chunks for `threads` threads, and which particles can be summed right after which
 // chunk (see the header). Each thread gets a contiguous run of particles balanced by work,
 // cut into equal chunks of at most kPairChunk. The work of particle i is counted as 1 +
-// its row's pairs + 8 x its row's contacts (the law and its sums cost about 8 distance
-// tests), the contacts those of the last evaluation when posOf has them (byContacts); right
-// after a rebuild only the pairs are known, and the plan is made again after the first
+// 3 x its row's pairs + 8 x its row's contacts, the contacts those of the last evaluation
+// when posOf has them (byContacts). A pair costs its distance test and, in its partner's
+// sum, the read of its result (out of contact, the zero result); a contact adds the law and
+// the owner's sum. (Weighing pairs 1 left the main thread of a 2-thread plate drag 14-30%
+// more sum samples than the other, whose half of the box had fewer pairs per contact; 3
+// ran 1.03x and 1.07x faster in two sets of interleaved 2-thread drags, docs/performance.md.)
+// Right after a rebuild only the pairs are known, and the plan is made again after the first
 // evaluation.
 // (Fixed 1024-particle chunks split 15,000 particles 7 : 8 chunks, and a split by pairs
 // alone left one thread of a plate drag 30% more contacts than the other.) Where the cut
@@ -435,7 +439,7 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   const int32_t* pos = b.posOf.data();
   std::vector<int64_t> workBefore(std::size_t(n) + 1, 0);
   for (int64_t i = 0; i < n; ++i) {
-    int64_t w = 1 + (rowStart[i + 1] - rowStart[i]);
+    int64_t w = 1 + 3 * (rowStart[i + 1] - rowStart[i]);
     if (byContacts)
       for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) w += 8 * (pos[k] != 0);
     workBefore[i + 1] = workBefore[i] + w;
