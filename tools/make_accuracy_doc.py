@@ -281,6 +281,40 @@ def main():
         elif setting in ("dt_fraction", "kn") and cheaper:
             L.append("- No %s cheaper than the reference keeps every measure within the error threshold." % what)
         L.append("")
+    # A point whose setting is within 5% of the reference's and drags the reference's own bed
+    # measures, in effect, how far one bed's drag diverges from a tiny change (a 4% time step,
+    # say): a measure it moves by more than the threshold has more chaotic divergence than the
+    # packings spread, and that measure's "errors" at the other shared-bed points are not
+    # resolved by this noise floor.
+    probes = []
+    if ref is not None:
+        for r in rows:
+            if r["setting"] not in ("dt_fraction", "kn") or r.get("bed_reused") != "1":
+                continue
+            col = "dt_fraction" if r["setting"] == "dt_fraction" else "kn_N_per_m"
+            v, rv = num(r[col]), num(ref[col])
+            if v and rv and abs(v / rv - 1) <= 0.05:
+                probes.append(r)
+    for r in probes:
+        col = "dt_fraction" if r["setting"] == "dt_fraction" else "kn_N_per_m"
+        moved = [(name, num(r["z_" + key])) for key, name, _ in MEASURES
+                 if num(r["z_" + key]) is not None and num(r["z_" + key]) > thr]
+        change = "%+.0f%%" % (100 * (num(r[col]) / num(ref[col]) - 1))
+        if moved:
+            L.append("**Chaotic divergence**: %s changes its setting by only %s from the reference's, on the "
+                     "reference's own bed, yet moves %s. For %s the divergence of one bed's drag under a tiny "
+                     "change is at least the spread of %d packings, so this noise floor underestimates their "
+                     "noise: their deviations at the other time-step and k_n points mean something only where "
+                     "they clearly exceed this point's%s."
+                     % (label(r), change,
+                        ", ".join("%s by %s spreads" % (nm, g(z, 2)) for nm, z in moved),
+                        " and ".join(nm for nm, _ in moved), n,
+                        "; <F_D>'s verdicts are not affected" if all(nm != "<F_D>" for nm, _ in moved) else ""))
+        else:
+            L.append("**Chaotic divergence**: %s changes its setting by only %s from the reference's, on the "
+                     "reference's own bed, and moves every measure by less than the threshold: the packing "
+                     "spread covers one bed's divergence under a small change." % (label(r), change))
+        L.append("")
     ratios = [num(r["wall_over_estimate"]) for r in rows if num(r["wall_over_estimate"])]
     if ratios:
         L.append("**The cost estimate** (`dem_plate_drag` prints the same one; `point.json` of each point) "
