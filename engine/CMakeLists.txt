@@ -32,7 +32,17 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/output/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/run/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/study/sources.cmake)
 
-add_library(dem_engine ${DEM_ENGINE_SOURCES})
+# dem::sourceVersion() (dem/version.hpp): regenerated at every build, rewritten only when the
+# commit or its dirty state changes
+set(DEM_SOURCE_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/source_version.cpp)
+add_custom_target(dem_source_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/.. -DOUT=${DEM_SOURCE_VERSION_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/DemSourceVersion.cmake
+  BYPRODUCTS ${DEM_SOURCE_VERSION_CPP}
+  VERBATIM)
+
+add_library(dem_engine ${DEM_ENGINE_SOURCES} ${DEM_SOURCE_VERSION_CPP})
+add_dependencies(dem_engine dem_source_version)
 add_library(dem::engine ALIAS dem_engine)
 set_target_properties(dem_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME dem_engine
                       POSITION_INDEPENDENT_CODE ON)

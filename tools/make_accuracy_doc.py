@@ -56,6 +56,22 @@ def block_words(rows):
                      for n in names)
 
 
+def builds_words(rows):
+    """Which builds ran the points and prepared their beds (summary.json engine_version)."""
+    ran = [r.get("engine_version") or "" for r in rows]
+    beds = [r.get("bed_engine_version") or "" for r in rows]
+    known = sorted(set(v for v in ran + beds if v and v != "not recorded"))
+    unknown = sum(1 for v in ran if not v)
+    if not known:
+        return ("not recorded (the points ran before results recorded their build); results of "
+                "different builds differ by round-off, which a drag amplifies like a new packing")
+    words = "%d build%s (%s) ran the points and prepared their beds" % (
+        len(known), "" if len(known) == 1 else "s", ", ".join("`%s`" % v for v in known))
+    if unknown:
+        words += "; %d point%s ran before builds were recorded" % (unknown, "" if unknown == 1 else "s")
+    return words
+
+
 def num(s):
     try:
         v = float(s)
@@ -228,6 +244,7 @@ def main():
     L.append("- Maximum overlap: sampled every 50 steps during the drag over particle pairs, walls and the "
              "plate, divided by the mean diameter. Peak memory: the resident high-water mark (VmHWM) of the "
              "process that ran the point.")
+    L.append("- Builds: %s." % builds_words(rows))
     if meta.get("missing"):
         L.append("- **Not finished**: %d of %d points, %s (the study resumes them when run again)."
                  % (len(missing_points), len(missing_points) + len(rows), ", ".join(missing_points)))

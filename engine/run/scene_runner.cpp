@@ -12,6 +12,7 @@
 
 #include "analysis/packing.hpp"
 #include "core/stop_request.hpp"
+#include "dem/version.hpp"
 #include "integrate/time_step.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
@@ -192,6 +193,8 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
   if (!s) return s;
   JsonWriter j;
   j.string("bed_fingerprint", bedFingerprint(m));
+  j.string("engine_version", sourceVersion());
+  rep.bedEngineVersion = sourceVersion();
   j.string("source", m.bed.source == BedSpec::Source::Falling ? "falling" : "file");
   j.integer("particles", int64_t(w.particleCount()));
   j.number("settle_time_s", bed.settleTime);
@@ -223,6 +226,7 @@ bool readBedJson(const std::string& path, const Model& m, RunReport& rep) {
   rep.settleTime = jsonNumber(*text, "settle_time_s");
   rep.relaxTime = jsonNumber(*text, "relax_time_s");
   rep.bedSettled = jsonValue(*text, "settled", settled) && settled == "true";
+  if (!jsonValue(*text, "engine_version", rep.bedEngineVersion)) rep.bedEngineVersion.clear();
   return true;
 }
 
@@ -230,6 +234,8 @@ Status writeSummary(const std::string& path, const Model& m, const RunReport& r,
   JsonWriter j;
   j.string("scene", m.name);
   j.string("source_file", m.sourceFile);
+  j.string("engine_version", sourceVersion());
+  j.string("bed_engine_version", r.bedEngineVersion.empty() ? "not recorded" : r.bedEngineVersion);
   j.integer("particles", r.particles);
   j.number("dt_s", r.dt);
   j.integer("steps", r.steps);

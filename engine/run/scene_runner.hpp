@@ -59,6 +59,9 @@ struct RunReport {
   double phi0 = 0.0, coordination = 0.0, surface = 0.0;  // packing of the bed (surface in m)
   double settleTime = 0.0, relaxTime = 0.0;              // s, bed preparation
   bool bedSettled = false;
+  // the build that prepared the bed (dem::sourceVersion(), bed.json "engine_version"); empty
+  // for a bed written before builds were recorded
+  std::string bedEngineVersion;
   bool bedInterrupted = false;    // the preparation stopped at a checkpoint (bedWallLimit)
   bool bedResumed = false;        // the preparation continued from a checkpoint
   int64_t prepareSteps = 0;       // steps of bed preparation this call took (0: reused)

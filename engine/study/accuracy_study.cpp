@@ -450,7 +450,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
   csv << "point,scene,setting,value,seed,is_reference,bed_reused,dt_fraction,dt_s,kn_N_per_m,"
          "size_scale,d50_m,skin_fraction,rolling,rotation,particles,steps,wall_s,drag_wall_s,"
          "bed_wall_s,estimated_s,wall_over_estimate,particle_steps_per_s,particle_steps_per_cpu_s,"
-         "threads,calibration_block,peak_memory_bytes,"
+         "threads,calibration_block,engine_version,bed_engine_version,peak_memory_bytes,"
          "estimated_memory_bytes,max_overlap_over_d,phi0,Z,mean_drag_N,sigma_drag_N,"
          "fmax_over_f10,phi_f";
   for (std::size_t k = 0; k < ranges; ++k) csv << ",phi_f_" << k;
@@ -480,6 +480,9 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
         << num(io::jsonNumber(s, "threads", std::nan(""))) << ','
         // points estimated before the block had a name were timed on the moving lattice
         << (js(j, "calibration_block").empty() ? std::string("moving_fcc") : js(j, "calibration_block"))
+        // the builds that ran the point and prepared its bed ("" for points run before
+        // builds were recorded)
+        << ',' << js(s, "engine_version") << ',' << js(s, "bed_engine_version")
         << ',' << num(io::jsonNumber(s, "peak_memory_bytes")) << ','
         << num(io::jsonNumber(j, "estimated_memory_bytes")) << ','
         << num(io::jsonNumber(s, "max_overlap_over_d")) << ',' << num(io::jsonNumber(s, "phi0"))

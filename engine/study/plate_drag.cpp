@@ -17,6 +17,7 @@
 #include "analysis/packing.hpp"
 #include "core/stop_request.hpp"
 #include "dem/tool.hpp"
+#include "dem/version.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
@@ -255,6 +256,7 @@ Result<RunReport> readBed(const std::string& dir) {
   r.phi0 = io::jsonNumber(*t, "phi0");
   r.coordination = io::jsonNumber(*t, "Z");
   r.surface = io::jsonNumber(*t, "surface_m");
+  if (!io::jsonValue(*t, "engine_version", r.bedEngineVersion)) r.bedEngineVersion.clear();
   r.bedReused = true;
   return r;
 }
@@ -326,6 +328,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   res.bedWallTime = bed->prepareWallTime;
   res.phi0 = bed->phi0;
   res.Z = bed->coordination;
+  res.bedEngineVersion = bed->bedEngineVersion;
 
   // the plate's geometry in its own frame, for placing it and for the insertion
   const ToolSpec& spec0 = plateSpec(m, d.tool);
@@ -570,6 +573,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   if (Status s = io::writeFileAtomic(in("drag.csv"), dragCsv(avg.samples())); !s) return s.error();
   if (Status s = io::writeFileAtomic(in("surface_after.csv"), profileCsv(after)); !s) return s.error();
   io::JsonWriter j;
+  // the builds that ran the drag and prepared its bed (dem/version.hpp)
+  j.string("engine_version", sourceVersion());
+  j.string("bed_engine_version", res.bedEngineVersion.empty() ? "not recorded" : res.bedEngineVersion);
   j.integer("particles", res.particles);
   j.number("dt_s", res.dt);
   j.integer("steps", res.steps);

@@ -97,6 +97,7 @@ struct PlateDragResult {
   double dt = 0.0;
   int64_t steps = 0;        // drag steps (insertion relax included)
   double phi0 = 0.0, Z = 0.0;
+  std::string bedEngineVersion;  // the build that prepared the bed (RunReport), "" if unrecorded
   double meanDrag = 0.0, sigmaDrag = 0.0, sigmaOverMean = 0.0;
   double fmax = 0.0, f10 = 0.0, fmaxOverF10 = 0.0;
   std::vector<double> phiF;  // one per x range

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/version.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
 #include "study/accuracy_study.hpp"
@@ -93,6 +94,12 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
     CHECK(jsonNumber(s, "threads") == 1);
     CHECK(jsonNumber(s, "particle_steps_per_cpu_s") >= 0.9 * jsonNumber(s, "particle_steps_per_s"));
     CHECK(jsonNumber(s, "particle_steps_per_cpu_s") < 1e9);
+    // the builds that ran the drag and prepared its bed: this one
+    std::string version, bedVersion;
+    REQUIRE(jsonValue(s, "engine_version", version));
+    REQUIRE(jsonValue(s, "bed_engine_version", bedVersion));
+    CHECK(version == dem::sourceVersion());
+    CHECK(bedVersion == dem::sourceVersion());
   }
   // the dt point dragged through the reference bed; the skin point prepared its own
   CHECK(fs::exists(out / "reference_seed_1/bed/bed.ckpt"));
