@@ -1,6 +1,7 @@
 # Script mode (cmake -DSRC=<source root> -DOUT=<file> -P DemSourceVersion.cmake): writes OUT, a
 # source file defining dem::sourceVersion() as the git commit the build was made from, with
-# "+dirty" when tracked files had uncommitted changes, or "unknown" outside a git checkout.
+# "+dirty" when tracked files had uncommitted changes ("+unchecked" when git could not tell),
+# or "unknown" outside a git checkout.
 # Run at every build (engine/CMakeLists.txt), it rewrites OUT only when the text changes, so
 # an unchanged commit recompiles nothing. Results record it (summary.json "engine_version"),
 # so a study can tell when its points were run by different builds.
@@ -12,7 +13,9 @@ if(NOT rc EQUAL 0 OR rev STREQUAL "")
 else()
   execute_process(COMMAND git -C "${SRC}" status --porcelain --untracked-files=no
                   OUTPUT_VARIABLE changes RESULT_VARIABLE rc2 ERROR_QUIET)
-  if(rc2 EQUAL 0 AND changes STREQUAL "")
+  if(NOT rc2 EQUAL 0)
+    set(version "${rev}+unchecked")  # the commit is known, whether it had changes is not
+  elseif(changes STREQUAL "")
     set(version "${rev}")
   else()
     set(version "${rev}+dirty")

@@ -4,7 +4,8 @@
 namespace dem {
 
 // The git commit of the build's source (12 hex digits), with "+dirty" when tracked files had
-// uncommitted changes, or "unknown" when built outside a git checkout. Written into every
+// uncommitted changes ("+unchecked" when git could not tell), or "unknown" when built outside
+// a git checkout. Written into every
 // run's summary.json as "engine_version".
 const char* sourceVersion();
 
