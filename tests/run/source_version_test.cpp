@@ -1,6 +1,7 @@
 // Every result records the build that made it (summary.json "engine_version"): the git commit
 // of the source, 12 hex digits, "+dirty" with uncommitted changes ("+unchecked" when git
-// could not tell), or "unknown" outside a checkout. A study whose points were run by different builds can then be told apart.
+// could not tell), or "unknown" outside a checkout. A study whose points were run by
+// different builds can then be told apart.
 #include <catch2/catch.hpp>
 
 #include <cctype>
