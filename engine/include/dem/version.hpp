@@ -5,8 +5,8 @@ namespace dem {
 
 // The git commit of the build's source (12 hex digits), with "+dirty" when tracked files had
 // uncommitted changes ("+unchecked" when git could not tell), or "unknown" when built outside
-// a git checkout. Written into every
-// run's summary.json as "engine_version".
+// a git checkout. Written into every run's summary.json (and a prepared bed's bed.json) as
+// "engine_version".
 const char* sourceVersion();
 
 }  // namespace dem
