@@ -137,6 +137,29 @@ def shift_words(r, thr):
     return s
 
 
+def skin_bed_words(r, ref):
+    """The skin changes the cost, never the physics (pair_forces.hpp: what is summed and in
+    which order does not depend on the list), so a skin point run by the reference's build
+    reproduces it bit for bit. When its bed differs from the reference's, say so: its
+    deviations are then a new packing's, not the skin's."""
+    if num(r["phi0"]) is None or num(ref["phi0"]) is None or num(r["phi0"]) == num(ref["phi0"]):
+        return ""
+    rb, fb = r.get("bed_engine_version") or "", ref.get("bed_engine_version") or ""
+    known = rb and fb and "not recorded" not in (rb, fb)
+    if known and rb == fb:
+        why = ("both were prepared by build `%s`, so the skin changed the bed: a defect to look "
+               "into" % rb)
+    elif known:
+        why = "they were prepared by different builds (`%s` and the reference's `%s`)" % (rb, fb)
+    else:
+        why = ("most likely they were prepared by different builds, which were not recorded then "
+               "(with one build a skin point reproduces the reference to the last digit: "
+               "tests/study/accuracy_study_test.cpp)")
+    return ("The skin changes no physics, yet this point's bed differs from the reference's "
+            "(phi_0 %s against %s): %s. Its deviations are those of a new packing, not of the skin."
+            % (g(num(r["phi0"]), 5), g(num(ref["phi0"]), 5), why))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--study", help="a study's output folder to copy into --data first")
@@ -288,6 +311,10 @@ def main():
             steps = num(r["steps"]) / ref_steps if ref_steps and num(r["steps"]) else None
             extra = " (%.2gx the reference's steps, %s particles)" % (steps, r["particles"]) if steps else ""
             L.append("- %s%s %s and %s." % (label(r), extra, cost_words(f, wall), shift_words(r, thr)))
+            if setting == "skin_fraction" and ref is not None:
+                note = skin_bed_words(r, ref)
+                if note:
+                    L.append("  %s" % note)
         what = "time step" if setting == "dt_fraction" else "k_n"
         cheaper = [r for r in pts if ref_work and work(r) and work(r) < ref_work]
         ok = [r for r in cheaper if r["error"] == "0"]

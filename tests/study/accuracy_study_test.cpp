@@ -105,6 +105,16 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   CHECK(fs::exists(out / "reference_seed_1/bed/bed.ckpt"));
   CHECK_FALSE(fs::exists(out / "dt_fraction_0.1/bed"));
   CHECK(fs::exists(out / "skin_fraction_0.4/bed/bed.ckpt"));
+  // the skin changes the cost, never the physics: the skin point prepared its own bed and
+  // dragged it, and gives the reference run's packing and forces to the last digit
+  {
+    const std::string ref = slurp((out / "reference_seed_1/summary.json").string());
+    const std::string skin = slurp((out / "skin_fraction_0.4/summary.json").string());
+    for (const char* k : {"phi0", "Z", "mean_drag_N", "sigma_drag_N", "fmax_over_f10"}) {
+      INFO(k);
+      CHECK(jsonNumber(skin, k) == jsonNumber(ref, k));
+    }
+  }
 
   const auto rows = readCsv((out / "study.csv").string());
   REQUIRE(rows.size() == 4);
