@@ -405,8 +405,10 @@ Result<PlateDragResult> runAccuracyPoint(const AccuracyStudy& study, const Accur
     j.number("estimated_wall_s", projected);
     if (Status s = io::writeFileAtomic(pointJson, j.text()); !s) return s.error();
     if (!quiet)
-      std::fprintf(stderr, "dem: %s: %lld particles, projected at most %.3g s\n", p.name.c_str(),
-                   (long long)est->particles, projected);
+      std::fprintf(stderr,
+                   "dem: %s: %lld particles, projected %.3g s (a real drag can take up to "
+                   "about 1.7 times this)\n",
+                   p.name.c_str(), (long long)est->particles, projected);
   }
   return runPlateDrag(*cfg, opt);
 }
