@@ -198,9 +198,9 @@ int main(int argc, char** argv) {
                                                   : double(std::max<std::size_t>(1, cfg->sweep.size()));
       const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
       // the steps are an upper bound (the bed's relaxation at its limit), the speed is not:
-      // side by side with the block, real drags ran at 0.70-0.74 of its speed (small scene, 1
+      // side by side with the block, real drags ran at 0.70-1.00 of its speed (small scene, 1
       // and 2 threads) and 0.59 (medium, 2 threads); the block has no plate, no rebuilds and
-      // a regular lattice's neighbours (plate_drag_estimate.cpp)
+      // a regular lattice's neighbours (plate_drag_estimate.cpp, bench/estimate_check.sh)
       std::printf("projected    %.3g s (%.3g h) of wall time; the block runs faster than a real "
                   "drag, which can take up to about 1.7 times this\n", projected, projected / 3600);
     }

@@ -39,8 +39,8 @@ BLOCKS = {
                   "drag (for the medium scene 2.2e7-2.8e7 particle-steps/s on 2 threads, where "
                   "its drag ran at 1.0e7-1.6e7)",
     "rest_layers": "a bed at rest of about the scene's size (square layers in lasting contact "
-                   "between four walls; no plate, gravity or rebuilds), which ran 1.4-1.7 times "
-                   "as fast as real drags beside it",
+                   "between four walls; no plate, gravity or rebuilds), which ran 1.0-1.7 times "
+                   "as fast as real drags beside it (bench/estimate_check.sh)",
 }
 
 
