@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
 
@@ -82,8 +83,12 @@ int main(int argc, char** argv) {
   bool list = false, collectOnly = false, plots = true, quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--jobs" && i + 1 < argc) jobs = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--threads" && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
+    if ((a == "--jobs" || a == "--threads") && i + 1 < argc) {
+      const auto n = dem::cli::wholeNumberOption("dem_accuracy_study", a.c_str(), argv[++i], 1,
+                                                 dem::cli::kMaxThreads);
+      if (!n) return 2;
+      (a == "--jobs" ? jobs : threads) = int(*n);
+    }
     else if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--point" && i + 1 < argc) only = argv[++i];
     else if (a == "--list") list = true;

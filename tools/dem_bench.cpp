@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "contact/pair_forces.hpp"
 #include "contact/wall_forces.hpp"
 #include "dem/world.hpp"
@@ -494,9 +495,25 @@ struct Args {
     auto it = kv.find(k);
     return it == kv.end() ? def : it->second;
   }
+  // a whole number >= 0; anything else stops the program with a message naming --k (main
+  // checks every numeric option this way before a mode runs)
   int64_t num(const std::string& k, int64_t def) const {
     auto it = kv.find(k);
-    return it == kv.end() ? def : std::atoll(it->second.c_str());
+    if (it == kv.end()) return def;
+    const auto v = dem::cli::wholeNumberOption("dem_bench", ("--" + k).c_str(),
+                                               it->second.c_str(), 0, INT64_MAX);
+    if (!v) std::exit(2);
+    return *v;
+  }
+  // --threads: a list of thread counts, each from 1 to kMaxThreads; or one count
+  std::vector<int> threadList(const std::string& def) const;
+  int threadCount(int def) const {
+    auto it = kv.find("threads");
+    if (it == kv.end()) return def;
+    const auto v = dem::cli::wholeNumberOption("dem_bench", "--threads", it->second.c_str(), 1,
+                                               dem::cli::kMaxThreads);
+    if (!v) std::exit(2);
+    return int(*v);
   }
 };
 
@@ -505,6 +522,22 @@ std::vector<std::string> split(const std::string& s) {
   std::stringstream ss(s);
   for (std::string t; std::getline(ss, t, ',');)
     if (!t.empty()) out.push_back(t);
+  return out;
+}
+
+std::vector<int> Args::threadList(const std::string& def) const {
+  std::vector<int> out;
+  for (const std::string& t : split(get("threads", def))) {
+    const auto v = dem::cli::wholeNumberOption("dem_bench", "--threads", t.c_str(), 1,
+                                               dem::cli::kMaxThreads);
+    if (!v) std::exit(2);
+    out.push_back(int(*v));
+  }
+  if (out.empty()) {
+    std::fprintf(stderr, "dem_bench: --threads '%s': expected thread counts separated by "
+                 "commas, e.g. 1,2\n", get("threads", def).c_str());
+    std::exit(2);
+  }
   return out;
 }
 
@@ -545,8 +578,7 @@ int runSpeed(const Args& a) {
   const int64_t steps = a.num("steps", 100);
   const int64_t warmup = a.num("warmup", 20);
   std::vector<std::string> vnames = split(a.get("variants", "full,norolling,norotation,nofriction"));
-  std::vector<int> threads;
-  for (const std::string& t : split(a.get("threads", "1,2"))) threads.push_back(std::atoi(t.c_str()));
+  std::vector<int> threads = a.threadList("1,2");
   const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
   // each thread count gets its own World, warmed up (list built, arenas grown) by its own
   // team as in a real run: a World shared between team sizes keeps the caches of the team
@@ -642,7 +674,7 @@ int runMemory(const Args& a) {
     const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
     w = makeWorld(bed, variantByName(a.get("variant", "full")));
   }
-  omp_set_num_threads(int(a.num("threads", 2)));
+  omp_set_num_threads(a.threadCount(2));
   stepOrDie(*w, a.num("steps", 50));
   const Memory m = measureMemory(*w);
   const long hwm = procStatusKb("VmHWM");
@@ -707,8 +739,7 @@ int runPhases(const Args& a) {
   const int reps = int(a.num("reps", 5));
   const int64_t steps = a.num("steps", 100);
   const Variant& v = variantByName(a.get("variant", "full"));
-  std::vector<int> threads;
-  for (const std::string& t : split(a.get("threads", "1,2"))) threads.push_back(std::atoi(t.c_str()));
+  std::vector<int> threads = a.threadList("1,2");
   const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
   std::unique_ptr<World> world = makeWorld(bed, v), stepped = makeWorld(bed, v);
   World& w = *world;
@@ -816,7 +847,7 @@ int runPhases(const Args& a) {
 int runPlain(const Args& a) {
   const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."));
   std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
-  omp_set_num_threads(int(a.num("threads", 1)));
+  omp_set_num_threads(a.threadCount(1));
   stepOrDie(*w, 20);
   const int64_t steps = a.num("steps", 1000);
   const double t0 = now(), c0 = cpuSeconds();
@@ -838,7 +869,7 @@ int runPlain(const Args& a) {
 int runHash(const Args& a) {
   const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."));
   std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
-  omp_set_num_threads(int(a.num("threads", 1)));
+  omp_set_num_threads(a.threadCount(1));
   stepOrDie(*w, a.num("steps", 200));
   const ParticleState& p = w->particles();
   std::vector<int32_t> slot(p.size());
@@ -888,7 +919,13 @@ int main(int argc, char** argv) {
     usage();
     return 2;
   }
+  // the numeric options, checked before any bed is made or any file written
   const std::string mode = argv[1];
+  for (const char* k : {"n", "reps", "steps", "warmup", "every"}) a.num(k, 0);
+  if (mode == "speed" || mode == "phases")
+    a.threadList("1");  // a list of counts
+  else
+    a.threadCount(1);  // one count
   if (mode == "speed") return runSpeed(a);
   if (mode == "memory") return runMemory(a);
   if (mode == "phases") return runPhases(a);

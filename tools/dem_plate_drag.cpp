@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_number.hpp"
 #include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
 #include "study/plate_drag.hpp"
@@ -133,7 +134,12 @@ int main(int argc, char** argv) {
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--sweep") sweep = true;
     else if (a == "--estimate") estimateOnly = true;
-    else if (a == "--threads" && i + 1 < argc) opt.threads = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc) {
+      const auto n = dem::cli::wholeNumberOption("dem_plate_drag", "--threads", argv[++i], 1,
+                                                 dem::cli::kMaxThreads);
+      if (!n) return 2;
+      opt.threads = int(*n);
+    }
     else if (a == "--overwrite") opt.overwrite = true;
     else if (a == "--no-resume") opt.resume = false;
     else if (a == "--no-plots") plots = false;

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 
+#include "cli_number.hpp"
 #include "dem/model.hpp"
 #include "core/stop_request.hpp"
 #include "run/scene_runner.hpp"
@@ -58,14 +59,10 @@ int main(int argc, char** argv) {
     } else if (a == "--overwrite") {
       opt.overwrite = true;
     } else if (a == "--threads") {
-      const char* v = value("--threads");
-      char* end = nullptr;
-      const long n = std::strtol(v, &end, 10);
-      if (*v == '\0' || *end != '\0' || n < 1 || n > 4096) {
-        std::fprintf(stderr, "dem_run: --threads: expected a whole number >= 1, got '%s'\n", v);
-        return 2;
-      }
-      opt.threads = int(n);
+      const auto n = dem::cli::wholeNumberOption("dem_run", "--threads", value("--threads"), 1,
+                                                 dem::cli::kMaxThreads);
+      if (!n) return 2;
+      opt.threads = int(*n);
     } else if (a == "--quiet") {
       opt.quiet = true;
     } else if (a == "-h" || a == "--help") {
