@@ -96,7 +96,10 @@ int main(int argc, char** argv) {
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") quiet = true;
     else if (!a.empty() && a[0] != '-' && file.empty()) file = a;
-    else {
+    else if (a == "--jobs" || a == "--threads" || a == "--out" || a == "--point") {
+      std::fprintf(stderr, "dem_accuracy_study: %s needs a value\n", a.c_str());  // (last)
+      return usage();
+    } else {
       std::fprintf(stderr, "dem_accuracy_study: unknown argument '%s'\n", a.c_str());
       return usage();
     }

@@ -164,7 +164,11 @@ int main(int argc, char** argv) {
       sweep = true;
     }
     else if (!a.empty() && a[0] != '-' && scene.empty()) scene = a;
-    else {
+    else if (a == "--out" || a == "--threads" || a == "--accuracy" || a == "--wall-limit" ||
+             a == "--packings") {  // (the last argument: its value is missing)
+      std::fprintf(stderr, "dem_plate_drag: %s needs a value\n", a.c_str());
+      return usage();
+    } else {
       std::fprintf(stderr, "dem_plate_drag: unknown argument '%s'\n", a.c_str());
       return usage();
     }

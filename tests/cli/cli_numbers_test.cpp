@@ -15,7 +15,8 @@
 
 namespace fs = std::filesystem;
 
-TEST_CASE("the programs refuse a number option that is not a whole number in range, naming it",
+TEST_CASE("the programs refuse a number option that is not a whole number in range, or has no "
+          "value, naming it",
           "[cli][input]") {
   const std::string src = DEM_SOURCE_DIR;
   const fs::path dir = fs::path(DEM_BINARY_DIR) / "cli_numbers";
@@ -38,6 +39,11 @@ TEST_CASE("the programs refuse a number option that is not a whole number in ran
       {bench + " run --steps ''", "dem_bench: --steps '': expected a whole number >= 0"},
       {bench + " speed --threads 1,x", "dem_bench: --threads 'x': expected a whole number from 1 to 4096"},
       {bench + " hash --threads 0", "dem_bench: --threads '0': expected a whole number from 1 to 4096"},
+      // an option's value missing at the end of the line
+      {drag + " --threads", "dem_plate_drag: --threads needs a value"},
+      {study + " --jobs", "dem_accuracy_study: --jobs needs a value"},
+      {std::string(DEM_RUN_EXE) + " " + src + "/configs/settle_small.yaml --threads",
+       "dem_run: --threads needs a value"},
   };
   for (const Case& c : cases) {
     const std::string log = (dir.parent_path() / "cli_numbers.log").string();
