@@ -921,6 +921,25 @@ int main(int argc, char** argv) {
   }
   // the numeric options, checked before any bed is made or any file written
   const std::string mode = argv[1];
+  // every option checked before any bed is made or any file written: a misspelt one is an
+  // error, not ignored
+  for (const auto& [k, v] : a.kv) {
+    static const char* const kKnown[] = {"bed",   "n",     "variants", "variant", "threads",
+                                         "reps",  "steps", "warmup",   "csv",     "cache",
+                                         "checkpoint", "every"};
+    if (std::find_if(std::begin(kKnown), std::end(kKnown),
+                     [&](const char* o) { return k == o; }) == std::end(kKnown)) {
+      std::fprintf(stderr, "dem_bench: unknown option --%s\n", k.c_str());
+      usage();
+      return 2;
+    }
+  }
+  if (const std::string bed = a.get("bed", "rest"); bed != "rest" && bed != "settle") {
+    std::fprintf(stderr, "dem_bench: unknown bed '%s' (rest, settle)\n", bed.c_str());
+    return 2;
+  }
+  for (const std::string& v : split(a.get("variants", "full"))) variantByName(v);
+  variantByName(a.get("variant", "full"));
   for (const char* k : {"n", "reps", "steps", "warmup", "every"}) a.num(k, 0);
   if (mode == "speed" || mode == "phases")
     a.threadList("1");  // a list of counts

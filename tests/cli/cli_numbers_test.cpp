@@ -1,6 +1,7 @@
 // Number options on the command lines are checked (tools/cli_number.hpp): a value that is not
 // a whole number in range stops the program with exit status 2 and a message that names the
-// option, the text given and what was expected, before it reads a scene or writes a file.
+// option, the text given and what was expected, before it reads a scene or writes a file;
+// dem_bench refuses an option it does not know, a bed or a variant it does not have.
 // (std::atoi read "two" as 0, which the programs took as "the default", and "1e4" as 1.)
 #include <catch2/catch.hpp>
 
@@ -15,8 +16,8 @@
 
 namespace fs = std::filesystem;
 
-TEST_CASE("the programs refuse a number option that is not a whole number in range, or has no "
-          "value, naming it",
+TEST_CASE("the programs refuse a number option that is not a whole number in range, an option "
+          "without its value, and dem_bench an unknown option, naming it",
           "[cli][input]") {
   const std::string src = DEM_SOURCE_DIR;
   const fs::path dir = fs::path(DEM_BINARY_DIR) / "cli_numbers";
@@ -39,6 +40,10 @@ TEST_CASE("the programs refuse a number option that is not a whole number in ran
       {bench + " run --steps ''", "dem_bench: --steps '': expected a whole number >= 0"},
       {bench + " speed --threads 1,x", "dem_bench: --threads 'x': expected a whole number from 1 to 4096"},
       {bench + " hash --threads 0", "dem_bench: --threads '0': expected a whole number from 1 to 4096"},
+      // dem_bench's other options, checked before it settles a bed
+      {bench + " speed --nn 5", "dem_bench: unknown option --nn"},
+      {bench + " speed --variants full,bogus", "dem_bench: unknown variant 'bogus'"},
+      {bench + " speed --bed loose", "dem_bench: unknown bed 'loose' (rest, settle)"},
       // an option's value missing at the end of the line
       {drag + " --threads", "dem_plate_drag: --threads needs a value"},
       {study + " --jobs", "dem_accuracy_study: --jobs needs a value"},
