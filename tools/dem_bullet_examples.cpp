@@ -35,6 +35,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "analysis/packing.hpp"
+#include "cli_number.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
 #include "dem/world.hpp"
@@ -347,17 +348,33 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "dem_bullet_examples: %s needs a value\n", a.c_str());
       return 2;
     }
-    char* end = nullptr;
-    const double v = std::strtod(argv[++i], &end);
-    if (*end != '\0' || !(v > 0.0)) {
-      std::fprintf(stderr, "dem_bullet_examples: %s: expected a number > 0, got '%s'\n", a.c_str(), argv[i]);
-      return 2;
-    }
-    if (a == "--seconds") o.seconds = v;
-    else if (a == "--substeps") o.substeps = int64_t(v);
-    else if (a == "--threads") omp_set_num_threads(int(v));
-    else if (a == "--every") o.every = std::max(1, int(v));
-    else {
+    const char* text = argv[++i];
+    // counts are whole numbers (2.5 substeps is a typo, not 2)
+    auto count = [&](int64_t hi) {
+      return dem::cli::wholeNumberOption("dem_bullet_examples", a.c_str(), text, 1, hi);
+    };
+    if (a == "--seconds") {
+      char* end = nullptr;
+      const double v = std::strtod(text, &end);
+      if (end == text || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+        std::fprintf(stderr, "dem_bullet_examples: %s: expected a number > 0, got '%s'\n",
+                     a.c_str(), text);
+        return 2;
+      }
+      o.seconds = v;
+    } else if (a == "--substeps") {
+      const auto v = count(int64_t(1) << 40);
+      if (!v) return 2;
+      o.substeps = *v;
+    } else if (a == "--threads") {
+      const auto v = count(dem::cli::kMaxThreads);
+      if (!v) return 2;
+      omp_set_num_threads(int(*v));
+    } else if (a == "--every") {
+      const auto v = count(1 << 30);
+      if (!v) return 2;
+      o.every = int(*v);
+    } else {
       std::fprintf(stderr, "dem_bullet_examples: unknown option '%s'\n", a.c_str());
       return 2;
     }

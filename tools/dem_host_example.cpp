@@ -23,6 +23,7 @@
 #include <string>
 
 #include "analysis/packing.hpp"
+#include "cli_number.hpp"
 #include "dem/model.hpp"
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
@@ -52,18 +53,28 @@ int main(int argc, char** argv) {
       }
       char* end = nullptr;
       const double v = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(v > 0.0)) {
+      if (end == argv[i] || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
         std::fprintf(stderr, "dem_host_example: %s: expected a number > 0, got '%s'\n", flag, argv[i]);
         std::exit(2);
       }
       return v;
     };
-    if (a == "--substeps") substeps = int64_t(num("--substeps"));
-    else if (a == "--threads") omp_set_num_threads(int(num("--threads")));
+    // a count: a whole number (2.5 substeps is a typo, not 2)
+    auto count = [&](const char* flag, int64_t hi) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "dem_host_example: %s needs a value\n", flag);
+        std::exit(2);
+      }
+      const auto v = dem::cli::wholeNumberOption("dem_host_example", flag, argv[++i], 1, hi);
+      if (!v) std::exit(2);
+      return *v;
+    };
+    if (a == "--substeps") substeps = count("--substeps", int64_t(1) << 40);
+    else if (a == "--threads") omp_set_num_threads(int(count("--threads", dem::cli::kMaxThreads)));
     else if (a == "--depth-mm") depth = 1e-3 * num("--depth-mm");
     else if (a == "--distance-mm") distance = 1e-3 * num("--distance-mm");
     else if (a == "--speed") speed = num("--speed");
-    else if (a == "--every") every = int(num("--every"));
+    else if (a == "--every") every = int(count("--every", 1 << 30));
     else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "usage: dem_host_example [SCENE.yaml] [--substeps K] [--threads N] "
                            "[--depth-mm D] [--distance-mm L] [--speed V] [--every N]\n");
