@@ -30,16 +30,47 @@ void PairHistory::detach(const NeighborList& list, const ParticleState& p,
                  "particles have moved slots (carry it out before a re-sort or a removal)\n");
     std::abort();
   }
-  double h[8];
-  list.forEachPair([&](std::size_t k, int32_t i, int32_t j) {
-    if (posOf[k] == 0) return;
-    bool any = false;
-    for (int q = 0; q < w; ++q) any |= (h[q] = value(posOf, k, q)) != 0.0;
-    if (!any) return;
-    out.ownerId.push_back(p.id[std::size_t(i)]);
-    out.partnerId.push_back(p.id[std::size_t(j)]);
-    out.data.insert(out.data.end(), h, h + w);
-  });
+  // the pairs that touched and hold a non-zero spring, in list order: flagged and counted per
+  // range of owners, then copied per range from the range's first record (the same records
+  // for any thread count), appended after what `out` holds
+  const int64_t n = list.particles(), nr = carryRanges(n);
+  const int32_t* rowStart = list.rowStart.data();
+  std::vector<uint8_t> carried(list.pairs());
+  std::vector<int64_t> before(std::size_t(nr) + 1, 0);
+  const auto historyOf = [&](int32_t s, int q) {  // s != 0
+    const HistoryBlock& b = last[std::size_t(s >> kArenaShift) - 1];
+    return b.data[std::size_t(q * b.cap + (s & kSlotMask))];
+  };
+#pragma omp parallel for schedule(static) if (nr > 1)
+  for (int64_t r = 0; r < nr; ++r) {
+    int64_t m = 0;
+    for (int32_t k = rowStart[n * r / nr]; k < rowStart[n * (r + 1) / nr]; ++k) {
+      const int32_t s = posOf[std::size_t(k)];
+      bool any = false;
+      for (int q = 0; q < w && s != 0; ++q) any |= historyOf(s, q) != 0.0;
+      carried[std::size_t(k)] = any;
+      m += any;
+    }
+    before[std::size_t(r) + 1] = m;
+  }
+  for (int64_t r = 0; r < nr; ++r) before[std::size_t(r) + 1] += before[std::size_t(r)];
+  const std::size_t base = out.ownerId.size(), total = std::size_t(before[std::size_t(nr)]);
+  out.ownerId.resize(base + total);
+  out.partnerId.resize(base + total);
+  out.data.resize((base + total) * std::size_t(w));
+#pragma omp parallel for schedule(static) if (nr > 1)
+  for (int64_t r = 0; r < nr; ++r) {
+    std::size_t m = base + std::size_t(before[std::size_t(r)]);
+    for (int64_t i = n * r / nr; i < n * (r + 1) / nr; ++i)
+      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) {
+        if (!carried[std::size_t(k)]) continue;
+        const int32_t s = posOf[std::size_t(k)];
+        out.ownerId[m] = p.id[std::size_t(i)];
+        out.partnerId[m] = p.id[std::size_t(list.partner[std::size_t(k)])];
+        for (int q = 0; q < w; ++q) out.data[m * std::size_t(w) + std::size_t(q)] = historyOf(s, q);
+        ++m;
+      }
+  }
 }
 
 void PairHistory::attach(const CarriedHistory& carried, const NeighborList& list,

@@ -67,12 +67,22 @@ struct PairHistory {
               std::vector<int32_t>& posOf, int64_t maxId);
   // History for the pairs 0 .. pairs - 1 of a list from a lookup: valueOf(k, h) writes pair
   // k's width doubles to h and returns true, or returns false (no history). Stored in
-  // last[0], 1, ... and addressed by posOf, as attach does; the lookup runs twice per pair.
+  // last[0], 1, ... and addressed by posOf, as attach does; the lookup runs twice per pair,
+  // from several threads at once (it must only read shared state; h is the caller's own).
   template <class ValueOf>
   void assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf&& valueOf);
   void clear() { last.clear(), next.clear(); }
   std::size_t bytes() const;
 };
+
+// Ranges of a loop over `items` that a rebuild's passes count and then fill in parallel (the
+// passes run once per rebuild, so a few hundred items a range is enough): at most
+// kCarryRanges, each at least kCarryRangeMin items (one range below that).
+inline constexpr int64_t kCarryRanges = 256;
+inline constexpr int64_t kCarryRangeMin = 256;
+inline int64_t carryRanges(int64_t items) {
+  return std::clamp<int64_t>(items / kCarryRangeMin, 1, kCarryRanges);
+}
 
 template <class ValueOf>
 void PairHistory::assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf&& valueOf) {
@@ -80,11 +90,21 @@ void PairHistory::assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf
   clear();
   const int w = width;
   if (w == 0) return;
-  double h[8];
-  int64_t matched = 0;
-  for (std::size_t k = 0; k < pairs; ++k) matched += valueOf(k, h) ? 1 : 0;
+  // the pairs with history, in list order, fill slots 0, 1, ... of blocks 0, 1, ...: counted
+  // per range of pairs, then filled per range from the range's first slot (the same slots
+  // for any thread count)
+  const int64_t np = int64_t(pairs), nr = carryRanges(np);
+  std::vector<int64_t> before(std::size_t(nr) + 1, 0);
+#pragma omp parallel for schedule(static) if (nr > 1)
+  for (int64_t r = 0; r < nr; ++r) {
+    double h[8];
+    int64_t m = 0;
+    for (int64_t k = np * r / nr; k < np * (r + 1) / nr; ++k) m += valueOf(std::size_t(k), h) ? 1 : 0;
+    before[std::size_t(r) + 1] = m;
+  }
+  for (int64_t r = 0; r < nr; ++r) before[std::size_t(r) + 1] += before[std::size_t(r)];
+  const int64_t matched = before[std::size_t(nr)];
   if (matched == 0) return;
-  // the pairs with history, in list order, fill slots of blocks 0, 1, ...
   const int64_t perBlock = kSlotMask - 1;
   const int64_t blocks = (matched + perBlock - 1) / perBlock;
   last.resize(std::size_t(blocks));
@@ -93,14 +113,18 @@ void PairHistory::assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf
     b.cap = std::min(perBlock, matched - bi * perBlock) + 1;  // + the zero slot
     b.data.assign(std::size_t(b.cap * w), 0.0);
   }
-  int64_t m = 0;
-  for (std::size_t k = 0; k < pairs; ++k) {
-    if (!valueOf(k, h)) continue;
-    const int64_t bi = m / perBlock, s = m % perBlock;
-    HistoryBlock& b = last[std::size_t(bi)];
-    for (int q = 0; q < w; ++q) b.data[std::size_t(q * b.cap + s)] = h[q];
-    posOf[k] = int32_t((bi + 1) << kArenaShift) | int32_t(s);
-    ++m;
+#pragma omp parallel for schedule(static) if (nr > 1)
+  for (int64_t r = 0; r < nr; ++r) {
+    double h[8];
+    int64_t m = before[std::size_t(r)];
+    for (int64_t k = np * r / nr; k < np * (r + 1) / nr; ++k) {
+      if (!valueOf(std::size_t(k), h)) continue;
+      const int64_t bi = m / perBlock, s = m % perBlock;
+      HistoryBlock& b = last[std::size_t(bi)];
+      for (int q = 0; q < w; ++q) b.data[std::size_t(q * b.cap + s)] = h[q];
+      posOf[std::size_t(k)] = int32_t((bi + 1) << kArenaShift) | int32_t(s);
+      ++m;
+    }
   }
 }
 
