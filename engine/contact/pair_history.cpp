@@ -10,9 +10,7 @@ namespace dem {
 
 double PairHistory::value(const std::vector<int32_t>& posOf, std::size_t k, int q) const {
   const int32_t s = posOf[k];
-  if (s == 0) return 0.0;
-  const HistoryBlock& b = last[std::size_t(s >> kArenaShift) - 1];
-  return b.data[std::size_t(q * b.cap + (s & kSlotMask))];
+  return s != 0 ? at(s, q) : 0.0;
 }
 
 void PairHistory::set(const std::vector<int32_t>& posOf, std::size_t k, int q, double v) {
@@ -37,17 +35,13 @@ void PairHistory::detach(const NeighborList& list, const ParticleState& p,
   const int32_t* rowStart = list.rowStart.data();
   std::vector<uint8_t> carried(list.pairs());
   std::vector<int64_t> before(std::size_t(nr) + 1, 0);
-  const auto historyOf = [&](int32_t s, int q) {  // s != 0
-    const HistoryBlock& b = last[std::size_t(s >> kArenaShift) - 1];
-    return b.data[std::size_t(q * b.cap + (s & kSlotMask))];
-  };
 #pragma omp parallel for schedule(static) if (nr > 1)
   for (int64_t r = 0; r < nr; ++r) {
     int64_t m = 0;
     for (int32_t k = rowStart[n * r / nr]; k < rowStart[n * (r + 1) / nr]; ++k) {
       const int32_t s = posOf[std::size_t(k)];
       bool any = false;
-      for (int q = 0; q < w && s != 0; ++q) any |= historyOf(s, q) != 0.0;
+      for (int q = 0; q < w && s != 0; ++q) any |= at(s, q) != 0.0;
       carried[std::size_t(k)] = any;
       m += any;
     }
@@ -67,7 +61,7 @@ void PairHistory::detach(const NeighborList& list, const ParticleState& p,
         const int32_t s = posOf[std::size_t(k)];
         out.ownerId[m] = p.id[std::size_t(i)];
         out.partnerId[m] = p.id[std::size_t(list.partner[std::size_t(k)])];
-        for (int q = 0; q < w; ++q) out.data[m * std::size_t(w) + std::size_t(q)] = historyOf(s, q);
+        for (int q = 0; q < w; ++q) out.data[m * std::size_t(w) + std::size_t(q)] = at(s, q);
         ++m;
       }
   }

@@ -73,6 +73,13 @@ struct PairHistory {
   void assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf&& valueOf);
   void clear() { last.clear(), next.clear(); }
   std::size_t bytes() const;
+
+ private:
+  // Component q of the history at posOf entry s (s != 0).
+  double at(int32_t s, int q) const {
+    const HistoryBlock& b = last[std::size_t(s >> kArenaShift) - 1];
+    return b.data[std::size_t(q * b.cap + (s & kSlotMask))];
+  }
 };
 
 // Ranges of a loop over `items` that a rebuild's passes count and then fill in parallel (the
