@@ -1,9 +1,10 @@
 #pragma once
-// Whole-number values on the command lines, checked. std::atoi reads "two" as 0 and "1e4" as
+// Number values on the command lines, checked. std::atoi reads "two" as 0 and "1e4" as
 // 1, and the programs used to take those as "the default" or as one step: a typo ran
 // something else, silently. Here a value that is not a whole number in range is an error that
 // names the program, the option, the text given and what was expected.
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +36,18 @@ inline std::optional<int64_t> wholeNumberOption(const char* program, const char*
     std::fprintf(stderr, "%s: %s '%s': expected a whole number from %lld to %lld\n", program,
                  option, given, (long long)lo, (long long)hi);
   return v;
+}
+
+// The value of `option` as a finite number > 0 (a length, a time, a speed), or the message
+// "<program>: <option>: expected a number > 0, got '<text>'" on stderr and nullopt.
+inline std::optional<double> positiveNumberOption(const char* program, const char* option,
+                                                  const char* text) {
+  const char* given = text != nullptr ? text : "";
+  char* end = nullptr;
+  const double v = std::strtod(given, &end);
+  if (end != given && *end == '\0' && v > 0.0 && v < HUGE_VAL) return v;
+  std::fprintf(stderr, "%s: %s: expected a number > 0, got '%s'\n", program, option, given);
+  return std::nullopt;
 }
 
 // The most threads (or concurrent jobs) an option takes.

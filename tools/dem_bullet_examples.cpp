@@ -354,14 +354,9 @@ int main(int argc, char** argv) {
       return dem::cli::wholeNumberOption("dem_bullet_examples", a.c_str(), text, 1, hi);
     };
     if (a == "--seconds") {
-      char* end = nullptr;
-      const double v = std::strtod(text, &end);
-      if (end == text || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
-        std::fprintf(stderr, "dem_bullet_examples: %s: expected a number > 0, got '%s'\n",
-                     a.c_str(), text);
-        return 2;
-      }
-      o.seconds = v;
+      const auto v = dem::cli::positiveNumberOption("dem_bullet_examples", a.c_str(), text);
+      if (!v) return 2;
+      o.seconds = *v;
     } else if (a == "--substeps") {
       const auto v = count(int64_t(1) << 40);
       if (!v) return 2;

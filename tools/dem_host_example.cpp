@@ -46,26 +46,21 @@ int main(int argc, char** argv) {
   int every = 10;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto num = [&](const char* flag) {
+    auto value = [&](const char* flag) {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "dem_host_example: %s needs a value\n", flag);
         std::exit(2);
       }
-      char* end = nullptr;
-      const double v = std::strtod(argv[++i], &end);
-      if (end == argv[i] || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
-        std::fprintf(stderr, "dem_host_example: %s: expected a number > 0, got '%s'\n", flag, argv[i]);
-        std::exit(2);
-      }
-      return v;
+      return argv[++i];
+    };
+    auto num = [&](const char* flag) {
+      const auto v = dem::cli::positiveNumberOption("dem_host_example", flag, value(flag));
+      if (!v) std::exit(2);
+      return *v;
     };
     // a count: a whole number (2.5 substeps is a typo, not 2)
     auto count = [&](const char* flag, int64_t hi) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "dem_host_example: %s needs a value\n", flag);
-        std::exit(2);
-      }
-      const auto v = dem::cli::wholeNumberOption("dem_host_example", flag, argv[++i], 1, hi);
+      const auto v = dem::cli::wholeNumberOption("dem_host_example", flag, value(flag), 1, hi);
       if (!v) std::exit(2);
       return *v;
     };
