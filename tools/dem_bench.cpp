@@ -774,6 +774,14 @@ int runPhases(const Args& a) {
          (void)d;
        }},
       {"rebuild_total", [&] { c.rebuild(); }},
+      // what a run pays for a rebuild: the rebuild and the two evaluations after it, which
+      // make the new list's gather plans (and may size the history blocks), less two
+      // ordinary evaluations (subtracted below)
+      {"rebuild_in_run", [&] {
+         c.rebuild();
+         pairForces();
+         pairForces();
+       }},
       {"rebuild_grid", [&] { grid.build(c.particles, cutoff); }},
       {"rebuild_list", [&] {
          NeighborList fresh;
@@ -822,7 +830,8 @@ int runPhases(const Args& a) {
   for (int t : threads) {
     const double total = median(secs[{"step_total", t}]);
     for (auto& [name, f] : phases) {
-      const double s = median(secs[{name, t}]);
+      const double s = median(secs[{name, t}]) -
+                       (name == "rebuild_in_run" ? 2.0 * median(secs[{"pair_forces", t}]) : 0.0);
       std::ostringstream row;
       row << bedKind << ',' << n << ',' << v.name << ',' << t << ',' << name << ','
           << fmt("%.4e", s) << ',' << fmt("%.3f", s / double(n) * 1e9) << ','

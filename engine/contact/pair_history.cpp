@@ -73,8 +73,7 @@ void PairHistory::attach(const CarriedHistory& carried, const NeighborList& list
   const int w = width;
   const int64_t np = int64_t(list.pairs());
   if (w == 0 || carried.empty()) {
-    posOf.assign(std::size_t(np), 0);
-    clear();
+    posOf.assign(std::size_t(np), 0);  // (the blocks stay for the next steps)
     return;
   }
   // the carried runs by owner id: run r is pairs [runStart[r], runStart[r + 1])
@@ -108,6 +107,35 @@ void PairHistory::attach(const CarriedHistory& carried, const NeighborList& list
     std::copy_n(carried.data.data() + std::size_t(f) * w, w, h);
     return true;
   });
+}
+
+std::vector<int64_t> PairHistory::slotsFor(int64_t matched) {
+  // A rebuild's contacts fit in the blocks as they are: they held the last step's contacts,
+  // of which the carried ones are a subset. Kept, with their caps, the blocks are neither
+  // freed and zeroed here nor regrown by the next two steps (a step keeps a block whose cap
+  // matches its thread's arena): before, the three allocations were about a fifth of a
+  // rebuild's time at 1e5, in memset and page faults (docs/performance.md, change 12). A
+  // block's last slot, its zero, is never written (HistoryBlock), so it needs no zeroing.
+  const int64_t perBlock = kSlotMask - 1;  // the slots a posOf entry can name
+  const auto slots = [&](const HistoryBlock& b) {
+    return std::clamp<int64_t>(b.cap - 1, 0, perBlock);
+  };
+  int64_t room = 0;
+  for (const HistoryBlock& b : last) room += slots(b);
+  if (room < matched) {  // a restart's carried history, into fresh blocks
+    last.clear();
+    const int64_t blocks = (matched + perBlock - 1) / perBlock;
+    last.resize(std::size_t(blocks));
+    for (int64_t bi = 0; bi < blocks; ++bi) {
+      HistoryBlock& b = last[std::size_t(bi)];
+      b.cap = std::min(perBlock, matched - bi * perBlock) + 1;  // + the zero slot
+      b.data.assign(std::size_t(b.cap * width), 0.0);
+    }
+  }
+  std::vector<int64_t> first(last.size() + 1, 0);
+  for (std::size_t bi = 0; bi < last.size(); ++bi)
+    first[bi + 1] = first[bi] + slots(last[bi]);
+  return first;
 }
 
 std::size_t PairHistory::bytes() const {

@@ -12,8 +12,9 @@
 // of the step's memory traffic (docs/performance.md, change 6).
 //
 // Across a rebuild the history leaves the list keyed by particle ids (CarriedHistory) and
-// comes back as block 0's `last`, addressed by the new list's posOf: the same place the next
-// step reads a history from, so nothing downstream knows a rebuild happened.
+// comes back into the `last` blocks' own memory, in the new list's order, addressed by its
+// posOf: the same place the next step reads a history from, so nothing downstream knows a
+// rebuild happened.
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -61,20 +62,24 @@ struct PairHistory {
   void detach(const NeighborList& list, const ParticleState& p,
               const std::vector<int32_t>& posOf, CarriedHistory& out) const;
   // History for the pairs of `list`, just built from p: a carried pair's values where the
-  // ids match, stored in last[0] and addressed by posOf (sized to the list's pairs); posOf 0
-  // for the others. maxId bounds the ids (exclusive).
+  // ids match, stored in `last` (as assign does) and addressed by posOf (sized to the list's
+  // pairs); posOf 0 for the others. maxId bounds the ids (exclusive).
   void attach(const CarriedHistory& carried, const NeighborList& list, const ParticleState& p,
               std::vector<int32_t>& posOf, int64_t maxId);
   // History for the pairs 0 .. pairs - 1 of a list from a lookup: valueOf(k, h) writes pair
   // k's width doubles to h and returns true, or returns false (no history). Stored in
   // last[0], 1, ... and addressed by posOf, as attach does; the lookup runs twice per pair,
-  // from several threads at once (it must only read shared state; h is the caller's own).
+  // from several threads at once (it must only read shared state, and not this history,
+  // whose blocks are being written; h is the caller's own).
   template <class ValueOf>
   void assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf&& valueOf);
   void clear() { last.clear(), next.clear(); }
   std::size_t bytes() const;
 
  private:
+  // Room in `last` for `matched` contacts, in order: the prefix of the blocks' slot counts
+  // (block b's slots are first[b] .. first[b + 1] - 1).
+  std::vector<int64_t> slotsFor(int64_t matched);
   // Component q of the history at posOf entry s (s != 0).
   double at(int32_t s, int q) const {
     const HistoryBlock& b = last[std::size_t(s >> kArenaShift) - 1];
@@ -94,9 +99,8 @@ inline int64_t carryRanges(int64_t items) {
 template <class ValueOf>
 void PairHistory::assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf&& valueOf) {
   posOf.assign(pairs, 0);
-  clear();
   const int w = width;
-  if (w == 0) return;
+  if (w == 0) return clear();
   // the pairs with history, in list order, fill slots 0, 1, ... of blocks 0, 1, ...: counted
   // per range of pairs, then filled per range from the range's first slot (the same slots
   // for any thread count)
@@ -111,23 +115,19 @@ void PairHistory::assign(std::vector<int32_t>& posOf, std::size_t pairs, ValueOf
   }
   for (int64_t r = 0; r < nr; ++r) before[std::size_t(r) + 1] += before[std::size_t(r)];
   const int64_t matched = before[std::size_t(nr)];
-  if (matched == 0) return;
-  const int64_t perBlock = kSlotMask - 1;
-  const int64_t blocks = (matched + perBlock - 1) / perBlock;
-  last.resize(std::size_t(blocks));
-  for (int64_t bi = 0; bi < blocks; ++bi) {
-    HistoryBlock& b = last[std::size_t(bi)];
-    b.cap = std::min(perBlock, matched - bi * perBlock) + 1;  // + the zero slot
-    b.data.assign(std::size_t(b.cap * w), 0.0);
-  }
+  if (matched == 0) return;  // (posOf 0 everywhere: the blocks stay for the next steps)
+  const std::vector<int64_t> first = slotsFor(matched);
 #pragma omp parallel for schedule(static) if (nr > 1)
   for (int64_t r = 0; r < nr; ++r) {
     double h[8];
     int64_t m = before[std::size_t(r)];
+    // the block holding the m-th slot (empty blocks have first[bi] == first[bi + 1])
+    std::size_t bi = std::size_t(std::upper_bound(first.begin(), first.end(), m) - first.begin()) - 1;
     for (int64_t k = np * r / nr; k < np * (r + 1) / nr; ++k) {
       if (!valueOf(std::size_t(k), h)) continue;
-      const int64_t bi = m / perBlock, s = m % perBlock;
-      HistoryBlock& b = last[std::size_t(bi)];
+      while (m == first[bi + 1]) ++bi;
+      const int64_t s = m - first[bi];
+      HistoryBlock& b = last[bi];
       for (int q = 0; q < w; ++q) b.data[std::size_t(q * b.cap + s)] = h[q];
       posOf[std::size_t(k)] = int32_t((bi + 1) << kArenaShift) | int32_t(s);
       ++m;

@@ -3,6 +3,8 @@
 //    static spring turns with the pair;
 //  - it survives neighbour rebuilds and spatial re-sorts (a run that rebuilds and re-sorts at
 //    every step is bit-identical to one that never re-sorts);
+//  - a rebuild carries it into the history blocks it already has, so that no rebuild frees
+//    or allocates one;
 //  - it is dropped when the contact opens.
 #include <catch2/catch.hpp>
 
@@ -217,4 +219,48 @@ TEST_CASE("contact history survives neighbour rebuilds and spatial re-sorts bit 
   CHECK(sawPermutation);
   CHECK(b.core().list.builds > 10 * a.core().list.builds);
   CHECK(test::bytesById(a.particles()) == test::bytesById(b.particles()));
+}
+
+TEST_CASE("a rebuild carries the history into the blocks it already has, and the steps after "
+          "it keep them", "[contact][history][neighbor]") {
+  // a resting pair with a tangential and a rolling spring, its list rebuilt before every
+  // evaluation: the springs come through each carry unchanged, and the carry keeps each
+  // history block with its size, so that neither it nor the evaluations after it free or
+  // allocate one (before, each rebuild did three times)
+  auto m = pairModel();
+  World w(m);
+  const double r = 0.5e-3, ov = 1e-6;
+  w.addParticle(Vec3(0, 0, r), r, 0);
+  w.addParticle(Vec3(0, 0, -r), r, 0);
+  REQUIRE(w.setTimeStep(1e-7).ok());
+  WorldCore& c = w.core();
+  placePair(c, Vec3::UnitZ(), r, ov);
+  c.invalidate();
+  c.computeForces();
+  c.history.set(c.pairBuffer.posOf, 0, 0, 2e-7);
+  c.history.set(c.pairBuffer.posOf, 0, 3, 1e-7);
+  // each block's memory and size, last's then next's
+  auto blocks = [&] {
+    std::vector<std::pair<const double*, int64_t>> v;
+    for (const auto* set : {&c.history.last, &c.history.next})
+      for (const HistoryBlock& b : *set) v.emplace_back(b.data.data(), b.cap);
+    return v;
+  };
+  for (int k = 0; k < 12; ++k) {
+    const auto before = blocks();
+    c.rebuild();
+    if (k > 0) CHECK(blocks() == before);  // (the first evaluation made only `last`)
+    c.computeForces();
+    CHECK(c.history.value(c.pairBuffer.posOf, 0, 0) == 2e-7);
+    CHECK(c.history.value(c.pairBuffer.posOf, 0, 3) == 1e-7);
+    for (int q : {1, 2, 4, 5}) CHECK(c.history.value(c.pairBuffer.posOf, 0, q) == 0.0);
+    if (k > 0) {  // last and next swapped: the same blocks, the same sizes
+      auto now = blocks(), was = before;
+      std::sort(now.begin(), now.end());
+      std::sort(was.begin(), was.end());
+      CHECK(now == was);
+    }
+  }
+  CHECK(c.list.builds >= 13);
+  CHECK(blocks().size() == 2);
 }
