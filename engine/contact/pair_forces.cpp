@@ -416,7 +416,8 @@ template <bool kRotation>
 }
 
 // The chunks for `threads` threads, and which particles can be summed right after which
-// chunk (see the header). Each thread gets a contiguous run of particles balanced by work,
+// chunk (see the header). Each thread gets a contiguous run of particles balanced by work
+// and by the threads' measured paces (updateThreadPaces),
 // cut into equal chunks of at most kPairChunk. The work of particle i is counted as 1 +
 // 3 x its row's pairs + 8 x its row's contacts, the contacts those of the last evaluation
 // when posOf has them (byContacts). A pair costs its distance test and, in its partner's
@@ -447,10 +448,17 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   const int64_t work = workBefore[n];
   b.chunkStart.clear();
   b.threadChunk.assign(std::size_t(threads) + 1, 0);
+  if (b.threadPace.size() != std::size_t(threads)) b.threadPace.assign(std::size_t(threads), 1.0);
+  b.threadWork.assign(std::size_t(threads), 0.0);
+  b.threadSeconds.assign(std::size_t(threads), 0.0);
+  double paceSum = 0.0, paceBefore = 0.0;
+  for (double v : b.threadPace) paceSum += v;
   int64_t i0 = 0;
   for (int t = 0; t < threads; ++t) {
-    // the first particle of thread t + 1: the work before it reaches t + 1 shares
-    const int64_t share = work * (t + 1) / threads;
+    // the first particle of thread t + 1: the work before it reaches the paces' share of
+    // threads 0 .. t (t + 1 equal shares while the paces are equal)
+    paceBefore += b.threadPace[std::size_t(t)];
+    const int64_t share = int64_t(double(work) * std::min(1.0, paceBefore / paceSum));
     const int64_t i1 =
         t + 1 < threads
             ? std::max<int64_t>(i0, std::lower_bound(workBefore.begin(), workBefore.end(), share) -
@@ -459,6 +467,7 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
     const int64_t len = std::min(i1, n) - i0, m = (len + kPairChunk - 1) / kPairChunk;
     for (int64_t q = 0; q < m; ++q) b.chunkStart.push_back(int32_t(i0 + len * q / m));
     b.threadChunk[std::size_t(t) + 1] = int32_t(b.chunkStart.size());
+    b.threadWork[std::size_t(t)] = double(workBefore[i0 + len] - workBefore[i0]);
     i0 += len;
   }
   b.chunkStart.push_back(int32_t(n));
@@ -493,6 +502,23 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
     if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
   b.planThreads = threads;
   b.planByContacts = byContacts;
+}
+
+// Folds the last evaluation's pace of each thread of the plan (its work over its chunk
+// loop's seconds, relative to the team's mean) into threadPace. Smoothed over about 1/kPaceGain
+// evaluations, so that one step's interruption (an interrupt, a page fault) barely moves
+// the next split; the split moves only when the plan is made again (after a rebuild).
+constexpr double kPaceGain = 0.05;
+void updateThreadPaces(PairForceBuffer& b) {
+  const std::size_t nt = b.threadPace.size();
+  double pace[kMaxPairThreads], mean = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!(b.threadSeconds[t] > 0.0) || !(b.threadWork[t] > 0.0)) return;  // (nothing timed)
+    pace[t] = b.threadWork[t] / b.threadSeconds[t];
+    mean += pace[t] / double(nt);
+  }
+  for (std::size_t t = 0; t < nt; ++t)
+    b.threadPace[t] += kPaceGain * (std::clamp(pace[t] / mean, 0.25, 4.0) - b.threadPace[t]);
 }
 
 // One step's pair forces. The particles are cut into chunks of at most kPairChunk slots; a
@@ -555,6 +581,7 @@ void pairForces(PairKernelArgs& a) {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     if (t == 0) team = nt;
     const bool planned = nt == b.planThreads;  // same for every thread of the team
+    const double loopStart = planned && nt > 1 ? omp_get_wtime() : 0.0;
     std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
     std::vector<PairResult>& ownTorque = b.ownTorque[std::size_t(t)];
     PairResultArena& arena = b.arenas[std::size_t(t)];
@@ -626,6 +653,7 @@ void pairForces(PairKernelArgs& a) {
         for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
           gatherInPairs<kRotation>(view, b.planOrder[q]);
     }
+    if (planned && nt > 1) b.threadSeconds[std::size_t(t)] = omp_get_wtime() - loopStart;
 #pragma omp barrier
     if (planned) {
       const int64_t nd = int64_t(b.planDeferred.size());
@@ -644,6 +672,7 @@ void pairForces(PairKernelArgs& a) {
   for (std::vector<double>& v : b.historyIn) std::vector<double>().swap(v);
   b.contacts = std::size_t(contacts);
   b.evaluated = true;
+  if (team > 1 && team == b.planThreads) updateThreadPaces(b);
 }
 
 // The checked-in table of compiled kernels, indexed by (friction, rolling, rotation)

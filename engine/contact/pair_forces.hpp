@@ -94,6 +94,13 @@ struct PairForceBuffer {
   bool evaluated = false;       // posOf holds an evaluation of this list
   std::vector<int32_t> chunkStart, threadChunk;
   std::vector<int32_t> planStart, planOrder, planDeferred;
+  // Per thread of the plan: its work in the plan's units, its chunk loop's seconds at the
+  // last evaluation, and its pace (work per second, relative to the team's mean, smoothed
+  // over evaluations), which weighs the split of the next plan. The two cores of a shared
+  // machine can run the same loads up to 1.5x apart, and which one is slow changes from run
+  // to run (docs/performance.md, change 13). The split never changes a result: sums run in
+  // id order whichever thread does them.
+  std::vector<double> threadWork, threadSeconds, threadPace;
   // Bytes held (vector capacities).
   std::size_t bytes() const;
 };

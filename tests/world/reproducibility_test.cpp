@@ -111,6 +111,42 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   CHECK(one.core().historyByIds() == two.core().historyByIds());
 }
 
+// The pair forces split the particles between threads by each thread's measured pace
+// (PairForceBuffer::threadPace), so the split of a run depends on the machine's timing. It
+// must never change a result: skewed paces, forced before every step (so every plan made
+// after a rebuild uses them), give the 1-thread bytes.
+TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however skewed",
+          "[world][determinism]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  World one(m);
+  fill(one);
+  REQUIRE(one.resolveTimeStep().ok());
+  REQUIRE(one.step(kSteps).ok());
+  omp_set_num_threads(2);
+  for (const std::vector<double> pace : {std::vector<double>{3.5, 0.3}, {0.3, 3.5}}) {
+    World two(m);
+    fill(two);
+    REQUIRE(two.resolveTimeStep().ok());
+    for (int64_t s = 0; s < kSteps; ++s) {
+      two.core().pairBuffer.threadPace = pace;
+      REQUIRE(two.step().ok());
+    }
+    // the skew moved the split: the first thread's share of the chunks is far from half
+    const std::vector<int32_t>& tc = two.core().pairBuffer.threadChunk;
+    REQUIRE(tc.size() == 3);
+    const double first = double(tc[1]) / double(tc[2]);
+    CHECK((pace[0] > 1.0 ? first > 0.7 : first < 0.3));
+    CHECK(two.core().list.builds > 3);  // plans made again, from other contacts
+    const auto a = rawBytes(one.particles()), b = rawBytes(two.particles());
+    REQUIRE(a.size() == b.size());
+    CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
+    CHECK(one.core().historyByIds() == two.core().historyByIds());
+  }
+  omp_set_num_threads(saved);
+}
+
 // The contact history of a step is kept where the thread that evaluated the contact wrote
 // it (contact/pair_history.hpp). When the thread count changes between steps, the thread
 // split moves, and chunks read their last history from another thread's block, or from two
