@@ -53,6 +53,27 @@ Vec3 historyOfPair(const WorldCore& c) {
               c.history.value(pos, 0, 2));
 }
 
+// Adds two spheres of radius r to w, touching at rest along z with overlap ov, and
+// evaluates them once (dt 1e-7 s).
+WorldCore& touchingPair(World& w, double r, double ov) {
+  w.addParticle(Vec3(0, 0, r), r, 0);
+  w.addParticle(Vec3(0, 0, -r), r, 0);
+  REQUIRE(w.setTimeStep(1e-7).ok());
+  WorldCore& c = w.core();
+  placePair(c, Vec3::UnitZ(), r, ov);
+  c.invalidate();
+  c.computeForces();
+  return c;
+}
+
+// The same pair with springs set: tangential x 2e-7 m, rolling x 1e-7 m.
+WorldCore& sprungPair(World& w, double r, double ov) {
+  WorldCore& c = touchingPair(w, r, ov);
+  c.history.set(c.pairBuffer.posOf, 0, 0, 2e-7);
+  c.history.set(c.pairBuffer.posOf, 0, 3, 1e-7);
+  return c;
+}
+
 // force on particle id 0
 Vec3 forceOn0(const WorldCore& c) {
   const std::size_t a = slotOf(c.particles, 0);
@@ -63,16 +84,9 @@ Vec3 forceOn0(const WorldCore& c) {
 
 TEST_CASE("a static tangential spring turns with a rigidly rotating pair, its length kept",
           "[contact][history]") {
-  auto m = pairModel();
-  World w(m);
+  World w(pairModel());
   const double r = 0.5e-3, ov = 1e-6;
-  w.addParticle(Vec3(0, 0, r), r, 0);
-  w.addParticle(Vec3(0, 0, -r), r, 0);
-  REQUIRE(w.setTimeStep(1e-7).ok());
-  WorldCore& c = w.core();
-  placePair(c, Vec3::UnitZ(), r, ov);
-  c.invalidate();
-  c.computeForces();
+  WorldCore& c = touchingPair(w, r, ov);
   // a tangential spring along x, well inside the Coulomb limit (0.5 * kn * ov = 0.05 N)
   const Vec3 h0(2e-7, 0, 0);
   const double kt = 2.5e4;
@@ -128,18 +142,9 @@ TEST_CASE("a static tangential spring turns with a rigidly rotating pair, its le
 }
 
 TEST_CASE("contact history is dropped when the contact opens", "[contact][history]") {
-  auto m = pairModel();
-  World w(m);
+  World w(pairModel());
   const double r = 0.5e-3, ov = 1e-6;
-  w.addParticle(Vec3(0, 0, r), r, 0);
-  w.addParticle(Vec3(0, 0, -r), r, 0);
-  REQUIRE(w.setTimeStep(1e-7).ok());
-  WorldCore& c = w.core();
-  placePair(c, Vec3::UnitZ(), r, ov);
-  c.invalidate();
-  c.computeForces();
-  c.history.set(c.pairBuffer.posOf, 0, 0, 2e-7);
-  c.history.set(c.pairBuffer.posOf, 0, 3, 1e-7);  // rolling history too
+  WorldCore& c = sprungPair(w, r, ov);
   // open the contact by a gap well inside the skin, so the pair stays in the list
   placePair(c, Vec3::UnitZ(), r, -0.1 * c.skin);
   c.computeForces();
@@ -227,18 +232,9 @@ TEST_CASE("a rebuild carries the history into the blocks it already has, and the
   // evaluation: the springs come through each carry unchanged, and the carry keeps each
   // history block with its size, so that neither it nor the evaluations after it free or
   // allocate one (before, each rebuild did three times)
-  auto m = pairModel();
-  World w(m);
+  World w(pairModel());
   const double r = 0.5e-3, ov = 1e-6;
-  w.addParticle(Vec3(0, 0, r), r, 0);
-  w.addParticle(Vec3(0, 0, -r), r, 0);
-  REQUIRE(w.setTimeStep(1e-7).ok());
-  WorldCore& c = w.core();
-  placePair(c, Vec3::UnitZ(), r, ov);
-  c.invalidate();
-  c.computeForces();
-  c.history.set(c.pairBuffer.posOf, 0, 0, 2e-7);
-  c.history.set(c.pairBuffer.posOf, 0, 3, 1e-7);
+  WorldCore& c = sprungPair(w, r, ov);
   // each block's memory and size, last's then next's
   auto blocks = [&] {
     std::vector<std::pair<const double*, int64_t>> v;
