@@ -131,7 +131,10 @@ def machine_block(name):
         for n in sorted({int(r["n"]) for r in phases}):
             out.append(f"Where the time goes, bed at rest, {n:,} particles, full model "
                        "(each phase timed on its own; ns per particle per call; share of a "
-                       "whole step in brackets; a rebuild happens every 1/rate steps).")
+                       "whole step in brackets; a rebuild happens every 1/rate steps; "
+                       "rebuild_in_run is what a run pays per rebuild: the rebuild and the two "
+                       "evaluations after it, which make the new list's plans, less two ordinary "
+                       "evaluations).")
             out.append("")
             names = [r["phase"] for r in phases if int(r["n"]) == n and r["threads"] == "1"]
             out.append("| threads | " + " | ".join(names) + " |")
