@@ -79,22 +79,25 @@ std::vector<unsigned char> rawBytes(const ParticleState& p) {
 
 constexpr int64_t kSteps = 3000;
 
+// The settling box of model m, filled and run kSteps steps on `threads` OpenMP threads
+// (left set to that count).
+World settledOn(const std::shared_ptr<const Model>& m, int threads) {
+  omp_set_num_threads(threads);
+  REQUIRE(omp_get_max_threads() == threads);
+  World w(m);
+  fill(w);
+  REQUIRE(w.resolveTimeStep().ok());
+  REQUIRE(w.step(kSteps).ok());
+  return w;
+}
+
 }  // namespace
 
 TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world][determinism]") {
   auto m = settlingModel();
   const int saved = omp_get_max_threads();
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
-    REQUIRE(omp_get_max_threads() == threads);
-    World w(m);
-    fill(w);
-    REQUIRE(w.resolveTimeStep().ok());
-    REQUIRE(w.step(kSteps).ok());
-    return w;
-  };
-  World one = run(1);
-  World two = run(2);
+  World one = settledOn(m, 1);
+  World two = settledOn(m, 2);
   omp_set_num_threads(saved);
   const WorldStats s = one.stats();
   std::printf("determinism: %zu particles, %lld steps, %zu contacts, %zu wall contacts, "
@@ -119,11 +122,7 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
           "[world][determinism]") {
   auto m = settlingModel();
   const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  World one(m);
-  fill(one);
-  REQUIRE(one.resolveTimeStep().ok());
-  REQUIRE(one.step(kSteps).ok());
+  World one = settledOn(m, 1);
   omp_set_num_threads(2);
   for (const std::vector<double> pace : {std::vector<double>{3.5, 0.3}, {0.3, 3.5}}) {
     World two(m);
@@ -155,11 +154,7 @@ TEST_CASE("changing the thread count between steps changes nothing, bit for bit"
           "[world][determinism][history]") {
   auto m = settlingModel();
   const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  World steady(m);
-  fill(steady);
-  REQUIRE(steady.resolveTimeStep().ok());
-  REQUIRE(steady.step(kSteps).ok());
+  World steady = settledOn(m, 1);
   World switching(m);
   fill(switching);
   REQUIRE(switching.resolveTimeStep().ok());
