@@ -102,6 +102,10 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
 inline constexpr int64_t kSelectPrefetch = 32;
 inline constexpr int64_t kLawPrefetchBlock = 64;
 inline constexpr int64_t kPrefetchMinParticles = 32768;
+// A result the sums read more than kFarChunks chunks after the chunk that wrote it has left
+// the core's L2 (a chunk's particles, pairs, history and results are about 0.3 MB): its
+// posOf entry and result lines are prefetched before the reading chunk's law (farPair).
+inline constexpr int64_t kFarChunks = 2;
 // One prefetch. The empty asm keeps a loop of them scalar: GCC's vectoriser drops the
 // prefetches of a loop it vectorises.
 [[gnu::always_inline]] inline void prefetchLine(const void* address) {
@@ -500,6 +504,24 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   std::vector<int32_t> fill(b.planStart.begin(), b.planStart.end() - 1);
   for (int64_t i = 0; i < n; ++i)
     if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
+  // the far pairs of each chunk's planned sums, by the chunk that reads them
+  b.farStart.clear();
+  b.farPair.clear();
+  if (n >= kPrefetchMinParticles) {
+    b.farStart.assign(std::size_t(nc) + 1, 0);
+    const auto isFar = [&](int32_t i, int32_t j) {
+      return last[j] >= 0 && int64_t(last[j]) - chunkOf[i] > kFarChunks;
+    };
+    nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+      if (isFar(i, j)) ++b.farStart[std::size_t(last[j]) + 1];
+    });
+    for (int64_t c = 0; c < nc; ++c) b.farStart[c + 1] += b.farStart[c];
+    b.farPair.resize(std::size_t(b.farStart[nc]));
+    std::copy(b.farStart.begin(), b.farStart.end() - 1, fill.begin());
+    nl.forEachPair([&](std::size_t k, int32_t i, int32_t j) {
+      if (isFar(i, j)) b.farPair[std::size_t(fill[last[j]]++)] = int32_t(k);
+    });
+  }
   b.planThreads = threads;
   b.planByContacts = byContacts;
 }
@@ -614,6 +636,22 @@ void pairForces(PairKernelArgs& a) {
       int32_t* before = lastAt + m;
       int32_t* ownChunk = before + (m + 1);
       ownersOfChunk(rowStart, i0, i1, ownChunk);
+      // the far results this chunk's planned sums will read, prefetched so that their
+      // misses overlap with each other and with the chunk's law instead of stalling the
+      // sums one by one; and the posOf entries of the next chunk's, which give their
+      // addresses (final: their chunks are done)
+      if (planned && !b.farStart.empty()) {
+        const int32_t* far = b.farPair.data();
+        const int32_t* pos = b.posOf.data();
+        for (int32_t q = b.farStart[c]; q < b.farStart[c + 1]; ++q) {
+          const int32_t s = pos[far[q]];
+          const ArenaView av = views[s >> kArenaShift];
+          const PairResult* r = av.base + (s & kSlotMask);
+          for (int comp = 0; comp < kComps; ++comp) prefetchLine(r + comp * av.cap);
+        }
+        if (c + 1 < c1)
+          for (int32_t q = b.farStart[c + 1]; q < b.farStart[c + 2]; ++q) prefetchLine(pos + far[q]);
+      }
       const int64_t count =
           prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
                                               before, lastAt)
@@ -700,7 +738,7 @@ std::size_t PairForceBuffer::bytes() const {
   for (const auto& v : ownTorque) s += v.capacity() * sizeof(PairResult);
   for (const auto& v : historyIn) s += v.capacity() * sizeof(double);
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
-                        &planDeferred})
+                        &planDeferred, &farStart, &farPair})
     s += v->capacity() * sizeof(int32_t);
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
   return s;

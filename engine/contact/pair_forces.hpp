@@ -94,6 +94,11 @@ struct PairForceBuffer {
   bool evaluated = false;       // posOf holds an evaluation of this list
   std::vector<int32_t> chunkStart, threadChunk;
   std::vector<int32_t> planStart, planOrder, planDeferred;
+  // On a bed larger than the caches: the list pairs whose results the sums planned after
+  // chunk c read from a chunk more than kFarChunks before it, farPair[farStart[c] ..
+  // farStart[c + 1]) (pairs across a jump of the Morton curve, long out of the caches by
+  // then); their results are prefetched before chunk c's law runs. Empty on a small bed.
+  std::vector<int32_t> farStart, farPair;
   // Per thread of the plan: its work in the plan's units, its chunk loop's seconds at the
   // last evaluation, and its pace (work per second, relative to the team's mean, smoothed
   // over evaluations), which weighs the split of the next plan. The two cores of a shared
