@@ -10,9 +10,10 @@
       removed by the same rule; writes WORKDIR/bed.data (read_data, atom_style granular),
       params.in (the pair table as property/global), walls.in (the container's five walls),
       plate.stl (the plate in metres at its start), vars.json (dt, steps, windows, ...)
-  prepare.py rest  TILE_TXT WORKDIR
-      the 15,000-particle rest bed of tools/dem_bench.cpp (the cached settled tile copied
-      3 x 2, odd copies mirrored) for LIGGGHTS, with its parameters
+  prepare.py rest  TILE_TXT WORKDIR [N]
+      the N-particle (default 15,000) rest bed of tools/dem_bench.cpp (the cached settled
+      tile of 2500 copied as dem_bench lays it out, 3 x 2 for 15,000, odd copies mirrored)
+      for LIGGGHTS, with its parameters
 """
 import json
 import os
@@ -241,9 +242,21 @@ def cmd_drag(bed_csv, bed_dir, scene_yaml, wd, nclasses):
           '%d steps, plate tip at z = %.6f m' % (wd, len(r), cut.sum(), dt, ntotal, z0))
 
 
-def cmd_rest(tile_txt, wd, nclasses=8):
+def tile_layout(n, per_tile=2500):
+    # tools/dem_bench.cpp tileLayout: tiles per side for n particles, as square as possible
+    if n % per_tile:
+        sys.exit('prepare: a rest bed needs a multiple of %d particles, not %d' % (per_tile, n))
+    t = n // per_tile
+    nx = int(math.sqrt(t))
+    while t % nx:
+        nx -= 1
+    return t // nx, nx  # nx >= ny
+
+
+def cmd_rest(tile_txt, wd, n=15000, nclasses=8):
     # tools/dem_bench.cpp: kTile 0.06 m, 2500 particles per tile, N = 15000 -> 3 x 2 tiles
-    kTile, nx, ny = 0.06, 3, 2
+    kTile = 0.06
+    nx, ny = tile_layout(n)
     sph = [tuple(map(float, l.split()[1:5])) for l in open(tile_txt) if l.startswith('p ')]
     pts = []
     for ty in range(ny):
@@ -274,7 +287,7 @@ if __name__ == '__main__':
     elif a and a[0] == 'drag' and len(a) >= 5:
         n = int(a[a.index('--classes') + 1]) if '--classes' in a else 8
         cmd_drag(a[1], a[2], a[3], a[4], n)
-    elif a and a[0] == 'rest' and len(a) == 3:
-        cmd_rest(a[1], a[2])
+    elif a and a[0] == 'rest' and len(a) in (3, 4):
+        cmd_rest(a[1], a[2], int(a[3]) if len(a) == 4 else 15000)
     else:
         sys.exit(__doc__)

@@ -163,7 +163,9 @@ A('Machine: %s; %s; LIGGGHTS %s (Debian package `liggghts`, MPI only: no OpenMP 
      'noisy; the ratios come from interleaved runs, each pair of runs close in time.**' if loaded else ''))
 
 A('## Speed: particle-steps per second\n')
-A('Every repeat runs our engine and LIGGGHTS back to back at 1 worker, then at 2 (ours: `--threads`, '
+A('Every repeat runs our engine and LIGGGHTS back to back at 1 worker, both pinned to the same core (cpu0 in '
+  'odd repeats, cpu1 in even ones: the two vCPUs of this machine can run at 0.75x of each other for hours, '
+  'and unpinned runs landing on different cores would compare the cores), then at 2 unpinned (ours: `--threads`, '
   'OpenMP; LIGGGHTS: `mpirun -np`, domain decomposition along x), so each ratio compares runs close in time. '
   'Medians over the repeats; each repeat\'s own numbers are in the last columns.\n')
 A('### Plate drag (the small scene, %d particles after the insertion, dt = %.4g s)\n' % (V['particles'], V['dt']))

@@ -81,10 +81,21 @@ prepare_bed "$out/bed" configs/liggghts_small_bed.yaml "$out/bed.csv"
 $py bench/liggghts/prepare.py drag "$out/bed.csv" "$out/bed" configs/liggghts_small_timing.yaml "$out/lig_timing_in"
 
 # ---------------------------------------------------------------- runners
+# The 1-worker timing runs of both codes are pinned to one core, the same for both codes in
+# a repeat and the other core in the next repeat: the two vCPUs of these machines can run at
+# 0.75x of each other for a whole session, and unpinned runs that land on different cores
+# compare the cores, not the codes. pin_ is set per run below; empty means unpinned.
+pin_=()
+pin_for() {  # $1 repeat, $2 workers
+  pin_=()
+  if [ "$2" = 1 ] && command -v taskset >/dev/null; then
+    pin_=(taskset -c "$(( ($1 - 1) % $(nproc) ))")
+  fi
+}
 # ours: $1 scene, $2 out dir, $3 threads
 ours() {
   rm -rf "$2"
-  $nice_ build/tools/dem_plate_drag "$1" --out "$2" --threads "$3" --overwrite --no-plots --quiet
+  $nice_ "${pin_[@]}" build/tools/dem_plate_drag "$1" --out "$2" --threads "$3" --overwrite --no-plots --quiet
   $py -c "import json,sys; s=json.load(open('$2/summary.json')); print('run_compare: ours %s threads=$3: %.3e particle-steps/s, <F_D> %.4f N' % ('$2', s['particle_steps_per_s'], s['mean_drag_N']))" >&2
 }
 # LIGGGHTS plate drag: $1 input folder (prepare.py drag), $2 run folder, $3 processes
@@ -95,7 +106,7 @@ lig_drag() {
   for k in dt skin relax_steps relax_time ramp speed drag_steps navg; do
     v+=("$($py -c "import json; print(repr(json.load(open('$2/vars.json'))['$k']))")")
   done
-  $nice_ "${mpirun_[@]}" -np "$3" liggghts -in bench/liggghts/in.plate_drag -log "$2/log.liggghts" \
+  $nice_ "${pin_[@]}" "${mpirun_[@]}" -np "$3" liggghts -in bench/liggghts/in.plate_drag -log "$2/log.liggghts" \
     -screen "$2/screen.txt" -var wd "$2" -var dt "${v[0]}" -var skin "${v[1]}" -var relax "${v[2]}" \
     -var relaxtime "${v[3]}" -var ramp "${v[4]}" -var speed "${v[5]}" -var ndrag "${v[6]}" \
     -var navg "${v[7]}"
@@ -107,6 +118,7 @@ lig_drag() {
 # finished pair is kept unless LIG_REDO=1.
 if [ "${LIG_REDO:-0}" = 1 ] || [ ! -f "$out/ours_full/summary.json" ] || [ ! -f "$out/lig_full/drag_raw.txt" ]; then
   log "full drags, ours and LIGGGHTS side by side"
+  pin_=()
   ours configs/liggghts_small.yaml "$out/ours_full" 1 &
   pid_ours=$!
   lig_drag "$out/lig_full" "$out/lig_full_run" 1
@@ -120,7 +132,8 @@ fi
 # ---------------------------------------------------------------- 4. interleaved timings
 for r in $(seq 1 "$reps"); do
   for w in 1 2; do
-    log "timing repeat $r, $w worker(s)"
+    pin_for "$r" "$w"
+    log "timing repeat $r, $w worker(s)${pin_[*]:+ (${pin_[*]})}"
     ours configs/liggghts_small_timing.yaml "$out/ours_timing_w${w}_r$r" "$w"
     lig_drag "$out/lig_timing_in" "$out/lig_timing_w${w}_r$r" "$w"
   done
@@ -135,12 +148,13 @@ $py bench/liggghts/prepare.py rest "$tile" "$out/rest_in"
 rskin="$($py -c "import json; print(repr(json.load(open('$out/rest_in/vars.json'))['skin']))")"
 for r in $(seq 1 "$reps"); do
   for w in 1 2; do
+    pin_for "$r" "$w"
     d="$out/rest_ours_w${w}_r$r"; rm -rf "$d"; mkdir -p "$d"
-    $nice_ build/tools/dem_bench speed --bed rest --n 15000 --variants full --threads "$w" --reps 1 \
+    $nice_ "${pin_[@]}" build/tools/dem_bench speed --bed rest --n 15000 --variants full --threads "$w" --reps 1 \
       --steps "$rest_steps" --warmup 20 --cache build/bench-cache --csv "$d/speed.csv" 2>&1 | tail -1 >&2
     d="$out/rest_lig_w${w}_r$r"; rm -rf "$d"; mkdir -p "$d"
     cp "$out/rest_in"/{bed.data,params.in,walls.in} "$d"/
-    $nice_ "${mpirun_[@]}" -np "$w" liggghts -in bench/liggghts/in.rest_bed -log "$d/log.liggghts" \
+    $nice_ "${pin_[@]}" "${mpirun_[@]}" -np "$w" liggghts -in bench/liggghts/in.rest_bed -log "$d/log.liggghts" \
       -screen "$d/screen.txt" -var wd "$d" -var dt 2.5e-6 -var skin "$rskin" -var nsteps "$rest_steps"
     log "LIGGGHTS rest np=$w: $(grep -h 'Loop time' "$d/log.liggghts" | tail -1)"
   done

@@ -97,11 +97,9 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
 // prefetched one block of kLawPrefetchBlock contacts ahead, the law running block by block.
 // A prefetch changes no value, so results are the same bit for bit. On a bed that fits in
 // the caches it only costs instructions: the plate drag of 8,500 particles ran 5% slower
-// with it (change 8), so it runs from kPrefetchMinParticles up, a size between the 15,000
-// (no gain measured) and the 1e5 (0.65x the pair forces' time) of the measurements.
+// with it (change 8), so it runs from kPrefetchMinParticles (pair_forces.hpp) up.
 inline constexpr int64_t kSelectPrefetch = 32;
 inline constexpr int64_t kLawPrefetchBlock = 64;
-inline constexpr int64_t kPrefetchMinParticles = 32768;
 // A result the sums read more than kFarChunks chunks after the chunk that wrote it has left
 // the core's L2 (a chunk's particles, pairs, history and results are about 0.3 MB): its
 // posOf entry and result lines are prefetched before the reading chunk's law (farPair).

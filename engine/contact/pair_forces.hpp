@@ -37,6 +37,13 @@ namespace dem {
 // at 512 it is half, for the same speed within the noise (docs/performance.md, memory).
 inline constexpr int64_t kPairChunk = 512;
 
+// Beds of at least this many particles take the large-bed path of the pair forces: the
+// partners' state and the far in-pair results are prefetched (pair_forces.cpp). On a bed
+// that fits in the caches a prefetch only costs instructions; the threshold lies between
+// the 15,000 (no gain measured) and the 1e5 (0.65x the pair forces' time) of
+// docs/performance.md, changes 8 and 14.
+inline constexpr int64_t kPrefetchMinParticles = 32768;
+
 // A contact's results are stored in single precision and summed in double (the "mixed"
 // precision of LAMMPS's GPU package). The law itself, the history and every sum stay double;
 // only the value carried from the law to the sums is rounded, to 6e-8 of a contact force,

@@ -114,6 +114,67 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   CHECK(one.core().historyByIds() == two.core().historyByIds());
 }
 
+namespace {
+
+// A bed of at least kPrefetchMinParticles takes the pair forces' large-bed path: the
+// prefetches of the partners' state and of the far in-pair results (PairForceBuffer::farPair,
+// listed by the gather plan). A prefetch changes no value, and the far-pair lists are per
+// thread of the plan: 1 and 2 threads must still give the same bytes. 34,560 spheres on a
+// touching lattice (spacing = mean diameter) pressed down by strong gravity: contacts from
+// the first step, and rebuilds, so the plans are made again from new contacts.
+World pressedLattice(int threads) {
+  auto m = std::make_shared<Model>();
+  const int g = m->materials.add({"glass", 2610});
+  const int wm = m->materials.add({"wall", 0.0});
+  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  EffectSet& e = m->effects;
+  e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
+  constexpr int nx = 48, ny = 36, nz = 20;
+  constexpr double a = 1.0e-3;
+  Aabb box;
+  box.lo = Vec3::Zero();
+  box.hi = Vec3(nx * a, ny * a, 2 * nz * a);
+  test::addBoxWalls(*m, box, wm);
+  m->gravity = Vec3(0, 0, -2000.0);
+  m->timeStep.fractionOfContactTime = 0.05;
+  m->neighbor.sortEvery = 2;
+  omp_set_num_threads(threads);
+  REQUIRE(omp_get_max_threads() == threads);
+  World w(m);
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        w.addParticle((Vec3(i, j, k) + Vec3::Constant(0.5)) * a, 0.5 * a * (1 + 0.02 * u(rng)), 0,
+                      0.05 * Vec3(u(rng), u(rng), u(rng)));
+  REQUIRE(w.resolveTimeStep().ok());
+  REQUIRE(w.step(150).ok());
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("a bed on the large-bed (prefetching) path is bit-identical with 1 and 2 threads",
+          "[world][determinism]") {
+  const int saved = omp_get_max_threads();
+  World one = pressedLattice(1);
+  World two = pressedLattice(2);
+  omp_set_num_threads(saved);
+  const WorldStats s = one.stats();
+  REQUIRE(s.particles >= std::size_t(dem::kPrefetchMinParticles));
+  REQUIRE(s.contacts > s.particles);  // a dense bed, not a gas
+  REQUIRE(one.core().list.builds > 1);
+  // the far-pair lists were made, on both teams (a Morton curve over 68 chunks jumps)
+  CHECK(!one.core().pairBuffer.farPair.empty());
+  CHECK(!two.core().pairBuffer.farPair.empty());
+  const auto a = rawBytes(one.particles()), b = rawBytes(two.particles());
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
+  CHECK(one.core().historyByIds() == two.core().historyByIds());
+}
+
 // The pair forces split the particles between threads by each thread's measured pace
 // (PairForceBuffer::threadPace), so the split of a run depends on the machine's timing. It
 // must never change a result: skewed paces, forced before every step (so every plan made
