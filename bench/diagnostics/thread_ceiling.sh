@@ -2,6 +2,8 @@
 # What 2 threads can gain on this machine, and what they do gain, for one plate drag.
 #
 #   bench/diagnostics/thread_ceiling.sh BIN/dem_plate_drag CONFIG.yaml [REPS]
+#   bench/diagnostics/thread_ceiling.sh BIN/dem_bench N [REPS]     (the bed at rest of N particles;
+#                                                                STEPS steps per run, default 600)
 #
 # Each repeat runs the drag three times, interleaved: 1 thread pinned to cpu0, 1 thread
 # pinned to cpu1, 2 threads on both. Prints the particle-steps/s of each (medians over the
@@ -15,7 +17,7 @@
 # else running first.
 set -euo pipefail
 if [ $# -lt 2 ]; then
-  sed -n 2,15p "$0"
+  sed -n 2,17p "$0"
   exit 2
 fi
 bin=$1 config=$2 reps=${3:-3}
@@ -23,6 +25,15 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 rate() {  # $1 cpus, $2 threads -> particle_steps_per_s of the run
   local d="$work/run"
+  if [ "$(basename "$bin")" = dem_bench ]; then
+    rm -f "$work/speed.csv"
+    taskset -c "$1" "$bin" speed --bed rest --n "$config" --variants full --threads "$2" --reps 1 \
+      --steps "${STEPS:-600}" --warmup 20 --cache "${CACHE:-build-bench/bench-cache}" \
+      --csv "$work/speed.csv" >"$work/log" 2>&1 ||
+      { echo "thread_ceiling: $bin failed (cpus $1, threads $2):" >&2; tail -20 "$work/log" >&2; exit 1; }
+    /usr/bin/python3 -c 'import csv,sys; print(list(csv.DictReader(open(sys.argv[1])))[-1]["particle_steps_per_s"])' "$work/speed.csv"
+    return
+  fi
   taskset -c "$1" "$bin" "$config" --out "$d" --threads "$2" --overwrite --no-plots >"$work/log" 2>&1 ||
     { echo "thread_ceiling: $bin failed (cpus $1, threads $2):" >&2; tail -20 "$work/log" >&2; exit 1; }
   /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["particle_steps_per_s"])' "$d/summary.json"
