@@ -63,7 +63,9 @@ using PairResult = float;
 constexpr int resultComponents(bool rotation, bool rolling) {
   return 3 + (rotation || rolling ? 3 : 0);
 }
-struct PairResultArena {
+// One cache line each (alignas): a thread writes its own arena's count every chunk, and two
+// arenas in one line would send that line between the cores at each write.
+struct alignas(64) PairResultArena {
   std::vector<PairResult> data;
   int64_t cap = 0;   // slots per component
   int64_t used = 0;  // slots filled this step

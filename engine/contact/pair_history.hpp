@@ -35,7 +35,7 @@ struct CarriedHistory {
 
 // One thread's history of one step: component q of slot s is data[q * cap + s]. The last slot
 // (cap - 1) is never written and stays zero: a contact new at this step reads it.
-struct HistoryBlock {
+struct alignas(64) HistoryBlock {  // one cache line each: one per thread (PairResultArena)
   std::vector<double> data;
   int64_t cap = 0;
 };
