@@ -648,7 +648,8 @@ void pairForces(PairKernelArgs& a) {
           for (int comp = 0; comp < kComps; ++comp) prefetchLine(r + comp * av.cap);
         }
         if (c + 1 < c1)
-          for (int32_t q = b.farStart[c + 1]; q < b.farStart[c + 2]; ++q) prefetchLine(pos + far[q]);
+          for (int32_t q = b.farStart[c + 1]; q < b.farStart[c + 2]; ++q)
+            prefetchLine(pos + far[q]);
       }
       const int64_t count =
           prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
