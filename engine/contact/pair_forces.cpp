@@ -97,7 +97,9 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
 // prefetched one block of kLawPrefetchBlock contacts ahead, the law running block by block.
 // A prefetch changes no value, so results are the same bit for bit. On a bed that fits in
 // the caches it only costs instructions: the plate drag of 8,500 particles ran 5% slower
-// with it (change 8), so it runs from kPrefetchMinParticles (pair_forces.hpp) up.
+// with it (change 8), so on 1 thread it runs from kPrefetchMinParticles (pair_forces.hpp)
+// up. On 2 threads a partner across the split is in the other core's cache, as far away as
+// memory here: there it runs at any size (change 15).
 inline constexpr int64_t kSelectPrefetch = 32;
 inline constexpr int64_t kLawPrefetchBlock = 64;
 // A result the sums read more than kFarChunks chunks after the chunk that wrote it has left
@@ -589,7 +591,10 @@ void pairForces(PairKernelArgs& a) {
   ArenaView views[kMaxPairThreads + 1] = {};
   views[0] = {kZeroResult, 0};
   const GatherView view(p, nl, b, views);
-  const bool prefetch = n >= kPrefetchMinParticles;  // a bed larger than the caches
+  // on a bed larger than the caches; and on any bed split between threads: a partner
+  // across the split was last written by the other core, a trip as slow as a load from
+  // memory on these machines (docs/performance.md, change 15)
+  const bool prefetch = n >= kPrefetchMinParticles || threads > 1;
   const int32_t* rowStart = nl.rowStart.data();
   int64_t contacts = 0;
   int team = 1;

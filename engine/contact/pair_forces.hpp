@@ -39,9 +39,10 @@ inline constexpr int64_t kPairChunk = 512;
 
 // Beds of at least this many particles take the large-bed path of the pair forces: the
 // partners' state and the far in-pair results are prefetched (pair_forces.cpp). On a bed
-// that fits in the caches a prefetch only costs instructions; the threshold lies between
-// the 15,000 (no gain measured) and the 1e5 (0.65x the pair forces' time) of
-// docs/performance.md, changes 8 and 14.
+// that fits in the caches a prefetch only costs instructions on 1 thread; the threshold
+// lies between the 15,000 (no gain measured) and the 1e5 (0.65x the pair forces' time) of
+// docs/performance.md, changes 8 and 14. A bed split between threads prefetches the
+// partners' state at any size (change 15).
 inline constexpr int64_t kPrefetchMinParticles = 32768;
 
 // A contact's results are stored in single precision and summed in double (the "mixed"
