@@ -123,8 +123,9 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
 namespace {
 
 // A bed of at least kPrefetchMinParticles takes the pair forces' large-bed path: the
-// prefetches of the partners' state and of the far in-pair results (PairForceBuffer::farPair,
-// listed by the gather plan). A prefetch changes no value, and the far-pair lists are per
+// prefetch of the far in-pair results (PairForceBuffer::farPair, listed by the gather plan)
+// and, on 1 thread too, of the partners' state (2 threads prefetch those at any size). A
+// prefetch changes no value, and the far-pair lists are per
 // thread of the plan: 1 and 2 threads must still give the same bytes. 34,560 spheres on a
 // touching lattice (spacing = mean diameter) pressed down by strong gravity: contacts from
 // the first step, and rebuilds, so the plans are made again from new contacts.
