@@ -419,6 +419,43 @@ template <bool kRotation>
   }
 }
 
+// The sums after the barrier, of list[q0 .. q1): particles with pairs on two threads' chunks,
+// whose partial sums, posOf entries and results the other thread wrote. Each such line comes
+// from the other core's cache, as slow as memory here (change 15), and a sum's loads depend
+// on each other (posOf, then the result it points to), so one by one they stall at every
+// in-pair. Prefetched two stages ahead (the posOf entries and partial sums, then the results
+// they point to), the misses of several particles overlap (change 16). The sums themselves
+// are gatherInPairs', in its order: the results are the same bit for bit.
+template <bool kRotation>
+void gatherDeferred(const GatherView& v, const int32_t* __restrict list, int64_t q0, int64_t q1,
+                    int comps) {
+  constexpr int64_t kAhead = 8;
+  const auto prefetchEntries = [&](int64_t q) {
+    const int32_t i = list[q];
+    for (int32_t r = v.inStart[i]; r < v.inStart[i + 1]; ++r) prefetchLine(v.pos + v.inPair[r]);
+    for (double* a : {v.fxo, v.fyo, v.fzo}) prefetchLine(a + i);
+    if constexpr (kRotation)
+      for (double* a : {v.txo, v.tyo, v.tzo}) prefetchLine(a + i);
+  };
+  const auto prefetchResults = [&](int64_t q) {
+    const int32_t i = list[q];
+    for (int32_t e = v.inStart[i]; e < v.inStart[i + 1]; ++e) {
+      const int32_t s = v.pos[v.inPair[e]];
+      if (s == 0) continue;  // the zero result
+      const ArenaView a = v.arenas[s >> kArenaShift];
+      const PairResult* r = a.base + (s & kSlotMask);
+      for (int comp = 0; comp < comps; ++comp) prefetchLine(r + comp * a.cap);
+    }
+  };
+  for (int64_t q = q0; q < std::min(q1, q0 + 2 * kAhead); ++q) prefetchEntries(q);
+  for (int64_t q = q0; q < std::min(q1, q0 + kAhead); ++q) prefetchResults(q);
+  for (int64_t q = q0; q < q1; ++q) {
+    if (q + 2 * kAhead < q1) prefetchEntries(q + 2 * kAhead);
+    if (q + kAhead < q1) prefetchResults(q + kAhead);
+    gatherInPairs<kRotation>(v, list[q]);
+  }
+}
+
 // The chunks for `threads` threads, and which particles can be summed right after which
 // chunk (see the header). Each thread gets a contiguous run of particles balanced by work
 // and by the threads' measured paces (updateThreadPaces),
@@ -699,8 +736,8 @@ void pairForces(PairKernelArgs& a) {
 #pragma omp barrier
     if (planned) {
       const int64_t nd = int64_t(b.planDeferred.size());
-#pragma omp for schedule(static)
-      for (int64_t q = 0; q < nd; ++q) gatherInPairs<kRotation>(view, b.planDeferred[q]);
+      gatherDeferred<kRotation>(view, b.planDeferred.data(), nd * t / nt, nd * (t + 1) / nt,
+                                kComps);  // (the region's end is the barrier)
     } else {
 #pragma omp for schedule(static)
       for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation>(view, i);
