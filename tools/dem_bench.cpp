@@ -767,9 +767,9 @@ int runPhases(const Args& a) {
       {"pair_forces", pairForces},
       {"walls", [&] { walls->addForces(c); }},
       {"integrate", [&] {  // two half-kicks, the drift and the displacement check of one step
-         kick(c.particles, 0.0, g);
+         kick(c.particles, 0.0, g, c.pairBuffer.split);
          drift(c.particles, 0.0);
-         kick(c.particles, 0.0, g);
+         kick(c.particles, 0.0, g, c.pairBuffer.split);
          volatile double d = c.list.maxDisplacement2(c.particles);
          (void)d;
        }},

@@ -3,11 +3,13 @@
 // candidate order, so the sums do not depend on the thread count. Tools compute each
 // candidate's force into its own slot in parallel, then add them here on one thread; walls,
 // whose candidates are sorted by particle, split them into runs of whole particles
-// (particleAlignedRun) and add each force as it is computed.
+// (particleRun) and add each force as it is computed.
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
 
+#include "core/thread_split.hpp"
 #include "dem/particle_state.hpp"
 
 namespace dem {
@@ -42,16 +44,17 @@ inline void addCandidateForces(ParticleState& p, const std::vector<int32_t>& slo
 }
 
 // The run [k0, k1) of candidates that thread t of nt takes in a list sorted by particle slot
-// (walls: collected particle by particle): an even split with both ends moved forward to a
-// particle's first candidate, so each particle's candidates are on one thread, in order.
-inline std::pair<std::size_t, std::size_t> particleAlignedRun(const std::vector<int32_t>& slot,
-                                                              std::size_t t, std::size_t nt) {
-  const std::size_t n = slot.size();
-  auto start = [&](std::size_t k) {
-    while (k > 0 && k < n && slot[k] == slot[k - 1]) ++k;
-    return k;
+// (walls: collected particle by particle, in ascending slot): the candidates of the particles
+// `split` gives the thread (over n particles; core/thread_split.hpp), so each particle's
+// candidates are on one thread, in order, and on the thread that summed its pair forces.
+inline std::pair<std::size_t, std::size_t> particleRun(const std::vector<int32_t>& slot,
+                                                       const ThreadSplit& split, int t, int nt,
+                                                       int64_t n) {
+  const auto [i0, i1] = split.range(t, nt, n);
+  const auto at = [&](int64_t i) {
+    return std::size_t(std::lower_bound(slot.begin(), slot.end(), i) - slot.begin());
   };
-  return {start(n * t / nt), start(n * (t + 1) / nt)};
+  return {at(i0), t + 1 == nt ? slot.size() : at(i1)};
 }
 
 }  // namespace dem

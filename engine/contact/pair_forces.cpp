@@ -513,6 +513,8 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   }
   b.chunkStart.push_back(int32_t(n));
   const int64_t nc = int64_t(b.chunkStart.size()) - 1;
+  b.split.start.resize(std::size_t(threads) + 1);
+  for (int t = 0; t <= threads; ++t) b.split.start[std::size_t(t)] = b.chunkStart[b.threadChunk[t]];
   std::vector<int32_t> threadOf(std::max<int64_t>(nc, 1)), chunkOf(n);
   for (int t = 0; t < threads; ++t)
     for (int32_t c = b.threadChunk[t]; c < b.threadChunk[t + 1]; ++c) threadOf[c] = t;
@@ -561,13 +563,23 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   }
   b.planThreads = threads;
   b.planByContacts = byContacts;
+  b.evaluationsSincePlan = 0;
+  b.paceReplan = false;
 }
 
 // Folds the last evaluation's pace of each thread of the plan (its work over its chunk
 // loop's seconds, relative to the team's mean) into threadPace. Smoothed over about 1/kPaceGain
 // evaluations, so that one step's interruption (an interrupt, a page fault) barely moves
-// the next split; the split moves only when the plan is made again (after a rebuild).
+// the next split. The split moves when the plan is made again: after a rebuild, or once the
+// smoothed paces say the plan's split lags by more than kReplanLag (the slowest thread's
+// work over its pace, against the mean), but not sooner than kReplanEvery evaluations after
+// the plan: a plan costs a serial pass over the list, and the step after it copies the
+// history it moved between threads (lastHistoryOf). Session 11's split re-cut every 32
+// evaluations whether it lagged or not, and lost its gain to that (docs/performance.md,
+// change 13); this one re-cuts only when the two cores' speeds have moved apart (change 17).
 constexpr double kPaceGain = 0.05;
+constexpr double kReplanLag = 0.04;
+constexpr int64_t kReplanEvery = 64;
 void updateThreadPaces(PairForceBuffer& b) {
   const std::size_t nt = b.threadPace.size();
   double pace[kMaxPairThreads], mean = 0.0;
@@ -578,6 +590,14 @@ void updateThreadPaces(PairForceBuffer& b) {
   }
   for (std::size_t t = 0; t < nt; ++t)
     b.threadPace[t] += kPaceGain * (std::clamp(pace[t] / mean, 0.25, 4.0) - b.threadPace[t]);
+  double slowest = 0.0, meanTime = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const double time = b.threadWork[t] / b.threadPace[t];
+    slowest = std::max(slowest, time);
+    meanTime += time / double(nt);
+  }
+  if (++b.evaluationsSincePlan >= kReplanEvery && slowest > (1.0 + kReplanLag) * meanTime)
+    b.paceReplan = true;
 }
 
 // One step's pair forces. The particles are cut into chunks of at most kPairChunk slots; a
@@ -603,7 +623,7 @@ void pairForces(PairKernelArgs& a) {
   const int threads =
       parallel ? std::max(1, std::min({omp_get_max_threads(), int(full), kMaxPairThreads})) : 1;
   // (posOf holds the last evaluation's contacts once the list has been evaluated once)
-  if (b.planThreads != threads || (!b.planByContacts && b.evaluated))
+  if (b.planThreads != threads || (!b.planByContacts && b.evaluated) || b.paceReplan)
     buildGatherPlan(nl, b, threads, b.evaluated);
   const int64_t nc = int64_t(b.chunkStart.size()) - 1;
   const int32_t* chunkStart = b.chunkStart.data();
@@ -732,12 +752,24 @@ void pairForces(PairKernelArgs& a) {
         for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
           gatherInPairs<kRotation>(view, b.planOrder[q]);
     }
-    if (planned && nt > 1) b.threadSeconds[std::size_t(t)] = omp_get_wtime() - loopStart;
+    const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
 #pragma omp barrier
     if (planned) {
+      // each thread the deferred particles of its own chunks (planDeferred is in ascending
+      // slot order), so that their forces are written by the thread that integrates them
+      // (ThreadSplit): split any other way, their force lines went to the other core and
+      // back at the kick, which then took as long on 2 threads as on 1 (change 18). Its
+      // pace counts this part too, so the plan gives a thread with more of them fewer chunks.
+      // (The region's end is the barrier.)
+      const int32_t* d = b.planDeferred.data();
       const int64_t nd = int64_t(b.planDeferred.size());
-      gatherDeferred<kRotation>(view, b.planDeferred.data(), nd * t / nt, nd * (t + 1) / nt,
-                                kComps);  // (the region's end is the barrier)
+      const int32_t* d0 = std::lower_bound(d, d + nd, int32_t(b.chunkStart[b.threadChunk[t]]));
+      const int32_t* d1 = std::lower_bound(d, d + nd, int32_t(b.chunkStart[b.threadChunk[t + 1]]));
+      const double deferredStart = nt > 1 ? omp_get_wtime() : 0.0;
+      gatherDeferred<kRotation>(view, d, d0 - d, d1 - d, kComps);
+      if (nt > 1)
+        b.threadSeconds[std::size_t(t)] =
+            (loopEnd - loopStart) + (omp_get_wtime() - deferredStart);
     } else {
 #pragma omp for schedule(static)
       for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation>(view, i);
@@ -781,6 +813,7 @@ std::size_t PairForceBuffer::bytes() const {
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
                         &planDeferred, &farStart, &farPair})
     s += v->capacity() * sizeof(int32_t);
+  s += split.start.capacity() * sizeof(int64_t);
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
   return s;
 }

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "contact/pair_history.hpp"
+#include "core/thread_split.hpp"
 #include "dem/material.hpp"
 #include "dem/model.hpp"
 #include "dem/particle_state.hpp"
@@ -104,6 +105,9 @@ struct PairForceBuffer {
   bool evaluated = false;       // posOf holds an evaluation of this list
   std::vector<int32_t> chunkStart, threadChunk;
   std::vector<int32_t> planStart, planOrder, planDeferred;
+  // the plan's cut of the particles between its threads (chunkStart at threadChunk), which
+  // the integration and the walls follow (core/thread_split.hpp)
+  ThreadSplit split;
   // On a bed larger than the caches: the list pairs whose results the sums planned after
   // chunk c read from a chunk more than kFarChunks before it, farPair[farStart[c] ..
   // farStart[c + 1]) (pairs across a jump of the Morton curve, long out of the caches by
@@ -116,6 +120,12 @@ struct PairForceBuffer {
   // to run (docs/performance.md, change 13). The split never changes a result: sums run in
   // id order whichever thread does them.
   std::vector<double> threadWork, threadSeconds, threadPace;
+  // The plan is made again before the next evaluation when the paces say its split lags:
+  // the slowest thread's share of work over its pace exceeds the mean by kReplanLag, at
+  // least kReplanEvery evaluations after the plan (pair_forces.cpp). A bed at rest rebuilds
+  // its list rarely, and without this the split made at its first evaluation stays.
+  int64_t evaluationsSincePlan = 0;
+  bool paceReplan = false;
   // Bytes held (vector capacities).
   std::size_t bytes() const;
 };

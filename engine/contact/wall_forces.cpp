@@ -107,8 +107,8 @@ void wallKernel(WallContacts& c, WorldCore& w) {
   // (wall index): the sums do not depend on the thread count, and need no per-candidate store
 #pragma omp parallel if (n > std::size_t(kParallelMin))
   {
-    const auto [k0, k1] = particleAlignedRun(c.slot, std::size_t(omp_get_thread_num()),
-                                             std::size_t(omp_get_num_threads()));
+    const auto [k0, k1] = particleRun(c.slot, w.pairBuffer.split, omp_get_thread_num(),
+                                      omp_get_num_threads(), int64_t(p.size()));
     double blk[6][kWallBlock];
     for (std::size_t b0 = k0; b0 < k1; b0 += kWallBlock) {
       const std::size_t b1 = std::min(k1, b0 + kWallBlock);

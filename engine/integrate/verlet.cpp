@@ -1,6 +1,8 @@
 #include "core/parallel.hpp"
 #include "integrate/verlet.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,33 +11,56 @@ namespace dem {
 
 namespace {
 
+// Plain restrict pointers and an omp simd loop, like kickDrift: through the vectors'
+// operator[] the compiler cannot tell the arrays apart, and the loop stayed scalar, with
+// every store reloading what followed it (5.7% of a 2-thread plate drag's samples against
+// kickDrift's 2.3%, which does more; docs/performance.md, change 18).
 template <bool kGravity, bool kRotation>
-void halfKick(ParticleState& p, double h, const Vec3& g) {
+void halfKick(ParticleState& p, double h, const Vec3& g, const ThreadSplit& split) {
   const int64_t n = int64_t(p.size());
   const double gx = g.x(), gy = g.y(), gz = g.z();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int64_t i = 0; i < n; ++i) {
-    const double s = h * p.invMass[i];
-    p.vx[i] += s * p.fx[i];
-    p.vy[i] += s * p.fy[i];
-    p.vz[i] += s * p.fz[i];
-    if constexpr (kGravity) {
-      p.vx[i] += h * gx;
-      p.vy[i] += h * gy;
-      p.vz[i] += h * gz;
-    }
-    if constexpr (kRotation) {
-      const double q = h * p.invInertia(std::size_t(i));
-      p.wx[i] += q * p.tx[i];
-      p.wy[i] += q * p.ty[i];
-      p.wz[i] += q * p.tz[i];
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict im = p.invMass.data();
+  const double* __restrict rad = p.radius.data();
+#pragma omp parallel if (n > kParallelMin)
+  {
+    const auto [i0, i1] = split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+#pragma omp simd
+    for (int64_t i = i0; i < i1; ++i) {
+      const double s = h * im[i];
+      double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
+      if constexpr (kGravity) {
+        ux += h * gx;
+        uy += h * gy;
+        uz += h * gz;
+      }
+      vx[i] = ux;
+      vy[i] = uy;
+      vz[i] = uz;
+      if constexpr (kRotation) {
+        const double q = h * ParticleState::invInertiaOf(im[i], rad[i]);
+        wx[i] += q * tx[i];
+        wy[i] += q * ty[i];
+        wz[i] += q * tz[i];
+      }
     }
   }
 }
 
 template <bool kGravity, bool kRotation>
 double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
-                 const ReferencePositions& ref) {
+                 const ReferencePositions& ref, const ThreadSplit& split) {
   const int64_t n = int64_t(p.size());
   const double gx = g.x(), gy = g.y(), gz = g.z();
   double* __restrict x = p.x.data();
@@ -61,34 +86,37 @@ double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
   const double ox = ref.origin[0], oy = ref.origin[1], oz = ref.origin[2];
   double m = 0.0;
   int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
-#pragma omp parallel for simd schedule(static) if (n > kParallelMin) reduction(max : m) \
-    reduction(| : bad)
-  for (int64_t i = 0; i < n; ++i) {
-    const double s = h * im[i];
-    double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
-    if constexpr (kGravity) {
-      ux += h * gx;
-      uy += h * gy;
-      uz += h * gz;
+#pragma omp parallel if (n > kParallelMin) reduction(max : m) reduction(| : bad)
+  {
+    const auto [i0, i1] = split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+#pragma omp simd reduction(max : m) reduction(| : bad)
+    for (int64_t i = i0; i < i1; ++i) {
+      const double s = h * im[i];
+      double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
+      if constexpr (kGravity) {
+        ux += h * gx;
+        uy += h * gy;
+        uz += h * gz;
+      }
+      vx[i] = ux;
+      vy[i] = uy;
+      vz[i] = uz;
+      if constexpr (kRotation) {
+        const double q = h * ParticleState::invInertiaOf(im[i], rad[i]);
+        wx[i] += q * tx[i];
+        wy[i] += q * ty[i];
+        wz[i] += q * tz[i];
+      }
+      const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
+      x[i] = px;
+      y[i] = py;
+      z[i] = pz;
+      const double dx = (px - ox) - double(rx[i]), dy = (py - oy) - double(ry[i]),
+                   dz = (pz - oz) - double(rz[i]);
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      bad |= !(d2 <= std::numeric_limits<double>::max());  // NaN or inf
+      m = std::max(m, d2);
     }
-    vx[i] = ux;
-    vy[i] = uy;
-    vz[i] = uz;
-    if constexpr (kRotation) {
-      const double q = h * ParticleState::invInertiaOf(im[i], rad[i]);
-      wx[i] += q * tx[i];
-      wy[i] += q * ty[i];
-      wz[i] += q * tz[i];
-    }
-    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
-    x[i] = px;
-    y[i] = py;
-    z[i] = pz;
-    const double dx = (px - ox) - double(rx[i]), dy = (py - oy) - double(ry[i]),
-                 dz = (pz - oz) - double(rz[i]);
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    bad |= !(d2 <= std::numeric_limits<double>::max());  // NaN or inf
-    m = std::max(m, d2);
   }
   return bad ? std::numeric_limits<double>::quiet_NaN() : m;
 }

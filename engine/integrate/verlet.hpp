@@ -3,12 +3,16 @@
 //   v += dt/2 F/m; x += dt v; (forces at the new positions) v += dt/2 F/m.
 // Velocity-dependent forces (dashpots, history increments) see the half-step velocity, as
 // in LAMMPS. Spheres need no orientation, so rotation integrates only w.
+#include "core/thread_split.hpp"
 #include "dem/math.hpp"
 #include "dem/particle_state.hpp"
 
 namespace dem {
 
-using KickKernel = void (*)(ParticleState&, double halfDt, const Vec3& gravity);
+// The sweeps split the particles between threads as `split` says (the pair forces' plan;
+// core/thread_split.hpp), so that each thread integrates the particles whose forces it summed.
+using KickKernel = void (*)(ParticleState&, double halfDt, const Vec3& gravity,
+                            const ThreadSplit& split);
 
 // The half-kick for a scene: gravity and rotation compiled in or out.
 KickKernel selectKick(bool gravity, bool rotation);
@@ -26,7 +30,7 @@ struct ReferencePositions {
   double origin[3];
 };
 using KickDriftKernel = double (*)(ParticleState&, double halfDt, double dt, const Vec3& gravity,
-                                   const ReferencePositions& ref);
+                                   const ReferencePositions& ref, const ThreadSplit& split);
 KickDriftKernel selectKickDrift(bool gravity, bool rotation);
 
 }  // namespace dem

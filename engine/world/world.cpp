@@ -93,9 +93,9 @@ Status WorldCore::stepOnce() {
   if (list.refX.size() == particles.size()) {
     const ReferencePositions ref{list.refX.data(), list.refY.data(), list.refZ.data(),
                                  {list.refOrigin[0], list.refOrigin[1], list.refOrigin[2]}};
-    moved2 = kickDrift_(particles, h, dt, model_->gravity, ref);
+    moved2 = kickDrift_(particles, h, dt, model_->gravity, ref, pairBuffer.split);
   } else {  // no list for these particles yet
-    kick_(particles, h, model_->gravity);
+    kick_(particles, h, model_->gravity, pairBuffer.split);
     drift(particles, dt);
   }
   // displacement criterion: rebuild once any particle has moved half the skin (less the
@@ -111,7 +111,7 @@ Status WorldCore::stepOnce() {
   }
   if (moved2 > half * half) listValid = false;
   computeForces();
-  kick_(particles, h, model_->gravity);
+  kick_(particles, h, model_->gravity, pairBuffer.split);
   time += dt;
   ++step;
   for (Effect* e : onEnd_) e->endOfStep(*this);
