@@ -193,6 +193,11 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
     const double first = double(tc[1]) / double(tc[2]);
     CHECK((pace[0] > 1.0 ? first > 0.7 : first < 0.3));
     CHECK(two.core().list.builds > 3);  // plans made again, from other contacts
+    // the integration and the walls follow the same skewed cut (core/thread_split.hpp)
+    const std::vector<int64_t>& cut = two.core().pairBuffer.split.start;
+    REQUIRE(cut.size() == 3);
+    CHECK(cut[1] == two.core().pairBuffer.chunkStart[std::size_t(tc[1])]);
+    CHECK(cut[2] == int64_t(two.particles().size()));
     const auto a = rawBytes(one.particles()), b = rawBytes(two.particles());
     REQUIRE(a.size() == b.size());
     CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);

@@ -1,3 +1,5 @@
 dem_add_test(world_smoke_test world/smoke_test.cpp)
 # Reproducibility: thread-count independence and restart identity.
 dem_add_test(world_reproducibility_test world/reproducibility_test.cpp)
+# The particle split between threads shared by a step's loops.
+dem_add_test(world_thread_split_test world/thread_split_test.cpp)
