@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace dem {
 
@@ -35,7 +36,10 @@ void halfKick(ParticleState& p, double h, const Vec3& g, const ThreadSplit& spli
   const double* __restrict rad = p.radius.data();
 #pragma omp parallel if (n > kParallelMin)
   {
-    const auto [i0, i1] = split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    // (plain variables: clang does not let an OpenMP simd loop name structured bindings)
+    const std::pair<int64_t, int64_t> run =
+        split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    const int64_t i0 = run.first, i1 = run.second;
 #pragma omp simd
     for (int64_t i = i0; i < i1; ++i) {
       const double s = h * im[i];
@@ -88,7 +92,10 @@ double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
   int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
 #pragma omp parallel if (n > kParallelMin) reduction(max : m) reduction(| : bad)
   {
-    const auto [i0, i1] = split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    // (plain variables: clang does not let an OpenMP simd loop name structured bindings)
+    const std::pair<int64_t, int64_t> run =
+        split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    const int64_t i0 = run.first, i1 = run.second;
 #pragma omp simd reduction(max : m) reduction(| : bad)
     for (int64_t i = i0; i < i1; ++i) {
       const double s = h * im[i];
