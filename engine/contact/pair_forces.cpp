@@ -758,9 +758,8 @@ void pairForces(PairKernelArgs& a) {
       // each thread the deferred particles of its own chunks (planDeferred is in ascending
       // slot order), so that their forces are written by the thread that integrates them
       // (ThreadSplit): split any other way, their force lines went to the other core and
-      // back at the kick, which then took as long on 2 threads as on 1 (change 18). Its
-      // pace counts this part too, so the plan gives a thread with more of them fewer chunks.
-      // (The region's end is the barrier.)
+      // back at the kick (change 18). Its pace counts this part too, so the plan gives a
+      // thread with more of them fewer chunks. (The region's end is the barrier.)
       const int32_t* d = b.planDeferred.data();
       const int64_t nd = int64_t(b.planDeferred.size());
       const int32_t* d0 = std::lower_bound(d, d + nd, int32_t(b.chunkStart[b.threadChunk[t]]));

@@ -62,6 +62,10 @@ void halfKick(ParticleState& p, double h, const Vec3& g, const ThreadSplit& spli
   }
 }
 
+// Its kick is halfKick's, written out again over the same restrict pointers (it must give the
+// same numbers as a kick then a drift): one kick body shared through a struct of pointers
+// made a whole plate drag 6-9% slower on 1 and 2 threads (session 17, 5 interleaved pairs),
+// the compiler no longer telling the arrays apart.
 template <bool kGravity, bool kRotation>
 double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
                  const ReferencePositions& ref, const ThreadSplit& split) {
