@@ -161,34 +161,52 @@ void WallContacts::onRebuild(WorldCore& w) {
   old.reserve(pid.size());
   for (std::size_t k = 0; k < pid.size(); ++k) old.emplace_back(pid[k] * nw + wall[k], k);
   std::sort(old.begin(), old.end());
-  std::vector<int32_t> nslot;
-  std::vector<int64_t> npid;
-  std::vector<int32_t> nwall;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int q = 0; q < nw; ++q) {
-      const Wall& wl = walls_[q];
-      const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
-                          (p.y[i] - wl.point.y()) * wl.normal.y() +
-                          (p.z[i] - wl.point.z()) * wl.normal.z();
-      if (dist < p.radius[i] + skin) {
-        nslot.push_back(int32_t(i));
-        npid.push_back(p.id[i]);
-        nwall.push_back(q);
+  // each thread finds the candidates of a run of particles, and the runs are joined in
+  // thread order: the same list, in ascending slot, as one thread finds (the search was
+  // serial, 25 ns per particle of a rebuild's 280-470 at 15,000; docs/performance.md)
+  const int64_t n = int64_t(p.size());
+  const int threads = n > kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> found(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    std::vector<std::pair<int32_t, int32_t>>& mine = found[std::size_t(t)];
+    for (int64_t i = n * t / nt; i < n * (t + 1) / nt; ++i)
+      for (int q = 0; q < nw; ++q) {
+        const Wall& wl = walls_[q];
+        const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
+                            (p.y[i] - wl.point.y()) * wl.normal.y() +
+                            (p.z[i] - wl.point.z()) * wl.normal.z();
+        if (dist < p.radius[i] + skin) mine.emplace_back(int32_t(i), q);
       }
+  }
+  std::size_t count = 0;
+  for (const auto& f : found) count += f.size();
+  std::vector<int32_t> nslot(count);
+  std::vector<int64_t> npid(count);
+  std::vector<int32_t> nwall(count);
+  std::size_t k = 0;
+  for (auto& f : found) {
+    for (const auto& [i, q] : f) {
+      nslot[k] = i;
+      npid[k] = p.id[std::size_t(i)];
+      nwall[k] = q;
+      ++k;
     }
-  // to their size: push_back leaves up to twice the candidates' memory, held until the next
-  // rebuild
-  nslot.shrink_to_fit();
-  npid.shrink_to_fit();
-  nwall.shrink_to_fit();
-  std::vector<double> nhist(nslot.size() * width_, 0.0);
-  if (width_ > 0)
-    for (std::size_t k = 0; k < nslot.size(); ++k) {
-      const int64_t key = npid[k] * nw + nwall[k];
+    std::vector<std::pair<int32_t, int32_t>>().swap(f);
+  }
+  std::vector<double> nhist(count * width_, 0.0);
+  if (width_ > 0) {
+    const int64_t m = int64_t(count);
+#pragma omp parallel for schedule(static) if (m > kParallelMin)
+    for (int64_t c = 0; c < m; ++c) {
+      const int64_t key = npid[std::size_t(c)] * nw + nwall[std::size_t(c)];
       auto it = std::lower_bound(old.begin(), old.end(), std::make_pair(key, int64_t(-1)));
       if (it != old.end() && it->first == key)
-        std::memcpy(&nhist[k * width_], &hist[it->second * width_], width_ * sizeof(double));
+        std::memcpy(&nhist[std::size_t(c) * width_], &hist[std::size_t(it->second) * width_],
+                    width_ * sizeof(double));
     }
+  }
   slot.swap(nslot);
   pid.swap(npid);
   wall.swap(nwall);
