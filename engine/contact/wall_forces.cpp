@@ -162,8 +162,8 @@ void WallContacts::onRebuild(WorldCore& w) {
   for (std::size_t k = 0; k < pid.size(); ++k) old.emplace_back(pid[k] * nw + wall[k], k);
   std::sort(old.begin(), old.end());
   // each thread finds the candidates of a run of particles, and the runs are joined in
-  // thread order: the same list, in ascending slot, as one thread finds (the search was
-  // serial, 25 ns per particle of a rebuild's 280-470 at 15,000; docs/performance.md)
+  // thread order: the same list, in ascending slot, as one thread finds (all of this was
+  // serial: 0.37 ms of a 3.9 ms rebuild of 15,000 particles on 2 threads; docs/performance.md)
   const int64_t n = int64_t(p.size());
   const int threads = n > kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
   std::vector<std::vector<std::pair<int32_t, int32_t>>> found(static_cast<std::size_t>(threads));

@@ -2,7 +2,7 @@
 // How the particles are split between the threads of a team, shared by every loop over
 // particles in a step. The pair forces' plan cuts the particles by work and by each thread's
 // measured pace (contact/pair_forces.hpp), so its cut moves away from the middle: in a plate
-// drag it sat at 0.56-0.60 of the particles. A loop split evenly beside it gives the particles
+// drag it sat at 0.55-0.60 of the particles. A loop split evenly beside it gives the particles
 // between the two cuts to the other thread, and every step their state and force lines cross
 // between the cores twice (written by one, read by the other), each trip as slow as a load
 // from memory on these machines (docs/performance.md, change 18). The integration and the
