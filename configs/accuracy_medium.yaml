@@ -3,8 +3,8 @@
 # k_n = 2e4 N/m, D50 1.975 mm, skin 0.2 d_min, rotation and rolling on), one setting at a time.
 #   nice -n 19 build/tools/dem_accuracy_study configs/accuracy_medium.yaml --jobs 1 --threads 2
 # The drag is shortened to 60 mm for every point (the scene's is 130 mm), which halves the
-# study's work; it is still at most 4.4e11 particle-steps (--list prints each point's), about
-# 12 hours of both cores, so it runs over several sessions: started again, the study keeps
+# study's work; it is still at most 4.8e11 particle-steps (--list prints each point's), about
+# 13 hours of both cores, so it runs over several sessions: started again, the study keeps
 # its finished points and resumes the unfinished ones from their checkpoints. One point at a
 # time on both cores: on this 2-core machine two points at once (one core each) ran at 2.4e6
 # particle-steps/s each, 4.8e6 together, where one medium drag runs at 1.0e7 on 2 threads and
@@ -12,7 +12,7 @@
 # initial yield over the scene's first 25 mm (12.5 D50).
 scene: plate_drag_medium.yaml
 output: out/accuracy-medium
-noise_seeds: [1, 2, 3]       # the reference repeated with three bed seeds: the noise floor
+noise_seeds: [1, 2, 3, 4, 5] # the reference repeated with five bed seeds: the noise floor
 reuse_bed: true              # the dt and k_n points drag through the reference run's bed
 error_threshold: 2           # a deviation is an error above 2 noise spreads
 drag:

@@ -1,14 +1,17 @@
 // dem_accuracy_study: the accuracy study of the plate drag (issue 6, docs/accuracy.md).
 //
 //   dem_accuracy_study STUDY.yaml [--jobs N] [--threads N] [--out DIR] [--list] [--collect]
-//                      [--point NAME] [--no-plots] [--quiet]
+//                      [--keep STUDY.csv] [--point NAME] [--no-plots] [--quiet]
 //
 // Runs every point of the study (the noise repeats first, then the swept settings from the
 // cheapest up), each in its own process and folder (<out>/<point>/, its log in log.txt), at
 // most --jobs at a time, then writes <out>/study.csv, study.json and accuracy.png. Started
 // again, it keeps the finished points and resumes the others. --list prints the points and
 // their rough cost; --collect only rewrites the tables and the plot from the points there;
-// --point runs one point in this process (what each child does). Ctrl-C (SIGINT or SIGTERM
+// --keep takes the rows of points whose folders are gone from a study.csv kept earlier (in
+// docs/, say), with their deviations computed again against this reference and noise floor
+// (collectAccuracyStudy says which kept rows it refuses); --point runs one point in this
+// process (what each child does). Ctrl-C (SIGINT or SIGTERM
 // to the process group) stops the running points with their checkpoints and starts no more:
 // exit status 3, and the same command resumes.
 #include <sys/wait.h>
@@ -41,7 +44,7 @@ constexpr int kStoppedExit = 3;
 int usage() {
   std::fprintf(stderr,
                "usage: dem_accuracy_study STUDY.yaml [--jobs N] [--threads N] [--out DIR] "
-               "[--list] [--collect] [--point NAME] [--no-plots] [--quiet]\n");
+               "[--list] [--collect] [--keep STUDY.csv] [--point NAME] [--no-plots] [--quiet]\n");
   return 2;
 }
 
@@ -78,7 +81,7 @@ void plot(const char* argv0, const std::string& dir) {
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
   dem::installStopOnSignals();
-  std::string file, out, only;
+  std::string file, out, only, keep;
   int jobs = 1, threads = 1;
   bool list = false, collectOnly = false, plots = true, quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -91,12 +94,13 @@ int main(int argc, char** argv) {
     }
     else if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--point" && i + 1 < argc) only = argv[++i];
+    else if (a == "--keep" && i + 1 < argc) keep = argv[++i];
     else if (a == "--list") list = true;
     else if (a == "--collect") collectOnly = true;
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") quiet = true;
     else if (!a.empty() && a[0] != '-' && file.empty()) file = a;
-    else if (a == "--jobs" || a == "--threads" || a == "--out" || a == "--point") {
+    else if (a == "--jobs" || a == "--threads" || a == "--out" || a == "--point" || a == "--keep") {
       std::fprintf(stderr, "dem_accuracy_study: %s needs a value\n", a.c_str());  // (last)
       return usage();
     } else {
@@ -105,6 +109,12 @@ int main(int argc, char** argv) {
     }
   }
   if (file.empty()) return usage();
+  if (!keep.empty() && !collectOnly) {
+    // a run would start the kept points again, having no folders for them
+    std::fprintf(stderr, "dem_accuracy_study: --keep goes with --collect (run the points, then "
+                         "collect them with the kept rows)\n");
+    return 2;
+  }
   auto loaded = dem::loadAccuracyStudy(file);
   if (!loaded) {
     std::fprintf(stderr, "dem_accuracy_study: %s\n", loaded.error().message.c_str());
@@ -231,13 +241,15 @@ int main(int argc, char** argv) {
     for (std::thread& t : pool) t.join();
   }
 
-  auto sum = dem::collectAccuracyStudy(study);
+  auto sum = dem::collectAccuracyStudy(study, keep);
   if (!sum) {
     std::fprintf(stderr, "dem_accuracy_study: %s\n", sum.error().message.c_str());
     return 1;
   }
   std::printf("study        %s: %d of %zu points finished, noise from %d repeats\n",
               study.outDir.c_str(), sum->finished, study.points.size(), sum->noiseRepeats);
+  if (!keep.empty()) std::printf("kept         %d points from %s\n", sum->kept, keep.c_str());
+  for (const std::string& m : sum->refusedKept) std::printf("not kept     %s\n", m.c_str());
   for (const std::string& m : sum->missing) std::printf("missing      %s\n", m.c_str());
   std::printf("results      %s/study.csv, study.json\n", study.outDir.c_str());
   if (stopped || dem::stopRequested()) {

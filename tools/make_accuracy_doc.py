@@ -268,9 +268,19 @@ def main():
              "plate, divided by the mean diameter. Peak memory: the resident high-water mark (VmHWM) of the "
              "process that ran the point.")
     L.append("- Builds: %s." % builds_words(rows))
+    kept = [r["point"] for r in rows if r.get("source") == "kept"]
+    if kept:
+        L.append("- Kept rows: %d point%s (%s) come from this table as an earlier collect kept it, their "
+                 "folders being gone; their settings, cost and measures are as measured then, and their "
+                 "deviations are computed again against this reference run and noise floor "
+                 "(`dem_accuracy_study --collect --keep`). A kept point that dragged through the reference "
+                 "bed is kept only if that bed is this reference run's." % (
+                     len(kept), "" if len(kept) == 1 else "s", ", ".join(kept)))
+    refused = [x for x in str(meta.get("refused_kept") or "").split("; ") if x]
     if meta.get("missing"):
-        L.append("- **Not finished**: %d of %d points, %s (the study resumes them when run again)."
-                 % (len(missing_points), len(missing_points) + len(rows), ", ".join(missing_points)))
+        L.append("- **Not finished**: %d of %d points, %s (the study resumes them when run again)%s."
+                 % (len(missing_points), len(missing_points) + len(rows), ", ".join(missing_points),
+                    "; kept rows refused: " + "; ".join(refused) if refused else ""))
     L.append("")
 
     L.append("## Reading")
@@ -392,7 +402,7 @@ def main():
 
     for r in rows:
         L.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            r["point"], "reference" if r["bed_reused"] == "1" else "own", r["particles"],
+            r["point"] + (" (kept)" if r.get("source") == "kept" else ""), "reference" if r["bed_reused"] == "1" else "own", r["particles"],
             g(work(r) / ref_work if ref_work and work(r) else None, 2), g(num(r["drag_wall_s"])),
             g(num(r["wall_s"])), g(num(r["wall_over_estimate"]), 2), g(num(r["particle_steps_per_s"])),
             g((num(r["peak_memory_bytes"]) or 0) / 1e6), g(num(r["max_overlap_over_d"])), g(num(r["mean_drag_N"]), 4),
@@ -400,7 +410,8 @@ def main():
             dev(r, "phi_f", False), {"1": "**yes**", "0": "no"}.get(r["error"], "(noise)")))
     L.append("")
     L.append("Deviations are from the reference run, in percent (phi_f: absolute), with the number of noise "
-             "spreads in brackets.")
+             "spreads in brackets.%s" % (" (kept): the row as an earlier collect kept it, its deviations "
+                                         "computed again." if kept else ""))
     L.append("")
     if os.path.exists(os.path.join(a.data, "accuracy.png")):
         L.append("![accuracy against cost](%s/accuracy.png)" % rel_data)
@@ -423,14 +434,17 @@ def main():
     L.append("")
     L.append("```sh")
     L.append(a.run_command % meta.get("study_file"))
+    if kept:
+        L.append("build/tools/dem_accuracy_study %s --out <its output folder> --collect --keep %s/study.csv"
+                 % (meta.get("study_file"), "docs/" + rel_data))
     L.append("/usr/bin/python3 tools/make_accuracy_doc.py --study <its output folder> --data %s --out %s%s"
              % ("docs/" + rel_data, "docs/" + os.path.basename(a.out), a.doc_options))
     L.append("```")
     L.append("")
     if small:
         L.append("The same study on the medium scene is `configs/accuracy_medium.yaml`, in "
-                 "[accuracy_medium.md](accuracy_medium.md) (every point drags 60 mm). Its 18 points are at most "
-                 "4.4e11 particle-steps (`--list`), about 12 hours of this machine's two cores, so it runs over "
+                 "[accuracy_medium.md](accuracy_medium.md) (every point drags 60 mm). Its 20 points are at most "
+                 "4.8e11 particle-steps (`--list`), about 13 hours of this machine's two cores, so it runs over "
                  "several sessions: the study resumes its unfinished points from their checkpoints, and Ctrl-C "
                  "stops it with them.")
         L.append("")

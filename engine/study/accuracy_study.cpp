@@ -413,93 +413,216 @@ Result<PlateDragResult> runAccuracyPoint(const AccuracyStudy& study, const Accur
   return runPlateDrag(*cfg, opt);
 }
 
-Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
+namespace {
+
+// A study.csv kept from an earlier collect (collectAccuracyStudy's keptCsv), read whole; each
+// row remembers its line for the errors.
+struct KeptTable {
+  std::string path;
+  Csv csv;
+  std::vector<int> line;  // file line of each row
+  const std::vector<std::string>* row(const std::string& point) const {
+    const int c = csv.col("point");
+    for (const auto& r : csv.rows)
+      if (r[std::size_t(c)] == point) return &r;
+    return nullptr;
+  }
+  int lineOf(const std::vector<std::string>* r) const {
+    return line[std::size_t(r - csv.rows.data())];
+  }
+  const std::string& cell(const std::vector<std::string>& r, const std::string& name) const {
+    return r[std::size_t(csv.col(name))];
+  }
+};
+
+Result<KeptTable> readKeptTable(const std::string& path, const std::vector<std::string>& need) {
+  KeptTable t;
+  t.path = path;
+  std::ifstream in(path);
+  std::string text;
+  if (!in) return Error{path + ": cannot read the kept study table"};
+  if (!std::getline(in, text)) return Error{path + ": empty; expected the header of a study.csv"};
+  t.csv.header = splitCsv(text);
+  for (const std::string& n : need)
+    if (t.csv.col(n) < 0)
+      return Error{path + ":1: no column '" + n + "'; expected the header of a study.csv"};
+  for (int ln = 2; std::getline(in, text); ++ln) {
+    if (text.empty() || text == "\r") continue;
+    std::vector<std::string> r = splitCsv(text);
+    if (r.size() != t.csv.header.size())
+      return Error{path + ":" + std::to_string(ln) + ": " + std::to_string(r.size()) +
+                   " fields, where the header has " + std::to_string(t.csv.header.size())};
+    if (t.row(r[std::size_t(t.csv.col("point"))]))
+      return Error{path + ":" + std::to_string(ln) + ": point '" + r[std::size_t(t.csv.col("point"))] +
+                   "' a second time"};
+    t.csv.rows.push_back(std::move(r));
+    t.line.push_back(ln);
+  }
+  return t;
+}
+
+}  // namespace
+
+Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const std::string& keptCsv) {
   AccuracySummary out;
   const std::size_t ranges = study.base.drag.phiRanges.size();
+  constexpr int nm = int(std::size(kMeasures));
+  // the columns before the deviations: a kept row gives them as it was measured
+  std::string leadHeader =
+      "point,scene,setting,value,seed,is_reference,bed_reused,dt_fraction,dt_s,kn_N_per_m,"
+      "size_scale,d50_m,skin_fraction,rolling,rotation,particles,steps,wall_s,drag_wall_s,"
+      "bed_wall_s,estimated_s,wall_over_estimate,particle_steps_per_s,particle_steps_per_cpu_s,"
+      "threads,calibration_block,engine_version,bed_engine_version,peak_memory_bytes,"
+      "estimated_memory_bytes,max_overlap_over_d,phi0,Z,mean_drag_N,sigma_drag_N,"
+      "fmax_over_f10,phi_f";
+  for (std::size_t k = 0; k < ranges; ++k) leadHeader += ",phi_f_" + std::to_string(k);
+  const std::vector<std::string> lead = splitCsv(leadHeader);
+
+  std::optional<KeptTable> kept;
+  if (!keptCsv.empty()) {
+    auto t = readKeptTable(keptCsv, lead);
+    if (!t) return t.error();
+    kept = std::move(*t);
+  }
   struct Row {
     const AccuracyPoint* p;
-    std::string summary, point;
+    std::string summary, point;                     // from the point's folder, or
+    const std::vector<std::string>* kept = nullptr;  // its kept row
+  };
+  auto keptNumber = [&](const Row& r, const std::string& name) {
+    const std::string& c = kept->cell(*r.kept, name);
+    return c.empty() ? std::nan("") : std::strtod(c.c_str(), nullptr);
+  };
+  auto measure = [&](const Row& r, int k) {
+    return r.kept ? keptNumber(r, kMeasures[k].key) : measureOf(r.summary, kMeasures[k], ranges);
   };
   std::vector<Row> rows;
   for (const AccuracyPoint& p : study.points) {
     const fs::path dir = pointDir(study, p);
     auto s = io::readFile((dir / "summary.json").string());
     auto j = io::readFile((dir / "point.json").string());
-    if (!s || !j || !fs::exists(dir / "summary.json")) {
+    if (s && j && fs::exists(dir / "summary.json")) {
+      rows.push_back({&p, *s, *j});
+      continue;
+    }
+    const std::vector<std::string>* k = kept ? kept->row(p.name) : nullptr;
+    if (!k) {
       out.missing.push_back(p.name);
       continue;
     }
-    rows.push_back({&p, *s, *j});
+    // the kept row must be this study's point, not another one under the same name
+    const std::string where = kept->path + ":" + std::to_string(kept->lineOf(k));
+    const std::string seed = std::to_string(p.seed);
+    if (kept->cell(*k, "setting") != p.setting || kept->cell(*k, "value") != p.value ||
+        kept->cell(*k, "seed") != seed)
+      return Error{where + ": point '" + p.name + "' has setting " + kept->cell(*k, "setting") +
+                   " = " + kept->cell(*k, "value") + ", seed " + kept->cell(*k, "seed") +
+                   "; the study's has " + p.setting + " = " + p.value + ", seed " + seed};
+    rows.push_back({&p, "", "", k});
+  }
+  // the reference run, and its bed: a kept row that dragged through the reference bed must
+  // have dragged through this one
+  const Row* ref = nullptr;
+  for (const Row& r : rows)
+    if (r.p == &referencePoint(study)) ref = &r;
+  std::string refParticles, refPhi0;
+  if (ref) {
+    refParticles = ref->kept ? kept->cell(*ref->kept, "particles") : [&] {
+      std::string v;
+      return io::jsonValue(ref->summary, "particles", v) ? v : std::string();
+    }();
+    refPhi0 = ref->kept ? kept->cell(*ref->kept, "phi0") : num(io::jsonNumber(ref->summary, "phi0"));
+  }
+  for (std::size_t i = 0; i < rows.size();) {
+    const Row& r = rows[i];
+    if (!r.kept || !r.p->reuseBed || &r == ref) {
+      ++i;
+      continue;
+    }
+    const std::string particles = kept->cell(*r.kept, "particles"), phi0 = kept->cell(*r.kept, "phi0");
+    if (ref && particles == refParticles && phi0 == refPhi0) {
+      ++i;
+      continue;
+    }
+    out.refusedKept.push_back(
+        r.p->name + ": " +
+        (ref ? "dragged through another reference bed (" + particles + " particles, phi_0 " + phi0 +
+                   "; this reference's has " + refParticles + ", " + refPhi0 + ")"
+             : std::string("drags through the reference bed, and there is no reference run")));
+    out.missing.push_back(r.p->name);
+    rows.erase(rows.begin() + std::ptrdiff_t(i));
+    ref = nullptr;  // the vector moved: find it again
+    for (const Row& q : rows)
+      if (q.p == &referencePoint(study)) ref = &q;
   }
   out.finished = int(rows.size());
+  for (const Row& r : rows) out.kept += r.kept ? 1 : 0;
   // the noise floor: the sample standard deviation of each measure over the repeats
-  constexpr int nm = int(std::size(kMeasures));
   std::vector<double> noise[nm];
-  const Row* ref = nullptr;
   for (const Row& r : rows) {
     if (r.p->setting != "reference") continue;
-    if (r.p == &referencePoint(study)) ref = &r;
-    for (int k = 0; k < nm; ++k) noise[k].push_back(measureOf(r.summary, kMeasures[k], ranges));
+    for (int k = 0; k < nm; ++k) noise[k].push_back(measure(r, k));
   }
   out.noiseRepeats = int(noise[0].size());
   double spread[nm], refValue[nm];
   for (int k = 0; k < nm; ++k) {
     spread[k] = sampleStd(noise[k]);
-    refValue[k] = ref ? measureOf(ref->summary, kMeasures[k], ranges) : std::nan("");
+    refValue[k] = ref ? measure(*ref, k) : std::nan("");
   }
   // study.csv
   std::ostringstream csv;
-  csv << "point,scene,setting,value,seed,is_reference,bed_reused,dt_fraction,dt_s,kn_N_per_m,"
-         "size_scale,d50_m,skin_fraction,rolling,rotation,particles,steps,wall_s,drag_wall_s,"
-         "bed_wall_s,estimated_s,wall_over_estimate,particle_steps_per_s,particle_steps_per_cpu_s,"
-         "threads,calibration_block,engine_version,bed_engine_version,peak_memory_bytes,"
-         "estimated_memory_bytes,max_overlap_over_d,phi0,Z,mean_drag_N,sigma_drag_N,"
-         "fmax_over_f10,phi_f";
-  for (std::size_t k = 0; k < ranges; ++k) csv << ",phi_f_" << k;
+  csv << leadHeader;
   for (const Measure& m : kMeasures)
     csv << ",dev_" << m.key << ",rel_dev_" << m.key << ",z_" << m.key;
-  csv << ",error,worst_measure,worst_z\n";
+  csv << ",error,worst_measure,worst_z,source\n";
   for (const Row& r : rows) {
-    const std::string& s = r.summary;
-    const std::string& j = r.point;
-    auto js = [&](const std::string& text, const char* key) {
-      std::string v;
-      return io::jsonValue(text, key, v) ? v : std::string();
-    };
-    const double est = io::jsonNumber(j, "estimated_wall_s"), wall = io::jsonNumber(s, "wall_time_s");
-    csv << r.p->name << ',' << study.base.model->name << ',' << r.p->setting << ',' << r.p->value
-        << ',' << r.p->seed << ',' << (r.p == &referencePoint(study) ? 1 : 0) << ','
-        << (r.p->reuseBed ? 1 : 0) << ',' << num(r.p->s.dtFraction) << ','
-        << num(io::jsonNumber(s, "dt_s")) << ',' << num(r.p->s.kn) << ',' << num(r.p->s.sizeScale)
-        << ',' << num(io::jsonNumber(j, "d50_m")) << ',' << num(r.p->s.skinFraction) << ','
-        << (js(j, "rolling") == "true" ? 1 : 0) << ',' << (js(j, "rotation") == "true" ? 1 : 0)
-        << ',' << js(s, "particles") << ',' << js(s, "steps") << ',' << num(wall) << ','
-        << num(io::jsonNumber(s, "drag_wall_time_s")) << ','
-        << num(io::jsonNumber(s, "bed_wall_time_s")) << ',' << num(est) << ','
-        << num(est > 0.0 ? wall / est : std::nan("")) << ','
-        << num(io::jsonNumber(s, "particle_steps_per_s")) << ','
-        << num(io::jsonNumber(s, "particle_steps_per_cpu_s", std::nan(""))) << ','
-        << num(io::jsonNumber(s, "threads", std::nan(""))) << ','
-        // points estimated before the block had a name were timed on the moving lattice
-        << (js(j, "calibration_block").empty() ? std::string("moving_fcc") : js(j, "calibration_block"))
-        // the builds that ran the point and prepared its bed ("" for points run before
-        // builds were recorded)
-        << ',' << js(s, "engine_version") << ',' << js(s, "bed_engine_version")
-        << ',' << num(io::jsonNumber(s, "peak_memory_bytes")) << ','
-        << num(io::jsonNumber(j, "estimated_memory_bytes")) << ','
-        << num(io::jsonNumber(s, "max_overlap_over_d")) << ',' << num(io::jsonNumber(s, "phi0"))
-        << ',' << num(io::jsonNumber(s, "Z"));
-    double v[nm];
-    for (int k = 0; k < nm; ++k) v[k] = measureOf(s, kMeasures[k], ranges);
-    for (int k = 0; k < nm; ++k) csv << ',' << num(v[k]);
-    for (std::size_t k = 0; k < ranges; ++k)
-      csv << ',' << num(io::jsonNumber(s, "phi_f_" + std::to_string(k), std::nan("")));
+    if (r.kept) {
+      for (std::size_t c = 0; c < lead.size(); ++c) {
+        if (c) csv << ',';
+        // the reference is this study's: a kept reference repeat may not be it any more
+        if (lead[c] == "is_reference") csv << (r.p == &referencePoint(study) ? 1 : 0);
+        else csv << kept->cell(*r.kept, lead[c]);
+      }
+    } else {
+      const std::string& s = r.summary;
+      const std::string& j = r.point;
+      auto js = [&](const std::string& text, const char* key) {
+        std::string v;
+        return io::jsonValue(text, key, v) ? v : std::string();
+      };
+      const double est = io::jsonNumber(j, "estimated_wall_s"), wall = io::jsonNumber(s, "wall_time_s");
+      csv << r.p->name << ',' << study.base.model->name << ',' << r.p->setting << ',' << r.p->value
+          << ',' << r.p->seed << ',' << (r.p == &referencePoint(study) ? 1 : 0) << ','
+          << (r.p->reuseBed ? 1 : 0) << ',' << num(r.p->s.dtFraction) << ','
+          << num(io::jsonNumber(s, "dt_s")) << ',' << num(r.p->s.kn) << ',' << num(r.p->s.sizeScale)
+          << ',' << num(io::jsonNumber(j, "d50_m")) << ',' << num(r.p->s.skinFraction) << ','
+          << (js(j, "rolling") == "true" ? 1 : 0) << ',' << (js(j, "rotation") == "true" ? 1 : 0)
+          << ',' << js(s, "particles") << ',' << js(s, "steps") << ',' << num(wall) << ','
+          << num(io::jsonNumber(s, "drag_wall_time_s")) << ','
+          << num(io::jsonNumber(s, "bed_wall_time_s")) << ',' << num(est) << ','
+          << num(est > 0.0 ? wall / est : std::nan("")) << ','
+          << num(io::jsonNumber(s, "particle_steps_per_s")) << ','
+          << num(io::jsonNumber(s, "particle_steps_per_cpu_s", std::nan(""))) << ','
+          << num(io::jsonNumber(s, "threads", std::nan(""))) << ','
+          // points estimated before the block had a name were timed on the moving lattice
+          << (js(j, "calibration_block").empty() ? std::string("moving_fcc") : js(j, "calibration_block"))
+          // the builds that ran the point and prepared its bed ("" for points run before
+          // builds were recorded)
+          << ',' << js(s, "engine_version") << ',' << js(s, "bed_engine_version")
+          << ',' << num(io::jsonNumber(s, "peak_memory_bytes")) << ','
+          << num(io::jsonNumber(j, "estimated_memory_bytes")) << ','
+          << num(io::jsonNumber(s, "max_overlap_over_d")) << ',' << num(io::jsonNumber(s, "phi0"))
+          << ',' << num(io::jsonNumber(s, "Z"));
+      for (int k = 0; k < nm; ++k) csv << ',' << num(measure(r, k));
+      for (std::size_t k = 0; k < ranges; ++k)
+        csv << ',' << num(io::jsonNumber(s, "phi_f_" + std::to_string(k), std::nan("")));
+    }
     // deviations from the reference run, in the measure's unit, relative, and in noise spreads
     bool error = false;
     int worst = -1;
     double worstZ = -1.0;
     for (int k = 0; k < nm; ++k) {
-      const double dev = v[k] - refValue[k];
+      const double dev = measure(r, k) - refValue[k];
       const double rel = kMeasures[k].relative && refValue[k] != 0.0 ? dev / std::fabs(refValue[k]) : std::nan("");
       const double z = spread[k] > 0.0 ? std::fabs(dev) / spread[k] : std::nan("");
       csv << ',' << num(dev) << ',' << num(rel) << ',' << num(z);
@@ -512,7 +635,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
     const bool noisePoint = r.p->setting == "reference";
     csv << ',' << (noisePoint ? std::string() : std::string(error ? "1" : "0")) << ','
         << (worst >= 0 ? kMeasures[worst].key : "") << ',' << num(worstZ >= 0 ? worstZ : std::nan(""))
-        << '\n';
+        << ',' << (r.kept ? "kept" : "run") << '\n';
   }
   std::error_code ec;
   fs::create_directories(study.outDir, ec);
@@ -555,6 +678,14 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study) {
   std::string missing;
   for (const std::string& m : out.missing) missing += (missing.empty() ? "" : " ") + m;
   j.string("missing", missing);
+  j.string("kept_from", keptCsv);
+  j.integer("kept", out.kept);
+  std::string keptPoints, refused;
+  for (const Row& r : rows)
+    if (r.kept) keptPoints += (keptPoints.empty() ? "" : " ") + r.p->name;
+  for (const std::string& m : out.refusedKept) refused += (refused.empty() ? "" : "; ") + m;
+  j.string("kept_points", keptPoints);
+  j.string("refused_kept", refused);
   if (Status s = io::writeFileAtomic((fs::path(study.outDir) / "study.json").string(), j.text()); !s)
     return s.error();
   return out;

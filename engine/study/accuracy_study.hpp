@@ -76,12 +76,25 @@ Result<PlateDragResult> runAccuracyPoint(const AccuracyStudy& study, const Accur
 
 // Reads every finished point, computes the noise spread and the deviations, and writes
 // study.csv and study.json. Points not finished are listed in study.json ("missing").
+//
+// `keptCsv` (optional) is a study.csv kept from an earlier collect, e.g. in docs/, whose
+// point folders are gone: a point without a folder takes its row from there (settings, cost
+// and measures as measured then; column "source" says "kept"), and its deviations are
+// computed again against this reference and noise floor. A kept row that dragged through the
+// reference bed is used only if that bed is this reference run's (same particle count and
+// phi_0): one measured on another bed is refused and listed in `refusedKept` with why, and
+// the point counts as missing. A kept row whose setting, value or seed differ from the
+// study's point of that name, or a file without the columns, is an error naming the file and
+// the line.
 struct AccuracySummary {
-  int finished = 0;
+  int finished = 0;        // points with a row: from their folder or kept
+  int kept = 0;            // of which kept
   std::vector<std::string> missing;
+  std::vector<std::string> refusedKept;  // "point: why"
   int noiseRepeats = 0;
 };
-Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study);
+Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study,
+                                             const std::string& keptCsv = "");
 
 // Every point in this process, one after the other, then collectAccuracyStudy. (The
 // command-line program runs each point in its own process instead, so that the peak memory

@@ -1,8 +1,9 @@
 // The accuracy study end to end on a tiny scene (tests/study/tiny_study.yaml): two noise
 // repeats and two swept settings through dem_accuracy_study. Every output is there and
 // complete, the cost estimate printed before each point matches its measured wall time within
-// a factor of two, a second call keeps the finished points, and a scene is placed on the
-// study's results with a warning where it lies outside them.
+// a factor of two, a second call keeps the finished points, a scene is placed on the study's
+// results with a warning where it lies outside them, and --collect --keep brings back the
+// rows of points whose folders are gone.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -207,6 +208,103 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   CHECK_FALSE((*fromFile)[3].warning);
   // a missing study file is an error the CLI reports in one line
   CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, (out / "none.csv").string()).ok());
+
+  // --collect --keep: points whose folders are gone come back from a kept study.csv, their
+  // measures as kept and their deviations computed again, here against the same reference
+  // and noise, so every cell is as before: to the digit, but for the deviations, which the
+  // kept rows compute from measures kept to 8 digits
+  const fs::path keptCsv = out.string() + "_kept.csv";
+  fs::copy_file(out / "study.csv", keptCsv, fs::copy_options::overwrite_existing);
+  const auto full = readCsv(keptCsv.string());
+  auto collect = [&](const fs::path& keptFile, const std::string& logFile) {
+    const std::string cmd = std::string(DEM_ACCURACY_STUDY_EXE) + " " + kStudy + " --out " +
+                            out.string() + " --collect --no-plots --keep " + keptFile.string() +
+                            " > " + logFile + " 2>&1";
+    return std::system(cmd.c_str());
+  };
+  fs::remove_all(out / "reference_seed_2");
+  fs::remove_all(out / "skin_fraction_0.4");
+  REQUIRE(collect(keptCsv, log + "k") == 0);
+  {
+    const auto merged = readCsv((out / "study.csv").string());
+    REQUIRE(merged.size() == full.size());
+    for (std::size_t i = 0; i < merged.size(); ++i) {
+      INFO(merged[i].at("point"));
+      const bool gone = merged[i].at("point") == "reference_seed_2" || merged[i].at("point") == "skin_fraction_0.4";
+      CHECK(merged[i].at("source") == (gone ? "kept" : "run"));
+      for (const auto& [col, text] : full[i]) {
+        INFO(col);
+        if (col == "source") continue;
+        if (col.rfind("dev_", 0) == 0 || col.rfind("rel_dev_", 0) == 0 || col.rfind("z_", 0) == 0 ||
+            col == "worst_z") {
+          const double a = std::strtod(merged[i].at(col).c_str(), nullptr);
+          const double b = std::strtod(text.c_str(), nullptr);
+          CHECK(std::fabs(a - b) <= 1e-5 + 1e-6 * std::fabs(b));
+        } else {
+          CHECK(merged[i].at(col) == text);
+        }
+      }
+    }
+    const std::string j = slurp((out / "study.json").string());
+    CHECK(jsonNumber(j, "kept") == 2);
+    CHECK(jsonNumber(j, "noise_repeats") == 2);
+    CHECK(jsonNumber(j, "noise_spread_mean_drag_N") ==
+          Approx(jsonNumber(js, "noise_spread_mean_drag_N")).epsilon(1e-6));
+  }
+  // a file that rewrites one cell of a row: returns the row's line in the file
+  auto rewrite = [&](const fs::path& to, const std::string& point, const std::string& col,
+                     const std::string& value) {
+    std::ifstream in(keptCsv);
+    std::ofstream o(to);
+    std::string line, head;
+    std::getline(in, head);
+    o << head << "\n";
+    std::vector<std::string> names(1);
+    for (char c : head) c == ',' ? (void)names.emplace_back() : (void)(names.back() += c);
+    int at = 0;
+    for (int ln = 2; std::getline(in, line); ++ln) {
+      std::vector<std::string> f(1);
+      for (char c : line) c == ',' ? (void)f.emplace_back() : (void)(f.back() += c);
+      if (f[0] == point) {
+        at = ln;
+        for (std::size_t k = 0; k < names.size(); ++k)
+          if (names[k] == col) f[k] = value;
+      }
+      for (std::size_t k = 0; k < f.size(); ++k) o << (k ? "," : "") << f[k];
+      o << "\n";
+    }
+    return at;
+  };
+  // a kept time-step point measured on another reference bed is refused, and named as missing
+  const fs::path otherBed = out.string() + "_kept_other_bed.csv";
+  rewrite(otherBed, "dt_fraction_0.1", "phi0", "0.5");
+  fs::remove_all(out / "dt_fraction_0.1");
+  CHECK(collect(otherBed, log + "b") != 0);
+  {
+    const std::string text = slurp(log + "b");
+    CHECK(text.find("not kept     dt_fraction_0.1: dragged through another reference bed") != std::string::npos);
+    CHECK(text.find("missing      dt_fraction_0.1") != std::string::npos);
+    CHECK(readCsv((out / "study.csv").string()).size() == full.size() - 1);
+    std::string refused;
+    REQUIRE(jsonValue(slurp((out / "study.json").string()), "refused_kept", refused));
+    CHECK(refused.find("dt_fraction_0.1") != std::string::npos);
+  }
+  // a kept row that is not the study's point of that name is an error naming file and line
+  const fs::path otherSeed = out.string() + "_kept_other_seed.csv";
+  const int line = rewrite(otherSeed, "reference_seed_2", "seed", "7");
+  REQUIRE(line > 1);
+  CHECK(collect(otherSeed, log + "s") != 0);
+  CHECK(slurp(log + "s").find(otherSeed.string() + ":" + std::to_string(line) + ": point "
+                              "'reference_seed_2' has setting reference = 2, seed 7") != std::string::npos);
+  // a file that is not a study.csv, and --keep on a run that would start the kept points again
+  const fs::path notStudy = out.string() + "_not_study.csv";
+  std::ofstream(notStudy) << "a,b\n1,2\n";
+  CHECK(collect(notStudy, log + "n") != 0);
+  CHECK(slurp(log + "n").find(notStudy.string() + ":1: no column 'point'") != std::string::npos);
+  const std::string run = std::string(DEM_ACCURACY_STUDY_EXE) + " " + kStudy + " --out " +
+                          out.string() + " --keep " + keptCsv.string() + " > " + log + "r 2>&1";
+  CHECK(std::system(run.c_str()) != 0);
+  CHECK(slurp(log + "r").find("--keep goes with --collect") != std::string::npos);
 }
 
 TEST_CASE("a scene is placed on the study of its own scene, else on the nearest bed size",
