@@ -766,12 +766,23 @@ void pairForces(PairKernelArgs& a) {
       const int32_t* d1 = std::lower_bound(d, d + nd, int32_t(b.chunkStart[b.threadChunk[t + 1]]));
       const double deferredStart = nt > 1 ? omp_get_wtime() : 0.0;
       gatherDeferred<kRotation>(view, d, d0 - d, d1 - d, kComps);
+      // this thread's particles are complete: the owned forces and the closing half-kick
+      // (OwnedHook), timed with the rest, so that the plan balances them too
+      if (a.owned.fn) {
+        const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
+        a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+      }
       if (nt > 1)
         b.threadSeconds[std::size_t(t)] =
             (loopEnd - loopStart) + (omp_get_wtime() - deferredStart);
     } else {
 #pragma omp for schedule(static)
       for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation>(view, i);
+      // (the loop's end is a barrier: every particle is complete)
+      if (a.owned.fn) {
+        const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
+        a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+      }
     }
   }
   // posOf now addresses this step's history: it becomes the last

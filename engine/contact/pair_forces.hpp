@@ -136,6 +136,14 @@ struct PairTableView {
   int nMaterials = 0;
 };
 
+// Called by each thread of the pair forces' region once its particles' sums are complete,
+// with those particles [i0, i1) (WorldCore: the kPhaseOwnedForces effects and the closing
+// half-kick). Its time counts in the thread's pace, so the plan balances it too.
+struct OwnedHook {
+  void (*fn)(void* ctx, int t, int nt, int64_t i0, int64_t i1) = nullptr;
+  void* ctx = nullptr;
+};
+
 struct PairKernelArgs {
   ParticleState* particles;
   const NeighborList* list;
@@ -143,6 +151,7 @@ struct PairKernelArgs {
   PairForceBuffer* buffer;
   PairTableView table;
   double dt;
+  OwnedHook owned{};
 };
 
 using PairKernel = void (*)(PairKernelArgs&);

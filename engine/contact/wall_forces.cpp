@@ -97,34 +97,30 @@ template <bool kFriction, bool kRolling, bool kRotation>
     for (int q = 0; q < kW; ++q) hist[k * kW + q] = hb[q][k - b0];
 }
 
+// The candidates of particles [i0, i1), in the calling thread; each particle's candidates are
+// added in candidate order (wall index), so the sums do not depend on the split, and need no
+// per-candidate store.
 template <bool kFriction, bool kRolling, bool kRotation>
-void wallKernel(WallContacts& c, WorldCore& w) {
+void wallKernel(WallContacts& c, WorldCore& w, int64_t i0, int64_t i1) {
   ParticleState& p = w.particles;
   const WallContacts::Plane* planes = c.planes().data();
   const PairTableView t = w.tableView();
-  const std::size_t n = c.slot.size();
-  // each thread a run of whole particles, each particle's candidates added in candidate order
-  // (wall index): the sums do not depend on the thread count, and need no per-candidate store
-#pragma omp parallel if (n > std::size_t(kParallelMin))
-  {
-    const auto [k0, k1] = particleRun(c.slot, w.pairBuffer.split, omp_get_thread_num(),
-                                      omp_get_num_threads(), int64_t(p.size()));
-    double blk[6][kWallBlock];
-    for (std::size_t b0 = k0; b0 < k1; b0 += kWallBlock) {
-      const std::size_t b1 = std::min(k1, b0 + kWallBlock);
-      wallBlockLaw<kFriction, kRolling, kRotation>(p, planes, t, w.dt, c.slot.data(),
-                                                   c.wall.data(), c.hist.data(), b0, b1, blk);
-      for (std::size_t k = b0; k < b1; ++k) {
-        const int32_t i = c.slot[k];
-        const std::size_t b = k - b0;
-        p.fx[i] += blk[0][b];
-        p.fy[i] += blk[1][b];
-        p.fz[i] += blk[2][b];
-        if constexpr (kRotation) {
-          p.tx[i] += blk[3][b];
-          p.ty[i] += blk[4][b];
-          p.tz[i] += blk[5][b];
-        }
+  const auto [k0, k1] = candidateRun(c.slot, i0, i1);
+  double blk[6][kWallBlock];
+  for (std::size_t b0 = k0; b0 < k1; b0 += kWallBlock) {
+    const std::size_t b1 = std::min(k1, b0 + kWallBlock);
+    wallBlockLaw<kFriction, kRolling, kRotation>(p, planes, t, w.dt, c.slot.data(),
+                                                 c.wall.data(), c.hist.data(), b0, b1, blk);
+    for (std::size_t k = b0; k < b1; ++k) {
+      const int32_t i = c.slot[k];
+      const std::size_t b = k - b0;
+      p.fx[i] += blk[0][b];
+      p.fy[i] += blk[1][b];
+      p.fz[i] += blk[2][b];
+      if constexpr (kRotation) {
+        p.tx[i] += blk[3][b];
+        p.ty[i] += blk[4][b];
+        p.tz[i] += blk[5][b];
       }
     }
   }
@@ -213,7 +209,18 @@ void WallContacts::onRebuild(WorldCore& w) {
   hist.swap(nhist);
 }
 
-void WallContacts::addForces(WorldCore& w) { kernel_(*this, w); }
+void WallContacts::addOwnedForces(WorldCore& w, const OwnedParticles& own) {
+  kernel_(*this, w, own.begin, own.end);
+}
+
+void WallContacts::addForces(WorldCore& w) {
+  const int64_t n = int64_t(w.particles.size());
+#pragma omp parallel if (slot.size() > std::size_t(kParallelMin))
+  {
+    const auto [i0, i1] = w.pairBuffer.split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    kernel_(*this, w, i0, i1);
+  }
+}
 
 std::size_t WallContacts::touching(const WorldCore& w) const {
   std::size_t c = 0;

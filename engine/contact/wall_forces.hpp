@@ -14,8 +14,11 @@ class WallContacts : public Effect {
  public:
   explicit WallContacts(const Model& model);
   std::string name() const override { return "walls"; }
-  uint32_t phases() const override { return kPhaseRebuild | kPhaseForces; }
+  uint32_t phases() const override { return kPhaseRebuild | kPhaseOwnedForces; }
   void onRebuild(WorldCore& w) override;
+  // in the step: each thread the candidates of its own particles
+  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override;
+  // all of them, in a parallel region of its own (benchmarks: dem_bench phases)
   void addForces(WorldCore& w) override;
   std::string saveState() const override;
   bool restoreState(const std::string& bytes) override;
@@ -35,7 +38,7 @@ class WallContacts : public Effect {
   };
   const std::vector<Plane>& planes() const { return planes_; }
 
-  using Kernel = void (*)(WallContacts&, WorldCore&);
+  using Kernel = void (*)(WallContacts&, WorldCore&, int64_t i0, int64_t i1);  // particles
 
  private:
   std::vector<Plane> planes_;  // walls_, flat, built once

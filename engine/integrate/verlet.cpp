@@ -17,8 +17,7 @@ namespace {
 // every store reloading what followed it (5.7% of a 2-thread plate drag's samples against
 // kickDrift's 2.3%, which does more; docs/performance.md, change 18).
 template <bool kGravity, bool kRotation>
-void halfKick(ParticleState& p, double h, const Vec3& g, const ThreadSplit& split) {
-  const int64_t n = int64_t(p.size());
+void kickRange(ParticleState& p, double h, const Vec3& g, int64_t i0, int64_t i1) {
   const double gx = g.x(), gy = g.y(), gz = g.z();
   double* __restrict vx = p.vx.data();
   double* __restrict vy = p.vy.data();
@@ -34,31 +33,34 @@ void halfKick(ParticleState& p, double h, const Vec3& g, const ThreadSplit& spli
   const double* __restrict tz = p.tz.data();
   const double* __restrict im = p.invMass.data();
   const double* __restrict rad = p.radius.data();
+#pragma omp simd
+  for (int64_t i = i0; i < i1; ++i) {
+    const double s = h * im[i];
+    double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
+    if constexpr (kGravity) {
+      ux += h * gx;
+      uy += h * gy;
+      uz += h * gz;
+    }
+    vx[i] = ux;
+    vy[i] = uy;
+    vz[i] = uz;
+    if constexpr (kRotation) {
+      const double q = h * ParticleState::invInertiaOf(im[i], rad[i]);
+      wx[i] += q * tx[i];
+      wy[i] += q * ty[i];
+      wz[i] += q * tz[i];
+    }
+  }
+}
+
+template <bool kGravity, bool kRotation>
+void halfKick(ParticleState& p, double h, const Vec3& g, const ThreadSplit& split) {
+  const int64_t n = int64_t(p.size());
 #pragma omp parallel if (n > kParallelMin)
   {
-    // (plain variables: clang does not let an OpenMP simd loop name structured bindings)
-    const std::pair<int64_t, int64_t> run =
-        split.range(omp_get_thread_num(), omp_get_num_threads(), n);
-    const int64_t i0 = run.first, i1 = run.second;
-#pragma omp simd
-    for (int64_t i = i0; i < i1; ++i) {
-      const double s = h * im[i];
-      double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
-      if constexpr (kGravity) {
-        ux += h * gx;
-        uy += h * gy;
-        uz += h * gz;
-      }
-      vx[i] = ux;
-      vy[i] = uy;
-      vz[i] = uz;
-      if constexpr (kRotation) {
-        const double q = h * ParticleState::invInertiaOf(im[i], rad[i]);
-        wx[i] += q * tx[i];
-        wy[i] += q * ty[i];
-        wz[i] += q * tz[i];
-      }
-    }
+    const auto [i0, i1] = split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    kickRange<kGravity, kRotation>(p, h, g, i0, i1);
   }
 }
 
@@ -138,6 +140,13 @@ KickDriftKernel selectKickDrift(bool gravity, bool rotation) {
   static constexpr KickDriftKernel kTable[2][2] = {
       {&kickDrift<false, false>, &kickDrift<false, true>},
       {&kickDrift<true, false>, &kickDrift<true, true>}};
+  return kTable[gravity][rotation];
+}
+
+KickRangeKernel selectKickRange(bool gravity, bool rotation) {
+  static constexpr KickRangeKernel kTable[2][2] = {
+      {&kickRange<false, false>, &kickRange<false, true>},
+      {&kickRange<true, false>, &kickRange<true, true>}};
   return kTable[gravity][rotation];
 }
 

@@ -17,6 +17,12 @@ using KickKernel = void (*)(ParticleState&, double halfDt, const Vec3& gravity,
 // The half-kick for a scene: gravity and rotation compiled in or out.
 KickKernel selectKick(bool gravity, bool rotation);
 
+// The same half-kick on particles [i0, i1), in the calling thread (the closing half-kick,
+// done by each thread inside the pair forces' region: world/world.cpp).
+using KickRangeKernel = void (*)(ParticleState&, double halfDt, const Vec3& gravity, int64_t i0,
+                                 int64_t i1);
+KickRangeKernel selectKickRange(bool gravity, bool rotation);
+
 // x += dt v.
 void drift(ParticleState& p, double dt);
 

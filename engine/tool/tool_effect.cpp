@@ -1,6 +1,7 @@
 // A rigid mesh tool: motion, culling, particle-mesh contact forces, reporting (tool_effect.hpp).
-#include "contact/one_sided.hpp"
 #include "tool/tool_effect.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,10 +24,14 @@ constexpr int K = ToolEffect::kSlots;
 
 // ---------------------------------------------------------------- contact kernel
 
+// The candidates among particles [i0, i1), in the calling thread, each added to its particle
+// as it is computed: a particle has one candidate, so it gets one addition, whichever thread
+// makes it. (They used to be computed in a parallel loop of their own and added on one
+// thread; now each thread does its own particles' inside the pair forces' region.)
 template <bool kFriction, bool kRolling, bool kRotation>
-void toolKernel(ToolEffect& c, WorldCore& w) {
+void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
-  const ParticleState& p = w.particles;
+  ParticleState& p = w.particles;
   const ToolMesh& mesh = c.mesh();
   const bool solid = c.solid();
   const PairTableView t = w.tableView();
@@ -36,10 +41,9 @@ void toolKernel(ToolEffect& c, WorldCore& w) {
   const Vec3 P = c.refPoint;
   const double dt = w.dt;
   const int64_t n = int64_t(c.slot.size());
-  // per candidate, in parallel, each into its own slots
-#pragma omp parallel for schedule(dynamic, 32) if (n > 512)
   for (int64_t k = 0; k < n; ++k) {
     const int32_t i = c.slot[k];
+    if (i < i0 || i >= i1) continue;  // another thread's
     const double r = p.radius[i];
     const Vec3 cw(p.x[i], p.y[i], p.z[i]);
     const Vec3 ct = R.transpose() * (cw - X);  // centre in the tool frame
@@ -155,10 +159,16 @@ void toolKernel(ToolEffect& c, WorldCore& w) {
     c.gx[k] = Tt.x();
     c.gy[k] = Tt.y();
     c.gz[k] = Tt.z();
+    // (a candidate not touching adds exact zeros, as it always did)
+    p.fx[i] += F.x();
+    p.fy[i] += F.y();
+    p.fz[i] += F.z();
+    if constexpr (kRotation) {
+      p.tx[i] += Tp.x();
+      p.ty[i] += Tp.y();
+      p.tz[i] += Tp.z();
+    }
   }
-  // apply in ascending particle id: one addition per particle, and a fixed order for the
-  // tool's sums (non-touching candidates add exact zeros)
-  addCandidateForces<kRotation>(w.particles, c.slot, c.fx, c.fy, c.fz, c.tx, c.ty, c.tz);
 }
 
 template <bool F, bool R, bool W>
@@ -483,9 +493,22 @@ void ToolEffect::onRebuild(WorldCore& w) {
 
 // ---------------------------------------------------------------- forces and reporting
 
+void ToolEffect::addOwnedForces(WorldCore& w, const OwnedParticles& own) {
+  kernel_(*this, w, own.begin, own.end);
+}
+
 void ToolEffect::addForces(WorldCore& w) {
-  kernel_(*this, w);
-  // the tool's wrench, summed in ascending particle id
+  const int64_t n = int64_t(w.particles.size());
+#pragma omp parallel if (slot.size() > 512)
+  {
+    const auto [i0, i1] = w.pairBuffer.split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    kernel_(*this, w, i0, i1);
+  }
+  afterOwnedForces(w);
+}
+
+void ToolEffect::afterOwnedForces(WorldCore&) {
+  // the tool's wrench, summed in ascending particle id (the candidates' order), on one thread
   Vec3 F = Vec3::Zero(), T = Vec3::Zero();
   for (std::size_t k = 0; k < slot.size(); ++k) {
     F -= Vec3(fx[k], fy[k], fz[k]);

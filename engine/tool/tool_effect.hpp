@@ -6,11 +6,12 @@
 //  - onRebuild: cull candidate particles (within r + skin of the mesh, in the tool frame,
 //    through the tool's triangle grid), each with its candidate triangles, and carry the
 //    contact records (history, side) by particle id;
-//  - addForces: per candidate, the contacts of mesh_contact.hpp, matched to the previous
+//  - addOwnedForces: per candidate, the contacts of mesh_contact.hpp, matched to the previous
 //    step's contacts of that particle (nearest contact point, in the tool frame, within r:
 //    so history follows a contact sliding from one triangle to the next), the contact law of
-//    contact_law.hpp for each, summed per particle in parallel into buffers, then added to
-//    the particles and to the tool's wrench in ascending particle id (thread-count
+//    contact_law.hpp for each, summed per particle into buffers and added to the particle,
+//    by the thread that owns it (kPhaseOwnedForces: inside the pair forces' region);
+//  - afterOwnedForces: the tool's wrench, summed in ascending particle id (thread-count
 //    independent, and independent of when the list was rebuilt);
 //  - endOfStep: the step's wrench, the impulse-consistent means, the CSV rows.
 // Histories are stored in the tool frame, so they turn with the tool.
@@ -36,10 +37,13 @@ class ToolEffect : public Effect {
 
   std::string name() const override { return "tool:" + spec_.name; }
   uint32_t phases() const override {
-    return kPhaseBeginStep | kPhaseRebuild | kPhaseForces | kPhaseEndOfStep;
+    return kPhaseBeginStep | kPhaseRebuild | kPhaseOwnedForces | kPhaseEndOfStep;
   }
   void beginStep(WorldCore& w) override;
   void onRebuild(WorldCore& w) override;
+  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override;
+  void afterOwnedForces(WorldCore& w) override;
+  // both, in a parallel region of its own (benchmarks: tests/tool/tool_bench.cpp)
   void addForces(WorldCore& w) override;
   void endOfStep(WorldCore& w) override;
   std::string saveState() const override;
@@ -79,7 +83,7 @@ class ToolEffect : public Effect {
   int width = 0;                             // history doubles per contact
   Mat3 rot = Mat3::Identity();               // tool to world
   Vec3 refPoint = Vec3::Zero();              // report point, world
-  using Kernel = void (*)(ToolEffect&, WorldCore&);
+  using Kernel = void (*)(ToolEffect&, WorldCore&, int64_t i0, int64_t i1);  // particles
 
  private:
   enum class Drive : uint8_t { Prescribed, Twist, Target };

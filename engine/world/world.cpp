@@ -16,6 +16,7 @@ WorldCore::WorldCore(std::shared_ptr<const Model> model)
   const EffectSet& e = model_->effects;
   kernel_ = selectPairKernel(e);
   kick_ = selectKick(e.gravity, e.rotation);
+  kickRange_ = selectKickRange(e.gravity, e.rotation);
   kickDrift_ = selectKickDrift(e.gravity, e.rotation);
   history.width = kernel_.historyWidth;
   // effects the model lists, in a fixed order; unlisted ones are never constructed
@@ -26,6 +27,7 @@ void WorldCore::addEffect(std::unique_ptr<Effect> e) {
   const uint32_t ph = e->phases();
   if (ph & kPhaseBeginStep) onBegin_.push_back(e.get());
   if (ph & kPhaseRebuild) onRebuild_.push_back(e.get());
+  if (ph & kPhaseOwnedForces) onOwned_.push_back(e.get());
   if (ph & kPhaseForces) onForces_.push_back(e.get());
   if (ph & kPhaseEndOfStep) onEnd_.push_back(e.get());
   effects_.push_back(std::move(e));
@@ -76,12 +78,27 @@ void WorldCore::removeParticlesIf(const std::vector<char>& flag) {
   listValid = false;
 }
 
-void WorldCore::computeForces() {
+void WorldCore::ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
+  WorldCore& c = *static_cast<WorldCore*>(ctx);
+  const OwnedParticles own{t, nt, i0, i1};
+  for (Effect* e : c.onOwned_) e->addOwnedForces(c, own);
+  if (c.kickOwned_) c.kickRange_(c.particles, 0.5 * c.dt, c.model_->gravity, i0, i1);
+}
+
+bool WorldCore::forcesThenKick(bool kick) {
   if (!listValid) rebuild();
   PairKernelArgs args{&particles, &list, &history, &pairBuffer, tableView(), dt};
-  kernel_.forces(args);  // overwrites forces and torques with the pair sums
+  // the kick needs every force of its particles: with a kPhaseForces effect still to add, it
+  // waits for them, outside the region
+  kickOwned_ = kick && onForces_.empty();
+  if (!onOwned_.empty() || kickOwned_) args.owned = {&WorldCore::ownedForces, this};
+  kernel_.forces(args);  // overwrites forces and torques with the pair sums, then the owned part
+  for (Effect* e : onOwned_) e->afterOwnedForces(*this);
   for (Effect* e : onForces_) e->addForces(*this);
   forcesValid = true;
+  const bool kicked = kickOwned_;
+  kickOwned_ = false;
+  return kicked;
 }
 
 Status WorldCore::stepOnce() {
@@ -110,8 +127,7 @@ Status WorldCore::stepOnce() {
     return Error{s.str()};
   }
   if (moved2 > half * half) listValid = false;
-  computeForces();
-  kick_(particles, h, model_->gravity, pairBuffer.split);
+  if (!forcesThenKick(true)) kick_(particles, h, model_->gravity, pairBuffer.split);
   time += dt;
   ++step;
   for (Effect* e : onEnd_) e->endOfStep(*this);

@@ -49,8 +49,12 @@ class WorldCore {
   // this step). Their pairs' history is carried out by ids first, as the list's slots no
   // longer name the same particles; the list is rebuilt at the next force evaluation.
   void removeParticlesIf(const std::vector<char>& flag);
-  // pair forces + effects' addForces, for the current positions
-  void computeForces();
+  // pair forces + effects' forces, for the current positions
+  void computeForces() { forcesThenKick(false); }
+  // The same, then with `kick` the closing half-kick of every particle: inside the pair
+  // forces' region, each thread on its own particles, when no kPhaseForces effect has to add
+  // after the owned ones. Returns whether it kicked (else the caller kicks).
+  bool forcesThenKick(bool kick);
   PairTableView tableView() const {
     return {&table.pair(0, 0), int(table.size())};
   }
@@ -73,9 +77,13 @@ class WorldCore {
   std::shared_ptr<const Model> model_;
   PairKernelChoice kernel_;
   KickKernel kick_;
+  KickRangeKernel kickRange_;
   KickDriftKernel kickDrift_;
   std::vector<std::unique_ptr<Effect>> effects_;
-  std::vector<Effect*> onBegin_, onRebuild_, onForces_, onEnd_;
+  std::vector<Effect*> onBegin_, onRebuild_, onOwned_, onForces_, onEnd_;
+  // what each thread does with its own particles in the pair forces' region (OwnedHook)
+  static void ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);
+  bool kickOwned_ = false;  // this evaluation's owned part ends with the half-kick
 };
 
 }  // namespace dem

@@ -20,6 +20,21 @@ enum Phase : uint32_t {
   kPhaseForces = 1u << 1,     // add forces/torques to particles (after pair contacts)
   kPhaseEndOfStep = 1u << 2,  // after the second half-kick: measure, write, watch
   kPhaseBeginStep = 1u << 3,  // before the first half-kick: move prescribed bodies
+  // add forces/torques to each thread's own particles inside the pair forces' parallel
+  // region, once their pair sums are complete (addOwnedForces), then once on one thread
+  // (afterOwnedForces). These effects add before the kPhaseForces ones. When a scene has no
+  // kPhaseForces effect, each thread also does the closing half-kick of its particles there:
+  // the step has two parallel regions fewer, and each thread integrates forces it just wrote
+  // (docs/performance.md, change 19).
+  kPhaseOwnedForces = 1u << 4,
+};
+
+// The particles [begin, end) that thread `thread` of a team of `threads` owns in a step (the
+// pair forces' split, core/thread_split.hpp): their pair sums are complete, and no other
+// thread writes their forces.
+struct OwnedParticles {
+  int thread, threads;
+  int64_t begin, end;
 };
 
 class Effect {
@@ -31,6 +46,10 @@ class Effect {
   virtual void beginStep(WorldCore&) {}
   virtual void onRebuild(WorldCore&) {}
   virtual void addForces(WorldCore&) {}
+  // kPhaseOwnedForces: called by every thread of the region at once, each with its own
+  // particles; an effect adds only to those, and a result must not depend on the split
+  virtual void addOwnedForces(WorldCore&, const OwnedParticles&) {}
+  virtual void afterOwnedForces(WorldCore&) {}
   virtual void endOfStep(WorldCore&) {}
   // Checkpointing: an effect with state of its own (contact history, a tool's pose) returns
   // it as bytes and takes it back; restoreState runs before the first rebuild after a load.
