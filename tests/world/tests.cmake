@@ -3,3 +3,5 @@ dem_add_test(world_smoke_test world/smoke_test.cpp)
 dem_add_test(world_reproducibility_test world/reproducibility_test.cpp)
 # The particle split between threads shared by a step's loops.
 dem_add_test(world_thread_split_test world/thread_split_test.cpp)
+# The owned-forces phase: each thread its own particles inside the pair forces' region.
+dem_add_test(world_owned_forces_test world/owned_forces_test.cpp)

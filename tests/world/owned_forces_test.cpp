@@ -1,0 +1,152 @@
+// The owned-forces phase (kPhaseOwnedForces, dem/effect.hpp): inside the pair forces'
+// region each thread gets its own particles once their pair sums are complete, adds what it
+// owns, and, when no addForces effect follows, kicks them there.
+//  - the ranges of one evaluation cover every particle once, one per thread, in thread order,
+//    and match the split the step's other loops use;
+//  - what a thread sees of its particles' forces at that point is final: nothing another
+//    thread does after changes them;
+//  - an addForces effect (which moves the closing half-kick out of the region) changes no bit.
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "dem/effect.hpp"
+#include "dem/world.hpp"
+#include "world/physics_scenes.hpp"
+#include "world/world_core.hpp"
+
+using namespace dem;
+
+namespace {
+
+// 2000 spheres in a 13 x 13 mm box with walls, every effect on, packed on a lattice closer
+// than their mean diameter, so that about a third of the neighbours touch from the start:
+// enough contacts for the pair forces to run on 2 threads, with pairs across their split.
+std::shared_ptr<const Model> boxModel() {
+  auto m = std::make_shared<Model>();
+  const int g = m->materials.add({"glass", 2610});
+  const int wm = m->materials.add({"wall", 0.0});
+  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  EffectSet& e = m->effects;
+  e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
+  Aabb box;
+  box.lo = Vec3::Zero();
+  box.hi = Vec3(13e-3, 13e-3, 40e-3);
+  test::addBoxWalls(*m, box, wm);
+  m->gravity = Vec3(0, 0, -500.0);
+  m->timeStep.fractionOfContactTime = 0.05;
+  m->neighbor.sortEvery = 3;
+  return m;
+}
+
+void fill(World& w) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.6)) * 1.02e-3 +
+                       0.005e-3 * Vec3(u(rng), u(rng), u(rng));
+        w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0, 0.1 * Vec3(u(rng), u(rng), u(rng)));
+      }
+}
+
+// Records each thread's range and a copy of its particles' forces as the thread sees them.
+class Recorder : public Effect {
+ public:
+  std::string name() const override { return "recorder"; }
+  uint32_t phases() const override { return kPhaseOwnedForces; }
+  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override {
+    Seen& s = seen[std::size_t(own.thread)];
+    s = {own.threads, own.begin, own.end, {}};
+    for (int64_t i = own.begin; i < own.end; ++i) s.fz.push_back(w.particles.fz[std::size_t(i)]);
+  }
+  void afterOwnedForces(WorldCore&) override { ++evaluations; }
+  struct Seen {
+    int threads = 0;
+    int64_t begin = -1, end = -1;
+    std::vector<double> fz;
+  };
+  std::vector<Seen> seen = std::vector<Seen>(8);
+  int evaluations = 0;
+};
+
+// An effect that adds nothing, on one thread after the region (kPhaseForces).
+class Nothing : public Effect {
+ public:
+  std::string name() const override { return "nothing"; }
+  uint32_t phases() const override { return kPhaseForces; }
+  void addForces(WorldCore&) override { ++calls; }
+  int calls = 0;
+};
+
+}  // namespace
+
+TEST_CASE("each thread gets its own particles once their forces are final", "[world][threads]") {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(2);
+  World w(boxModel());
+  fill(w);
+  auto rec = std::make_unique<Recorder>();
+  Recorder* r = rec.get();
+  w.addEffect(std::move(rec));
+  REQUIRE(w.step(100).ok());  // re-sorted and rebuilt on the way
+  for (int check = 0; check < 5; ++check) {
+    r->seen.assign(8, Recorder::Seen{});
+    const int evaluations = r->evaluations;
+    REQUIRE(w.step(1).ok());
+    CHECK(r->evaluations == evaluations + 1);
+    const WorldCore& c = w.core();
+    const int64_t n = int64_t(c.particles.size());
+    const int nt = r->seen[0].threads;
+    REQUIRE(nt == 2);  // the region ran on two threads
+    // with particles whose pairs are on both threads, and contacts to sum for them
+    REQUIRE(c.pairBuffer.planThreads == 2);
+    REQUIRE(c.pairBuffer.planDeferred.size() > 20);
+    REQUIRE(c.pairBuffer.contacts > 300);
+    int64_t next = 0;
+    for (int t = 0; t < nt; ++t) {
+      INFO("thread " << t);
+      const Recorder::Seen& s = r->seen[std::size_t(t)];
+      CHECK(s.threads == nt);
+      // contiguous, in thread order, covering every particle, and the step's split
+      CHECK(s.begin == next);
+      CHECK(std::pair<int64_t, int64_t>{s.begin, s.end} == c.pairBuffer.split.range(t, nt, n));
+      next = s.end;
+      // the forces it saw are the step's final ones, bit for bit (the walls, registered
+      // first, had added theirs; nothing added after)
+      bool same = true;
+      for (int64_t i = s.begin; i < s.end; ++i)
+        same = same && s.fz[std::size_t(i - s.begin)] == c.particles.fz[std::size_t(i)];
+      CHECK(same);
+    }
+    CHECK(next == n);
+  }
+  omp_set_num_threads(before);
+}
+
+TEST_CASE("an addForces effect moves the half-kick out of the region and changes no bit",
+          "[world][threads]") {
+  const int before = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    INFO(threads << " threads");
+    omp_set_num_threads(threads);
+    World a(boxModel()), b(boxModel());
+    fill(a);
+    fill(b);
+    auto nothing = std::make_unique<Nothing>();
+    Nothing* n = nothing.get();
+    b.addEffect(std::move(nothing));
+    REQUIRE(a.step(400).ok());
+    REQUIRE(b.step(400).ok());
+    CHECK(n->calls >= 400);
+    CHECK(test::bytesById(a.particles()) == test::bytesById(b.particles()));
+  }
+  omp_set_num_threads(before);
+}
