@@ -174,12 +174,15 @@ def main():
                     help="where --speed was measured (the command), printed beside it")
     ap.add_argument("--run-command", default="nice -n 5 build/tools/dem_accuracy_study %s --jobs 2 --threads 1",
                     help="the study's command line for the Reproducing section (%%s: the study file)")
+    ap.add_argument("--builds-note", default="",
+                    help="a sentence after the Builds line (e.g. which builds compute the same)")
     a = ap.parse_args()
     # the options beyond --study/--data/--out, repeated in the Reproducing section's command
     a.doc_options = "".join(" --%s %s" % (k.replace("_", "-"), shlex.quote(str(v))) for k, v in
                             (("how_run", a.how_run if a.how_run != ap.get_default("how_run") else None),
                              ("speed", a.speed), ("speed_source", a.speed_source or None),
-                             ("run_command", a.run_command if a.run_command != ap.get_default("run_command") else None))
+                             ("run_command", a.run_command if a.run_command != ap.get_default("run_command") else None),
+                             ("builds_note", a.builds_note or None))
                             if v is not None)
     if a.study:
         os.makedirs(a.data, exist_ok=True)
@@ -237,12 +240,17 @@ def main():
              "every point, so the points compare with each other, not with docs/results.md's longer drag."
              % (g(1e3 * meta["drag_distance_m"]), g(1e3 * win[0]), g(1e3 * win[1]), g(1e3 * meta["yield_distance_m"]),
                 ", ".join("%s-%s" % (g(1e3 * x), g(1e3 * y)) for x, y in zip(meta["phi_f_ranges_m"][0::2], meta["phi_f_ranges_m"][1::2]))))
+    seeds = [int(x) for x in meta.get("noise_seeds", [])]
+    ran = sorted(int(r["seed"]) for r in rows if r["setting"] == "reference")
+    left = [x for x in seeds if x not in ran]
+    seed_words = ", ".join(str(x) for x in ran) + ("; seed%s %s not finished" % (
+        "" if len(left) == 1 else "s", ", ".join(str(x) for x in left)) if left else "")
     L.append("- Noise floor: the reference settings repeated with %d bed seeds (%s); the spread is the sample "
              "standard deviation (n - 1) of each measure over them. A point's deviation is its value minus the "
              "reference run's (the first seed); it is called an error when it exceeds %s spreads (the "
              "difference of two independent packings alone has a spread of sqrt(2) spreads, so a one-spread "
              "threshold would call about half of the pure-noise differences errors)."
-             % (n, ", ".join(str(int(s)) for s in meta.get("noise_seeds", [])), g(thr)))
+             % (n, seed_words, g(thr)))
     L.append("- The time-step and k_n points %s. The particle-size, skin and effect points prepare their "
              "own bed with the reference seed, so their deviations include the packing noise that the changed "
              "setting brings into the bed."
@@ -267,7 +275,7 @@ def main():
     L.append("- Maximum overlap: sampled every 50 steps during the drag over particle pairs, walls and the "
              "plate, divided by the mean diameter. Peak memory: the resident high-water mark (VmHWM) of the "
              "process that ran the point.")
-    L.append("- Builds: %s." % builds_words(rows))
+    L.append("- Builds: %s.%s" % (builds_words(rows), " " + a.builds_note if a.builds_note else ""))
     kept = [r["point"] for r in rows if r.get("source") == "kept"]
     if kept:
         L.append("- Kept rows: %d point%s (%s) come from this table as an earlier collect kept it, their "
