@@ -24,25 +24,12 @@ using namespace dem;
 
 namespace {
 
-// 2000 spheres in a 13 x 13 mm box with walls, every effect on, packed on a lattice closer
-// than their mean diameter, so that about a third of the neighbours touch from the start:
-// enough contacts for the pair forces to run on 2 threads, with pairs across their split.
+// 2000 spheres in a 13 x 13 mm box with walls, every effect on (test::glassBoxModel), packed
+// on a lattice closer than their mean diameter, so that about a third of the neighbours touch
+// from the start: enough contacts for the pair forces to run on 2 threads, with pairs across
+// their split.
 std::shared_ptr<const Model> boxModel() {
-  auto m = std::make_shared<Model>();
-  const int g = m->materials.add({"glass", 2610});
-  const int wm = m->materials.add({"wall", 0.0});
-  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
-  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
-  EffectSet& e = m->effects;
-  e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
-  Aabb box;
-  box.lo = Vec3::Zero();
-  box.hi = Vec3(13e-3, 13e-3, 40e-3);
-  test::addBoxWalls(*m, box, wm);
-  m->gravity = Vec3(0, 0, -500.0);
-  m->timeStep.fractionOfContactTime = 0.05;
-  m->neighbor.sortEvery = 3;
-  return m;
+  return test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
 }
 
 void fill(World& w) {

@@ -38,6 +38,27 @@ inline void addBoxWalls(Model& m, const Aabb& box, int material) {
   m.container = box;
 }
 
+// Glass spheres in a box of walls from the origin to `hi`, every effect on, under a gravity
+// g_z (strong, so that a column collapses into a dense, contact-rich bed within a test),
+// re-sorted every `sortEvery` builds (so that slot order really changes).
+inline std::shared_ptr<Model> glassBoxModel(const Vec3& hi, double gz, int sortEvery) {
+  auto m = std::make_shared<Model>();
+  const int g = m->materials.add({"glass", 2610});
+  const int wm = m->materials.add({"wall", 0.0});
+  m->materials.setPair(g, g, pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  m->materials.setPair(g, wm, pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
+  EffectSet& e = m->effects;
+  e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
+  Aabb box;
+  box.lo = Vec3::Zero();
+  box.hi = hi;
+  addBoxWalls(*m, box, wm);
+  m->gravity = Vec3(0, 0, gz);
+  m->timeStep.fractionOfContactTime = 0.05;
+  m->neighbor.sortEvery = sortEvery;
+  return m;
+}
+
 // Slot of the particle with this id (linear search: tests only).
 inline std::size_t slotOf(const ParticleState& p, int64_t id) {
   for (std::size_t i = 0; i < p.size(); ++i)

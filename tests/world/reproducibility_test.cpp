@@ -24,31 +24,10 @@ using namespace dem;
 
 namespace {
 
-// Glass spheres in a closed-bottom box from the origin to `hi`, every effect on, under a
-// strong gravity g_z (so that a column collapses into a dense, contact-rich bed within a
-// test), re-sorted every `sortEvery` builds (so that slot order really changes).
-std::shared_ptr<Model> boxModel(const Vec3& hi, double gz, int sortEvery) {
-  auto m = std::make_shared<Model>();
-  const int g = m->materials.add({"glass", 2610});
-  const int wm = m->materials.add({"wall", 0.0});
-  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
-  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 0.5, 0.3, 0.03));
-  EffectSet& e = m->effects;
-  e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
-  Aabb box;
-  box.lo = Vec3::Zero();
-  box.hi = hi;
-  test::addBoxWalls(*m, box, wm);
-  m->gravity = Vec3(0, 0, gz);
-  m->timeStep.fractionOfContactTime = 0.05;
-  m->neighbor.sortEvery = sortEvery;
-  return m;
-}
-
 // 2000 spheres (d = 0.9-1.1 mm) on a jittered lattice (spacing 1.12 mm) with random velocities and spins,
 // falling onto the floor of a 13 x 13 mm box and onto each other.
 std::shared_ptr<const Model> settlingModel() {
-  return boxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
+  return test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
 }
 
 void fill(World& w) {
@@ -132,7 +111,7 @@ namespace {
 World pressedLattice(int threads) {
   constexpr int nx = 48, ny = 36, nz = 20;
   constexpr double a = 1.0e-3;
-  const auto m = boxModel(Vec3(nx * a, ny * a, 2 * nz * a), -2000.0, 2);
+  const auto m = test::glassBoxModel(Vec3(nx * a, ny * a, 2 * nz * a), -2000.0, 2);
   omp_set_num_threads(threads);
   REQUIRE(omp_get_max_threads() == threads);
   World w(m);
