@@ -493,8 +493,13 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
     const std::string& c = kept->cell(*r.kept, name);
     return c.empty() ? std::nan("") : std::strtod(c.c_str(), nullptr);
   };
+  // a measure as study.csv gives it (8 digits), for a point's own run as for a kept row: the
+  // deviations and the spread are the same whether a point was run here or kept, and a kept
+  // point equal to the reference to the printed digit deviates by exactly zero
   auto measure = [&](const Row& r, int k) {
-    return r.kept ? keptNumber(r, kMeasures[k].key) : measureOf(r.summary, kMeasures[k], ranges);
+    if (r.kept) return keptNumber(r, kMeasures[k].key);
+    const std::string text = num(measureOf(r.summary, kMeasures[k], ranges));
+    return text.empty() ? std::nan("") : std::strtod(text.c_str(), nullptr);
   };
   std::vector<Row> rows;
   for (const AccuracyPoint& p : study.points) {

@@ -211,8 +211,8 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
 
   // --collect --keep: points whose folders are gone come back from a kept study.csv, their
   // measures as kept and their deviations computed again, here against the same reference
-  // and noise, so every cell is as before: to the digit, but for the deviations, which the
-  // kept rows compute from measures kept to 8 digits
+  // and noise, so every cell is as before, to the digit (deviations are computed from the
+  // measures as study.csv prints them, for run and kept points alike)
   const fs::path keptCsv = out.string() + "_kept.csv";
   fs::copy_file(out / "study.csv", keptCsv, fs::copy_options::overwrite_existing);
   const auto full = readCsv(keptCsv.string());
@@ -234,22 +234,13 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
       CHECK(merged[i].at("source") == (gone ? "kept" : "run"));
       for (const auto& [col, text] : full[i]) {
         INFO(col);
-        if (col == "source") continue;
-        if (col.rfind("dev_", 0) == 0 || col.rfind("rel_dev_", 0) == 0 || col.rfind("z_", 0) == 0 ||
-            col == "worst_z") {
-          const double a = std::strtod(merged[i].at(col).c_str(), nullptr);
-          const double b = std::strtod(text.c_str(), nullptr);
-          CHECK(std::fabs(a - b) <= 1e-5 + 1e-6 * std::fabs(b));
-        } else {
-          CHECK(merged[i].at(col) == text);
-        }
+        if (col != "source") CHECK(merged[i].at(col) == text);
       }
     }
     const std::string j = slurp((out / "study.json").string());
     CHECK(jsonNumber(j, "kept") == 2);
     CHECK(jsonNumber(j, "noise_repeats") == 2);
-    CHECK(jsonNumber(j, "noise_spread_mean_drag_N") ==
-          Approx(jsonNumber(js, "noise_spread_mean_drag_N")).epsilon(1e-6));
+    CHECK(jsonNumber(j, "noise_spread_mean_drag_N") == jsonNumber(js, "noise_spread_mean_drag_N"));
   }
   // a file that rewrites one cell of a row: returns the row's line in the file
   auto rewrite = [&](const fs::path& to, const std::string& point, const std::string& col,
