@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "core/thread_split.hpp"
-#include "dem/particle_state.hpp"
 
 namespace dem {
 
