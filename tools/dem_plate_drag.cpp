@@ -82,15 +82,15 @@ std::vector<std::string> studyFiles(const char* argv0, const std::string& given)
 }
 
 // Where the scene's settings sit on the study: one line each; never silent.
-void placeOnStudy(const dem::PlateDragConfig& cfg, int64_t particles,
+void placeOnStudy(const dem::PlateDragConfig& cfg, const dem::BedSizes& bed,
                   const std::vector<std::string>& studies) {
-  auto choice = dem::chooseAccuracyStudy(cfg.model->name, particles, studies);
+  auto choice = dem::chooseAccuracyStudy(cfg.model->name, bed.count, studies);
   if (!choice) {
     std::printf("accuracy     not placed: %s (tools/dem_accuracy_study makes the study)\n",
                 choice.error().message.c_str());
     return;
   }
-  auto notes = dem::placeOnAccuracyStudy(cfg, choice->path);
+  auto notes = dem::placeOnAccuracyStudy(cfg, bed, choice->path);
   if (!notes) {
     std::printf("accuracy     not placed: %s (tools/dem_accuracy_study makes the study)\n",
                 notes.error().message.c_str());
@@ -189,32 +189,34 @@ int main(int argc, char** argv) {
     }
     const dem::PlateDragEstimate& e = *est;
     std::printf("scene        %s\n", scene.c_str());
-    if (!e.available) std::printf("estimate     not available: %s\n", e.unavailableWhy.c_str());
-    if (e.available) {
-      std::printf("particles    %lld\n", (long long)e.particles);
-      std::printf("time step    %.4g s\n", e.dt);
+    std::printf("particles    %lld\n", (long long)e.particles);
+    std::printf("time step    %.4g s\n", e.dt);
+    const char* perPacking = cfg->sweep.empty() || !sweep ? "" : " (per packing)";
+    if (cfg->model->bed.source == dem::BedSpec::Source::File)
+      std::printf("steps        %lld to drag%s; the bed is read from %s (D50 %.4g mm)\n",
+                  (long long)e.dragSteps, perPacking, cfg->model->bed.file.path.c_str(),
+                  e.bed.dMedian * 1e3);
+    else
       std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
-                  (long long)e.prepareSteps, (long long)e.dragSteps,
-                  cfg->sweep.empty() || !sweep ? "" : " (per packing)");
-      // the engine's state; a checkpoint's write holds about as much again (1e5 particles:
-      // state 498 B, write 521 B per particle; docs/performance.md, Checkpoints)
-      std::printf("memory       about %.3g MB of engine state; up to about twice that while a "
-                  "checkpoint is written, plus the program's own\n", e.memoryBytes / 1e6);
-      std::printf("speed        %.3g particle-steps/s measured here on a calibration block "
-                  "(a bed at rest of %lld particles)\n",
-                  e.measuredParticleStepsPerSecond, (long long)e.calibrationParticles);
-      const double runs = !sweep ? 1.0
-                          : !opt.packings.empty() ? double(opt.packings.size())
-                                                  : double(std::max<std::size_t>(1, cfg->sweep.size()));
-      const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
-      // the steps are an upper bound (the bed's relaxation at its limit), the speed is not:
-      // side by side with the block, real drags ran at 0.70-1.00 of its speed (small scene, 1
-      // and 2 threads) and 0.59 (medium, 2 threads); the block has no plate, no rebuilds and
-      // a regular lattice's neighbours (plate_drag_estimate.cpp, bench/estimate_check.sh)
-      std::printf("projected    %.3g s (%.3g h) of wall time; the block runs faster than a real "
-                  "drag, which can take up to about 1.7 times this\n", projected, projected / 3600);
-    }
-    placeOnStudy(*cfg, e.available ? e.particles : 0, studyFiles(argv[0], accuracy));
+                  (long long)e.prepareSteps, (long long)e.dragSteps, perPacking);
+    // the engine's state; a checkpoint's write holds about as much again (1e5 particles:
+    // state 498 B, write 521 B per particle; docs/performance.md, Checkpoints)
+    std::printf("memory       about %.3g MB of engine state; up to about twice that while a "
+                "checkpoint is written, plus the program's own\n", e.memoryBytes / 1e6);
+    std::printf("speed        %.3g particle-steps/s measured here on a calibration block "
+                "(a bed at rest of %lld particles)\n",
+                e.measuredParticleStepsPerSecond, (long long)e.calibrationParticles);
+    const double runs = !sweep ? 1.0
+                        : !opt.packings.empty() ? double(opt.packings.size())
+                                                : double(std::max<std::size_t>(1, cfg->sweep.size()));
+    const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
+    // the steps are an upper bound (the bed's relaxation at its limit), the speed is not:
+    // side by side with the block, real drags ran at 0.70-1.00 of its speed (small scene, 1
+    // and 2 threads) and 0.59 (medium, 2 threads); the block has no plate, no rebuilds and
+    // a regular lattice's neighbours (plate_drag_estimate.cpp, bench/estimate_check.sh)
+    std::printf("projected    %.3g s (%.3g h) of wall time; the block runs faster than a real "
+                "drag, which can take up to about 1.7 times this\n", projected, projected / 3600);
+    placeOnStudy(*cfg, e.bed, studyFiles(argv[0], accuracy));
   }
   std::fflush(stdout);
   if (estimateOnly) return 0;

@@ -162,11 +162,10 @@ Result<std::vector<ParticleRecord>> readParticleFile(const std::string& path,
   return parseParticleText(*text, path, materials, defaultMaterial);
 }
 
-Result<int64_t> addParticlesFromFile(World& w, const FileBedSpec& spec) {
-  const Model& m = w.model();
+Result<std::vector<ParticleRecord>> readBedFile(const Model& m, const FileBedSpec& spec) {
   auto recs = readParticleFile(spec.path, m.materials, spec.material);
   if (!recs) return recs.error();
-  // a container, when the model has one, must hold every centre (checked before adding any)
+  // a container, when the model has one, must hold every centre
   const bool boxed = (m.container.size().array() > 0.0).all();
   for (const ParticleRecord& r : *recs)
     if (boxed && !m.container.contains(r.position))
@@ -174,6 +173,12 @@ Result<int64_t> addParticlesFromFile(World& w, const FileBedSpec& spec) {
                    ": x y z: expected a centre inside the container, got (" +
                    std::to_string(r.position.x()) + ", " + std::to_string(r.position.y()) + ", " +
                    std::to_string(r.position.z()) + ") m"};
+  return recs;
+}
+
+Result<int64_t> addParticlesFromFile(World& w, const FileBedSpec& spec) {
+  auto recs = readBedFile(w.model(), spec);  // checked whole before any particle is added
+  if (!recs) return recs.error();
   for (const ParticleRecord& r : *recs) w.addParticle(r.position, r.radius, r.material, r.velocity);
   return int64_t(recs->size());
 }

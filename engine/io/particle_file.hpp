@@ -37,6 +37,10 @@ Result<std::vector<ParticleRecord>> readParticleFile(const std::string& path,
                                                      const MaterialTable& materials,
                                                      int defaultMaterial);
 
+// Reads the bed file spec.path of model m (the bed's `file` source), in file order. When the
+// model has a container, each centre must lie inside it.
+Result<std::vector<ParticleRecord>> readBedFile(const Model& m, const FileBedSpec& spec);
+
 // Reads spec.path and adds its particles to w (the bed's `file` source), in file order.
 // When the model has a container, each centre must lie inside it. Returns the count added;
 // on error nothing is added.

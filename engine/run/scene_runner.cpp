@@ -457,20 +457,13 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
 
 Result<CostEstimate> estimateCost(const Model& m) {
   CostEstimate c;
-  ParticleState probe;
+  auto sizes = bedSizes(m);  // a bed file is read here, and its errors stop the run here
+  if (!sizes) return sizes.error();
+  c.sizes = *sizes;
+  c.particles = sizes->count;
+  // the lightest particle of each material sets the shortest contact, as in the run
+  const ParticleState probe = lightestParticles(m, *sizes);
   const FallingBedSpec& f = m.bed.falling;
-  if (m.bed.source == BedSpec::Source::Falling) {
-    c.particles = f.count;
-    if (f.material < 0 || f.material >= int(m.materials.size()))
-      return Error{m.sourceFile + ": bed.material: not a material of the scene"};
-    // the smallest particle sets the shortest contact
-    probe.add(0, 0, 0, 0, 0.5 * f.sizes.minDiameter(), m.materials.material(f.material).density,
-              f.material);
-  } else if (m.bed.source == BedSpec::Source::File) {
-    return c;  // particles and sizes are unknown until the file is read
-  } else {
-    return Error{m.sourceFile + ": bed: the scene gives no bed"};
-  }
   const TimeStepLimits lim = computeTimeStepLimits(m, m.materials, probe);
   if (!lim.valid) return Error{m.sourceFile + ": time_step: cannot size the step (no pair row?)"};
   c.contactTime = lim.contactTime;
@@ -478,11 +471,13 @@ Result<CostEstimate> estimateCost(const Model& m) {
   c.dt = m.timeStep.dt > 0.0 ? m.timeStep.dt : m.timeStep.fractionOfContactTime * lim.contactTime;
   if (!(c.dt > 0.0)) return Error{m.sourceFile + ": time_step: no step"};
   c.runSteps = std::llround(m.run.duration / c.dt);
-  // the layers' holds too (an upper bound: the early batches hold fewer particles)
+  // the layers' holds too (an upper bound: the early batches hold fewer particles); a bed
+  // read from a file is used as it is
   const double g = m.effects.gravity ? m.gravity.norm() : 0.0;
-  c.prepareStepsMax =
-      std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime +
-                    double(f.layers - 1) * layerHoldTime(f, g)) / c.dt);
+  if (m.bed.source == BedSpec::Source::Falling)
+    c.prepareStepsMax =
+        std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime +
+                      double(f.layers - 1) * layerHoldTime(f, g)) / c.dt);
   // particles, plus about 4 list pairs per particle (a half list with a skin: 3.8-3.9 in the
   // benchmark beds) of partner, in-pair and result slots (12 B), and for the half of them
   // that touch a result (6 floats) and a history (up to 6 doubles, in two blocks: the last

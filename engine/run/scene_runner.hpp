@@ -20,6 +20,7 @@
 #include "dem/error.hpp"
 #include "dem/model.hpp"
 #include "dem/world.hpp"
+#include "run/bed_sizes.hpp"
 
 namespace dem {
 
@@ -87,12 +88,13 @@ Result<World> loadRunCheckpoint(std::shared_ptr<const Model> model, const std::s
 
 // What a run will cost, before it starts.
 struct CostEstimate {
-  int64_t particles = 0;     // 0 when the bed comes from a file (unknown before reading)
-  double contactTime = 0.0;  // s, smallest particles of the size distribution
+  BedSizes sizes;            // the bed's particles: its size distribution's, or its file's
+  int64_t particles = 0;     // sizes.count
+  double contactTime = 0.0;  // s, the bed's lightest particles
   double stableStepLimit = 0.0;
   double dt = 0.0;           // s
   int64_t runSteps = 0;      // run.duration / dt
-  int64_t prepareStepsMax = 0;  // the falling bed's settle + relax limits / dt
+  int64_t prepareStepsMax = 0;  // the falling bed's settle + relax limits / dt (a file's: 0)
   double memoryBytes = 0.0;  // particles and a typical neighbour list, rough
 };
 Result<CostEstimate> estimateCost(const Model& model);

@@ -42,39 +42,31 @@ std::string fmtSci(double v) {
   return fmt(std::round(v / std::pow(10.0, e) * 1e4) / 1e4) + "e" + std::to_string(e);
 }
 
-// The particle material's own pair row: the scene's k_n.
-// The bed's material: the falling bed's, or a bed file's default (a file's own material
-// column is known only once it is read).
-int particleMaterial(const Model& m) {
-  return m.bed.source == BedSpec::Source::File ? m.bed.file.material : m.bed.falling.material;
-}
-
-// The limits of the scene's smallest particle (contact time, stability limit).
-TimeStepLimits limitsOf(const Model& m) {
-  ParticleState probe;
-  const int mat = particleMaterial(m);
-  // (a bed read from a file has no sizes before it is read)
-  if (mat < 0 || mat >= int(m.materials.size()) || !(m.bed.falling.sizes.minDiameter() > 0.0))
-    return {};
-  probe.add(0, 0, 0, 0, 0.5 * m.bed.falling.sizes.minDiameter(),
-            m.materials.material(mat).density, mat);
+// The bed's material: the one most of its particles have (k_n is its own pair row's).
+// The limits of the bed's lightest particles (contact time, stability limit).
+TimeStepLimits limitsOf(const Model& m, const BedSizes& bed) {
+  const ParticleState probe = lightestParticles(m, bed);
+  if (probe.size() == 0) return {};
   return computeTimeStepLimits(m, m.materials, probe);
 }
 
-// The reference settings of a scene.
-AccuracySettings settingsOf(const Model& m) {
+// The settings of a scene whose bed has these particles.
+AccuracySettings settingsOf(const Model& m, const BedSizes& bed) {
   AccuracySettings s;
-  const TimeStepLimits lim = limitsOf(m);
+  const TimeStepLimits lim = limitsOf(m, bed);
   s.dtFraction = m.timeStep.dt > 0.0 && lim.valid ? m.timeStep.dt / lim.contactTime
                                                   : m.timeStep.fractionOfContactTime;
-  const int mat = particleMaterial(m);
-  s.kn = mat >= 0 ? m.materials.pair(mat, mat).kn : 0.0;
-  const double dMin = m.bed.falling.sizes.minDiameter();
-  s.skinFraction = m.neighbor.skin > 0.0 && dMin > 0.0 ? m.neighbor.skin / dMin : m.neighbor.skinFraction;
+  const int mat = bed.material;
+  s.kn = mat >= 0 && mat < int(m.materials.size()) ? m.materials.pair(mat, mat).kn : 0.0;
+  s.skinFraction = m.neighbor.skin > 0.0 && bed.dMin > 0.0 ? m.neighbor.skin / bed.dMin
+                                                           : m.neighbor.skinFraction;
   s.rolling = m.effects.rolling;
   s.rotation = m.effects.rotation;
   return s;
 }
+// The reference settings of a study's scene (a falling bed: no file is read).
+AccuracySettings settingsOf(const Model& m) { return settingsOf(m, fallingBedSizes(m)); }
+TimeStepLimits limitsOf(const Model& m) { return limitsOf(m, fallingBedSizes(m)); }
 
 // The base scene changed to the settings s (the reference is ref).
 Status applySettings(Model& m, const AccuracySettings& s, const AccuracySettings& ref) {
@@ -764,6 +756,7 @@ Result<StudyChoice> chooseAccuracyStudy(const std::string& sceneName, int64_t pa
 }
 
 Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& scene,
+                                                       const BedSizes& bed,
                                                        const std::string& studyCsv) {
   std::ifstream in(studyCsv);
   if (!in) return Error{studyCsv + ": no study results here"};
@@ -813,28 +806,22 @@ Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& sc
     return s;
   };
   const Model& m = *scene.model;
-  const AccuracySettings here = settingsOf(m);
+  const AccuracySettings here = settingsOf(m, bed);
   struct Numeric {
     const char* setting;
     const char* column;
     double value;
     const char* unit;
-    double show;      // display factor (m to mm for D50)
-    bool needsSizes;  // its value comes from the bed's particle sizes
+    double show;  // display factor (m to mm for D50)
   };
-  const double d50 = m.bed.falling.sizes.median();
   const Numeric numeric[] = {
-      {"dt_fraction", "dt_fraction", here.dtFraction, " t_c", 1.0, m.timeStep.dt > 0.0},
-      {"kn", "kn_N_per_m", here.kn, " N/m", 1.0, false},
-      {"size (D50)", "d50_m", d50, " mm", 1e3, true},
-      {"skin_fraction", "skin_fraction", here.skinFraction, " d_min", 1.0, m.neighbor.skin > 0.0}};
-  // a bed read from a file: its sizes (and a material it names per particle) are known only
-  // once the file is read, so those settings are not placed rather than placed at 0
-  const bool fileBed = m.bed.source == BedSpec::Source::File;
+      {"dt_fraction", "dt_fraction", here.dtFraction, " t_c", 1.0},
+      {"kn", "kn_N_per_m", here.kn, " N/m", 1.0},
+      {"size (D50)", "d50_m", bed.dMedian, " mm", 1e3},
+      {"skin_fraction", "skin_fraction", here.skinFraction, " d_min", 1.0}};
   for (const Numeric& n : numeric) {
-    if ((fileBed && n.needsSizes) || !(n.value > 0.0)) {
-      std::snprintf(b, sizeof b, "%-14s %s", n.setting,
-                    fileBed ? "not known before the bed file is read" : "not known for this scene");
+    if (!(n.value > 0.0)) {
+      std::snprintf(b, sizeof b, "%-14s not known for this scene", n.setting);
       out.push_back({b, false});
       continue;
     }

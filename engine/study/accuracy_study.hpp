@@ -108,7 +108,11 @@ struct AccuracyNote {
   std::string text;
   bool warning = false;
 };
+// `bed` is the scene's bed (bedSizes: a bed file's particles are read for it; the estimate
+// carries them): its D50, and its smallest diameter and lightest particles where the scene
+// gives its skin or step in absolute units.
 Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& scene,
+                                                       const BedSizes& bed,
                                                        const std::string& studyCsv);
 
 // Which of several studies (study.csv files) speaks for a scene: the one made on a scene of

@@ -23,6 +23,7 @@
 #include "dem/error.hpp"
 #include "analysis/fields_probe.hpp"
 #include "dem/model.hpp"
+#include "run/bed_sizes.hpp"
 
 namespace dem {
 
@@ -138,6 +139,7 @@ Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDra
 
 // Cost of the scene before running: particles, steps, memory, projected wall time at the
 // measured speed of this machine (a short calibration run of the scene's own contact model).
+// A bed file is read for it (errors name the file and line, before anything runs).
 struct PlateDragEstimate {
   int64_t particles = 0;
   double dt = 0.0;
@@ -150,8 +152,9 @@ struct PlateDragEstimate {
   // touching pairs after the warm-up and after the timed steps (they should not change)
   int64_t calibrationParticles = 0;
   std::size_t calibrationContactsBefore = 0, calibrationContactsAfter = 0;
-  bool available = true;       // false: no estimate before running (unavailableWhy says why)
-  std::string unavailableWhy;
+  // the bed's particles (a falling bed's size distribution, or its file's): where the scene
+  // sits on the accuracy study (placeOnAccuracyStudy)
+  BedSizes bed;
 };
 // The name of the calibration block in point.json and study.csv: "rest_layers" (a bed at
 // rest; "moving_fcc", the block before it, in studies estimated earlier)

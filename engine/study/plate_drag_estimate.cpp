@@ -34,17 +34,16 @@ namespace {
 // particle moving at the drag speed, collided, formed and broke contacts, so what it timed
 // changed from run to run; a simple cubic lattice one median diameter apart overlapped the
 // larger pairs by several percent of d and burst apart.
-void calibrate(const Model& scene, double dt, PlateDragEstimate& e) {
+void calibrate(const Model& scene, const BedSizes& bed, double dt, PlateDragEstimate& e) {
   auto m = std::make_shared<Model>(scene);
-  const FallingBedSpec& f = scene.bed.falling;
   m->tools.clear();
   m->effects.tools = false;
   m->effects.gravity = false;
   m->output = OutputSpec{};
-  const double d = f.sizes.median();
+  const double d = bed.dMedian;
   const double pitch = d * (1.0 - 1e-3);  // in-layer spacing: overlap 1e-3 d
   const double layerGap = d * 1.01;       // across layers: in the list, not touching
-  const int64_t target = std::clamp<int64_t>(f.count, 4000, 108000);
+  const int64_t target = std::clamp<int64_t>(bed.count, 4000, 108000);
   const int nxy = std::max(10, int(std::lround(std::cbrt(double(target)))));
   const int nz = std::max(2, int(std::lround(double(target) / (double(nxy) * nxy))));
   // walls through the outer particles' centres, moved out by r - 1e-3 d
@@ -52,7 +51,7 @@ void calibrate(const Model& scene, double dt, PlateDragEstimate& e) {
   const double hi = (nxy - 1) * pitch;
   m->walls.clear();
   auto wall = [&](const char* name, Vec3 point, Vec3 normal) {
-    m->walls.push_back(Wall{name, point, normal, f.material});
+    m->walls.push_back(Wall{name, point, normal, bed.material});
   };
   wall("x-", Vec3(-off, 0, 0), Vec3::UnitX());
   wall("x+", Vec3(hi + off, 0, 0), -Vec3::UnitX());
@@ -63,7 +62,7 @@ void calibrate(const Model& scene, double dt, PlateDragEstimate& e) {
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < nxy; ++j)
       for (int i = 0; i < nxy; ++i)
-        w.addParticle(Vec3(i * pitch, j * pitch, k * layerGap), 0.5 * d, f.material, Vec3::Zero());
+        w.addParticle(Vec3(i * pitch, j * pitch, k * layerGap), 0.5 * d, bed.material, Vec3::Zero());
   if (!w.setTimeStep(dt)) return;
   w.step(20);  // warm up: the list, the thread split
   e.calibrationParticles = int64_t(w.particleCount());
@@ -87,21 +86,14 @@ Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int thre
   e.particles = c->particles;
   e.dt = c->dt;
   e.prepareSteps = c->prepareStepsMax;
-  // A bed read from a file: its particles, and so the step, are unknown until the file is
-  // read (estimateCost leaves them 0), and there is no size distribution to calibrate on.
-  if (cfg.model->bed.source != BedSpec::Source::Falling || !(c->dt > 0.0)) {
-    e.available = false;
-    e.unavailableWhy = "the bed is read from a file, so its particles and time step are known "
-                       "only once the file is read";
-    return e;
-  }
+  e.bed = c->sizes;
   const double rampDist = 0.5 * d.speed * d.rampTime;
   const double dragTime = d.relaxTime + d.rampTime + std::max(0.0, d.distance - rampDist) / d.speed;
   e.dragSteps = std::llround(dragTime / c->dt);
   const double runs = std::max<std::size_t>(1, cfg.sweep.size());
   e.particleSteps = double(e.particles) * double(e.prepareSteps + e.dragSteps) * runs;
   e.memoryBytes = c->memoryBytes;
-  calibrate(*cfg.model, c->dt, e);
+  calibrate(*cfg.model, c->sizes, c->dt, e);
   e.projectedSeconds = e.measuredParticleStepsPerSecond > 0.0
                            ? e.particleSteps / e.measuredParticleStepsPerSecond
                            : 0.0;

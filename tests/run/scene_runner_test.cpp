@@ -3,6 +3,7 @@
 // that never stopped.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -366,4 +367,66 @@ TEST_CASE("a bed read from a particle file reports its packing and coordination"
   CHECK(rb->particles == ra->particles);
   CHECK(rb->phi0 == Approx(ra->phi0).epsilon(1e-9));
   CHECK(rb->coordination == Approx(ra->coordination).epsilon(1e-9));
+  // the cost estimate reads the file before the run: its particles, and the step the run
+  // took, to the bit (the lightest particle of each material sets both)
+  auto c = estimateCost(*m);
+  REQUIRE(c.ok());
+  CHECK(c->particles == rb->particles);
+  CHECK(c->dt == rb->dt);
+  CHECK(c->contactTime == rb->contactTime);
+  CHECK(c->prepareStepsMax == 0);
+  const ParticleState& p = bed->particles();
+  double dMin = 1.0, dMax = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    dMin = std::min(dMin, 2.0 * p.radius[i]);
+    dMax = std::max(dMax, 2.0 * p.radius[i]);
+  }
+  CHECK(c->sizes.dMin == dMin);
+  CHECK(c->sizes.dMax == dMax);
+  CHECK(c->sizes.dMedian > dMin);
+  CHECK(c->sizes.dMedian < dMax);
+  CHECK(c->sizes.material == m->bed.file.material);
+}
+
+TEST_CASE("the cost estimate of a bed file stops at its errors, naming the file and line",
+          "[run]") {
+  const std::string d = freshDir("file_bed_errors");
+  fs::create_directories(d);
+  auto m = std::make_shared<Model>(*tinyBox(0.0));
+  m->bed.source = BedSpec::Source::File;
+  m->bed.file.material = m->bed.falling.material;
+  const auto estimateOf = [&](const std::string& name, const std::string& text) {
+    const std::string path = (fs::path(d) / name).string();
+    std::ofstream(path) << text;
+    m->bed.file.path = path;
+    return estimateCost(*m);
+  };
+  // three beads, the median one of 1 mm
+  auto ok = estimateOf("three.csv", "x,y,z,radius\n1e-3,1e-3,1e-3,0.4e-3\n"
+                                    "3e-3,1e-3,1e-3,0.5e-3\n5e-3,1e-3,1e-3,0.6e-3\n");
+  REQUIRE(ok.ok());
+  CHECK(ok->particles == 3);
+  CHECK(ok->sizes.dMin == 0.8e-3);
+  CHECK(ok->sizes.dMedian == 1.0e-3);
+  CHECK(ok->sizes.dMax == 1.2e-3);
+  // the smallest bead's contact, as the world sizes it
+  World w(m);
+  w.addParticle(Vec3(1e-3, 1e-3, 1e-3), 0.4e-3, m->bed.file.material);
+  REQUIRE(w.resolveTimeStep().ok());
+  CHECK(ok->dt == w.dt());
+  // a centre outside the container: the file and its line
+  auto outside = estimateOf("outside.csv", "1e-3,1e-3,1e-3,0.5e-3\n9e-3,1e-3,1e-3,0.5e-3\n");
+  REQUIRE_FALSE(outside.ok());
+  INFO(outside.error().message);
+  CHECK(outside.error().message.find("outside.csv:2") != std::string::npos);
+  CHECK(outside.error().message.find("inside the container") != std::string::npos);
+  // a malformed number
+  auto bad = estimateOf("bad.csv", "1e-3,1e-3,1e-3,0.5e-3\n1e-3,1e-3,x,0.5e-3\n");
+  REQUIRE_FALSE(bad.ok());
+  CHECK(bad.error().message.find("bad.csv:2") != std::string::npos);
+  // no particles at all
+  auto empty = estimateOf("empty.csv", "# nothing\n");
+  REQUIRE_FALSE(empty.ok());
+  CHECK(empty.error().message.find("empty.csv") != std::string::npos);
+  CHECK(empty.error().message.find("at least one particle") != std::string::npos);
 }

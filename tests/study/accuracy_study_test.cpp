@@ -177,7 +177,8 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   // placing scenes on the study: the reference is at the reference, a stiffer k_n is outside
   auto st = dem::loadAccuracyStudy(kStudy);
   REQUIRE(st.ok());
-  auto at = dem::placeOnAccuracyStudy(st->base, (out / "study.csv").string());
+  auto at = dem::placeOnAccuracyStudy(st->base, dem::fallingBedSizes(*st->base.model),
+                                      (out / "study.csv").string());
   REQUIRE(at.ok());
   REQUIRE(at->size() == 6);  // header, dt, k_n, size, skin, effects
   for (std::size_t k = 1; k < at->size(); ++k) {
@@ -188,26 +189,46 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   stiff.s.kn *= 100.0;
   auto cfg = dem::pointConfig(*st, stiff);
   REQUIRE(cfg.ok());
-  auto far = dem::placeOnAccuracyStudy(*cfg, (out / "study.csv").string());
+  auto far = dem::placeOnAccuracyStudy(*cfg, dem::fallingBedSizes(*cfg->model),
+                                       (out / "study.csv").string());
   REQUIRE(far.ok());
   CHECK((*far)[2].warning);
   CHECK((*far)[2].text.find("not studied") != std::string::npos);
-  // a bed read from a file: its sizes are not known before the run, so the size is not placed
-  // (no warning at 0 mm), while k_n, from the file's material, still is
+  // a bed read from a file: its sizes are read before the run, so a file of the study's own
+  // sizes sits at the reference (D50 3 mm, from the uniform 2.8-3.2 mm), one of larger
+  // particles outside the studied sizes, with a warning
   dem::PlateDragConfig fileScene = st->base;
   auto fileModel = std::make_shared<dem::Model>(*fileScene.model);
   fileModel->bed.source = dem::BedSpec::Source::File;
   fileModel->bed.file.material = fileModel->bed.falling.material;
   fileModel->bed.falling = dem::FallingBedSpec{};
   fileScene.model = fileModel;
-  auto fromFile = dem::placeOnAccuracyStudy(fileScene, (out / "study.csv").string());
-  REQUIRE(fromFile.ok());
-  REQUIRE(fromFile->size() == 6);
-  CHECK((*fromFile)[2].text.find("the study's reference") != std::string::npos);
-  CHECK((*fromFile)[3].text.find("not known before the bed file is read") != std::string::npos);
-  CHECK_FALSE((*fromFile)[3].warning);
+  const auto placeFile = [&](const std::string& name, double dMm) {
+    const fs::path path = out / name;
+    std::ofstream(path) << "x y z radius\n0.01 0.01 0.005 " << 0.5e-3 * (dMm - 0.2) << "\n"
+                        << "0.02 0.01 0.005 " << 0.5e-3 * dMm << "\n"
+                        << "0.03 0.01 0.005 " << 0.5e-3 * (dMm + 0.2) << "\n";
+    fileModel->bed.file.path = path.string();
+    auto sizes = dem::bedSizes(*fileModel);
+    REQUIRE(sizes.ok());
+    auto notes = dem::placeOnAccuracyStudy(fileScene, *sizes, (out / "study.csv").string());
+    REQUIRE(notes.ok());
+    REQUIRE(notes->size() == 6);
+    return *notes;
+  };
+  const auto same = placeFile("same_sizes.txt", 3.0);
+  CHECK(same[2].text.find("the study's reference") != std::string::npos);  // k_n
+  INFO(same[3].text);
+  CHECK(same[3].text.find("3 mm: the study's reference") != std::string::npos);
+  CHECK_FALSE(same[3].warning);
+  const auto larger = placeFile("larger.txt", 4.5);
+  INFO(larger[3].text);
+  CHECK(larger[3].text.find("4.5 mm: not studied") != std::string::npos);
+  CHECK(larger[3].warning);
   // a missing study file is an error the CLI reports in one line
-  CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, (out / "none.csv").string()).ok());
+  CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, dem::fallingBedSizes(*st->base.model),
+                                        (out / "none.csv").string())
+                   .ok());
 
   // --collect --keep: points whose folders are gone come back from a kept study.csv, their
   // measures as kept and their deviations computed again, here against the same reference

@@ -17,7 +17,9 @@ TEST_CASE("the estimate's calibration block is a bed at rest whose contacts last
   REQUIRE(cfg.ok());
   auto e = dem::estimatePlateDrag(*cfg, 1);
   REQUIRE(e.ok());
-  REQUIRE(e->available);
+  // the bed's sizes, from the scene's uniform 2.8-3.2 mm
+  CHECK(e->bed.count == 700);
+  CHECK(e->bed.dMedian == Approx(3.0e-3).epsilon(1e-12));
   // the scene has 700 particles: the block is at least 4,000, about a cube
   CHECK(e->calibrationParticles >= 4000);
   CHECK(e->calibrationParticles < 4500);
