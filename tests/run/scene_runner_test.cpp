@@ -388,8 +388,8 @@ TEST_CASE("a bed read from a particle file reports its packing and coordination"
   CHECK(c->sizes.material == m->bed.file.material);
 }
 
-TEST_CASE("the cost estimate of a bed file stops at its errors, naming the file and line",
-          "[run]") {
+TEST_CASE("the cost estimate reads a bed file: its sizes, the step of each material's lightest "
+          "particle, and its errors by file and line", "[run]") {
   const std::string d = freshDir("file_bed_errors");
   fs::create_directories(d);
   auto m = std::make_shared<Model>(*tinyBox(0.0));
@@ -414,6 +414,25 @@ TEST_CASE("the cost estimate of a bed file stops at its errors, naming the file 
   w.addParticle(Vec3(1e-3, 1e-3, 1e-3), 0.4e-3, m->bed.file.material);
   REQUIRE(w.resolveTimeStep().ok());
   CHECK(ok->dt == w.dt());
+  // two materials: the step is set by the lightest particle of each, here a larger bead of a
+  // light material, not the smallest bead
+  const int cork = m->materials.add({"cork", 300});
+  const PairParams& gg = m->materials.pair(0, 0);
+  m->materials.setPair(cork, cork, gg);
+  m->materials.setPair(cork, 0, gg);
+  m->materials.setPair(cork, 1, gg);
+  REQUIRE(m->validate().ok());
+  auto two = estimateOf("two.csv", "x y z radius material\n1e-3 1e-3 1e-3 0.4e-3 glass\n"
+                                   "3e-3 1e-3 1e-3 0.45e-3 cork\n5e-3 1e-3 1e-3 0.5e-3 cork\n");
+  REQUIRE(two.ok());
+  CHECK(two->sizes.material == cork);  // most of its particles
+  CHECK(two->sizes.dMin == 0.8e-3);
+  World w2(m);
+  w2.addParticle(Vec3(1e-3, 1e-3, 1e-3), 0.4e-3, 0);
+  w2.addParticle(Vec3(3e-3, 1e-3, 1e-3), 0.45e-3, cork);
+  REQUIRE(w2.resolveTimeStep().ok());
+  CHECK(two->dt == w2.dt());
+  CHECK(two->dt < 0.9 * ok->dt);  // the cork bead's contact is the shorter
   // a centre outside the container: the file and its line
   auto outside = estimateOf("outside.csv", "1e-3,1e-3,1e-3,0.5e-3\n9e-3,1e-3,1e-3,0.5e-3\n");
   REQUIRE_FALSE(outside.ok());
