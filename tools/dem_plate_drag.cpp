@@ -2,7 +2,7 @@
 //
 //   dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] [--threads N]
 //                  [--overwrite] [--no-resume] [--no-plots] [--quiet] [--accuracy STUDY.csv]
-//                  [--packings K,L,...] [--wall-limit SECONDS] [--collect]
+//                  [--packings K,L,...] [--wall-limit SECONDS] [--collect] [--bed DIR]
 //
 // Prints the scene's cost estimate and where its settings sit on the accuracy study's
 // results (docs/accuracy.md; of the studies shipped in docs/accuracy_data/*/, the one made on
@@ -19,6 +19,9 @@
 // missing in sweep_fit.json. --wall-limit S stops at the first checkpoint after S wall-clock
 // seconds, in the bed's preparation (bed.falling.checkpoint_interval) or in the drag
 // (plate_drag.checkpoint_interval), with exit code 3; the same command again resumes it.
+// --bed DIR drags through the bed prepared in DIR (another run's bed/ folder) instead of
+// preparing one: the scene must be the bed's own but for its tools and drag (bed.json's
+// fingerprint), so the variants of a tool-shape study all meet the same packing.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -38,7 +41,8 @@ int usage() {
   std::fprintf(stderr,
                "usage: dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] "
                "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet] "
-               "[--accuracy STUDY.csv] [--packings K,L,...] [--wall-limit SECONDS] [--collect]\n");
+               "[--accuracy STUDY.csv] [--packings K,L,...] [--wall-limit SECONDS] [--collect] "
+               "[--bed DIR]\n");
   return 2;
 }
 
@@ -145,6 +149,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") opt.quiet = true;
     else if (a == "--accuracy" && i + 1 < argc) accuracy = argv[++i];
+    else if (a == "--bed" && i + 1 < argc) opt.bedDir = argv[++i];
     else if (a == "--collect") {
       opt.collectOnly = true;
       sweep = true;
@@ -165,7 +170,7 @@ int main(int argc, char** argv) {
     }
     else if (!a.empty() && a[0] != '-' && scene.empty()) scene = a;
     else if (a == "--out" || a == "--threads" || a == "--accuracy" || a == "--wall-limit" ||
-             a == "--packings") {  // (the last argument: its value is missing)
+             a == "--packings" || a == "--bed") {  // (the last argument: its value is missing)
       std::fprintf(stderr, "dem_plate_drag: %s needs a value\n", a.c_str());
       return usage();
     } else {
@@ -174,6 +179,23 @@ int main(int argc, char** argv) {
     }
   }
   if (scene.empty()) return usage();
+  if (!opt.bedDir.empty()) {
+    // one prepared bed, several scenes that differ in their tools (a tool-shape study); a
+    // sweep prepares a bed per packing
+    if (sweep) {
+      std::fprintf(stderr, "dem_plate_drag: --bed: a sweep prepares one bed per packing; drag "
+                           "a single scene through a prepared bed (without --sweep, --packings "
+                           "or --collect)\n");
+      return 2;
+    }
+    namespace fs = std::filesystem;
+    if (!fs::exists(fs::path(opt.bedDir) / "bed.ckpt") || !fs::exists(fs::path(opt.bedDir) / "bed.json")) {
+      std::fprintf(stderr, "dem_plate_drag: --bed %s: expected a prepared bed (bed.ckpt and "
+                           "bed.json, as in another run's bed/ folder)\n", opt.bedDir.c_str());
+      return 2;
+    }
+    opt.bedDirSameScene = true;
+  }
   auto cfg = dem::loadPlateDragConfig(scene);
   if (!cfg) {
     std::fprintf(stderr, "dem_plate_drag: %s\n", cfg.error().message.c_str());
@@ -192,7 +214,10 @@ int main(int argc, char** argv) {
     std::printf("particles    %lld\n", (long long)e.particles);
     std::printf("time step    %.4g s\n", e.dt);
     const char* perPacking = cfg->sweep.empty() || !sweep ? "" : " (per packing)";
-    if (cfg->model->bed.source == dem::BedSpec::Source::File)
+    if (!opt.bedDir.empty())
+      std::printf("steps        %lld to drag; the bed is the one prepared in %s\n",
+                  (long long)e.dragSteps, opt.bedDir.c_str());
+    else if (cfg->model->bed.source == dem::BedSpec::Source::File)
       std::printf("steps        %lld to drag%s; the bed is read from %s (D50 %.4g mm)\n",
                   (long long)e.dragSteps, perPacking, cfg->model->bed.file.path.c_str(),
                   e.bed.dMedian * 1e3);

@@ -26,21 +26,6 @@ namespace dem {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-constexpr const char* kBedJson = "bed.json";
-constexpr const char* kSummary = "summary.json";
-constexpr const char* kFinalCheckpoint = "final.ckpt";
-
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-using io::JsonWriter;
-using io::jsonNumber;
-using io::jsonValue;
-
 // ------------------------------------------------------------------ bed identity
 
 // A fingerprint of everything that shapes the prepared bed: bed spec, materials and pairs,
@@ -101,6 +86,22 @@ std::string bedFingerprint(const Model& m) {
                 static_cast<unsigned long long>(io::fnv1a64(w.bytes.data(), w.bytes.size())));
   return hex;
 }
+
+namespace {
+
+constexpr const char* kBedJson = "bed.json";
+constexpr const char* kSummary = "summary.json";
+constexpr const char* kFinalCheckpoint = "final.ckpt";
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+using io::JsonWriter;
+using io::jsonNumber;
+using io::jsonValue;
+
 
 // The footprint phi_0 is measured over: the container's, or (when the scene gives none) the
 // particles' bounding box with the floor at the lowest particle bottom.

@@ -86,6 +86,11 @@ Result<RunReport> ensureBed(std::shared_ptr<const Model> model, const RunOptions
 // they carry the output effect's state, so it is added, inert, before loading.
 Result<World> loadRunCheckpoint(std::shared_ptr<const Model> model, const std::string& path);
 
+// A fingerprint of everything that shapes a prepared bed (bed.json "bed_fingerprint"): the
+// bed spec, materials and pairs, walls, gravity, effects, time step and neighbour settings;
+// not the tools, the run or the outputs. A bed.ckpt is reused only for the same fingerprint.
+std::string bedFingerprint(const Model& model);
+
 // What a run will cost, before it starts.
 struct CostEstimate {
   BedSizes sizes;            // the bed's particles: its size distribution's, or its file's

@@ -245,12 +245,20 @@ double peakMemoryBytes() {
 }
 
 // The prepared bed of another folder (PlateDragOptions::bedDir): its packing from bed.json.
-Result<RunReport> readBed(const std::string& dir) {
+// With `fingerprint`, the bed must have been prepared for a bed of that fingerprint.
+Result<RunReport> readBed(const std::string& dir, const std::string* fingerprint) {
   const std::string json = (fs::path(dir) / "bed.json").string();
   if (!fs::exists((fs::path(dir) / "bed.ckpt")))
     return Error{dir + ": no prepared bed (bed.ckpt) in this folder"};
   auto t = io::readFile(json);
   if (!t) return t.error();
+  std::string fp;
+  if (fingerprint && (!io::jsonValue(*t, "bed_fingerprint", fp) || fp != *fingerprint))
+    return Error{json + ": bed_fingerprint: expected " + *fingerprint + " (this scene's bed), got " +
+                 (fp.empty() ? std::string("none") : fp) +
+                 ": the bed was prepared for another scene. A prepared bed serves the scenes that "
+                 "differ from its own only in their tools and drag (the same bed, materials and "
+                 "pairs, walls, gravity, effects, time step and neighbour settings)"};
   RunReport r;
   r.outDir = dir;
   r.phi0 = io::jsonNumber(*t, "phi0");
@@ -319,7 +327,9 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   bo.quiet = opt.quiet;
   bo.threads = opt.threads;
   bo.bedWallLimit = opt.wallLimit;
-  auto bed = opt.bedDir.empty() ? ensureBed(bedModel(m), bo) : readBed(opt.bedDir);
+  const std::string sceneBed = opt.bedDirSameScene ? bedFingerprint(*bedModel(m)) : std::string();
+  auto bed = opt.bedDir.empty() ? ensureBed(bedModel(m), bo)
+                                : readBed(opt.bedDir, opt.bedDirSameScene ? &sceneBed : nullptr);
   if (!bed) return bed.error();
   if (bed->bedInterrupted) {  // stopped at the wall limit with a checkpoint: run again
     res.interrupted = true;

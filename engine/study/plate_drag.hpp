@@ -76,6 +76,13 @@ struct PlateDragOptions {
   // effects must match the bed's (the checkpoint refuses others); the Verlet skin stays the
   // bed's. Empty: the run's own bed.
   std::string bedDir;
+  // With bedDir: the bed must be the one this scene would prepare itself (bed.json's
+  // bed_fingerprint against bedFingerprint: the bed spec, materials and pairs, walls, gravity,
+  // effects, time step and neighbour settings), so that only the tools and the drag differ.
+  // A tool-shape study drags each of its tool variants through one saved bed this way
+  // (dem_plate_drag --bed). Off for the accuracy study, whose time-step and k_n points drag
+  // through the reference bed at other settings on purpose.
+  bool bedDirSameScene = false;
   // Sweep only: the packings (indices into cfg.sweep) to run, in this order; empty runs them
   // all. A partial sweep writes no fit: split a sweep across processes or machines with it,
   // then run the full sweep, which reads the finished packings back and fits them.

@@ -1,7 +1,7 @@
 // The plate-drag benchmark end to end through its command-line program, on a tiny scene:
 // every output file exists and holds finite, plausible values; a finished run is kept; a sweep
 // split with --packings fits the same packings; a drag stopped by --wall-limit resumes to the
-// uninterrupted result.
+// uninterrupted result; a tool variant drags through another run's bed (--bed).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -24,11 +24,12 @@ namespace {
 
 const std::string kScene = std::string(DEM_SOURCE_DIR) + "/tests/cli/tiny_plate_drag.yaml";
 
-int run(const std::string& args, const std::string& log) {
-  const std::string cmd = std::string(DEM_PLATE_DRAG_EXE) + " " + kScene + " " + args +
+int runScene(const std::string& scene, const std::string& args, const std::string& log) {
+  const std::string cmd = std::string(DEM_PLATE_DRAG_EXE) + " " + scene + " " + args +
                           " --threads 2 --no-plots > " + log + " 2>&1";
   return std::system(cmd.c_str());
 }
+int run(const std::string& args, const std::string& log) { return runScene(kScene, args, log); }
 
 std::string slurp(const std::string& p) {
   auto t = dem::io::readFile(p);
@@ -181,4 +182,62 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
   // the estimate runs without touching the outputs
   REQUIRE(run("--estimate --out " + out.string(), log + "3") == 0);
   CHECK(slurp(log + "3").find("projected") != std::string::npos);
+}
+
+TEST_CASE("a tool variant drags through another run's prepared bed, and only a scene of that bed "
+          "may", "[cli][plate_drag]") {
+  const fs::path root = fs::path(DEM_BINARY_DIR) / "cli_plate_drag_bed";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const std::string log = (root / "log").string();
+  // the scene's own run prepares the bed
+  REQUIRE(run("--out " + (root / "flat").string(), log + "1") == 0);
+  const std::string flat = slurp((root / "flat/summary.json").string());
+  // a variant that differs in its tool only: the plate turned 30 degrees about z
+  std::string text = slurp(kScene);
+  const std::string meshLine = "mesh: ../../meshes/plate_small.stl";
+  REQUIRE(text.find(meshLine) != std::string::npos);
+  const std::string absMesh = "mesh: " + std::string(DEM_SOURCE_DIR) + "/meshes/plate_small.stl";
+  text.replace(text.find(meshLine), meshLine.size(), absMesh);
+  const std::string posLine = "position_mm: [12, 13.5, 0]";
+  REQUIRE(text.find(posLine) != std::string::npos);
+  std::string turned = text;
+  turned.replace(turned.find(posLine), posLine.size(),
+                 posLine + "\n    orientation: {axis: [0, 0, 1], angle_deg: 30}");
+  const std::string turnedScene = (root / "turned.yaml").string();
+  std::ofstream(turnedScene) << turned;
+  const std::string bed = (root / "flat/bed").string();
+  REQUIRE(runScene(turnedScene, "--bed " + bed + " --out " + (root / "turned").string(),
+                   log + "2") == 0);
+  const std::string t = slurp((root / "turned/summary.json").string());
+  CHECK_FALSE(fs::exists(root / "turned/bed"));  // nothing prepared
+  std::string folder;
+  REQUIRE(jsonValue(t, "bed_folder", folder));
+  CHECK(folder == bed);
+  // the same packing: the bed's measures are the flat run's to the bit; the drag is its own
+  // (the plate, inserted at another angle, displaces other particles)
+  for (const char* key : {"phi0", "Z"}) CHECK(jsonNumber(t, key) == jsonNumber(flat, key));
+  CHECK(jsonNumber(t, "mean_drag_N") > 0.0);
+  CHECK(jsonNumber(t, "mean_drag_N") != jsonNumber(flat, "mean_drag_N"));
+  // a scene of another bed (another bed seed) is refused, naming the file and the key
+  std::string reseeded = text;
+  const std::string seedLine = "seed: 3";
+  REQUIRE(reseeded.find(seedLine) != std::string::npos);
+  reseeded.replace(reseeded.find(seedLine), seedLine.size(), "seed: 4");
+  const std::string reseededScene = (root / "reseeded.yaml").string();
+  std::ofstream(reseededScene) << reseeded;
+  CHECK(runScene(reseededScene, "--bed " + bed + " --out " + (root / "reseeded").string(),
+                 log + "3") != 0);
+  const std::string refused = slurp(log + "3");
+  INFO(refused);
+  CHECK(refused.find("bed.json: bed_fingerprint") != std::string::npos);
+  CHECK(refused.find("prepared for another scene") != std::string::npos);
+  CHECK_FALSE(fs::exists(root / "reseeded/summary.json"));
+  // a sweep prepares a bed per packing, and a folder without a bed is no bed
+  CHECK(runScene(turnedScene, "--sweep --bed " + bed + " --out " + (root / "s").string(),
+                 log + "4") != 0);
+  CHECK(slurp(log + "4").find("--bed: a sweep prepares one bed per packing") != std::string::npos);
+  CHECK(runScene(turnedScene, "--bed " + (root / "none").string() + " --out " +
+                 (root / "n").string(), log + "5") != 0);
+  CHECK(slurp(log + "5").find("expected a prepared bed") != std::string::npos);
 }
