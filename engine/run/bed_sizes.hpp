@@ -2,7 +2,7 @@
 // The particles of a scene's bed, known before the scene runs: from the falling bed's size
 // distribution, or from its bed file, read and checked whole as the run will read it. The
 // cost estimate, the time step and where a scene sits on the accuracy study need them before
-// the first step; for a bed file they used to be "known only once the file is read".
+// the first step, and a bed file with an error stops the program before any of it runs.
 #include <cstdint>
 #include <vector>
 

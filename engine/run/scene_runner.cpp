@@ -102,7 +102,6 @@ using io::JsonWriter;
 using io::jsonNumber;
 using io::jsonValue;
 
-
 // The footprint phi_0 is measured over: the container's, or (when the scene gives none) the
 // particles' bounding box with the floor at the lowest particle bottom.
 Aabb packingFootprint(const Model& m, const ParticleState& p) {

@@ -42,7 +42,6 @@ std::string fmtSci(double v) {
   return fmt(std::round(v / std::pow(10.0, e) * 1e4) / 1e4) + "e" + std::to_string(e);
 }
 
-// The bed's material: the one most of its particles have (k_n is its own pair row's).
 // The limits of the bed's lightest particles (contact time, stability limit).
 TimeStepLimits limitsOf(const Model& m, const BedSizes& bed) {
   const ParticleState probe = lightestParticles(m, bed);
@@ -50,7 +49,8 @@ TimeStepLimits limitsOf(const Model& m, const BedSizes& bed) {
   return computeTimeStepLimits(m, m.materials, probe);
 }
 
-// The settings of a scene whose bed has these particles.
+// The settings of a scene whose bed has these particles; k_n is the pair row of the material
+// most of them have.
 AccuracySettings settingsOf(const Model& m, const BedSizes& bed) {
   AccuracySettings s;
   const TimeStepLimits lim = limitsOf(m, bed);
