@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
   opt.outDir = out;
   // the estimate's calibration run costs seconds; collecting runs nothing
   if (!opt.collectOnly) {
-    auto est = dem::estimatePlateDrag(*cfg, opt.threads);
+    auto est = dem::estimatePlateDrag(*cfg, opt.threads, opt.bedDir);
     if (!est) {
       std::fprintf(stderr, "dem_plate_drag: %s\n", est.error().message.c_str());
       return 1;
@@ -234,7 +234,10 @@ int main(int argc, char** argv) {
     const double runs = !sweep ? 1.0
                         : !opt.packings.empty() ? double(opt.packings.size())
                                                 : double(std::max<std::size_t>(1, cfg->sweep.size()));
-    const double projected = e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
+    // (the estimate covers every packing of a sweep; through a prepared bed, the one drag)
+    const double projected =
+        !opt.bedDir.empty() ? e.projectedSeconds
+                            : e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
     // the steps are an upper bound (the bed's relaxation at its limit), the speed is not:
     // side by side with the block, real drags ran at 0.70-1.00 of its speed (small scene, 1
     // and 2 threads) and 0.59 (medium, 2 threads); the block has no plate, no rebuilds and

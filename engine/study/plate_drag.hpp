@@ -166,6 +166,9 @@ struct PlateDragEstimate {
 // The name of the calibration block in point.json and study.csv: "rest_layers" (a bed at
 // rest; "moving_fcc", the block before it, in studies estimated earlier)
 inline constexpr const char* kCalibrationBlock = "rest_layers";
-Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads);
+// With `bedDir` (PlateDragOptions::bedDir), the drag of one run through the bed prepared
+// there: its particles (bed.json), no preparation.
+Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads,
+                                            const std::string& bedDir = "");
 
 }  // namespace dem

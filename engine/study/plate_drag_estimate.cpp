@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "dem/world.hpp"
+#include "io/binary_io.hpp"
+#include "io/json.hpp"
 #include "run/scene_runner.hpp"
 #include "study/plate_drag.hpp"
 
@@ -77,7 +80,8 @@ void calibrate(const Model& scene, const BedSizes& bed, double dt, PlateDragEsti
 
 }  // namespace
 
-Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads) {
+Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads,
+                                            const std::string& bedDir) {
   if (threads > 0) omp_set_num_threads(threads);
   auto c = estimateCost(*cfg.model);
   if (!c) return c.error();
@@ -87,10 +91,21 @@ Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int thre
   e.dt = c->dt;
   e.prepareSteps = c->prepareStepsMax;
   e.bed = c->sizes;
+  double runs = double(std::max<std::size_t>(1, cfg.sweep.size()));
+  if (!bedDir.empty()) {  // a prepared bed: its particles, nothing to prepare, one drag
+    const std::string json = (std::filesystem::path(bedDir) / "bed.json").string();
+    auto t = io::readFile(json);
+    if (!t) return t.error();
+    const double n = io::jsonNumber(*t, "particles");
+    if (!(n > 0.0)) return Error{json + ": particles: expected the prepared bed's particle count"};
+    c->memoryBytes *= n / double(std::max<int64_t>(1, e.particles));
+    e.particles = int64_t(n);
+    e.prepareSteps = 0;
+    runs = 1.0;
+  }
   const double rampDist = 0.5 * d.speed * d.rampTime;
   const double dragTime = d.relaxTime + d.rampTime + std::max(0.0, d.distance - rampDist) / d.speed;
   e.dragSteps = std::llround(dragTime / c->dt);
-  const double runs = std::max<std::size_t>(1, cfg.sweep.size());
   e.particleSteps = double(e.particles) * double(e.prepareSteps + e.dragSteps) * runs;
   e.memoryBytes = c->memoryBytes;
   calibrate(*cfg.model, c->sizes, c->dt, e);

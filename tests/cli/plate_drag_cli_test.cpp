@@ -210,6 +210,12 @@ TEST_CASE("a tool variant drags through another run's prepared bed, and only a s
   REQUIRE(runScene(turnedScene, "--bed " + bed + " --out " + (root / "turned").string(),
                    log + "2") == 0);
   const std::string t = slurp((root / "turned/summary.json").string());
+  // its estimate is of the drag alone, through the prepared bed's particles
+  const std::string printed = slurp(log + "2");
+  CHECK(printed.find("to drag; the bed is the one prepared in " + bed) != std::string::npos);
+  const long long bedParticles =
+      std::llround(jsonNumber(slurp((root / "flat/bed/bed.json").string()), "particles"));
+  CHECK(printed.find("particles    " + std::to_string(bedParticles) + "\n") != std::string::npos);
   CHECK_FALSE(fs::exists(root / "turned/bed"));  // nothing prepared
   std::string folder;
   REQUIRE(jsonValue(t, "bed_folder", folder));
