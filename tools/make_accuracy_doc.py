@@ -316,6 +316,44 @@ def main():
                 spreads.append("%s %s" % (name, g(s)))
         L.append("Packing noise (%d packings, one spread): %s." % (n, "; ".join(spreads)))
         L.append("")
+        # a reference run outside every other packing's range in a measure: deviations in it
+        # from the reference measure the reference run as much as the setting
+        others = [r for r in rows if r["setting"] == "reference" and r is not ref]
+        paired = [r for r in rows if r["setting"] in ("dt_fraction", "kn") and r.get("bed_reused") == "1"]
+        for key, name, rel in MEASURES:
+            vals = [num(r[key]) for r in others if num(r[key]) is not None]
+            rv = num(ref[key])
+            spread = meta.get("noise_spread_" + key)
+            if len(vals) < 2 or rv is None or not spread or min(vals) <= rv <= max(vals):
+                continue
+            mean = sum(vals) / len(vals)
+            # outside the others' range by chance is likely with few packings (2 of 3 with
+            # three); 1.5 spreads from their mean is not
+            if abs(rv - mean) <= 1.5 * spread:
+                continue
+            side = "above" if rv > max(vals) else "below"
+            other = "below" if side == "above" else "above"
+            toward = lambda d: d is not None and d != 0 and (d < 0) == (side == "above")
+            devs = [num(r["dev_" + key]) for r in paired]
+            same = sum(1 for d in devs if toward(d))
+            text = ("The reference run's %s, %s, lies %s every other packing's (%s to %s), %.1f "
+                    "noise spreads from their mean: a deviation in it from the reference measures the "
+                    "reference run as much as the setting."
+                    % (name, g(rv), side, g(min(vals)), g(max(vals)), abs(rv - mean) / spread))
+            dts = sorted((r for r in paired if r["setting"] == "dt_fraction"), key=lambda r: num(r["value"]))
+            if len(devs) >= 3 and same >= 0.75 * len(devs):
+                finest = ""
+                if dts and toward(num(dts[0]["dev_" + key])):
+                    finest = " (the finest time step, dt = %s t_c, among them)" % dts[0]["value"]
+                text += (" %d of the %d time-step and k_n points, which drag through the reference "
+                         "run's own bed, come out %s it%s: a paired run through the same bed does not "
+                         "remove this measure's scatter, so read its errors with that in mind."
+                         % (same, len(devs), other, finest))
+            elif devs:
+                text += (" Of the %d time-step and k_n points, which drag through its bed, %d come out "
+                         "%s it." % (len(devs), same, other))
+            L.append(text)
+            L.append("")
     for setting in ["dt_fraction", "kn", "size_scale", "skin_fraction", "effects_off"]:
         pts = [r for r in rows if r["setting"] == setting]
         if not pts:
