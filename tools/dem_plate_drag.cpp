@@ -189,7 +189,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     namespace fs = std::filesystem;
-    if (!fs::exists(fs::path(opt.bedDir) / "bed.ckpt") || !fs::exists(fs::path(opt.bedDir) / "bed.json")) {
+    const fs::path bedDir(opt.bedDir);
+    if (!fs::exists(bedDir / "bed.ckpt") || !fs::exists(bedDir / "bed.json")) {
       std::fprintf(stderr, "dem_plate_drag: --bed %s: expected a prepared bed (bed.ckpt and "
                            "bed.json, as in another run's bed/ folder)\n", opt.bedDir.c_str());
       return 2;
@@ -231,13 +232,13 @@ int main(int argc, char** argv) {
     std::printf("speed        %.3g particle-steps/s measured here on a calibration block "
                 "(a bed at rest of %lld particles)\n",
                 e.measuredParticleStepsPerSecond, (long long)e.calibrationParticles);
-    const double runs = !sweep ? 1.0
+    const double packings = double(std::max<std::size_t>(1, cfg->sweep.size()));
+    const double runs = !sweep                  ? 1.0
                         : !opt.packings.empty() ? double(opt.packings.size())
-                                                : double(std::max<std::size_t>(1, cfg->sweep.size()));
+                                                : packings;
     // (the estimate covers every packing of a sweep; through a prepared bed, the one drag)
-    const double projected =
-        !opt.bedDir.empty() ? e.projectedSeconds
-                            : e.projectedSeconds / std::max<std::size_t>(1, cfg->sweep.size()) * runs;
+    const double perRun = e.projectedSeconds / packings;
+    const double projected = !opt.bedDir.empty() ? e.projectedSeconds : perRun * runs;
     // the steps are an upper bound (the bed's relaxation at its limit), the speed is not:
     // side by side with the block, real drags ran at 0.70-1.00 of its speed (small scene, 1
     // and 2 threads) and 0.59 (medium, 2 threads); the block has no plate, no rebuilds and

@@ -30,7 +30,8 @@ Result<BedSizes> bedSizes(const Model& m) {
     return Error{m.sourceFile + ": bed: the scene gives no bed (method 'falling' or a file)"};
   auto recs = io::readBedFile(m, m.bed.file);
   if (!recs) return recs.error();
-  if (recs->empty()) return Error{m.bed.file.path + ": expected at least one particle, the file has none"};
+  if (recs->empty())
+    return Error{m.bed.file.path + ": expected at least one particle, the file has none"};
   BedSizes s;
   s.count = int64_t(recs->size());
   s.rMinOf.assign(m.materials.size(), 0.0);

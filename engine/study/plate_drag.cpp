@@ -254,8 +254,8 @@ Result<RunReport> readBed(const std::string& dir, const std::string* fingerprint
   if (!t) return t.error();
   std::string fp;
   if (fingerprint && (!io::jsonValue(*t, "bed_fingerprint", fp) || fp != *fingerprint))
-    return Error{json + ": bed_fingerprint: expected " + *fingerprint + " (this scene's bed), got " +
-                 (fp.empty() ? std::string("none") : fp) +
+    return Error{json + ": bed_fingerprint: expected " + *fingerprint +
+                 " (this scene's bed), got " + (fp.empty() ? std::string("none") : fp) +
                  ": the bed was prepared for another scene. A prepared bed serves the scenes that "
                  "differ from its own only in their tools and drag (the same bed, materials and "
                  "pairs, walls, gravity, effects, time step and neighbour settings)"};

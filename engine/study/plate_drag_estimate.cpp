@@ -65,7 +65,8 @@ void calibrate(const Model& scene, const BedSizes& bed, double dt, PlateDragEsti
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < nxy; ++j)
       for (int i = 0; i < nxy; ++i)
-        w.addParticle(Vec3(i * pitch, j * pitch, k * layerGap), 0.5 * d, bed.material, Vec3::Zero());
+        w.addParticle(Vec3(i * pitch, j * pitch, k * layerGap), 0.5 * d, bed.material,
+                      Vec3::Zero());
   if (!w.setTimeStep(dt)) return;
   w.step(20);  // warm up: the list, the thread split
   e.calibrationParticles = int64_t(w.particleCount());
