@@ -4,6 +4,8 @@
 // than the drag it stands for (the earlier moving block measured up to 2x a drag's speed).
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "study/plate_drag.hpp"
@@ -33,4 +35,30 @@ TEST_CASE("the estimate's calibration block is a bed at rest whose contacts last
   CHECK(e->calibrationContactsAfter == e->calibrationContactsBefore);
   CHECK(e->measuredParticleStepsPerSecond > 0.0);
   CHECK(e->projectedSeconds > 0.0);
+}
+
+TEST_CASE("through a prepared bed the estimate is of one drag of the bed's particles") {
+  auto cfg = dem::loadPlateDragConfig(kScene);
+  REQUIRE(cfg.ok());
+  auto own = dem::estimatePlateDrag(*cfg, 1);
+  REQUIRE(own.ok());
+  REQUIRE(own->prepareSteps > 0);
+  // a bed folder whose bed.json says 1234 particles (the scene pours 700)
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(DEM_BINARY_DIR) / "estimate_prepared_bed";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "bed.json") << "{\n  \"particles\": 1234\n}\n";
+  auto e = dem::estimatePlateDrag(*cfg, 1, dir.string());
+  REQUIRE(e.ok());
+  CHECK(e->particles == 1234);
+  CHECK(e->prepareSteps == 0);
+  CHECK(e->dragSteps == own->dragSteps);
+  // one drag, with no preparation
+  CHECK(e->particleSteps == Approx(1234.0 * double(e->dragSteps)).epsilon(1e-12));
+  CHECK(e->memoryBytes == Approx(own->memoryBytes * 1234.0 / double(own->particles)));
+  // a folder without a bed.json is an error naming it
+  auto none = dem::estimatePlateDrag(*cfg, 1, (dir / "missing").string());
+  REQUIRE_FALSE(none.ok());
+  CHECK(none.error().message.find("bed.json") != std::string::npos);
 }
