@@ -483,7 +483,8 @@ Memory measureMemory(const World& w) {
     m.rebuildGrid = bytesOf(grid.cellStart) + bytesOf(grid.cellItems) + bytesOf(grid.cellOf);
   }
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
-    m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist);
+    m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist) +
+              bytesOf(wc->force);
   }
   m.other = bytesOf(c.slotOfId);
   return m;

@@ -466,8 +466,9 @@ void gatherDeferred(const GatherView& v, const int32_t* __restrict list, int64_t
 // the owner's sum. (Weighing pairs 1 left the main thread of a 2-thread plate drag 14-30%
 // more sum samples than the other, whose half of the box had fewer pairs per contact; 3
 // ran 1.03x and 1.07x faster in two sets of interleaved 2-thread drags, docs/performance.md.)
-// Right after a rebuild only the pairs are known, and the plan is made again after the first
-// evaluation.
+// Right after a rebuild the carried history's pairs are the last evaluation's contacts; a
+// kernel without history knows only the pairs then, and its plan is made again after the
+// first evaluation.
 // (Fixed 1024-particle chunks split 15,000 particles 7 : 8 chunks, and a split by pairs
 // alone left one thread of a plate drag 30% more contacts than the other.) Where the cut
 // falls changes where results are stored and when they are summed, never the sums.
@@ -622,9 +623,17 @@ void pairForces(PairKernelArgs& a) {
   const bool parallel = np > kParallelMin && full > 1;
   const int threads =
       parallel ? std::max(1, std::min({omp_get_max_threads(), int(full), kMaxPairThreads})) : 1;
-  // (posOf holds the last evaluation's contacts once the list has been evaluated once)
-  if (b.planThreads != threads || (!b.planByContacts && b.evaluated) || b.paceReplan)
-    buildGatherPlan(nl, b, threads, b.evaluated);
+  // posOf holds the last evaluation's contacts once the list has been evaluated once; right
+  // after a rebuild it marks the pairs whose history was carried, which touched at the last
+  // evaluation (none without history). Either way the plan weighs them as contacts at once:
+  // a plan by pairs alone is made again after the first evaluation, and each plan is a
+  // serial pass over the list (0.2 ms of the plate drag's 0.45 ms step on 2 threads).
+  int64_t carried = 0;
+  if (!b.evaluated)
+    for (const int32_t s : b.posOf) carried += s != 0;
+  const bool contactsKnown = b.evaluated || carried > 0;
+  if (b.planThreads != threads || (!b.planByContacts && contactsKnown) || b.paceReplan)
+    buildGatherPlan(nl, b, threads, contactsKnown);
   const int64_t nc = int64_t(b.chunkStart.size()) - 1;
   const int32_t* chunkStart = b.chunkStart.data();
   if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
@@ -655,9 +664,7 @@ void pairForces(PairKernelArgs& a) {
   const int32_t* rowStart = nl.rowStart.data();
   int64_t contacts = 0;
   int team = 1;
-  int64_t expected = int64_t(b.contacts);
-  if (!b.evaluated)
-    for (const int32_t s : b.posOf) expected += s != 0;  // the carried pairs
+  const int64_t expected = b.evaluated ? int64_t(b.contacts) : carried;
 #pragma omp parallel num_threads(threads) if (parallel) reduction(+ : contacts)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -671,6 +678,12 @@ void pairForces(PairKernelArgs& a) {
     std::vector<double>& hin = b.historyIn[std::size_t(t)];
     const int32_t tag = int32_t(t + 1) << kArenaShift;
     arena.used = 0;
+    // the owned effects' contacts, evaluated before the pair sums (OwnedHook): work before
+    // the barrier, which the plan balances, not after it
+    if (a.owned.prepare) {
+      const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
+      a.owned.prepare(a.owned.ctx, t, nt, own.first, own.second);
+    }
     // the plan's chunks; a team smaller than asked for splits them evenly
     const int64_t c0 = planned ? b.threadChunk[t] : nc * t / nt;
     const int64_t c1 = planned ? b.threadChunk[t + 1] : nc * (t + 1) / nt;

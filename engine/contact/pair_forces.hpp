@@ -136,11 +136,14 @@ struct PairTableView {
   int nMaterials = 0;
 };
 
-// Called by each thread of the pair forces' region once its particles' sums are complete,
-// with those particles [i0, i1) (WorldCore: the kPhaseOwnedForces effects and the closing
-// half-kick). Its time counts in the thread's pace, so the plan balances it too.
+// Called by each thread of the pair forces' region with its particles [i0, i1) (WorldCore:
+// the kPhaseOwnedForces effects and the closing half-kick): prepare at the region's start,
+// fn once their sums are complete. Their time counts in the thread's pace, so the plan
+// balances them too.
 struct OwnedHook {
-  void (*fn)(void* ctx, int t, int nt, int64_t i0, int64_t i1) = nullptr;
+  using Fn = void (*)(void* ctx, int t, int nt, int64_t i0, int64_t i1);
+  Fn prepare = nullptr;
+  Fn fn = nullptr;
   void* ctx = nullptr;
 };
 

@@ -97,31 +97,43 @@ template <bool kFriction, bool kRolling, bool kRotation>
     for (int q = 0; q < kW; ++q) hist[k * kW + q] = hb[q][k - b0];
 }
 
-// The candidates of particles [i0, i1), in the calling thread; each particle's candidates are
-// added in candidate order (wall index), so the sums do not depend on the split, and need no
-// per-candidate store.
+// The law for the candidates of particles [i0, i1), in the calling thread: their forces and
+// torques into c.force (kForceWidth a candidate), before the pair sums (prepareOwnedForces).
 template <bool kFriction, bool kRolling, bool kRotation>
 void wallKernel(WallContacts& c, WorldCore& w, int64_t i0, int64_t i1) {
-  ParticleState& p = w.particles;
+  const ParticleState& p = w.particles;
   const WallContacts::Plane* planes = c.planes().data();
   const PairTableView t = w.tableView();
   const auto [k0, k1] = candidateRun(c.slot, i0, i1);
   double blk[6][kWallBlock];
+  double* __restrict out = c.force.data();
+  constexpr int kOut = kRotation ? 6 : 3;
   for (std::size_t b0 = k0; b0 < k1; b0 += kWallBlock) {
     const std::size_t b1 = std::min(k1, b0 + kWallBlock);
     wallBlockLaw<kFriction, kRolling, kRotation>(p, planes, t, w.dt, c.slot.data(),
                                                  c.wall.data(), c.hist.data(), b0, b1, blk);
-    for (std::size_t k = b0; k < b1; ++k) {
-      const int32_t i = c.slot[k];
-      const std::size_t b = k - b0;
-      p.fx[i] += blk[0][b];
-      p.fy[i] += blk[1][b];
-      p.fz[i] += blk[2][b];
-      if constexpr (kRotation) {
-        p.tx[i] += blk[3][b];
-        p.ty[i] += blk[4][b];
-        p.tz[i] += blk[5][b];
-      }
+    for (std::size_t k = b0; k < b1; ++k)
+      for (int q = 0; q < kOut; ++q) out[k * WallContacts::kForceWidth + q] = blk[q][k - b0];
+  }
+}
+
+// The candidates of particles [i0, i1) added to their particles (addOwnedForces), each
+// particle's in candidate order (wall index), so the sums do not depend on the split.
+template <bool kRotation>
+void addWallForces(const WallContacts& c, WorldCore& w, int64_t i0, int64_t i1) {
+  ParticleState& p = w.particles;
+  const auto [k0, k1] = candidateRun(c.slot, i0, i1);
+  const double* f = c.force.data();
+  for (std::size_t k = k0; k < k1; ++k) {
+    const int32_t i = c.slot[k];
+    const double* fk = f + k * WallContacts::kForceWidth;
+    p.fx[i] += fk[0];
+    p.fy[i] += fk[1];
+    p.fz[i] += fk[2];
+    if constexpr (kRotation) {
+      p.tx[i] += fk[3];
+      p.ty[i] += fk[4];
+      p.tz[i] += fk[5];
     }
   }
 }
@@ -146,6 +158,7 @@ WallContacts::WallContacts(const Model& model) : walls_(model.walls) {
   const EffectSet& e = model.effects;
   width_ = (e.friction ? 3 : 0) + (e.rolling ? 3 : 0);
   kernel_ = kTable[e.friction][e.rolling][e.rotation];
+  add_ = e.rotation ? &addWallForces<true> : &addWallForces<false>;
 }
 
 void WallContacts::onRebuild(WorldCore& w) {
@@ -207,10 +220,15 @@ void WallContacts::onRebuild(WorldCore& w) {
   pid.swap(npid);
   wall.swap(nwall);
   hist.swap(nhist);
+  force.assign(count * kForceWidth, 0.0);
+}
+
+void WallContacts::prepareOwnedForces(WorldCore& w, const OwnedParticles& own) {
+  kernel_(*this, w, own.begin, own.end);
 }
 
 void WallContacts::addOwnedForces(WorldCore& w, const OwnedParticles& own) {
-  kernel_(*this, w, own.begin, own.end);
+  add_(*this, w, own.begin, own.end);
 }
 
 void WallContacts::addForces(WorldCore& w) {
@@ -219,6 +237,7 @@ void WallContacts::addForces(WorldCore& w) {
   {
     const auto [i0, i1] = w.pairBuffer.split.range(omp_get_thread_num(), omp_get_num_threads(), n);
     kernel_(*this, w, i0, i1);
+    add_(*this, w, i0, i1);
   }
 }
 

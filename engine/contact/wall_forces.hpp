@@ -16,7 +16,9 @@ class WallContacts : public Effect {
   std::string name() const override { return "walls"; }
   uint32_t phases() const override { return kPhaseRebuild | kPhaseOwnedForces; }
   void onRebuild(WorldCore& w) override;
-  // in the step: each thread the candidates of its own particles
+  // in the step: each thread the candidates of its own particles, the law before the pair
+  // sums, the additions after them
+  void prepareOwnedForces(WorldCore& w, const OwnedParticles& own) override;
   void addOwnedForces(WorldCore& w, const OwnedParticles& own) override;
   // all of them, in a parallel region of its own (benchmarks: dem_bench phases)
   void addForces(WorldCore& w) override;
@@ -30,6 +32,10 @@ class WallContacts : public Effect {
   std::vector<int64_t> pid;    // particle id
   std::vector<int32_t> wall;   // wall index
   std::vector<double> hist;    // width doubles per candidate
+  // this step's force and torque per candidate (kForceWidth doubles; zero out of contact),
+  // from the law to the addition
+  static constexpr int kForceWidth = 6;
+  std::vector<double> force;
 
   // a wall as the kernel's loop reads it: plain doubles (Wall holds a name and Eigen vectors)
   struct Plane {
@@ -39,12 +45,14 @@ class WallContacts : public Effect {
   const std::vector<Plane>& planes() const { return planes_; }
 
   using Kernel = void (*)(WallContacts&, WorldCore&, int64_t i0, int64_t i1);  // particles
+  using AddKernel = void (*)(const WallContacts&, WorldCore&, int64_t i0, int64_t i1);
 
  private:
   std::vector<Plane> planes_;  // walls_, flat, built once
   std::vector<Wall> walls_;
   int width_ = 0;
   Kernel kernel_ = nullptr;
+  AddKernel add_ = nullptr;
 };
 
 }  // namespace dem

@@ -24,14 +24,16 @@ constexpr int K = ToolEffect::kSlots;
 
 // ---------------------------------------------------------------- contact kernel
 
-// The candidates among particles [i0, i1), in the calling thread, each added to its particle
-// as it is computed: a particle has one candidate, so it gets one addition, whichever thread
-// makes it. (They used to be computed in a parallel loop of their own and added on one
-// thread; now each thread does its own particles' inside the pair forces' region.)
+// The candidates among particles [i0, i1), in the calling thread, into the per-candidate
+// results (prepareOwnedForces, before the pair sums); addToolForces adds them to their
+// particles once the sums are complete. A particle has one candidate, so it gets one
+// addition, whichever thread makes it. (They used to be computed in a parallel loop of their
+// own and added on one thread; now each thread does its own particles' inside the pair
+// forces' region.)
 template <bool kFriction, bool kRolling, bool kRotation>
 void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
-  ParticleState& p = w.particles;
+  const ParticleState& p = w.particles;
   const ToolMesh& mesh = c.mesh();
   const bool solid = c.solid();
   const PairTableView t = w.tableView();
@@ -159,14 +161,25 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
     c.gx[k] = Tt.x();
     c.gy[k] = Tt.y();
     c.gz[k] = Tt.z();
-    // (a candidate not touching adds exact zeros, as it always did)
-    p.fx[i] += F.x();
-    p.fy[i] += F.y();
-    p.fz[i] += F.z();
+  }
+}
+
+// The results of the candidates among particles [i0, i1) added to their particles (a
+// candidate not touching adds exact zeros, as it always did).
+template <bool kRotation>
+void addToolForces(const ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
+  ParticleState& p = w.particles;
+  const int64_t n = int64_t(c.slot.size());
+  for (int64_t k = 0; k < n; ++k) {
+    const int32_t i = c.slot[k];
+    if (i < i0 || i >= i1) continue;  // another thread's
+    p.fx[i] += c.fx[k];
+    p.fy[i] += c.fy[k];
+    p.fz[i] += c.fz[k];
     if constexpr (kRotation) {
-      p.tx[i] += Tp.x();
-      p.ty[i] += Tp.y();
-      p.tz[i] += Tp.z();
+      p.tx[i] += c.tx[k];
+      p.ty[i] += c.ty[k];
+      p.tz[i] += c.tz[k];
     }
   }
 }
@@ -225,6 +238,7 @@ ToolEffect::ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMe
   const EffectSet& e = w.model().effects;
   width = (e.friction ? 3 : 0) + (e.rolling ? 3 : 0);
   kernel_ = kTable[e.friction][e.rolling][e.rotation];
+  add_ = e.rotation ? &addToolForces<true> : &addToolForces<false>;
   solid_ = spec_.sides == ToolSpec::Sides::Solid ||
            (spec_.sides == ToolSpec::Sides::Auto && mesh_->closed);
   allTris.resize(mesh_->triangles());
@@ -493,8 +507,12 @@ void ToolEffect::onRebuild(WorldCore& w) {
 
 // ---------------------------------------------------------------- forces and reporting
 
-void ToolEffect::addOwnedForces(WorldCore& w, const OwnedParticles& own) {
+void ToolEffect::prepareOwnedForces(WorldCore& w, const OwnedParticles& own) {
   kernel_(*this, w, own.begin, own.end);
+}
+
+void ToolEffect::addOwnedForces(WorldCore& w, const OwnedParticles& own) {
+  add_(*this, w, own.begin, own.end);
 }
 
 void ToolEffect::addForces(WorldCore& w) {
@@ -503,6 +521,7 @@ void ToolEffect::addForces(WorldCore& w) {
   {
     const auto [i0, i1] = w.pairBuffer.split.range(omp_get_thread_num(), omp_get_num_threads(), n);
     kernel_(*this, w, i0, i1);
+    add_(*this, w, i0, i1);
   }
   afterOwnedForces(w);
 }

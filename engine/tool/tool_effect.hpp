@@ -6,11 +6,12 @@
 //  - onRebuild: cull candidate particles (within r + skin of the mesh, in the tool frame,
 //    through the tool's triangle grid), each with its candidate triangles, and carry the
 //    contact records (history, side) by particle id;
-//  - addOwnedForces: per candidate, the contacts of mesh_contact.hpp, matched to the previous
-//    step's contacts of that particle (nearest contact point, in the tool frame, within r:
-//    so history follows a contact sliding from one triangle to the next), the contact law of
-//    contact_law.hpp for each, summed per particle into buffers and added to the particle,
-//    by the thread that owns it (kPhaseOwnedForces: inside the pair forces' region);
+//  - prepareOwnedForces: per candidate, the contacts of mesh_contact.hpp, matched to the
+//    previous step's contacts of that particle (nearest contact point, in the tool frame,
+//    within r: so history follows a contact sliding from one triangle to the next), the
+//    contact law of contact_law.hpp for each, summed per particle into buffers, by the
+//    thread that owns it (kPhaseOwnedForces: inside the pair forces' region, before the pair
+//    sums); addOwnedForces adds them to the particles once their sums are complete;
 //  - afterOwnedForces: the tool's wrench, summed in ascending particle id (thread-count
 //    independent, and independent of when the list was rebuilt);
 //  - endOfStep: the step's wrench, the impulse-consistent means, the CSV rows.
@@ -41,6 +42,7 @@ class ToolEffect : public Effect {
   }
   void beginStep(WorldCore& w) override;
   void onRebuild(WorldCore& w) override;
+  void prepareOwnedForces(WorldCore& w, const OwnedParticles& own) override;
   void addOwnedForces(WorldCore& w, const OwnedParticles& own) override;
   void afterOwnedForces(WorldCore& w) override;
   // both, in a parallel region of its own (benchmarks: tests/tool/tool_bench.cpp)
@@ -84,6 +86,7 @@ class ToolEffect : public Effect {
   Mat3 rot = Mat3::Identity();               // tool to world
   Vec3 refPoint = Vec3::Zero();              // report point, world
   using Kernel = void (*)(ToolEffect&, WorldCore&, int64_t i0, int64_t i1);  // particles
+  using AddKernel = void (*)(const ToolEffect&, WorldCore&, int64_t i0, int64_t i1);
 
  private:
   enum class Drive : uint8_t { Prescribed, Twist, Target };
@@ -95,6 +98,7 @@ class ToolEffect : public Effect {
   std::shared_ptr<const ToolMesh> mesh_;
   bool solid_ = false;
   Kernel kernel_ = nullptr;
+  AddKernel add_ = nullptr;
   TriangleGrid grid_;
 
   // motion

@@ -78,6 +78,12 @@ void WorldCore::removeParticlesIf(const std::vector<char>& flag) {
   listValid = false;
 }
 
+void WorldCore::prepareOwnedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
+  WorldCore& c = *static_cast<WorldCore*>(ctx);
+  const OwnedParticles own{t, nt, i0, i1};
+  for (Effect* e : c.onOwned_) e->prepareOwnedForces(c, own);
+}
+
 void WorldCore::ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
   WorldCore& c = *static_cast<WorldCore*>(ctx);
   const OwnedParticles own{t, nt, i0, i1};
@@ -91,7 +97,9 @@ bool WorldCore::forcesThenKick(bool kick) {
   // the kick needs every force of its particles: with a kPhaseForces effect still to add, it
   // waits for them, outside the region
   kickOwned_ = kick && onForces_.empty();
-  if (!onOwned_.empty() || kickOwned_) args.owned = {&WorldCore::ownedForces, this};
+  if (!onOwned_.empty() || kickOwned_)
+    args.owned = {onOwned_.empty() ? nullptr : &WorldCore::prepareOwnedForces,
+                  &WorldCore::ownedForces, this};
   kernel_.forces(args);  // overwrites forces and torques with the pair sums, then the owned part
   for (Effect* e : onOwned_) e->afterOwnedForces(*this);
   for (Effect* e : onForces_) e->addForces(*this);

@@ -82,6 +82,7 @@ class WorldCore {
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<Effect*> onBegin_, onRebuild_, onOwned_, onForces_, onEnd_;
   // what each thread does with its own particles in the pair forces' region (OwnedHook)
+  static void prepareOwnedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);
   static void ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);
   bool kickOwned_ = false;  // this evaluation's owned part ends with the half-kick
 };

@@ -1,8 +1,10 @@
 // The owned-forces phase (kPhaseOwnedForces, dem/effect.hpp): inside the pair forces'
-// region each thread gets its own particles once their pair sums are complete, adds what it
-// owns, and, when no addForces effect follows, kicks them there.
+// region each thread gets its own particles at the region's start (prepareOwnedForces) and
+// once their pair sums are complete (addOwnedForces), adds what it owns, and, when no
+// addForces effect follows, kicks them there.
 //  - the ranges of one evaluation cover every particle once, one per thread, in thread order,
-//    and match the split the step's other loops use;
+//    and match the split the step's other loops use; each thread prepares the same range,
+//    once, before it adds;
 //  - what a thread sees of its particles' forces at that point is final: nothing another
 //    thread does after changes them;
 //  - an addForces effect (which moves the closing half-kick out of the region) changes no bit.
@@ -49,9 +51,17 @@ class Recorder : public Effect {
  public:
   std::string name() const override { return "recorder"; }
   uint32_t phases() const override { return kPhaseOwnedForces; }
+  void prepareOwnedForces(WorldCore&, const OwnedParticles& own) override {
+    Seen& s = seen[std::size_t(own.thread)];
+    ++s.prepared;
+    s.preparedRange = {own.begin, own.end};
+    s.preparedBeforeAdd = s.begin < 0;
+  }
   void addOwnedForces(WorldCore& w, const OwnedParticles& own) override {
     Seen& s = seen[std::size_t(own.thread)];
-    s = {own.threads, own.begin, own.end, {}};
+    s.threads = own.threads;
+    s.begin = own.begin;
+    s.end = own.end;
     for (int64_t i = own.begin; i < own.end; ++i) s.fz.push_back(w.particles.fz[std::size_t(i)]);
   }
   void afterOwnedForces(WorldCore&) override { ++evaluations; }
@@ -59,6 +69,9 @@ class Recorder : public Effect {
     int threads = 0;
     int64_t begin = -1, end = -1;
     std::vector<double> fz;
+    int prepared = 0;
+    std::pair<int64_t, int64_t> preparedRange{-1, -1};
+    bool preparedBeforeAdd = false;
   };
   std::vector<Seen> seen = std::vector<Seen>(8);
   int evaluations = 0;
@@ -105,6 +118,10 @@ TEST_CASE("each thread gets its own particles once their forces are final", "[wo
       // contiguous, in thread order, covering every particle, and the step's split
       CHECK(s.begin == next);
       CHECK(std::pair<int64_t, int64_t>{s.begin, s.end} == c.pairBuffer.split.range(t, nt, n));
+      // prepared once, the same range, before its particles were added to
+      CHECK(s.prepared == 1);
+      CHECK(s.preparedRange == std::pair<int64_t, int64_t>{s.begin, s.end});
+      CHECK(s.preparedBeforeAdd);
       next = s.end;
       // the forces it saw are the step's final ones, bit for bit (the walls, registered
       // first, had added theirs; nothing added after)

@@ -21,7 +21,8 @@ enum Phase : uint32_t {
   kPhaseEndOfStep = 1u << 2,  // after the second half-kick: measure, write, watch
   kPhaseBeginStep = 1u << 3,  // before the first half-kick: move prescribed bodies
   // add forces/torques to each thread's own particles inside the pair forces' parallel
-  // region, once their pair sums are complete (addOwnedForces), then once on one thread
+  // region: their contacts evaluated at the region's start (prepareOwnedForces), added once
+  // their pair sums are complete (addOwnedForces), then once on one thread
   // (afterOwnedForces). These effects add before the kPhaseForces ones. When a scene has no
   // kPhaseForces effect, each thread also does the closing half-kick of its particles there:
   // the step has two parallel regions fewer, and each thread integrates forces it just wrote
@@ -47,7 +48,14 @@ class Effect {
   virtual void onRebuild(WorldCore&) {}
   virtual void addForces(WorldCore&) {}
   // kPhaseOwnedForces: called by every thread of the region at once, each with its own
-  // particles; an effect adds only to those, and a result must not depend on the split
+  // particles; an effect adds only to those, and a result must not depend on the split.
+  // prepareOwnedForces comes first, before the pair sums: an effect evaluates its contacts
+  // there into buffers of its own and writes no particle's force; addOwnedForces then adds
+  // them. The evaluations so run before the barrier that the sums of particles on two
+  // threads' chunks wait for, where the pair plan balances them between the threads, and
+  // only the additions after it (docs/performance.md, change 20). An effect may also do all
+  // of its work in addOwnedForces.
+  virtual void prepareOwnedForces(WorldCore&, const OwnedParticles&) {}
   virtual void addOwnedForces(WorldCore&, const OwnedParticles&) {}
   virtual void afterOwnedForces(WorldCore&) {}
   virtual void endOfStep(WorldCore&) {}
