@@ -18,6 +18,13 @@ inline uint64_t spread3(uint64_t v) {
 }
 }  // namespace
 
+int longestAxis(const CellGrid& grid) {
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (grid.dims[a] > grid.dims[axis]) axis = a;
+  return axis;
+}
+
 std::vector<int32_t> mortonOrder(const ParticleState& p, const CellGrid& grid) {
   const std::size_t n = p.size();
   std::vector<uint64_t> key(n);
@@ -25,6 +32,16 @@ std::vector<int32_t> mortonOrder(const ParticleState& p, const CellGrid& grid) {
     const uint64_t cx = grid.coord(p.x[i], 0), cy = grid.coord(p.y[i], 1),
                    cz = grid.coord(p.z[i], 2);
     key[i] = spread3(cx) | spread3(cy) << 1 | spread3(cz) << 2;
+  }
+  // the halves: the key's top bit (above the 63 of the curve) says which side of the median
+  // plane across the longest axis a particle lies on
+  if (n > 1) {
+    const int axis = longestAxis(grid);
+    const std::vector<double>& c = axis == 0 ? p.x : axis == 1 ? p.y : p.z;
+    std::vector<double> v(c);
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(n / 2), v.end());
+    const double median = v[n / 2];
+    for (std::size_t i = 0; i < n; ++i) key[i] |= uint64_t(c[i] >= median) << 63;
   }
   std::vector<int32_t> order(n);
   std::iota(order.begin(), order.end(), 0);
