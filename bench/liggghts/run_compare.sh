@@ -54,7 +54,15 @@ mpirun_=(mpirun --bind-to none)
 [ "$(id -u)" -eq 0 ] && mpirun_+=(--allow-run-as-root)
 mpirun_+=(--oversubscribe)
 
+# the time a cache line takes from one vCPU to the other: where the host placed the two
+# (on two core complexes, on one, or on one core's two hyperthreads) decides what 2 workers
+# can gain, and it can change within an hour (docs/performance.md, session 21)
+core_to_core() {
+  cc -O2 -pthread -o "$out/core_to_core" bench/diagnostics/core_to_core.c 2>/dev/null &&
+    "$out/core_to_core" | grep -o '[0-9.]* ns one way' || echo '?'
+}
 {
+  echo "core to core at start: $(core_to_core)"
   echo "cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) CPUs"
   echo "date: $(date -u +%Y-%m-%dT%H:%MZ)"
   echo "load average at start: $load_start"
@@ -174,5 +182,6 @@ done
 
 # ---------------------------------------------------------------- 6. the page
 echo "wall time of the comparison: $(( $(date +%s) - t_start )) s" >> "$out/machine.txt"
+echo "core to core at end: $(core_to_core)" >> "$out/machine.txt"
 $py bench/liggghts/report.py "$out" "$doc"
 log "done in $(( $(date +%s) - t_start )) s: $doc"
