@@ -47,7 +47,13 @@ def machine_block(name):
                f"{info.get('flags', '?')}; commit {info.get('commit', '?')}, "
                f"{info.get('date', '?')}; load average {info.get('load average at start', '?')}"
                " at start (a shared machine: absolute rates are noisy, ratios are measured "
-               "within one run).")
+               "within one run)." +
+               (f" A cache line from one CPU to the other: {info['core to core at start']} at "
+                f"start, {info.get('core to core at end', '?')} at end "
+                "(bench/diagnostics/core_to_core.c: about 220 ns between two core complexes, "
+                "50-80 within one, 35-47 between one core's two hyperthreads; where the host "
+                "puts the two vCPUs bounds the 2-thread column)."
+                if 'core to core at start' in info else ""))
     out.append("")
 
     def row(bed, n, variant, threads):
