@@ -33,15 +33,10 @@ cache="$build/bench-cache"
 mkdir -p "$cache" "$out"
 rm -f "$out"/speed.csv "$out"/memory.csv "$out"/phases.csv
 
-# the time a cache line takes from one CPU to the other: on a VM the host's placement of the
-# vCPUs (two core complexes, one, or one core's two hyperthreads) bounds the 2-thread column
-core_to_core() {
-  cc -O2 -pthread -o "$build/core_to_core" "$root/bench/diagnostics/core_to_core.c" 2>/dev/null &&
-    "$build/core_to_core" | grep -o '[0-9.]* ns one way' || echo '?'
-}
-# the machine and the state of the tree, for the record
+# the machine and the state of the tree, for the record; the core-to-core trip tells where
+# the host placed the two vCPUs, which bounds the 2-thread column (core_to_core.sh)
 {
-  echo "core to core at start: $(core_to_core)"
+  echo "core to core at start: $("$root/bench/diagnostics/core_to_core.sh")"
   echo "machine: $machine"
   echo "cpu: $cpu, $(nproc) CPUs"
   echo "compiler: $(c++ --version | head -1)"
@@ -110,7 +105,7 @@ else
   echo "perf is not usable here: no profile (try valgrind --tool=callgrind $bench run ...)" >&2
 fi
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$out/machine.txt"
-echo "core to core at end: $(core_to_core)" >> "$out/machine.txt"
+echo "core to core at end: $("$root/bench/diagnostics/core_to_core.sh")" >> "$out/machine.txt"
 
 python3 "$root/bench/update_readme.py"
 echo "results in $out" >&2

@@ -8,7 +8,7 @@
 # Each repeat runs the drag four times, interleaved: 1 thread pinned to cpu0, 1 thread
 # pinned to cpu1, 2 threads on both, and two 1-thread drags at once, one pinned to each cpu
 # (c0, c1). Prints the particle-steps/s of each (medians over the repeats, and each repeat),
-# the time a cache line takes from one cpu to the other (core_to_core.c, when cc is there),
+# the time a cache line takes from one cpu to the other (core_to_core.sh),
 # and, per repeat:
 #   speedup  = r2 / max(r0, r1)          (the issue's "from 1 to 2 threads", against the faster core)
 #   ceiling  = (r0 + r1) / max(r0, r1)   (the most an ideal split of the work can reach when
@@ -45,14 +45,8 @@ rate() {  # $1 cpus, $2 threads[, $3 run name] -> particle_steps_per_s of the ru
     { echo "thread_ceiling: $bin failed (cpus $1, threads $2):" >&2; tail -20 "$d.log" >&2; exit 1; }
   /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["particle_steps_per_s"])' "$d/summary.json"
 }
-c2c=""
-if command -v cc >/dev/null &&
-    cc -O2 -pthread -o "$work/core_to_core" "$(dirname "$0")/core_to_core.c" 2>/dev/null; then
-  c2c="$work/core_to_core"
-fi
 for r in $(seq "$reps"); do
-  line=""
-  [ -n "$c2c" ] && line=" (a line from cpu to cpu: $("$c2c" | grep -o '[0-9.]* ns one way'))"
+  line=" (a line from cpu to cpu: $("$(dirname "$0")/core_to_core.sh"))"
   r0=$(rate 0 1) r1=$(rate 1 1) r2=$(rate 0,1 2)
   rate 0 1 a >"$work/c0" & rate 1 1 b >"$work/c1"; wait
   c0=$(cat "$work/c0") c1=$(cat "$work/c1")

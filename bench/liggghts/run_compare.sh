@@ -54,15 +54,10 @@ mpirun_=(mpirun --bind-to none)
 [ "$(id -u)" -eq 0 ] && mpirun_+=(--allow-run-as-root)
 mpirun_+=(--oversubscribe)
 
-# the time a cache line takes from one vCPU to the other: where the host placed the two
-# (on two core complexes, on one, or on one core's two hyperthreads) decides what 2 workers
-# can gain, and it can change within an hour (docs/performance.md, session 21)
-core_to_core() {
-  cc -O2 -pthread -o "$out/core_to_core" bench/diagnostics/core_to_core.c 2>/dev/null &&
-    "$out/core_to_core" | grep -o '[0-9.]* ns one way' || echo '?'
-}
+# the core-to-core trip tells where the host placed the two vCPUs, which bounds what 2
+# workers can gain and can change within an hour (bench/diagnostics/core_to_core.sh)
 {
-  echo "core to core at start: $(core_to_core)"
+  echo "core to core at start: $(bench/diagnostics/core_to_core.sh)"
   echo "cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) CPUs"
   echo "date: $(date -u +%Y-%m-%dT%H:%MZ)"
   echo "load average at start: $load_start"
@@ -182,6 +177,6 @@ done
 
 # ---------------------------------------------------------------- 6. the page
 echo "wall time of the comparison: $(( $(date +%s) - t_start )) s" >> "$out/machine.txt"
-echo "core to core at end: $(core_to_core)" >> "$out/machine.txt"
+echo "core to core at end: $(bench/diagnostics/core_to_core.sh)" >> "$out/machine.txt"
 $py bench/liggghts/report.py "$out" "$doc"
 log "done in $(( $(date +%s) - t_start )) s: $doc"
