@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """How many neighbour pairs, and lines of moving state, cross the cut between two threads'
-slots, for the plain Morton curve of the cells and for the engine's order (the curve within
-the two halves of the median plane across the longest axis; neighbor/spatial_sort.hpp).
+slots, for the plain Morton curve of the cells, for the curve within the two halves of the
+median plane across the longest axis, and for the engine's order, which also packs the
+layers within one cell of the plane next to each other (neighbor/spatial_sort.hpp).
 
     /usr/bin/python3 bench/split_lines.py out/liggghts/bed.csv     # the plate drag's bed
 
@@ -40,10 +41,14 @@ pairs = cKDTree(x).query_pairs(cut, output_type='ndarray')
 dist = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
 pairs = pairs[dist < r[pairs[:, 0]] + r[pairs[:, 1]] + skin]
 axis = int(np.argmax(cells.max(0)))  # the grid's longest axis (most cells)
-upper = (x[:, axis] >= np.sort(x[:, axis])[n // 2]).astype(np.int64)
+median = np.sort(x[:, axis])[n // 2]
+upper = (x[:, axis] >= median).astype(np.int64)
+near = np.abs(x[:, axis] - median) < cut  # within one cell of the plane
+part = np.where(upper == 1, np.where(near, 2, 3), np.where(near, 1, 0))
 orders = {
     'plain Morton': np.lexsort((np.arange(n), key)),
     'median halves': np.lexsort((np.arange(n), key, upper)),
+    'halves, layers': np.lexsort((np.arange(n), key, part)),  # the engine's order
 }
 print(f"{n} particles, extent {np.ptp(x, 0) * 1e3} mm, {len(pairs)} list pairs, "
       f"longest axis {'xyz'[axis]}")

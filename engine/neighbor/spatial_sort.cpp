@@ -1,6 +1,7 @@
 #include "neighbor/spatial_sort.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace dem {
@@ -33,19 +34,25 @@ std::vector<int32_t> mortonOrder(const ParticleState& p, const CellGrid& grid) {
                    cz = grid.coord(p.z[i], 2);
     key[i] = spread3(cx) | spread3(cy) << 1 | spread3(cz) << 2;
   }
-  // the halves: the key's top bit (above the 63 of the curve) says which side of the median
-  // plane across the longest axis a particle lies on
+  // the part of the bed a particle lies in, along the longest axis: 0 below the median plane,
+  // 1 below it within a cell of it, 2 above it within a cell, 3 above (the median itself
+  // counts as above); slots run part by part, along the curve within each
+  std::vector<uint8_t> part(n, 0);
   if (n > 1) {
     const int axis = longestAxis(grid);
     const std::vector<double>& c = axis == 0 ? p.x : axis == 1 ? p.y : p.z;
     std::vector<double> v(c);
     std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(n / 2), v.end());
     const double median = v[n / 2];
-    for (std::size_t i = 0; i < n; ++i) key[i] |= uint64_t(c[i] >= median) << 63;
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool above = c[i] >= median, near = std::fabs(c[i] - median) < grid.cell;
+      part[i] = uint8_t(above ? (near ? 2 : 3) : (near ? 1 : 0));
+    }
   }
   std::vector<int32_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+    if (part[a] != part[b]) return part[a] < part[b];
     return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b];
   });
   return order;

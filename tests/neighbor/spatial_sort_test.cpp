@@ -1,7 +1,8 @@
 // Spatial sort (neighbor/spatial_sort.hpp): the order is a permutation, deterministic; its
 // first half lies below the median plane across the longest axis and its second half above
-// (the cut two threads share is that plane), whichever axis is the longest; and within each
-// half it follows the Morton curve, so consecutive slots stay close in space.
+// (the cut two threads share is that plane), whichever axis is the longest, with the layers
+// within one cell of the plane next to each other at the middle; and within each half it
+// follows the Morton curve, so consecutive slots stay close in space.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -73,6 +74,24 @@ TEST_CASE("the spatial sort halves the bed at the median plane of its longest ax
     else aboveMin = std::min(aboveMin, c);
   }
   CHECK(belowMax < aboveMin);
+
+  // the particles within one cell of the plane: last in the lower half, first in the upper
+  // (so the flags along the slots run 0..0 1..1 | 1..1 0..0), and there are some on each side
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = coordinate(p, longest, i);
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(half), v.end());
+  const double median = v[half];
+  int changes = 0, nearBelow = 0, nearAbove = 0;
+  bool last = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool near = std::fabs(coordinate(p, longest, std::size_t(order[k])) - median) < grid.cell;
+    if (k > 0 && near != last) ++changes;
+    (k < half ? nearBelow : nearAbove) += near;
+    last = near;
+  }
+  CHECK(changes == 2);
+  CHECK(nearBelow > 100);
+  CHECK(nearAbove > 100);
 
   // within each half consecutive slots are neighbours on the curve: a step of a few
   // mean spacings (1.1 mm here), against about 11 for a random order
