@@ -22,7 +22,7 @@ namespace dem {
 // 1,935 lines of the 9 moving-state arrays with the plain curve; with the halves, 372 pairs
 // and 684 lines, and with the layers packed, 504 lines; a fiftieth of the slots away from the
 // middle, about 1,800, 1,000 and 800 (bench/split_lines.py). The halves made the 2-thread
-// step 1.02-1.04x faster and the layers about 1% more (docs/performance.md, change 21). The
+// step 1.01-1.05x faster and the layers about 1% more (docs/performance.md, change 21). The
 // forces do not depend on the slot order (the sums run in id order), and one thread loses
 // nothing measurable: the pairs across the plane are a layer one cell thick.
 std::vector<int32_t> mortonOrder(const ParticleState& p, const CellGrid& grid);
