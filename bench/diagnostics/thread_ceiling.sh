@@ -24,7 +24,7 @@
 # 1.8x speedup out of reach of any code. Stop anything else running first.
 set -euo pipefail
 if [ $# -lt 2 ]; then
-  sed -n 2,25p "$0"
+  sed -n 2,24p "$0"
   exit 2
 fi
 bin=$1 config=$2 reps=${3:-3}
