@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """How many neighbour pairs, and lines of moving state, cross the cut between two threads'
 slots, for the plain Morton curve of the cells, for the curve within the two halves of the
-median plane across the longest axis, and for the engine's order, which also packs the
-layers within one cell of the plane next to each other (neighbor/spatial_sort.hpp).
+median plane across the longest axis, for that order with the layers within one cell of the
+plane packed next to each other (the engine's order since change 21,
+neighbor/spatial_sort.hpp), and for that order with its plane at the cut itself (tried in
+session 22 and not kept: docs/performance.md).
 
     /usr/bin/python3 bench/split_lines.py out/liggghts/bed.csv     # the plate drag's bed
 
@@ -14,7 +16,8 @@ lie on both sides, the particles at their ends, and the cache lines those partic
 in the 9 arrays a thread writes and the other reads (position, velocity, spin: 8 doubles a
 line): each such line is a trip between the cores every step (docs/performance.md,
 change 21). The pair plan cuts near, not at, the middle (its split balances work and the
-threads' paces), so cuts at 0.48-0.52 are printed too.
+threads' paces): cuts at 0.48-0.54 are printed (the timing drag's sat at 0.53-0.55 with the
+median plane).
 """
 import sys
 
@@ -41,22 +44,33 @@ pairs = cKDTree(x).query_pairs(cut, output_type='ndarray')
 dist = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
 pairs = pairs[dist < r[pairs[:, 0]] + r[pairs[:, 1]] + skin]
 axis = int(np.argmax(cells.max(0)))  # the grid's longest axis (most cells)
+
+
+def layered(f):
+    """The engine's order with its plane at the fraction f of the particles (the median for
+    f = 0.5): the halves, and the layers within one cell of the plane next to each other."""
+    plane = np.sort(x[:, axis])[int(n * f)]
+    upper = (x[:, axis] >= plane).astype(np.int64)
+    near = np.abs(x[:, axis] - plane) < cut  # within one cell of the plane
+    part = np.where(upper == 1, np.where(near, 2, 3), np.where(near, 1, 0))
+    return np.lexsort((np.arange(n), key, part))
+
+
 median = np.sort(x[:, axis])[n // 2]
-upper = (x[:, axis] >= median).astype(np.int64)
-near = np.abs(x[:, axis] - median) < cut  # within one cell of the plane
-part = np.where(upper == 1, np.where(near, 2, 3), np.where(near, 1, 0))
 orders = {
-    'plain Morton': np.lexsort((np.arange(n), key)),
-    'median halves': np.lexsort((np.arange(n), key, upper)),
-    'halves, layers': np.lexsort((np.arange(n), key, part)),  # the engine's order
+    'plain Morton': lambda f: np.lexsort((np.arange(n), key)),
+    'median halves': lambda f: np.lexsort((np.arange(n), key, x[:, axis] >= median)),
+    'median layers': lambda f: layered(0.5),  # the engine's (change 21)
+    'layers at cut': layered,  # the plane at the plan's cut (session 22, not kept)
 }
 print(f"{n} particles, extent {np.ptp(x, 0) * 1e3} mm, {len(pairs)} list pairs, "
       f"longest axis {'xyz'[axis]}")
-for name, order in orders.items():
-    slot = np.empty(n, np.int64)
-    slot[order] = np.arange(n)
-    a, b = slot[pairs[:, 0]], slot[pairs[:, 1]]
-    for f in (0.48, 0.5, 0.52):
+for name, make in orders.items():
+    for f in (0.48, 0.5, 0.52, 0.54):
+        order = make(f)
+        slot = np.empty(n, np.int64)
+        slot[order] = np.arange(n)
+        a, b = slot[pairs[:, 0]], slot[pairs[:, 1]]
         m = int(n * f)
         across = (a < m) != (b < m)
         ends = np.unique(np.concatenate([a[across], b[across]]))
