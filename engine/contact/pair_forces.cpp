@@ -99,7 +99,7 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
 // the caches it only costs instructions: the plate drag of 8,500 particles ran 5% slower
 // with it (change 8), so on 1 thread it runs from kPrefetchMinParticles (pair_forces.hpp)
 // up. On 2 threads a partner across the split is in the other core's cache, as far away as
-// memory here: there it runs at any size (change 15).
+// memory here: there the chunks with such partners prefetch at any size (changes 15, 22).
 inline constexpr int64_t kSelectPrefetch = 32;
 inline constexpr int64_t kLawPrefetchBlock = 64;
 // A result the sums read more than kFarChunks chunks after the chunk that wrote it has left
@@ -544,6 +544,14 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   std::vector<int32_t> fill(b.planStart.begin(), b.planStart.end() - 1);
   for (int64_t i = 0; i < n; ++i)
     if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
+  // the chunks with a partner in another thread's run: the partner's state was last written
+  // by the other core
+  b.chunkCrosses.assign(threads > 1 ? std::size_t(nc) : 0, 0);
+  if (threads > 1)
+    nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+      const int32_t c = chunkOf[i];
+      b.chunkCrosses[std::size_t(c)] |= uint8_t(threadOf[c] != threadOf[chunkOf[j]]);
+    });
   // the far pairs of each chunk's planned sums, by the chunk that reads them
   b.farStart.clear();
   b.farPair.clear();
@@ -657,10 +665,14 @@ void pairForces(PairKernelArgs& a) {
   ArenaView views[kMaxPairThreads + 1] = {};
   views[0] = {kZeroResult, 0};
   const GatherView view(p, nl, b, views);
-  // on a bed larger than the caches; and on any bed split between threads: a partner
-  // across the split was last written by the other core, a trip as slow as a load from
-  // memory on these machines (docs/performance.md, change 15)
-  const bool prefetch = n >= kPrefetchMinParticles || threads > 1;
+  // on a bed larger than the caches, every chunk; on a smaller bed split between threads, the
+  // chunks with a partner across the split, last written by the other core, a trip as slow
+  // as a load from memory on these machines (change 15). A chunk whose partners are all in
+  // its own thread's run finds them in its core's cache, as on one thread, and the prefetch
+  // only costs it instructions: in the 2-thread plate drag such chunks ran 35.0 ns a contact
+  // with it and 32.8 without, against 32.4 on 1 thread, while the chunks at the split ran
+  // 35.6 with it and 36.7 without (docs/performance.md, change 22).
+  const bool prefetchAll = n >= kPrefetchMinParticles;
   const int32_t* rowStart = nl.rowStart.data();
   int64_t contacts = 0;
   int team = 1;
@@ -726,6 +738,8 @@ void pairForces(PairKernelArgs& a) {
           for (int32_t q = b.farStart[c + 1]; q < b.farStart[c + 2]; ++q)
             prefetchLine(pos + far[q]);
       }
+      // (a team smaller than the plan's splits the chunks evenly: all of them may cross)
+      const bool prefetch = prefetchAll || (nt > 1 && (!planned || b.chunkCrosses[c] != 0));
       const int64_t count =
           prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
                                               before, lastAt)
@@ -836,7 +850,7 @@ std::size_t PairForceBuffer::bytes() const {
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
                         &planDeferred, &farStart, &farPair})
     s += v->capacity() * sizeof(int32_t);
-  s += split.start.capacity() * sizeof(int64_t);
+  s += split.start.capacity() * sizeof(int64_t) + chunkCrosses.capacity();
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
   return s;
 }

@@ -42,8 +42,8 @@ inline constexpr int64_t kPairChunk = 512;
 // partners' state and the far in-pair results are prefetched (pair_forces.cpp). On a bed
 // that fits in the caches a prefetch only costs instructions on 1 thread; the threshold
 // lies between the 15,000 (no gain measured) and the 1e5 (0.65x the pair forces' time) of
-// docs/performance.md, changes 8 and 14. A bed split between threads prefetches the
-// partners' state at any size (change 15).
+// docs/performance.md, changes 8 and 14. On a smaller bed split between threads, the chunks
+// with a partner in another thread's run prefetch it (changes 15 and 22).
 inline constexpr int64_t kPrefetchMinParticles = 32768;
 
 // A contact's results are stored in single precision and summed in double (the "mixed"
@@ -113,6 +113,10 @@ struct PairForceBuffer {
   // farStart[c + 1]) (pairs across a jump of the Morton curve, long out of the caches by
   // then); their results are prefetched before chunk c's law runs. Empty on a small bed.
   std::vector<int32_t> farStart, farPair;
+  // Per chunk of a plan for several threads: 1 if one of its pairs has its partner in another
+  // thread's run. Only those chunks prefetch their partners' state on a bed that fits in the
+  // caches (pair_forces.cpp, change 22); empty for one thread.
+  std::vector<uint8_t> chunkCrosses;
   // Per thread of the plan: its work in the plan's units, its chunk loop's seconds at the
   // last evaluation, and its pace (work per second, relative to the team's mean, smoothed
   // over evaluations), which weighs the split of the next plan. The two cores of a shared

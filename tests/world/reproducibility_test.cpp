@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -183,6 +184,36 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
     CHECK(one.core().historyByIds() == two.core().historyByIds());
   }
   omp_set_num_threads(saved);
+}
+
+// On a bed that fits in the caches, only the chunks with a partner in the other thread's run
+// prefetch their partners' state (contact/pair_forces.cpp): the plan marks exactly those
+// chunks, and a chunk away from the cut is not marked.
+TEST_CASE("a 2-thread plan marks the chunks whose pairs reach into the other thread's run",
+          "[world][threads]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  World two = settledOn(m, 2);
+  omp_set_num_threads(saved);
+  const PairForceBuffer& b = two.core().pairBuffer;
+  const NeighborList& nl = two.core().list;
+  REQUIRE(b.planThreads == 2);
+  const std::size_t nc = b.chunkStart.size() - 1;
+  REQUIRE(nc >= 4);
+  REQUIRE(b.chunkCrosses.size() == nc);
+  const auto chunkOf = [&](int32_t i) {
+    return std::size_t(std::upper_bound(b.chunkStart.begin(), b.chunkStart.end(), i) -
+                       b.chunkStart.begin()) - 1;
+  };
+  const auto threadOf = [&](std::size_t c) { return c < std::size_t(b.threadChunk[1]) ? 0 : 1; };
+  std::vector<uint8_t> crosses(nc, 0);
+  nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+    crosses[chunkOf(i)] |= uint8_t(threadOf(chunkOf(i)) != threadOf(chunkOf(j)));
+  });
+  CHECK(std::vector<uint8_t>(b.chunkCrosses) == crosses);
+  INFO("chunks " << nc << ", cut at chunk " << b.threadChunk[1]);
+  CHECK(std::count(crosses.begin(), crosses.end(), 1) >= 1);  // the chunks at the cut
+  CHECK(std::count(crosses.begin(), crosses.end(), 0) >= 1);  // a chunk away from it
 }
 
 // The contact history of a step is kept where the thread that evaluated the contact wrote
