@@ -788,7 +788,7 @@ int runPhases(const Args& a) {
          NeighborList fresh;
          fresh.build(c.particles, grid, c.skin);
        }},
-      {"rebuild_morton", [&] { volatile auto o = mortonOrder(c.particles, grid).size(); (void)o; }},
+      {"rebuild_sort", [&] { volatile auto o = spatialOrder(c.particles, grid).size(); (void)o; }},
       {"rebuild_walls", [&] { walls->onRebuild(c); }},
   };
   // the integration runs with zero step so positions stay put; its cost does not depend on dt

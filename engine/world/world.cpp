@@ -49,10 +49,10 @@ void WorldCore::rebuild() {
   // per cell that nothing reads between builds)
   CellGrid grid;
   grid.build(particles, cutoff);
-  // re-sort along the Morton curve every sortEvery builds, for cache locality
+  // re-sort every sortEvery builds, for cache locality (in slabs or along the Morton curve)
   const int every = model_->neighbor.sortEvery;
   if (every > 0 && list.builds % every == 0 && particles.size() > 1) {
-    particles.permute(mortonOrder(particles, grid));
+    particles.permute(spatialOrder(particles, grid));
     grid.build(particles, cutoff);
   }
   list.build(particles, grid, skin);

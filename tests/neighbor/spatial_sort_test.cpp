@@ -2,7 +2,8 @@
 // first half lies below the median plane across the longest axis and its second half above
 // (the cut two threads share is that plane), whichever axis is the longest, with the layers
 // within one cell of the plane next to each other at the middle; and within each half it
-// follows the Morton curve, so consecutive slots stay close in space.
+// follows the Morton curve, so consecutive slots stay close in space. The slab order (beds
+// that fit in the caches) runs slab by slab across the longest axis instead.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -101,4 +102,58 @@ TEST_CASE("the spatial sort halves the bed at the median plane of its longest ax
     CHECK(meanStep(p, order, a, b) < 3.0 * spacing);
   }
   CHECK(meanStep(p, all, 0, n) > 8.0 * spacing);  // (the test's own yardstick: unsorted)
+}
+
+TEST_CASE("the slab order runs slab by slab across the longest axis, along the Morton curve "
+          "within each, and is the engine's order below kSlabOrderMaxParticles",
+          "[neighbor]") {
+  const int longest = GENERATE(0, 2);
+  double size[3] = {40e-3, 15e-3, 10e-3};
+  std::swap(size[0], size[longest]);  // the 40 mm side along `longest`
+  const std::size_t n = 4000;
+  const ParticleState p = box(n, size[0], size[1], size[2], 3 + uint64_t(longest));
+  CellGrid grid;
+  grid.build(p, 2e-3);
+  REQUIRE(longestAxis(grid) == longest);
+  const std::vector<int32_t> order = slabOrder(p, grid);
+  std::vector<int32_t> sorted(order);
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int32_t> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  REQUIRE(sorted == all);
+  CHECK(slabOrder(p, grid) == order);
+
+  // the slab (the cell along the longest axis) never decreases along the slots, and every
+  // slab of the grid holds some particles
+  int last = -1, slabs = 0;
+  bool ascending = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int s = grid.coord(coordinate(p, longest, std::size_t(order[k])), longest);
+    ascending = ascending && s >= last;
+    slabs += s != last;
+    last = s;
+  }
+  CHECK(ascending);
+  CHECK(slabs == grid.dims[longest]);
+  // so a cut anywhere is a plane: the particles before a cut at 0.37 of the slots and those
+  // after it overlap along the longest axis by at most one slab
+  const std::size_t cut = std::size_t(0.37 * double(n));
+  double beforeMax = -1.0, afterMin = 1.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double c = coordinate(p, longest, std::size_t(order[k]));
+    if (k < cut) beforeMax = std::max(beforeMax, c);
+    else afterMin = std::min(afterMin, c);
+  }
+  CHECK(beforeMax - afterMin < grid.cell);
+  // within a slab, consecutive slots are close: the Morton curve of its cells
+  const double spacing = std::cbrt(size[0] * size[1] * size[2] / double(n));
+  CHECK(meanStep(p, order, 0, n) < 3.0 * spacing);
+
+  // the engine's order: slabs for this bed, the Morton halves for one of 32768 particles
+  CHECK(spatialOrder(p, grid) == order);
+  const ParticleState big = box(kSlabOrderMaxParticles, size[0], size[1], size[2], 9);
+  CellGrid bigGrid;
+  bigGrid.build(big, 2e-3);
+  CHECK(spatialOrder(big, bigGrid) == mortonOrder(big, bigGrid));
+  CHECK(spatialOrder(big, bigGrid) != slabOrder(big, bigGrid));
 }
