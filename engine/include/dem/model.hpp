@@ -79,7 +79,7 @@ struct TimeStepSpec {
 struct NeighborSpec {
   double skin = 0.0;      // m; 0 means: skinFraction * smallest diameter
   double skinFraction = 0.2;
-  int sortEvery = 20;     // re-sort particles along a Morton curve every N rebuilds (0: never)
+  int sortEvery = 20;     // re-sort particles (spatial_sort.hpp) every N rebuilds (0: never)
 };
 
 struct OutputSpec {
