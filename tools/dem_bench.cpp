@@ -933,7 +933,9 @@ int main(int argc, char** argv) {
   const std::string mode = argv[1];
   // every option checked before any bed is made or any file written: a misspelt one is an
   // error, not ignored
-  for (const auto& [k, v] : a.kv) {
+  for (const auto& option : a.kv) {
+    const std::string& k = option.first;  // (a plain name: clang's lambdas cannot capture a
+                                          // structured binding)
     static const char* const kKnown[] = {"bed",   "n",     "variants", "variant", "threads",
                                          "reps",  "steps", "warmup",   "csv",     "cache",
                                          "checkpoint", "every"};
