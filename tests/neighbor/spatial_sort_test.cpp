@@ -44,27 +44,47 @@ double meanStep(const ParticleState& p, const std::vector<int32_t>& order, std::
   return sum / double(b - a - 1);
 }
 
+// true when order holds each of 0 .. order.size() - 1 once
+bool isPermutation(std::vector<int32_t> order) {
+  std::sort(order.begin(), order.end());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (order[k] != int32_t(k)) return false;
+  return true;
+}
+
+// n spheres at random in a box of sides a > b > c with its side a along `longest`, and their
+// grid of 2 mm cells (whose longest axis is then `longest`)
+struct Bed {
+  double size[3];
+  ParticleState p;
+  CellGrid grid;
+};
+Bed bedAlong(int longest, double a, double b, double c, std::size_t n, uint64_t seed) {
+  Bed bed{{a, b, c}, {}, {}};
+  std::swap(bed.size[0], bed.size[longest]);
+  bed.p = box(n, bed.size[0], bed.size[1], bed.size[2], seed);
+  bed.grid.build(bed.p, 2e-3);
+  return bed;
+}
+
 }  // namespace
 
 TEST_CASE("the spatial sort halves the bed at the median plane of its longest axis and "
           "follows the Morton curve within each half", "[neighbor]") {
   const int longest = GENERATE(0, 1, 2);
-  double size[3] = {30e-3, 20e-3, 12e-3};
-  std::swap(size[0], size[longest]);  // the 30 mm side along `longest`
   const std::size_t n = 5001;  // odd: the median particle goes to the upper half
-  const ParticleState p = box(n, size[0], size[1], size[2], 11 + uint64_t(longest));
-  CellGrid grid;
-  grid.build(p, 2e-3);
+  const Bed bed = bedAlong(longest, 30e-3, 20e-3, 12e-3, n, 11 + uint64_t(longest));
+  const ParticleState& p = bed.p;
+  const CellGrid& grid = bed.grid;
+  const double* size = bed.size;
   REQUIRE(longestAxis(grid) == longest);
   const std::vector<int32_t> order = mortonOrder(p, grid);
 
   // a permutation, the same on a second call
-  std::vector<int32_t> sorted(order);
-  std::sort(sorted.begin(), sorted.end());
+  REQUIRE(isPermutation(order));
+  CHECK(mortonOrder(p, grid) == order);
   std::vector<int32_t> all(n);
   std::iota(all.begin(), all.end(), 0);
-  REQUIRE(sorted == all);
-  CHECK(mortonOrder(p, grid) == order);
 
   // slots [0, n / 2) below the plane, the rest at or above it
   const std::size_t half = n / 2;
@@ -108,52 +128,42 @@ TEST_CASE("the slab order runs slab by slab across the longest axis, along the M
           "within each, and is the engine's order below kSlabOrderMaxParticles",
           "[neighbor]") {
   const int longest = GENERATE(0, 2);
-  double size[3] = {40e-3, 15e-3, 10e-3};
-  std::swap(size[0], size[longest]);  // the 40 mm side along `longest`
   const std::size_t n = 4000;
-  const ParticleState p = box(n, size[0], size[1], size[2], 3 + uint64_t(longest));
-  CellGrid grid;
-  grid.build(p, 2e-3);
-  REQUIRE(longestAxis(grid) == longest);
-  const std::vector<int32_t> order = slabOrder(p, grid);
-  std::vector<int32_t> sorted(order);
-  std::sort(sorted.begin(), sorted.end());
-  std::vector<int32_t> all(n);
-  std::iota(all.begin(), all.end(), 0);
-  REQUIRE(sorted == all);
-  CHECK(slabOrder(p, grid) == order);
+  const Bed bed = bedAlong(longest, 40e-3, 15e-3, 10e-3, n, 3 + uint64_t(longest));
+  REQUIRE(longestAxis(bed.grid) == longest);
+  const std::vector<int32_t> order = slabOrder(bed.p, bed.grid);
+  REQUIRE(isPermutation(order));
+  CHECK(slabOrder(bed.p, bed.grid) == order);
 
   // the slab (the cell along the longest axis) never decreases along the slots, and every
   // slab of the grid holds some particles
   int last = -1, slabs = 0;
   bool ascending = true;
   for (std::size_t k = 0; k < n; ++k) {
-    const int s = grid.coord(coordinate(p, longest, std::size_t(order[k])), longest);
+    const int s = bed.grid.coord(coordinate(bed.p, longest, std::size_t(order[k])), longest);
     ascending = ascending && s >= last;
     slabs += s != last;
     last = s;
   }
   CHECK(ascending);
-  CHECK(slabs == grid.dims[longest]);
+  CHECK(slabs == bed.grid.dims[longest]);
   // so a cut anywhere is a plane: the particles before a cut at 0.37 of the slots and those
   // after it overlap along the longest axis by at most one slab
   const std::size_t cut = std::size_t(0.37 * double(n));
   double beforeMax = -1.0, afterMin = 1.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double c = coordinate(p, longest, std::size_t(order[k]));
+    const double c = coordinate(bed.p, longest, std::size_t(order[k]));
     if (k < cut) beforeMax = std::max(beforeMax, c);
     else afterMin = std::min(afterMin, c);
   }
-  CHECK(beforeMax - afterMin < grid.cell);
+  CHECK(beforeMax - afterMin < bed.grid.cell);
   // within a slab, consecutive slots are close: the Morton curve of its cells
-  const double spacing = std::cbrt(size[0] * size[1] * size[2] / double(n));
-  CHECK(meanStep(p, order, 0, n) < 3.0 * spacing);
+  const double spacing = std::cbrt(bed.size[0] * bed.size[1] * bed.size[2] / double(n));
+  CHECK(meanStep(bed.p, order, 0, n) < 3.0 * spacing);
 
   // the engine's order: slabs for this bed, the Morton halves for one of 32768 particles
-  CHECK(spatialOrder(p, grid) == order);
-  const ParticleState big = box(kSlabOrderMaxParticles, size[0], size[1], size[2], 9);
-  CellGrid bigGrid;
-  bigGrid.build(big, 2e-3);
-  CHECK(spatialOrder(big, bigGrid) == mortonOrder(big, bigGrid));
-  CHECK(spatialOrder(big, bigGrid) != slabOrder(big, bigGrid));
+  CHECK(spatialOrder(bed.p, bed.grid) == order);
+  const Bed big = bedAlong(longest, 40e-3, 15e-3, 10e-3, kSlabOrderMaxParticles, 9);
+  CHECK(spatialOrder(big.p, big.grid) == mortonOrder(big.p, big.grid));
+  CHECK(spatialOrder(big.p, big.grid) != slabOrder(big.p, big.grid));
 }
