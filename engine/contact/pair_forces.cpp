@@ -545,9 +545,10 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   for (int64_t i = 0; i < n; ++i)
     if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
   // the chunks with a partner in another thread's run: the partner's state was last written
-  // by the other core
-  b.chunkCrosses.assign(threads > 1 ? std::size_t(nc) : 0, 0);
-  if (threads > 1)
+  // by the other core (on a bed below kPrefetchMinParticles; above it every chunk prefetches)
+  const bool marks = threads > 1 && n < kPrefetchMinParticles;
+  b.chunkCrosses.assign(marks ? std::size_t(nc) : 0, 0);
+  if (marks)
     nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
       const int32_t c = chunkOf[i];
       b.chunkCrosses[std::size_t(c)] |= uint8_t(threadOf[c] != threadOf[chunkOf[j]]);
@@ -739,7 +740,8 @@ void pairForces(PairKernelArgs& a) {
             prefetchLine(pos + far[q]);
       }
       // (a team smaller than the plan's splits the chunks evenly: all of them may cross)
-      const bool prefetch = prefetchAll || (nt > 1 && (!planned || b.chunkCrosses[c] != 0));
+      const bool prefetch =
+          prefetchAll || (nt > 1 && (!planned || b.chunkCrosses.empty() || b.chunkCrosses[c]));
       const int64_t count =
           prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
                                               before, lastAt)

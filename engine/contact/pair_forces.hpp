@@ -113,9 +113,10 @@ struct PairForceBuffer {
   // farStart[c + 1]) (pairs across a jump of the Morton curve, long out of the caches by
   // then); their results are prefetched before chunk c's law runs. Empty on a small bed.
   std::vector<int32_t> farStart, farPair;
-  // Per chunk of a plan for several threads: 1 if one of its pairs has its partner in another
-  // thread's run. Only those chunks prefetch their partners' state on a bed that fits in the
-  // caches (pair_forces.cpp, change 22); empty for one thread.
+  // Per chunk of a plan for several threads on a bed below kPrefetchMinParticles: 1 if one of
+  // its pairs has its partner in another thread's run. Only those chunks prefetch their
+  // partners' state there (pair_forces.cpp, change 22); empty for one thread and on a larger
+  // bed, where every chunk prefetches.
   std::vector<uint8_t> chunkCrosses;
   // Per thread of the plan: its work in the plan's units, its chunk loop's seconds at the
   // last evaluation, and its pace (work per second, relative to the team's mean, smoothed
