@@ -134,7 +134,84 @@ double kickDrift(ParticleState& p, double h, double dt, const Vec3& g,
   return bad ? std::numeric_limits<double>::quiet_NaN() : m;
 }
 
+// kickRange's kick, then kickDrift's, over the same restrict pointers (written out once more,
+// like kickDrift's, for the same reason): each particle's velocity and spin are kicked twice
+// with the same force, in the same operations as two separate sweeps, then drifted.
+template <bool kGravity, bool kRotation>
+double kickKickDrift(ParticleState& p, double h, double dt, const Vec3& g,
+                     const ReferencePositions& ref, int64_t i0, int64_t i1) {
+  const double gx = g.x(), gy = g.y(), gz = g.z();
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict z = p.z.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict im = p.invMass.data();
+  const double* __restrict rad = p.radius.data();
+  const float* __restrict rx = ref.x;
+  const float* __restrict ry = ref.y;
+  const float* __restrict rz = ref.z;
+  const double ox = ref.origin[0], oy = ref.origin[1], oz = ref.origin[2];
+  double m = 0.0;
+  int bad = 0;  // a max reduction drops NaN, so non-finite positions are counted apart
+#pragma omp simd reduction(max : m) reduction(| : bad)
+  for (int64_t i = i0; i < i1; ++i) {
+    const double s = h * im[i];
+    double ux = vx[i] + s * fx[i], uy = vy[i] + s * fy[i], uz = vz[i] + s * fz[i];
+    if constexpr (kGravity) {
+      ux += h * gx;
+      uy += h * gy;
+      uz += h * gz;
+    }
+    ux = ux + s * fx[i];
+    uy = uy + s * fy[i];
+    uz = uz + s * fz[i];
+    if constexpr (kGravity) {
+      ux += h * gx;
+      uy += h * gy;
+      uz += h * gz;
+    }
+    vx[i] = ux;
+    vy[i] = uy;
+    vz[i] = uz;
+    if constexpr (kRotation) {
+      const double q = h * ParticleState::invInertiaOf(im[i], rad[i]);
+      double sx = wx[i] + q * tx[i], sy = wy[i] + q * ty[i], sz = wz[i] + q * tz[i];
+      wx[i] = sx + q * tx[i];
+      wy[i] = sy + q * ty[i];
+      wz[i] = sz + q * tz[i];
+    }
+    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
+    x[i] = px;
+    y[i] = py;
+    z[i] = pz;
+    const double dx = (px - ox) - double(rx[i]), dy = (py - oy) - double(ry[i]),
+                 dz = (pz - oz) - double(rz[i]);
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    bad |= !(d2 <= std::numeric_limits<double>::max());  // NaN or inf
+    m = std::max(m, d2);
+  }
+  return bad ? std::numeric_limits<double>::quiet_NaN() : m;
+}
+
 }  // namespace
+
+KickKickDriftKernel selectKickKickDrift(bool gravity, bool rotation) {
+  static constexpr KickKickDriftKernel kTable[2][2] = {
+      {&kickKickDrift<false, false>, &kickKickDrift<false, true>},
+      {&kickKickDrift<true, false>, &kickKickDrift<true, true>}};
+  return kTable[gravity][rotation];
+}
 
 KickDriftKernel selectKickDrift(bool gravity, bool rotation) {
   static constexpr KickDriftKernel kTable[2][2] = {

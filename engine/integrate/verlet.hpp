@@ -39,4 +39,15 @@ using KickDriftKernel = double (*)(ParticleState&, double halfDt, double dt, con
                                    const ReferencePositions& ref, const ThreadSplit& split);
 KickDriftKernel selectKickDrift(bool gravity, bool rotation);
 
+// The closing half-kick of one step and the first half of the next (half-kick, drift, and
+// the largest squared displacement since ref, NaN when a position is not finite) on particles
+// [i0, i1), in the calling thread, in one pass: the same operations as kickRange then
+// kickDrift, so the same results bit for bit. Used inside the pair forces' region when
+// nothing looks at the particles between the two steps (WorldCore::stepOnce): the second
+// sweep over the state, from memory on a large bed, is saved.
+using KickKickDriftKernel = double (*)(ParticleState&, double halfDt, double dt,
+                                       const Vec3& gravity, const ReferencePositions& ref,
+                                       int64_t i0, int64_t i1);
+KickKickDriftKernel selectKickKickDrift(bool gravity, bool rotation);
+
 }  // namespace dem

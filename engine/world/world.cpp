@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <sstream>
 
 #include "contact/wall_forces.hpp"
@@ -18,6 +20,7 @@ WorldCore::WorldCore(std::shared_ptr<const Model> model)
   kick_ = selectKick(e.gravity, e.rotation);
   kickRange_ = selectKickRange(e.gravity, e.rotation);
   kickDrift_ = selectKickDrift(e.gravity, e.rotation);
+  kickKickDrift_ = selectKickKickDrift(e.gravity, e.rotation);
   history.width = kernel_.historyWidth;
   // effects the model lists, in a fixed order; unlisted ones are never constructed
   if (e.walls && !model_->walls.empty()) addEffect(std::make_unique<WallContacts>(*model_));
@@ -88,15 +91,25 @@ void WorldCore::ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
   WorldCore& c = *static_cast<WorldCore*>(ctx);
   const OwnedParticles own{t, nt, i0, i1};
   for (Effect* e : c.onOwned_) e->addOwnedForces(c, own);
-  if (c.kickOwned_) c.kickRange_(c.particles, 0.5 * c.dt, c.model_->gravity, i0, i1);
+  if (c.fuseNext_) {
+    const NeighborList& l = c.list;
+    const ReferencePositions ref{l.refX.data(), l.refY.data(), l.refZ.data(),
+                                 {l.refOrigin[0], l.refOrigin[1], l.refOrigin[2]}};
+    c.movedBy_[t] =
+        c.kickKickDrift_(c.particles, 0.5 * c.dt, c.dt, c.model_->gravity, ref, i0, i1);
+  } else if (c.kickOwned_) {
+    c.kickRange_(c.particles, 0.5 * c.dt, c.model_->gravity, i0, i1);
+  }
 }
 
-bool WorldCore::forcesThenKick(bool kick) {
+bool WorldCore::forcesThenKick(bool kick, bool fuse) {
   if (!listValid) rebuild();
   PairKernelArgs args{&particles, &list, &history, &pairBuffer, tableView(), dt};
   // the kick needs every force of its particles: with a kPhaseForces effect still to add, it
   // waits for them, outside the region
   kickOwned_ = kick && onForces_.empty();
+  fuseNext_ = kickOwned_ && fuse && list.refX.size() == particles.size();
+  if (fuseNext_) std::fill(std::begin(movedBy_), std::end(movedBy_), 0.0);
   if (!onOwned_.empty() || kickOwned_)
     args.owned = {onOwned_.empty() ? nullptr : &WorldCore::prepareOwnedForces,
                   &WorldCore::ownedForces, this};
@@ -104,18 +117,33 @@ bool WorldCore::forcesThenKick(bool kick) {
   for (Effect* e : onOwned_) e->afterOwnedForces(*this);
   for (Effect* e : onForces_) e->addForces(*this);
   forcesValid = true;
+  if (fuseNext_) {  // the threads' largest displacements (a max drops NaN: tested apart)
+    bool bad = false;
+    double most = 0.0;
+    for (double m : movedBy_) {
+      bad |= std::isnan(m);
+      most = std::max(most, m);
+    }
+    movedAhead_ = bad ? std::numeric_limits<double>::quiet_NaN() : most;
+    ahead_ = true;
+  }
   const bool kicked = kickOwned_;
-  kickOwned_ = false;
+  kickOwned_ = fuseNext_ = false;
   return kicked;
 }
 
-Status WorldCore::stepOnce() {
+Status WorldCore::stepOnce(bool fuseNext) {
   if (!forcesValid) computeForces();
   for (Effect* e : onBegin_) e->beginStep(*this);
   const double h = 0.5 * dt;
-  // kick, drift and the displacement since the last build, in one sweep
+  // kick, drift and the displacement since the last build, in one sweep (or already done,
+  // at the end of the last step's pair forces' region)
   double moved2 = 1e300;
-  if (list.refX.size() == particles.size()) {
+  if (ahead_) {
+    moved2 = movedAhead_;
+    ahead_ = false;
+    ++stepsBegunAhead;
+  } else if (list.refX.size() == particles.size()) {
     const ReferencePositions ref{list.refX.data(), list.refY.data(), list.refZ.data(),
                                  {list.refOrigin[0], list.refOrigin[1], list.refOrigin[2]}};
     moved2 = kickDrift_(particles, h, dt, model_->gravity, ref, pairBuffer.split);
@@ -135,7 +163,9 @@ Status WorldCore::stepOnce() {
     return Error{s.str()};
   }
   if (moved2 > half * half) listValid = false;
-  if (!forcesThenKick(true)) kick_(particles, h, model_->gravity, pairBuffer.split);
+  // the next step's first half here too, when no effect runs between the two steps
+  const bool fuse = fuseNext && onEnd_.empty() && onBegin_.empty();
+  if (!forcesThenKick(true, fuse)) kick_(particles, h, model_->gravity, pairBuffer.split);
   time += dt;
   ++step;
   for (Effect* e : onEnd_) e->endOfStep(*this);
@@ -222,7 +252,7 @@ Status World::step(int64_t n) {
     if (!s) return s;
   }
   for (int64_t k = 0; k < n; ++k) {
-    Status s = c.stepOnce();
+    Status s = c.stepOnce(k + 1 < n);  // the last step leaves the particles in step
     if (!s) return s;
   }
   return {};

@@ -38,9 +38,16 @@ class WorldCore {
   TimeStepLimits limits;
   bool forcesValid = false;  // particle forces belong to the current positions
   bool listValid = false;
+  int64_t stepsBegunAhead = 0;  // steps whose first half the step before did (stepOnce)
 
-  // one step of velocity Verlet
-  Status stepOnce();
+  // One step of velocity Verlet. With fuseNext (World::step, every step of a call but its
+  // last), when no effect runs between this step and the next (kPhaseEndOfStep,
+  // kPhaseBeginStep) and each thread kicks its own particles in the pair forces' region, the
+  // next step's half-kick and drift are done there too (kickKickDrift), and the next
+  // stepOnce starts from them: one sweep over the particles a step instead of two, the same
+  // results bit for bit. Between the two calls the particles are half a step ahead, which
+  // nothing sees: World::step's last step never fuses.
+  Status stepOnce(bool fuseNext = false);
   // neighbour list, history carry, spatial sort, effects' onRebuild
   // The pairs' history, by ids (pendingHistory and the current list's)
   CarriedHistory historyByIds() const;
@@ -54,7 +61,8 @@ class WorldCore {
   // The same, then with `kick` the closing half-kick of every particle: inside the pair
   // forces' region, each thread on its own particles, when no kPhaseForces effect has to add
   // after the owned ones. Returns whether it kicked (else the caller kicks).
-  bool forcesThenKick(bool kick);
+  // With `fuse` too, and when it kicked there, also the next step's first half (stepOnce).
+  bool forcesThenKick(bool kick, bool fuse = false);
   PairTableView tableView() const {
     return {&table.pair(0, 0), int(table.size())};
   }
@@ -79,12 +87,19 @@ class WorldCore {
   KickKernel kick_;
   KickRangeKernel kickRange_;
   KickDriftKernel kickDrift_;
+  KickKickDriftKernel kickKickDrift_;
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<Effect*> onBegin_, onRebuild_, onOwned_, onForces_, onEnd_;
   // what each thread does with its own particles in the pair forces' region (OwnedHook)
   static void prepareOwnedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);
   static void ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);
   bool kickOwned_ = false;  // this evaluation's owned part ends with the half-kick
+  bool fuseNext_ = false;   // ... and the next step's half-kick and drift (kickKickDrift)
+  // the next step's half-kick and drift are done, with this largest squared displacement
+  // since the list's reference positions (NaN: a position is not finite)
+  bool ahead_ = false;
+  double movedAhead_ = 0.0;
+  double movedBy_[kMaxPairThreads] = {};  // each thread's, in the region
 };
 
 }  // namespace dem

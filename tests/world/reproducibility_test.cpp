@@ -186,6 +186,36 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
   omp_set_num_threads(saved);
 }
 
+// World::step(n) does each step's first half (half-kick, drift) at the end of the step before
+// it, inside the pair forces' region, when no effect runs between the steps
+// (WorldCore::stepOnce): the same operations in one sweep instead of two. Stepping one call
+// at a time never does; both must give the same bytes, on 1 and 2 threads.
+TEST_CASE("n steps in one call, each begun by the step before, equal n calls of one step, bit "
+          "for bit", "[world][determinism]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  const int threads = GENERATE(1, 2);
+  omp_set_num_threads(threads);
+  World fused(m), single(m);
+  for (World* w : {&fused, &single}) {
+    fill(*w);
+    REQUIRE(w->resolveTimeStep().ok());
+  }
+  constexpr int64_t kCalls = 3, kStepsPerCall = kSteps / 3;
+  for (int64_t c = 0; c < kCalls; ++c) REQUIRE(fused.step(kStepsPerCall).ok());
+  for (int64_t s = 0; s < kCalls * kStepsPerCall; ++s) REQUIRE(single.step(1).ok());
+  omp_set_num_threads(saved);
+  // every step of a call but its last was begun ahead, none of the single steps
+  CHECK(fused.core().stepsBegunAhead == kCalls * (kStepsPerCall - 1));
+  CHECK(single.core().stepsBegunAhead == 0);
+  CHECK(fused.core().list.builds > 3);  // rebuilds happened in between
+  REQUIRE(fused.stats().contacts > 300);
+  const auto a = rawBytes(fused.particles()), b = rawBytes(single.particles());
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
+  CHECK(fused.core().historyByIds() == single.core().historyByIds());
+}
+
 // On a bed that fits in the caches, only the chunks with a partner in the other thread's run
 // prefetch their partners' state (contact/pair_forces.cpp): the plan marks exactly those
 // chunks, and a chunk away from the cut is not marked.
