@@ -63,6 +63,15 @@ std::vector<unsigned char> rawBytes(const ParticleState& p) {
   return out;
 }
 
+// The two worlds' particle arrays (memcmp, slot order included) and contact history (by
+// ids) are the same, bit for bit.
+void checkSameState(const World& a, const World& b) {
+  const auto x = rawBytes(a.particles()), y = rawBytes(b.particles());
+  REQUIRE(x.size() == y.size());
+  CHECK(std::memcmp(x.data(), y.data(), x.size()) == 0);
+  CHECK(a.core().historyByIds() == b.core().historyByIds());
+}
+
 constexpr int64_t kSteps = 3000;
 
 // The settling box of model m, filled and run kSteps steps on `threads` OpenMP threads
@@ -93,11 +102,7 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   REQUIRE(s.contacts > 300);  // a real granular scene, not a dilute gas
   REQUIRE(s.wallContacts > 50);
   REQUIRE(one.core().list.builds > 3);
-  const auto a = rawBytes(one.particles()), b = rawBytes(two.particles());
-  REQUIRE(a.size() == b.size());
-  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
-  // contact history too
-  CHECK(one.core().historyByIds() == two.core().historyByIds());
+  checkSameState(one, two);
 }
 
 namespace {
@@ -143,10 +148,7 @@ TEST_CASE("a bed on the large-bed (prefetching) path is bit-identical with 1 and
   // the far-pair lists were made, on both teams (a Morton curve over 68 chunks jumps)
   CHECK(!one.core().pairBuffer.farPair.empty());
   CHECK(!two.core().pairBuffer.farPair.empty());
-  const auto a = rawBytes(one.particles()), b = rawBytes(two.particles());
-  REQUIRE(a.size() == b.size());
-  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
-  CHECK(one.core().historyByIds() == two.core().historyByIds());
+  checkSameState(one, two);
 }
 
 // The pair forces split the particles between threads by each thread's measured pace
@@ -178,10 +180,7 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
     REQUIRE(cut.size() == 3);
     CHECK(cut[1] == two.core().pairBuffer.chunkStart[std::size_t(tc[1])]);
     CHECK(cut[2] == int64_t(two.particles().size()));
-    const auto a = rawBytes(one.particles()), b = rawBytes(two.particles());
-    REQUIRE(a.size() == b.size());
-    CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
-    CHECK(one.core().historyByIds() == two.core().historyByIds());
+    checkSameState(one, two);
   }
   omp_set_num_threads(saved);
 }
@@ -210,10 +209,7 @@ TEST_CASE("n steps in one call, each begun by the step before, equal n calls of 
   CHECK(single.core().stepsBegunAhead == 0);
   CHECK(fused.core().list.builds > 3);  // rebuilds happened in between
   REQUIRE(fused.stats().contacts > 300);
-  const auto a = rawBytes(fused.particles()), b = rawBytes(single.particles());
-  REQUIRE(a.size() == b.size());
-  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
-  CHECK(fused.core().historyByIds() == single.core().historyByIds());
+  checkSameState(fused, single);
 }
 
 // On a bed that fits in the caches, only the chunks with a partner in the other thread's run
@@ -264,10 +260,7 @@ TEST_CASE("changing the thread count between steps changes nothing, bit for bit"
   }
   omp_set_num_threads(saved);
   REQUIRE(steady.stats().contacts > 300);
-  const auto a = rawBytes(steady.particles()), b = rawBytes(switching.particles());
-  REQUIRE(a.size() == b.size());
-  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
-  CHECK(steady.core().historyByIds() == switching.core().historyByIds());
+  checkSameState(steady, switching);
 }
 
 TEST_CASE("2N steps equal N steps, a checkpoint save and load, and N steps, bit for bit",
