@@ -84,6 +84,12 @@ void FieldProbe::endOfStep(WorldCore& core) {
   sample(core, false);
 }
 
+bool FieldProbe::touchesParticlesAt(const WorldCore& core, const StepEnd& end) const {
+  if (dead_) return false;
+  if (!started_) return end.time >= spec_.startTime - 0.5 * core.dt;
+  return end.step >= nextStep_;
+}
+
 FieldProbe::Plate FieldProbe::plate(WorldCore& core) {
   Plate p;
   if (spec_.tool.empty()) return p;

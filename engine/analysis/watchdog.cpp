@@ -194,6 +194,12 @@ void Watchdog::endOfStep(WorldCore& w) {
   if (!trip_ && options_.energyEvery > 0 && w.step % options_.energyEvery == 0) checkEnergy(w);
 }
 
+bool Watchdog::touchesParticlesAt(const WorldCore& w, const StepEnd& end) const {
+  if (trip_) return false;
+  return w.particles.size() != count_ || end.step % options_.finiteEvery == 0 ||
+         (options_.energyEvery > 0 && end.step % options_.energyEvery == 0);
+}
+
 void Watchdog::checkFinite(WorldCore& w) {
   const ParticleState& p = w.particles;
   const std::size_t n = p.size();

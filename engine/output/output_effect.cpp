@@ -112,6 +112,14 @@ void OutputEffect::endOfStep(WorldCore& core) {
   }
 }
 
+bool OutputEffect::touchesParticlesAt(const WorldCore& core, const StepEnd& end) const {
+  if (!error_ || !world_) return false;
+  if (&world_->core() != &core) return true;  // endOfStep records the error
+  const int64_t k = end.step - startStep_;
+  auto due = [k](int64_t every) { return every > 0 && k % every == 0; };
+  return due(vtuEvery_) || due(seriesEvery_) || (due(checkpointEvery_) && end.step != endStep_);
+}
+
 Status OutputEffect::checkpointNow() {
   if (!error_) return error_;
   if (!world_) return Error{"output: no run to checkpoint (begin or resume first)"};

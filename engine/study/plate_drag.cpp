@@ -23,8 +23,10 @@
 #include "io/json.hpp"
 #include "run/progress.hpp"
 #include "run/scene_runner.hpp"
+#include "tool/tool_effect.hpp"
 #include "tool/tool_mesh.hpp"
 #include "world/particle_edit.hpp"
+#include "world/world_core.hpp"
 
 namespace dem {
 
@@ -272,6 +274,37 @@ Result<RunReport> readBed(const std::string& dir, const std::string* fingerprint
 // steps between overlap samples during the drag
 constexpr int64_t kOverlapEvery = 50;
 
+// The drag series: the plate's force and displacement at the end of every step of the drag,
+// into the averager. It reads only the plate, never a particle, so the drag steps in calls of
+// many steps whose steps each begin inside the step before (Effect::touchesParticlesAt).
+class DragRecorder : public Effect {
+ public:
+  DragRecorder(const ToolEffect& plate, const DragState& st, DragAverager& avg)
+      : plate_(plate), st_(st), avg_(avg) {}
+  std::string name() const override { return "plate_drag_series"; }
+  uint32_t phases() const override { return kPhaseEndOfStep; }
+  bool touchesParticlesAt(const WorldCore&, const StepEnd&) const override { return false; }
+  void endOfStep(WorldCore& w) override {
+    if (!(w.time > st_.tStart + 1e-12)) return;  // the rest before the drag is not recorded
+    const ToolWrench f = plate_.wrench();
+    const double X = plate_.pose().position.x() - st_.x0;
+    // drag = the force resisting the motion: minus the x force the particles put on the plate
+    avg_.add(w.time - st_.tStart, w.dt, X, -f.world.force.x(), -f.world.force.y(),
+             -f.world.force.z());
+  }
+
+ private:
+  const ToolEffect& plate_;
+  const DragState& st_;  // tStart, x0
+  DragAverager& avg_;
+};
+
+// Steps until the time reaches t: at least 1, and never past it (the step's rounding)
+int64_t stepsBefore(const World& w, double t) {
+  const double k = std::floor((t - w.time()) / w.dt());
+  return k >= 1.0 ? int64_t(std::min(k, 1e15)) : 1;
+}
+
 }  // namespace
 
 Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDragOptions& opt,
@@ -384,6 +417,15 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     w.addEffect(std::move(*p));
     return {};
   };
+  // the drag series' recorder, after the plate and the probe (its state is in drag_state.json)
+  auto addRecorder = [&](World& w) -> Status {
+    const ToolEffect* plate = nullptr;
+    for (const auto& e : w.core().effects())
+      if (auto* t = dynamic_cast<const ToolEffect*>(e.get()); t && t->spec().name == d.tool) plate = t;
+    if (!plate) return Error{cfg.file + ": plate_drag.tool: the tool was not added"};
+    w.addEffect(std::make_unique<DragRecorder>(*plate, st, avg));
+    return {};
+  };
   const bool resume = opt.resume && !opt.overwrite && fs::exists(ckpt) && fs::exists(statePath);
   if (resume) {
     if (!readState(statePath, st) || !readProfile(in("surface_before.csv"), before) ||
@@ -395,6 +437,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     auto loaded = World::loadCheckpoint(model, ckpt, [&](World& w) {
       added = addPlate(w);
       if (added) added = addProbe(w);
+      if (added) added = addRecorder(w);
     });
     if (!added) return added.error();
     if (!loaded) return loaded.error();
@@ -440,6 +483,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     if (!a) return a.error();
     st.tStart = world->time() + d.relaxTime;
     if (Status pr = addProbe(*world); !pr) return pr.error();
+    if (Status rr = addRecorder(*world); !rr) return rr.error();
     Status w1 = io::writeFileAtomic(in("surface_before.csv"), profileCsv(before));
     if (!w1) return w1.error();
   }
@@ -471,7 +515,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 
   // 5. drag, the force on the plate every step, averaged at the configured rate
   progress.startPhase("drag", tEnd - (st.tStart - d.relaxTime));
-  const int64_t stepsStart = w.stepCount();
+  const int64_t stepsStart = w.stepCount(), aheadStart = w.core().stepsBegunAhead;
   const double ckEvery = d.checkpointInterval;
   double nextCk = ckEvery > 0.0 ? w.time() + ckEvery : 1e300;
   // the largest overlap, sampled: particle pairs and walls (World::stats) and the plate
@@ -481,17 +525,15 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     for (const ToolContactInfo& c : toolContacts(w, plate)) maxOverlap = std::max(maxOverlap, c.overlap);
   };
   while (w.time() < tEnd - 0.5 * w.dt()) {
-    Status s = w.step(1);
+    // one call up to the next look at the particles (the overlap sample, a checkpoint, the
+    // end): the recorder takes each step's drag, and the call's steps fuse (World::step)
+    int64_t n = kOverlapEvery - w.stepCount() % kOverlapEvery;
+    n = std::min(n, stepsBefore(w, tEnd - 0.5 * w.dt()));
+    if (nextCk < 1e300) n = std::min(n, stepsBefore(w, nextCk));
+    Status s = w.step(n);
     if (!s) {
       checkpoint();
       return s.error();
-    }
-    if (w.time() > st.tStart + 1e-12) {
-      const ToolWrench f = toolWrench(w, plate);
-      const double X = toolPose(w, plate).position.x() - st.x0;
-      // drag = the force resisting the motion: minus the x force the particles put on the plate
-      avg.add(w.time() - st.tStart, w.dt(), X, -f.world.force.x(), -f.world.force.y(),
-              -f.world.force.z());
     }
     if (w.stepCount() % kOverlapEvery == 0) sampleOverlap();
     if (w.time() >= nextCk) {
@@ -523,6 +565,8 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   // the whole drag's steps, resumed or not (dt is fixed during the drag); the rate below is
   // this call's own
   const int64_t stepsThisCall = w.stepCount() - stepsStart;
+  res.stepsThisCall = stepsThisCall;
+  res.stepsBegunAhead = w.core().stepsBegunAhead - aheadStart;
   res.steps = dt > 0.0 ? int64_t(std::llround((w.time() - (st.tStart - d.relaxTime)) / dt))
                        : stepsThisCall;
   res.dragWallTime = runSeconds + std::max(0.0, dragWallBefore);
@@ -610,6 +654,8 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   j.number("particle_steps_per_s", res.particleStepsPerSecond);
   j.number("particle_steps_per_cpu_s", res.particleStepsPerCpuSecond);
   j.integer("threads", res.threads);
+  j.integer("drag_steps_this_call", res.stepsThisCall);
+  j.integer("drag_steps_begun_ahead", res.stepsBegunAhead);
   j.number("yield_distance_m", d.yieldDistance);
   j.number("tip_depth_m", d.depth);
   j.number("speed_m_per_s", d.speed);

@@ -120,6 +120,11 @@ struct PlateDragResult {
   // rate on cores of its own is about threads x this. 0 where not measured.
   double particleStepsPerCpuSecond = 0.0;
   int threads = 0;
+  // This call's drag steps, and those of them that the step before began (World::step: its
+  // half-kick and drift in the step before's pair forces' region); the rest are the steps
+  // where something looked at the particles (the overlap samples, the field probe's samples,
+  // checkpoints)
+  int64_t stepsThisCall = 0, stepsBegunAhead = 0;
   int64_t removedForInsertion = 0;
   double dragWallTime = 0.0;       // s, the drag loop alone (wallTime includes the bed)
   double bedWallTime = 0.0;        // s, preparing the bed in this call (0: reused)

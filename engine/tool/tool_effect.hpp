@@ -15,6 +15,8 @@
 //  - afterOwnedForces: the tool's wrench, summed in ascending particle id (thread-count
 //    independent, and independent of when the list was rebuilt);
 //  - endOfStep: the step's wrench, the impulse-consistent means, the CSV rows.
+// Neither beginStep nor endOfStep reads a particle, so a World::step call of many steps fuses
+// them (Effect::touchesParticlesAt).
 // Histories are stored in the tool frame, so they turn with the tool.
 #include <cstdio>
 #include <memory>
@@ -48,6 +50,8 @@ class ToolEffect : public Effect {
   // both, in a parallel region of its own (benchmarks: tests/tool/tool_bench.cpp)
   void addForces(WorldCore& w) override;
   void endOfStep(WorldCore& w) override;
+  // beginStep moves the tool and endOfStep sums its wrench: neither looks at a particle
+  bool touchesParticlesAt(const WorldCore&, const StepEnd&) const override { return false; }
   std::string saveState() const override;
   bool restoreState(const std::string& bytes) override;
 

@@ -33,6 +33,7 @@ void WorldCore::addEffect(std::unique_ptr<Effect> e) {
   if (ph & kPhaseOwnedForces) onOwned_.push_back(e.get());
   if (ph & kPhaseForces) onForces_.push_back(e.get());
   if (ph & kPhaseEndOfStep) onEnd_.push_back(e.get());
+  if (ph & (kPhaseEndOfStep | kPhaseBeginStep)) between_.push_back(e.get());
   effects_.push_back(std::move(e));
   listValid = false;  // a new effect needs its candidates
 }
@@ -132,6 +133,13 @@ bool WorldCore::forcesThenKick(bool kick, bool fuse) {
   return kicked;
 }
 
+bool WorldCore::touchedBetweenSteps() const {
+  const StepEnd end{step + 1, time + dt};  // as endOfStep will see them
+  for (const Effect* e : between_)
+    if (e->touchesParticlesAt(*this, end)) return true;
+  return false;
+}
+
 Status WorldCore::stepOnce(bool fuseNext) {
   if (!forcesValid) computeForces();
   for (Effect* e : onBegin_) e->beginStep(*this);
@@ -163,8 +171,9 @@ Status WorldCore::stepOnce(bool fuseNext) {
     return Error{s.str()};
   }
   if (moved2 > half * half) listValid = false;
-  // the next step's first half here too, when no effect runs between the two steps
-  const bool fuse = fuseNext && onEnd_.empty() && onBegin_.empty();
+  // the next step's first half here too, when no effect between the two steps looks at the
+  // particles
+  const bool fuse = fuseNext && !touchedBetweenSteps();
   if (!forcesThenKick(true, fuse)) kick_(particles, h, model_->gravity, pairBuffer.split);
   time += dt;
   ++step;

@@ -41,8 +41,9 @@ class WorldCore {
   int64_t stepsBegunAhead = 0;  // steps whose first half the step before did (stepOnce)
 
   // One step of velocity Verlet. With fuseNext (World::step, every step of a call but its
-  // last), when no effect runs between this step and the next (kPhaseEndOfStep,
-  // kPhaseBeginStep) and each thread kicks its own particles in the pair forces' region, the
+  // last), when no effect that runs between this step and the next (kPhaseEndOfStep,
+  // kPhaseBeginStep) touches the particles there (Effect::touchesParticlesAt) and each
+  // thread kicks its own particles in the pair forces' region, the
   // next step's half-kick and drift are done there too (kickKickDrift), and the next
   // stepOnce starts from them: one sweep over the particles a step instead of two, the same
   // results bit for bit. Between the two calls the particles are half a step ahead, which
@@ -90,6 +91,9 @@ class WorldCore {
   KickKickDriftKernel kickKickDrift_;
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<Effect*> onBegin_, onRebuild_, onOwned_, onForces_, onEnd_;
+  std::vector<Effect*> between_;  // onEnd_ and onBegin_, each effect once
+  // whether an effect between this step and the next touches the particles (stepOnce)
+  bool touchedBetweenSteps() const;
   // what each thread does with its own particles in the pair forces' region (OwnedHook)
   static void prepareOwnedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);
   static void ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);

@@ -462,6 +462,22 @@ TEST_CASE("the field probe samples at its rate, writes its files and resumes ide
   CHECK(slurp(dir + "/b/centreline.csv") == ca);
   CHECK(slurp(dir + "/b/xz_0002.csv") == slurp(dir + "/a/xz_0002.csv"));
   CHECK(slurp(dir + "/b/bands.csv") == slurp(dir + "/a/bands.csv"));
+
+  // run C: one step a call, which never begins a step inside the one before: the probe saw the
+  // particles in step at its samples in run A too (FieldProbe::touchesParticlesAt)
+  CHECK(w.core().stepsBegunAhead == 50 - 2 - 5);  // all but the calls' last steps and samples
+  World wc(m);
+  fillDrift(wc, n, a, Vec3(V, 0, 0));
+  REQUIRE(wc.resolveTimeStep().ok());
+  auto pc = makeFieldProbe(driftSpec(V), dir + "/c");
+  REQUIRE(pc.ok());
+  FieldProbe* fc = pc->get();
+  wc.addEffect(std::move(*pc));
+  for (int k = 0; k < 50; ++k) REQUIRE(wc.step(1).ok());
+  REQUIRE(fc->finish().ok());
+  CHECK(wc.core().stepsBegunAhead == 0);
+  CHECK(slurp(dir + "/c/centreline.csv") == ca);
+  CHECK(slurp(dir + "/c/xz_0002.csv") == slurp(dir + "/a/xz_0002.csv"));
 }
 
 TEST_CASE("the probe follows a moving plate: X, the plate frame, mid depth, the plate mask",

@@ -115,6 +115,13 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
     std::string v;
     REQUIRE(jsonValue(firstHalf, "wall_time_covers_all_calls", v));
     CHECK(v == "true");
+    // the drag steps in calls of many steps, each step begun inside the one before, but for
+    // those where something looks at the particles: the overlap sample every 50 steps, the
+    // field probe's samples (7302 of 7490 steps when written)
+    const double dragSteps = jsonNumber(s, "drag_steps_this_call");
+    CHECK(dragSteps > 1000);
+    CHECK(jsonNumber(s, "drag_steps_begun_ahead") > 0.95 * dragSteps);
+    CHECK(jsonNumber(s, "drag_steps_begun_ahead") < dragSteps - dragSteps / 50);
     fs::remove_all(ref);
   }
   // ... then the full sweep runs packing 0, reads packing 1 back untouched and fits both

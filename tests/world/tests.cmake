@@ -5,3 +5,5 @@ dem_add_test(world_reproducibility_test world/reproducibility_test.cpp)
 dem_add_test(world_thread_split_test world/thread_split_test.cpp)
 # The owned-forces phase: each thread its own particles inside the pair forces' region.
 dem_add_test(world_owned_forces_test world/owned_forces_test.cpp)
+# A call's steps begun inside the step before: every effect between steps still served in step.
+dem_add_test(world_fused_steps_test world/fused_steps_test.cpp)

@@ -38,6 +38,12 @@ struct OwnedParticles {
   int64_t begin, end;
 };
 
+// The end of a step as its kPhaseEndOfStep effects see it: WorldCore::step and ::time then.
+struct StepEnd {
+  int64_t step;
+  double time;
+};
+
 class Effect {
  public:
   virtual ~Effect() = default;
@@ -59,6 +65,15 @@ class Effect {
   virtual void addOwnedForces(WorldCore&, const OwnedParticles&) {}
   virtual void afterOwnedForces(WorldCore&) {}
   virtual void endOfStep(WorldCore&) {}
+  // Whether this effect's endOfStep at `end`, or its beginStep of the step after, reads or
+  // changes the particles (positions, velocities, spins, forces, their number). Where no
+  // kPhaseEndOfStep or kPhaseBeginStep effect does, World::step does the next step's half-kick
+  // and drift inside this step's pair forces' region, and between the two the particles are
+  // half a step ahead (WorldCore::stepOnce; docs/performance.md, changes 24 and 25). The
+  // default is the safe answer. An effect that looks at the particles every N steps says at
+  // which; one that moves only its own body or reads only its own state (a tool) says never.
+  // Called once a step, before the step's forces, never per particle.
+  virtual bool touchesParticlesAt(const WorldCore&, const StepEnd&) const { return true; }
   // Checkpointing: an effect with state of its own (contact history, a tool's pose) returns
   // it as bytes and takes it back; restoreState runs before the first rebuild after a load.
   virtual std::string saveState() const { return {}; }

@@ -1,0 +1,226 @@
+// World::step(n) begins each step of a call but its last inside the step before
+// (WorldCore::stepOnce): the next step's half-kick and drift in the pair forces' region. It may
+// do so only where no effect between the two steps looks at the particles
+// (Effect::touchesParticlesAt). These tests run a scene with every kind of effect that runs
+// between steps (a moving tool, the watchdog, the domain guard, the output files, effects of
+// their own that read the particles now and then or never) in calls of many steps, and
+// against it the same scene one step a call, which never fuses. Everything each effect saw,
+// and every particle byte, must be the same: an effect that looked at the particles at a step
+// it did not declare would see them half a step ahead.
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "analysis/domain_guard.hpp"
+#include "analysis/watchdog.hpp"
+#include "dem/tool.hpp"
+#include "dem/world.hpp"
+#include "io/binary_io.hpp"
+#include "output/output_effect.hpp"
+#include "tool/tool_effect.hpp"
+#include "tool/tool_scenes.hpp"
+#include "world/physics_scenes.hpp"
+#include "world/world_core.hpp"
+
+using namespace dem;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Reads the particles at every `every`-th step's end, and says so.
+class EveryNth : public Effect {
+ public:
+  explicit EveryNth(int64_t every) : every_(every) {}
+  std::string name() const override { return "every_nth"; }
+  uint32_t phases() const override { return kPhaseEndOfStep; }
+  bool touchesParticlesAt(const WorldCore&, const StepEnd& end) const override {
+    return end.step % every_ == 0;
+  }
+  void endOfStep(WorldCore& w) override {
+    if (w.step % every_ != 0) return;
+    double s = 0.0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+      s += w.particles.x[i] + w.particles.vz[i] + w.particles.wy[i] + w.particles.fz[i];
+    seen.push_back(s);
+  }
+  std::vector<double> seen;
+
+ private:
+  int64_t every_;
+};
+
+// Reads only the tool's wrench and the watchdog's last energy, at every step's end.
+class ToolLog : public Effect {
+ public:
+  ToolLog(const ToolEffect& tool, const Watchdog& dog) : tool_(tool), dog_(dog) {}
+  std::string name() const override { return "tool_log"; }
+  uint32_t phases() const override { return kPhaseEndOfStep; }
+  bool touchesParticlesAt(const WorldCore&, const StepEnd&) const override { return false; }
+  void endOfStep(WorldCore&) override {
+    const ToolWrench f = tool_.wrench();
+    seen.push_back(f.world.force.z());
+    seen.push_back(f.world.torque.x());
+    seen.push_back(dog_.energy().total);
+  }
+  std::vector<double> seen;
+
+ private:
+  const ToolEffect& tool_;
+  const Watchdog& dog_;
+};
+
+struct Scene {
+  std::unique_ptr<World> world;
+  EveryNth* nth = nullptr;
+  ToolLog* log = nullptr;
+  Watchdog* dog = nullptr;
+  DomainGuard* guard = nullptr;
+  output::OutputEffect* out = nullptr;
+};
+
+constexpr int64_t kSteps = 1200;
+
+// 2000 spheres falling in a 13 x 13 mm box onto each other, a plate pressing down on the
+// column's top, and every effect between steps.
+Scene makeScene(const fs::path& dir) {
+  auto base = test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
+  base->effects.tools = true;
+  std::shared_ptr<const Model> m = base;
+  Scene s;
+  s.world = std::make_unique<World>(m);
+  World& w = *s.world;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.55)) * 1.12e-3 +
+                       0.005e-3 * Vec3(u(rng), u(rng), u(rng));
+        w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0, 0.1 * Vec3(u(rng), u(rng), u(rng)));
+      }
+  REQUIRE(w.resolveTimeStep().ok());
+  // the plate: 1 mm thick, just above the column, moving down faster than the column falls
+  ToolSpec plate;
+  plate.name = "plate";
+  plate.meshData = test::boxMesh(Vec3(1e-3, 1e-3, 0), Vec3(12e-3, 12e-3, 1e-3));
+  plate.position = Vec3(0, 0, 23.3e-3);
+  plate.material = 1;
+  plate.motion.kind = ToolMotionSpec::Kind::Ramp;
+  plate.motion.velocity = Vec3(0, 0, -3.0);
+  plate.motion.accelTime = 0.2e-3;
+  REQUIRE(addTool(w, plate).ok());
+  const ToolEffect* tool = w.core().findEffect<ToolEffect>();
+  REQUIRE(tool);
+  auto nth = std::make_unique<EveryNth>(7);
+  s.nth = nth.get();
+  w.addEffect(std::move(nth));
+  // the guard removes the column's top layer, above its box
+  Aabb keep;
+  keep.lo = Vec3(-1, -1, -1);
+  keep.hi = Vec3(1, 1, 21e-3);
+  auto guard = std::make_unique<DomainGuard>(keep, 103, 0);
+  s.guard = guard.get();
+  w.addEffect(std::move(guard));
+  WatchdogOptions o;
+  o.finiteEvery = 5;
+  o.energyEvery = 60;
+  o.energyTolerance = 10.0;  // (the plate feeds energy in; this test compares, never trips)
+  auto dog = std::make_unique<Watchdog>(o);
+  s.dog = dog.get();
+  w.addEffect(std::move(dog));
+  auto log = std::make_unique<ToolLog>(*tool, *s.dog);
+  s.log = log.get();
+  w.addEffect(std::move(log));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  OutputSpec os;
+  os.directory = dir.string();
+  os.seriesInterval = 37 * w.dt();
+  os.vtuInterval = 400 * w.dt();
+  auto out = std::make_unique<output::OutputEffect>(dir.string(), os);
+  s.out = out.get();
+  w.addEffect(std::move(out));
+  REQUIRE(s.out->begin(w, w.stepCount() + kSteps).ok());
+  return s;
+}
+
+std::vector<unsigned char> bytesOf(const ParticleState& p) {
+  std::vector<unsigned char> b;
+  auto put = [&](const auto& a) {
+    const auto* c = reinterpret_cast<const unsigned char*>(a.data());
+    b.insert(b.end(), c, c + a.size() * sizeof(a[0]));
+  };
+  put(p.x), put(p.y), put(p.z), put(p.vx), put(p.vy), put(p.vz), put(p.wx), put(p.wy);
+  put(p.wz), put(p.fx), put(p.fy), put(p.fz), put(p.tx), put(p.ty), put(p.tz), put(p.id);
+  return b;
+}
+
+std::string slurp(const fs::path& p) {
+  auto t = io::readFile(p.string());
+  REQUIRE(t.ok());
+  return *t;
+}
+
+}  // namespace
+
+TEST_CASE("a call's fused steps show every effect between steps the particles in step",
+          "[world][determinism]") {
+  const int saved = omp_get_max_threads();
+  const int threads = GENERATE(1, 2);
+  omp_set_num_threads(threads);
+  const fs::path root = fs::temp_directory_path() / ("dem_fused_steps_" + std::to_string(threads));
+  Scene fused = makeScene(root / "fused"), single = makeScene(root / "single");
+  for (int64_t done = 0; done < kSteps; done += 300) REQUIRE(fused.world->step(300).ok());
+  for (int64_t k = 0; k < kSteps; ++k) REQUIRE(single.world->step(1).ok());
+  REQUIRE(fused.out->finish().ok());
+  REQUIRE(single.out->finish().ok());
+  omp_set_num_threads(saved);
+
+  // the scene did what it is here for: the plate pressed, the guard removed, the dog checked
+  const WorldCore& f = fused.world->core();
+  CHECK(fused.guard->removed() > 0);
+  CHECK(fused.dog->energy().checks >= kSteps / 60 - 2);  // (the removal restarts its reference)
+  CHECK_FALSE(fused.dog->tripped());
+  bool pressed = false;
+  for (std::size_t k = 0; k < fused.log->seen.size(); k += 3)
+    pressed = pressed || fused.log->seen[k] > 0.0;
+  CHECK(pressed);
+  // fused where no effect looked: a step fuses unless it is a call's last or its end is one
+  // that an effect reads (every 7th, 5th, 37th, 60th, 103rd, 400th step here, and the first,
+  // where the watchdog takes its energy reference)
+  int64_t expected = 0;
+  for (int64_t step = 1; step <= kSteps; ++step) {
+    const bool last = step % 300 == 0;
+    const bool looked = step == 1 || step % 7 == 0 || step % 5 == 0 || step % 37 == 0 || step % 60 == 0 ||
+                        step % 103 == 0 || step % 400 == 0;
+    if (!last && !looked) ++expected;
+  }
+  CHECK(f.stepsBegunAhead == expected);
+  CHECK(expected > kSteps / 2);
+  CHECK(single.world->core().stepsBegunAhead == 0);
+
+  // the same bytes, history, records and files
+  const auto a = bytesOf(fused.world->particles()), b = bytesOf(single.world->particles());
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
+  CHECK(f.historyByIds() == single.world->core().historyByIds());
+  CHECK(fused.log->seen == single.log->seen);
+  CHECK(fused.nth->seen == single.nth->seen);
+  CHECK(fused.nth->seen.size() == std::size_t(kSteps / 7));
+  CHECK(fused.dog->energy().total == single.dog->energy().total);
+  CHECK(fused.dog->energy().toolWork == single.dog->energy().toolWork);
+  REQUIRE(fused.guard->records().size() == single.guard->records().size());
+  for (std::size_t k = 0; k < fused.guard->records().size(); ++k) {
+    CHECK(fused.guard->records()[k].id == single.guard->records()[k].id);
+    CHECK(fused.guard->records()[k].position == single.guard->records()[k].position);
+  }
+  CHECK(slurp(root / "fused" / output::kSeriesFile) == slurp(root / "single" / output::kSeriesFile));
+  CHECK(slurp(root / "fused" / output::snapshotName(2)) == slurp(root / "single" / output::snapshotName(2)));
+  fs::remove_all(root);
+}
