@@ -372,6 +372,11 @@ template <bool kRotation, bool kRolling>
 // partner id), -F of its in-pairs (ascending owner id), each read through posOf; an in-pair
 // out of contact reads the zero result and subtracts an exact zero. Then the torque gets its
 // lever arm: T_owner = r (ut + ur), T_partner = r (ut - ur), Eq. (6).
+// kSkipZero skips the in-pairs out of contact instead, with a branch: the same bits, as
+// x - (+0) == x for every x, and x + (+0) == x for every x but -0, which a sum that starts at
+// +0 never is (exact cancellation rounds to +0). Where most pairs are out of contact (a bed
+// settling or flying) the branch is predicted and saves each of them a dependent load; in a
+// dense bed it only costs (PairForceBuffer::sparseBelow).
 struct GatherView {
   const int32_t *__restrict pos, *__restrict inStart, *__restrict inPair;
   const ArenaView* arenas;
@@ -385,7 +390,7 @@ struct GatherView {
         txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
 };
 
-template <bool kRotation>
+template <bool kRotation, bool kSkipZero = false>
 [[gnu::always_inline]] inline void gatherInPairs(const GatherView& v, int64_t i) {
   double fx = v.fxo[i], fy = v.fyo[i], fz = v.fzo[i];
   double tx = 0, ty = 0, tz = 0;
@@ -396,6 +401,8 @@ template <bool kRotation>
   }
   for (int32_t q = v.inStart[i]; q < v.inStart[i + 1]; ++q) {
     const int32_t s = v.pos[v.inPair[q]];
+    if constexpr (kSkipZero)
+      if (s == 0) continue;  // out of contact: the zero result
     const ArenaView a = v.arenas[s >> kArenaShift];
     const PairResult* __restrict r = a.base + (s & kSlotMask);
     const int64_t c = a.cap;
@@ -617,7 +624,7 @@ void updateThreadPaces(PairForceBuffer& b) {
 // barrier), sums each of the chunk's particles' own row, and completes the particles whose
 // pairs are now all evaluated (the gather plan). The rest, particles with pairs on two
 // threads, are completed after one barrier.
-template <bool kFriction, bool kRolling, bool kRotation>
+template <bool kFriction, bool kRolling, bool kRotation, bool kSparse>
 void pairForces(PairKernelArgs& a) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   ParticleState& p = *a.particles;
@@ -779,7 +786,7 @@ void pairForces(PairKernelArgs& a) {
       contacts += count;
       if (planned)
         for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
-          gatherInPairs<kRotation>(view, b.planOrder[q]);
+          gatherInPairs<kRotation, kSparse>(view, b.planOrder[q]);
     }
     const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
 #pragma omp barrier
@@ -806,7 +813,7 @@ void pairForces(PairKernelArgs& a) {
             (loopEnd - loopStart) + (omp_get_wtime() - deferredStart);
     } else {
 #pragma omp for schedule(static)
-      for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation>(view, i);
+      for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation, kSparse>(view, i);
       // (the loop's end is a barrier: every particle is complete)
       if (a.owned.fn) {
         const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
@@ -825,11 +832,27 @@ void pairForces(PairKernelArgs& a) {
   if (team > 1 && team == b.planThreads) updateThreadPaces(b);
 }
 
+// The sparse kernel where the list's last evaluation touched few of its pairs (a bed
+// settling or flying), else the dense one. Either gives the same bits. (A branch on the
+// choice inside the dense kernel's loop, even one never taken, cost a bed at rest 3-4%:
+// docs/performance.md, change 26.)
+template <bool F, bool R, bool W>
+void pairForcesFor(PairKernelArgs& a) {
+  PairForceBuffer& b = *a.buffer;
+  const bool sparse =
+      b.evaluated && double(b.contacts) < b.sparseBelow * double(a.list->pairs());
+  if (sparse) {
+    ++b.sparseEvaluations;
+    pairForces<F, R, W, true>(a);
+  } else
+    pairForces<F, R, W, false>(a);
+}
+
 // The checked-in table of compiled kernels, indexed by (friction, rolling, rotation)
 // (LAMMPS's sub-model registry, resolved at build time).
 template <bool F, bool R, bool W>
 constexpr PairKernelChoice entry() {
-  return {&pairForces<F, R, W>, (F ? 3 : 0) + (R ? 3 : 0)};
+  return {&pairForcesFor<F, R, W>, (F ? 3 : 0) + (R ? 3 : 0)};
 }
 constexpr PairKernelChoice kTable[2][2][2] = {
     {{entry<false, false, false>(), entry<false, false, true>()},

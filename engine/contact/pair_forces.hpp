@@ -96,6 +96,13 @@ struct PairForceBuffer {
   std::vector<std::vector<double>> historyIn;
   std::vector<std::vector<PairResult>> ownTorque;
   std::size_t contacts = 0;  // touching pairs at the last compute
+  // When the last evaluation touched fewer than this fraction of the list's pairs (a bed
+  // settling or flying), the sums skip the in-pairs out of contact, in a kernel of their
+  // own, instead of adding their zero results; the same bits either way (pair_forces.cpp,
+  // gatherInPairs). Measured: a settling bed at 4% touching 1.08-1.10x faster
+  // (docs/performance.md, change 26). Tests set 0 or 2 to force one kernel.
+  double sparseBelow = 0.25;
+  int64_t sparseEvaluations = 0;  // evaluations that took the sparse kernel
   // the plan for planThreads threads (0: none yet), rebuilt with the list: chunk c is
   // particles [chunkStart[c], chunkStart[c + 1]); thread t takes chunks [threadChunk[t],
   // threadChunk[t + 1]); particles summed after chunk c are planOrder[planStart[c] ..

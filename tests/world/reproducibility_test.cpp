@@ -105,6 +105,38 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   checkSameState(one, two);
 }
 
+// The sums skip the in-pairs out of contact when few pairs touch (PairForceBuffer::
+// sparseBelow), in a kernel of their own: the settling box, which starts with no contact and
+// ends packed, in the sparse kernel always, in the dense one always, and as the engine
+// chooses, on 1 and 2 threads: the same bytes.
+TEST_CASE("the sparse and the dense pair kernels give the same bytes", "[world][determinism]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  const int threads = GENERATE(1, 2);
+  omp_set_num_threads(threads);
+  World sparse(m), dense(m), chosen(m);
+  sparse.core().pairBuffer.sparseBelow = 2.0;  // (more than every pair touching)
+  dense.core().pairBuffer.sparseBelow = 0.0;
+  for (World* w : {&sparse, &dense, &chosen}) {
+    fill(*w);
+    REQUIRE(w->resolveTimeStep().ok());
+    REQUIRE(w->step(kSteps).ok());
+  }
+  omp_set_num_threads(saved);
+  // each evaluation but the first of each list in the sparse kernel, none in the dense one;
+  // the engine's choice took it in most steps of the falling box (about a tenth of its pairs
+  // touch at the end), never in a list's first evaluation
+  const int64_t builds = sparse.core().list.builds;
+  CHECK(sparse.core().pairBuffer.sparseEvaluations == kSteps + 1 - builds);
+  CHECK(dense.core().pairBuffer.sparseEvaluations == 0);
+  const int64_t chosenSparse = chosen.core().pairBuffer.sparseEvaluations;
+  CHECK(chosenSparse > kSteps / 2);
+  CHECK(chosenSparse <= kSteps + 1 - chosen.core().list.builds);  // (+1: the first forces)
+  REQUIRE(sparse.stats().contacts > 300);
+  checkSameState(sparse, dense);
+  checkSameState(chosen, dense);
+}
+
 namespace {
 
 // A bed of at least kPrefetchMinParticles takes the pair forces' large-bed path: the
