@@ -12,15 +12,24 @@ namespace dem {
 
 namespace {
 
-// Calls f(k0, k1) for the ranges of cellItems that hold the particles of the 27 cells around
-// a point in cell (cx, cy, cz): the three cells of one x-row are consecutive in the grid, so
-// their items are one range (9 ranges, not 27 loops of two or three items).
+// Calls f(k0, k1) for the ranges of cellItems that hold the particles after item `self` in
+// its own cell (ascending slots) and those of the 13 cells around it that come after its cell
+// in the grid's order (z, then y, then x): every pair of particles in neighbouring cells is
+// seen from exactly one of its ends, half the candidates of all 27 cells. Five ranges: the
+// own cell after self through the cell x+1 (consecutive in the grid), the row y+1 at z, and
+// the three rows at z+1.
 template <class F>
-inline void forEachNearbyRange(const CellGrid& g, int cx, int cy, int cz, F&& f) {
+inline void forEachForwardRange(const CellGrid& g, int cx, int cy, int cz, int32_t self, F&& f) {
   const int x0 = std::max(0, cx - 1), x1 = std::min(g.dims[0] - 1, cx + 1);
-  for (int z = std::max(0, cz - 1); z <= std::min(g.dims[2] - 1, cz + 1); ++z)
+  const int own = (cz * g.dims[1] + cy) * g.dims[0] + cx;
+  f(self + 1, g.cellStart[own + 1 + (cx < x1 ? 1 : 0)]);
+  if (cy + 1 < g.dims[1]) {
+    const int row = (cz * g.dims[1] + cy + 1) * g.dims[0];
+    f(g.cellStart[row + x0], g.cellStart[row + x1 + 1]);
+  }
+  if (cz + 1 < g.dims[2])
     for (int y = std::max(0, cy - 1); y <= std::min(g.dims[1] - 1, cy + 1); ++y) {
-      const int row = (z * g.dims[1] + y) * g.dims[0];
+      const int row = ((cz + 1) * g.dims[1] + y) * g.dims[0];
       f(g.cellStart[row + x0], g.cellStart[row + x1 + 1]);
     }
 }
@@ -67,61 +76,109 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
   const int64_t n = int64_t(p.size());
   rowStart.assign(n + 1, 0);
   const int threads = n > kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
-  // per-thread rows of partners, freed on return (a page fault per 4 kB when the next build
-  // allocates them again costs ~1% of the build; keeping them would cost 4 bytes per pair)
-  std::vector<std::vector<int32_t>> found(static_cast<std::size_t>(threads));
+  // per thread: how many pairs each owner got from it, then where they go; freed on return
+  // (a page fault per 4 kB when the next build allocates them again costs ~1% of the build;
+  // keeping them would cost 4 bytes per particle and thread)
+  std::vector<std::vector<int32_t>> got(static_cast<std::size_t>(threads));
+  std::vector<int64_t> blockPairs(static_cast<std::size_t>(threads) + 1, 0);
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
   const int64_t* __restrict id = p.id.data();
   const int32_t* __restrict items = grid.cellItems.data();
-  // One scan of the cells per particle: each thread appends the partners (larger id, closer
-  // than r_i + r_j + skin) of its block of particles to its own buffer, row after row, each
-  // row sorted by id; after the prefix sum over row lengths, it copies its rows into place.
-  // The test is branch-free (every candidate is written, the count advances by 0 or 1): at
-  // a coin-toss rate of yes and no, branches would mispredict on every other candidate.
+  const int32_t* __restrict cellOf = grid.cellOf.data();
+  const int32_t* __restrict cellStart = grid.cellStart.data();
+  // Each nearby pair is tested once, from the end that comes first in the grid's order
+  // (forEachForwardRange): half the distance tests of a scan of all 27 cells. A pair is then
+  // owned by its end with the smaller id, and each row sorted by id: the list is the same
+  // whatever order the pairs were found in. The test is branch-free (every candidate is
+  // written, the count advances by 0 or 1): at a coin-toss rate of yes and no, branches
+  // would mispredict on every other candidate.
   int64_t tested = 0;
 #pragma omp parallel num_threads(threads) if (threads > 1) reduction(+ : tested)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     const int64_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
-    std::vector<int32_t>& mine = found[std::size_t(t)];
-    mine.resize(std::size_t(8 * (i1 - i0) + 64));
-    std::size_t used = 0;
+    // the pairs this thread found, as (owner, partner) slots: a vector of its own (a
+    // push_back on a vector object beside another thread's would send their shared line
+    // between the cores at every pair)
+    std::vector<int32_t> mine;
+    std::vector<int32_t>& count = got[std::size_t(t)];
+    count.assign(std::size_t(n), 0);
+    std::vector<int32_t> near;  // one particle's candidates that passed
+    // room for the pairs the last build had per particle, and a tenth more (8 per particle
+    // the first time): growing a vector of this size mid-scan costs a copy and page faults
+    const double perParticle = n > 0 && !partner.empty() ? double(partner.size()) / double(n) : 8.0;
+    mine.reserve(std::size_t(2.2 * perParticle * double(i1 - i0)) + 64);
     for (int64_t i = i0; i < i1; ++i) {
       const int cx = grid.coord(x[i], 0), cy = grid.coord(y[i], 1), cz = grid.coord(z[i], 2);
+      const int32_t c = cellOf[i];
+      // i's place among its cell's items (ascending slots: the grid's counting sort)
+      const int32_t self = int32_t(std::lower_bound(items + cellStart[c], items + cellStart[c + 1],
+                                                    int32_t(i)) - items);
       std::size_t candidates = 0;
-      forEachNearbyRange(grid, cx, cy, cz, [&](int32_t k0, int32_t k1) { candidates += k1 - k0; });
+      forEachForwardRange(grid, cx, cy, cz, self, [&](int32_t k0, int32_t k1) { candidates += k1 - k0; });
       tested += int64_t(candidates);
-      if (used + candidates > mine.size()) mine.resize(2 * (used + candidates) + 64);
-      int32_t* __restrict out = mine.data() + used;
+      if (near.size() < candidates) near.resize(2 * candidates + 64);
+      int32_t* __restrict out = near.data();
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i] + skin;
-      const int64_t idi = id[i];
       int32_t w = 0;
-      forEachNearbyRange(grid, cx, cy, cz, [&](int32_t k0, int32_t k1) {
+      forEachForwardRange(grid, cx, cy, cz, self, [&](int32_t k0, int32_t k1) {
         for (int32_t k = k0; k < k1; ++k) {
           const int32_t j = items[k];
           const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-          const double c = ri + rad[j];
-          const int keep = int(id[j] > idi) & int(dx * dx + dy * dy + dz * dz < c * c);
+          const double cut = ri + rad[j];
           out[w] = j;
-          w += keep;
+          w += int(dx * dx + dy * dy + dz * dz < cut * cut);
         }
       });
-      std::sort(out, out + w, [&](int32_t a, int32_t b) { return id[a] < id[b]; });
-      rowStart[i + 1] = w;
-      used += std::size_t(w);
+      const int64_t idi = id[i];
+      for (int32_t q = 0; q < w; ++q) {
+        const int32_t j = out[q];
+        const bool iOwns = idi < id[j];
+        const int32_t owner = iOwns ? int32_t(i) : j;
+        mine.push_back(owner);
+        mine.push_back(iOwns ? j : int32_t(i));
+        ++count[std::size_t(owner)];
+      }
     }
+#pragma omp barrier
+    // rows: each thread the owners of its block, counted over every thread's pairs; then
+    // where in each row each thread's pairs go (in thread order; the sort below fixes it)
+    int64_t inBlock = 0;
+    for (int64_t o = i0; o < i1; ++o) {
+      int32_t len = 0;
+      for (int u = 0; u < nt; ++u) len += got[std::size_t(u)][std::size_t(o)];
+      rowStart[o + 1] = len;
+      inBlock += len;
+    }
+    blockPairs[std::size_t(t) + 1] = inBlock;
 #pragma omp barrier
 #pragma omp single
     {
-      for (int64_t i = 0; i < n; ++i) rowStart[i + 1] += rowStart[i];
-      const int64_t np = rowStart[n];
-      partner.resize(np);
+      for (int u = 0; u < nt; ++u) blockPairs[std::size_t(u) + 1] += blockPairs[std::size_t(u)];
+      partner.resize(std::size_t(blockPairs[std::size_t(nt)]));
     }  // implicit barrier
-    std::copy(mine.begin(), mine.begin() + used, partner.begin() + rowStart[i0]);
+    int64_t at = blockPairs[std::size_t(t)];
+    for (int64_t o = i0; o < i1; ++o) {
+      const int32_t len = rowStart[o + 1];
+      rowStart[o + 1] = int32_t(at + len);  // the row's end; its start is the last one's
+      for (int u = 0; u < nt; ++u) {
+        int32_t& g = got[std::size_t(u)][std::size_t(o)];
+        const int32_t k = g;
+        g = int32_t(at);
+        at += k;
+      }
+    }
+#pragma omp barrier
+    for (std::size_t q = 0; q < mine.size(); q += 2)
+      partner[std::size_t(count[std::size_t(mine[q])]++)] = mine[q + 1];
     std::vector<int32_t>().swap(mine);
+#pragma omp barrier
+    for (int64_t i = i0; i < i1; ++i)
+      std::sort(partner.begin() + rowStart[i], partner.begin() + rowStart[i + 1],
+                [&](int32_t a, int32_t b) { return id[a] < id[b]; });
   }
   const int64_t np = rowStart[n];
   candidates = tested;

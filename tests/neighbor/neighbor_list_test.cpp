@@ -4,6 +4,8 @@
 // particle has moved more than skin/2, and between rebuilds it never misses a contact.
 #include <catch2/catch.hpp>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -95,6 +97,33 @@ TEST_CASE("the neighbour list holds every pair within r_i + r_j + skin (brute fo
   }
   CHECK(nl.inStart.back() == int32_t(nl.pairs()));
   CHECK(std::count(seenAsPartner.begin(), seenAsPartner.end(), 1) == int64_t(nl.pairs()));
+}
+
+// The build finds each pair once, from whichever end comes first in the grid's order, on
+// whichever thread holds that end, and then places it in its owner's row: the arrays must not
+// depend on how many threads found them.
+TEST_CASE("the neighbour list's arrays are the same on 1, 2 and 3 threads", "[neighbor]") {
+  ParticleState p = randomSet(6000, 7);
+  CellGrid g;
+  g.build(p, 2 * 1e-3 + 1e-4);
+  const int saved = omp_get_max_threads();
+  std::vector<NeighborList> lists(3);
+  for (int t = 1; t <= 3; ++t) {
+    omp_set_num_threads(t);
+    lists[std::size_t(t - 1)].build(p, g, 1e-4);
+  }
+  omp_set_num_threads(saved);
+  const NeighborList& one = lists[0];
+  REQUIRE(one.pairs() > 5000);
+  for (int t = 2; t <= 3; ++t) {
+    INFO(t << " threads");
+    const NeighborList& l = lists[std::size_t(t - 1)];
+    CHECK(l.rowStart == one.rowStart);
+    CHECK(l.partner == one.partner);
+    CHECK(l.inStart == one.inStart);
+    CHECK(l.inPair == one.inPair);
+    CHECK(l.candidates == one.candidates);
+  }
 }
 
 TEST_CASE("a stray particle far away widens the cells instead of breaking the list",
