@@ -81,8 +81,10 @@ if [ "$quick" = 0 ]; then
   run speed --bed rest --n 100000 --reps 5 --steps 60 --csv "$out/speed.csv"
   run speed --bed rest --n 1000000 --reps 3 --steps 10 --warmup 2 --csv "$out/speed.csv"
 fi
-# beds settling: the full model; each block spans neighbour rebuilds
-run speed --bed settle --n 10000 --variants full --reps 5 --steps 300 --csv "$out/speed.csv"
+# beds settling: the full model; each block spans neighbour rebuilds. The 1e4 bed's blocks
+# are 1500 steps (about 0.15 s): at 300 (0.03 s) one of this VM's 15 us gaps in one repeat
+# moved its 2-thread ratio by 0.1 (docs/performance.md, change 27)
+run speed --bed settle --n 10000 --variants full --reps 5 --steps 1500 --csv "$out/speed.csv"
 if [ "$quick" = 0 ]; then
   run speed --bed settle --n 100000 --variants full --reps 3 --steps 200 --csv "$out/speed.csv"
   run speed --bed settle --n 1000000 --variants full --reps 1 --steps 150 --warmup 2 --csv "$out/speed.csv"
