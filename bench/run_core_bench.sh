@@ -79,7 +79,8 @@ run speed --bed rest --n 10000 --reps 7 --steps 400 --csv "$out/speed.csv"
 run speed --bed rest --n 15000 --reps 7 --steps 400 --csv "$out/speed.csv"   # the LIGGGHTS bed
 if [ "$quick" = 0 ]; then
   run speed --bed rest --n 100000 --reps 5 --steps 60 --csv "$out/speed.csv"
-  run speed --bed rest --n 1000000 --reps 3 --steps 10 --warmup 2 --csv "$out/speed.csv"
+  # (5 repeats: with 3, one slow moment of the machine set the 2-thread column's best)
+  run speed --bed rest --n 1000000 --reps 5 --steps 10 --warmup 2 --csv "$out/speed.csv"
 fi
 # beds settling: the full model; each block spans neighbour rebuilds. The 1e4 bed's blocks
 # are 1500 steps (about 0.15 s): at 300 (0.03 s) one of this VM's 15 us gaps in one repeat
@@ -87,7 +88,7 @@ fi
 run speed --bed settle --n 10000 --variants full --reps 5 --steps 1500 --csv "$out/speed.csv"
 if [ "$quick" = 0 ]; then
   run speed --bed settle --n 100000 --variants full --reps 3 --steps 200 --csv "$out/speed.csv"
-  run speed --bed settle --n 1000000 --variants full --reps 1 --steps 150 --warmup 2 --csv "$out/speed.csv"
+  run speed --bed settle --n 1000000 --variants full --reps 2 --steps 150 --warmup 2 --csv "$out/speed.csv"
 fi
 # memory, one World per process so that the peak RSS is that World's
 for n in 10000 15000 $([ "$quick" = 0 ] && echo 100000 1000000); do
