@@ -13,7 +13,6 @@
 
 #include <cstring>
 #include <filesystem>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -95,15 +94,7 @@ Scene makeScene(const fs::path& dir) {
   Scene s;
   s.world = std::make_unique<World>(m);
   World& w = *s.world;
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int k = 0; k < 20; ++k)
-    for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i) {
-        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.55)) * 1.12e-3 +
-                       0.005e-3 * Vec3(u(rng), u(rng), u(rng));
-        w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0, 0.1 * Vec3(u(rng), u(rng), u(rng)));
-      }
+  test::fillFallingColumn(w, 7, false);
   REQUIRE(w.resolveTimeStep().ok());
   // the plate: 1 mm thick, just above the column, moving down faster than the column falls
   ToolSpec plate;
@@ -148,17 +139,6 @@ Scene makeScene(const fs::path& dir) {
   w.addEffect(std::move(out));
   REQUIRE(s.out->begin(w, w.stepCount() + kSteps).ok());
   return s;
-}
-
-std::vector<unsigned char> bytesOf(const ParticleState& p) {
-  std::vector<unsigned char> b;
-  auto put = [&](const auto& a) {
-    const auto* c = reinterpret_cast<const unsigned char*>(a.data());
-    b.insert(b.end(), c, c + a.size() * sizeof(a[0]));
-  };
-  put(p.x), put(p.y), put(p.z), put(p.vx), put(p.vy), put(p.vz), put(p.wx), put(p.wy);
-  put(p.wz), put(p.fx), put(p.fy), put(p.fz), put(p.tx), put(p.ty), put(p.tz), put(p.id);
-  return b;
 }
 
 std::string slurp(const fs::path& p) {
@@ -206,7 +186,8 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
   CHECK(single.world->core().stepsBegunAhead == 0);
 
   // the same bytes, history, records and files
-  const auto a = bytesOf(fused.world->particles()), b = bytesOf(single.world->particles());
+  const auto a = test::bytesBySlot(fused.world->particles()),
+             b = test::bytesBySlot(single.world->particles());
   REQUIRE(a.size() == b.size());
   CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
   CHECK(f.historyByIds() == single.world->core().historyByIds());

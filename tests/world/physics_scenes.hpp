@@ -4,10 +4,12 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "dem/model.hpp"
 #include "dem/world.hpp"
+#include "world/world_core.hpp"
 
 namespace dem::test {
 
@@ -86,6 +88,46 @@ inline std::vector<unsigned char> bytesById(const ParticleState& p) {
   put(p.radius); put(p.invMass);
   put(p.material); put(p.id);
   return out;
+}
+
+// Every per-particle array in slot order, concatenated as raw bytes: two states whose slot
+// order is the same are bit identical exactly when these buffers are memcmp-equal (ids need
+// not be contiguous, as after a removal).
+inline std::vector<unsigned char> bytesBySlot(const ParticleState& p) {
+  std::vector<unsigned char> out;
+  auto put = [&](const auto& a) {
+    const unsigned char* b = reinterpret_cast<const unsigned char*>(a.data());
+    out.insert(out.end(), b, b + a.size() * sizeof(a[0]));
+  };
+  put(p.x); put(p.y); put(p.z);
+  put(p.vx); put(p.vy); put(p.vz);
+  put(p.wx); put(p.wy); put(p.wz);
+  put(p.fx); put(p.fy); put(p.fz);
+  put(p.tx); put(p.ty); put(p.tz);
+  put(p.id);
+  return out;
+}
+
+// 2000 spheres (d = 0.9-1.1 mm) on a jittered lattice (spacing 1.12 mm, 10 x 10 x 20) with
+// random velocities (up to 0.1 m/s) and, with `spins`, random spins (up to 200 rad/s): a
+// column that falls onto the floor of a 13 x 13 mm box (glassBoxModel) and onto itself.
+// Call it on a World with no particles yet (slot == id).
+inline void fillFallingColumn(World& w, uint64_t seed, bool spins) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.55)) * 1.12e-3 +
+                       0.005e-3 * Vec3(u(rng), u(rng), u(rng));
+        const int64_t id = w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0,
+                                         0.1 * Vec3(u(rng), u(rng), u(rng)));
+        if (!spins) continue;
+        ParticleState& p = w.core().particles;
+        p.wx[std::size_t(id)] = 200 * u(rng);
+        p.wy[std::size_t(id)] = 200 * u(rng);
+        p.wz[std::size_t(id)] = 200 * u(rng);
+      }
 }
 
 }  // namespace dem::test

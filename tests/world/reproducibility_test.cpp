@@ -31,42 +31,12 @@ std::shared_ptr<const Model> settlingModel() {
   return test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
 }
 
-void fill(World& w) {
-  std::mt19937_64 rng(2024);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int k = 0; k < 20; ++k)
-    for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i) {
-        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.55)) * 1.12e-3 +
-                       0.005e-3 * Vec3(u(rng), u(rng), u(rng));
-        const int64_t id = w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0,
-                                         0.1 * Vec3(u(rng), u(rng), u(rng)));
-        ParticleState& p = w.core().particles;
-        p.wx[id] = 200 * u(rng);  // no sort yet: slot == id
-        p.wy[id] = 200 * u(rng);
-        p.wz[id] = 200 * u(rng);
-      }
-}
-
-std::vector<unsigned char> rawBytes(const ParticleState& p) {
-  std::vector<unsigned char> out;
-  auto put = [&](const auto& a) {
-    const unsigned char* b = reinterpret_cast<const unsigned char*>(a.data());
-    out.insert(out.end(), b, b + a.size() * sizeof(a[0]));
-  };
-  put(p.x); put(p.y); put(p.z);
-  put(p.vx); put(p.vy); put(p.vz);
-  put(p.wx); put(p.wy); put(p.wz);
-  put(p.fx); put(p.fy); put(p.fz);
-  put(p.tx); put(p.ty); put(p.tz);
-  put(p.id);
-  return out;
-}
+void fill(World& w) { test::fillFallingColumn(w, 2024, true); }
 
 // The two worlds' particle arrays (memcmp, slot order included) and contact history (by
 // ids) are the same, bit for bit.
 void checkSameState(const World& a, const World& b) {
-  const auto x = rawBytes(a.particles()), y = rawBytes(b.particles());
+  const auto x = test::bytesBySlot(a.particles()), y = test::bytesBySlot(b.particles());
   REQUIRE(x.size() == y.size());
   CHECK(std::memcmp(x.data(), y.data(), x.size()) == 0);
   CHECK(a.core().historyByIds() == b.core().historyByIds());
