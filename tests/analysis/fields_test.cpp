@@ -405,14 +405,19 @@ TEST_CASE("the field probe samples at its rate, writes its files and resumes ide
   fs::remove_all(dir);
   auto m = driftModel(L);
 
+  // a drifting lattice with a probe writing into `out`
+  auto probedDrift = [&](World& w, const std::string& out) {
+    fillDrift(w, n, a, Vec3(V, 0, 0));
+    REQUIRE(w.resolveTimeStep().ok());
+    auto probe = makeFieldProbe(driftSpec(V), out);
+    REQUIRE(probe.ok());
+    FieldProbe* f = probe->get();
+    w.addEffect(std::move(*probe));
+    return f;
+  };
   // run A: 50 steps straight through, a checkpoint at step 30
   World w(m);
-  fillDrift(w, n, a, Vec3(V, 0, 0));
-  REQUIRE(w.resolveTimeStep().ok());
-  auto probe = makeFieldProbe(driftSpec(V), dir + "/a");
-  REQUIRE(probe.ok());
-  FieldProbe* fp = probe->get();
-  w.addEffect(std::move(*probe));
+  FieldProbe* fp = probedDrift(w, dir + "/a");
   REQUIRE(w.step(30).ok());
   REQUIRE(w.saveCheckpoint(dir + "/a.ckpt").ok());
   REQUIRE(w.step(20).ok());
@@ -467,12 +472,7 @@ TEST_CASE("the field probe samples at its rate, writes its files and resumes ide
   // particles in step at its samples in run A too (FieldProbe::touchesParticlesAt)
   CHECK(w.core().stepsBegunAhead == 50 - 2 - 5);  // all but the calls' last steps and samples
   World wc(m);
-  fillDrift(wc, n, a, Vec3(V, 0, 0));
-  REQUIRE(wc.resolveTimeStep().ok());
-  auto pc = makeFieldProbe(driftSpec(V), dir + "/c");
-  REQUIRE(pc.ok());
-  FieldProbe* fc = pc->get();
-  wc.addEffect(std::move(*pc));
+  FieldProbe* fc = probedDrift(wc, dir + "/c");
   for (int k = 0; k < 50; ++k) REQUIRE(wc.step(1).ok());
   REQUIRE(fc->finish().ok());
   CHECK(wc.core().stepsBegunAhead == 0);

@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <memory>
-#include <random>
 #include <vector>
 
 #include "dem/effect.hpp"
@@ -34,17 +33,7 @@ std::shared_ptr<const Model> boxModel() {
   return test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
 }
 
-void fill(World& w) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int k = 0; k < 20; ++k)
-    for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i) {
-        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.6)) * 1.02e-3 +
-                       0.005e-3 * Vec3(u(rng), u(rng), u(rng));
-        w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0, 0.1 * Vec3(u(rng), u(rng), u(rng)));
-      }
-}
+void fill(World& w) { test::fillFallingColumn(w, 7, false, 1.02e-3, 0.6); }
 
 // Records each thread's range and a copy of its particles' forces as the thread sees them.
 class Recorder : public Effect {

@@ -108,17 +108,19 @@ inline std::vector<unsigned char> bytesBySlot(const ParticleState& p) {
   return out;
 }
 
-// 2000 spheres (d = 0.9-1.1 mm) on a jittered lattice (spacing 1.12 mm, 10 x 10 x 20) with
-// random velocities (up to 0.1 m/s) and, with `spins`, random spins (up to 200 rad/s): a
-// column that falls onto the floor of a 13 x 13 mm box (glassBoxModel) and onto itself.
-// Call it on a World with no particles yet (slot == id).
-inline void fillFallingColumn(World& w, uint64_t seed, bool spins) {
+// 2000 spheres (d = 0.9-1.1 mm) on a jittered lattice (10 x 10 x 20, `spacing` apart, the
+// first at `offset` spacings from the origin) with random velocities (up to 0.1 m/s) and,
+// with `spins`, random spins (up to 200 rad/s): a column that falls onto the floor of a
+// 13 x 13 mm box (glassBoxModel) and onto itself; below a spacing of 1 mm, about a third of
+// the neighbours touch from the start. Call it on a World with no particles yet (slot == id).
+inline void fillFallingColumn(World& w, uint64_t seed, bool spins, double spacing = 1.12e-3,
+                              double offset = 0.55) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 20; ++k)
     for (int j = 0; j < 10; ++j)
       for (int i = 0; i < 10; ++i) {
-        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.55)) * 1.12e-3 +
+        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(offset)) * spacing +
                        0.005e-3 * Vec3(u(rng), u(rng), u(rng));
         const int64_t id = w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0,
                                          0.1 * Vec3(u(rng), u(rng), u(rng)));
