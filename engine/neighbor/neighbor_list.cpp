@@ -109,16 +109,18 @@ void NeighborList::build(const ParticleState& p, const CellGrid& grid, double sk
     std::vector<int32_t> near;  // one particle's candidates that passed
     // room for the pairs the last build had per particle, and a tenth more (8 per particle
     // the first time): growing a vector of this size mid-scan costs a copy and page faults
-    const double perParticle = n > 0 && !partner.empty() ? double(partner.size()) / double(n) : 8.0;
+    const double perParticle =
+        n > 0 && !partner.empty() ? double(partner.size()) / double(n) : 8.0;
     mine.reserve(std::size_t(2.2 * perParticle * double(i1 - i0)) + 64);
     for (int64_t i = i0; i < i1; ++i) {
       const int cx = grid.coord(x[i], 0), cy = grid.coord(y[i], 1), cz = grid.coord(z[i], 2);
       const int32_t c = cellOf[i];
       // i's place among its cell's items (ascending slots: the grid's counting sort)
-      const int32_t self = int32_t(std::lower_bound(items + cellStart[c], items + cellStart[c + 1],
-                                                    int32_t(i)) - items);
+      const int32_t self = int32_t(
+          std::lower_bound(items + cellStart[c], items + cellStart[c + 1], int32_t(i)) - items);
       std::size_t candidates = 0;
-      forEachForwardRange(grid, cx, cy, cz, self, [&](int32_t k0, int32_t k1) { candidates += k1 - k0; });
+      forEachForwardRange(grid, cx, cy, cz, self,
+                          [&](int32_t k0, int32_t k1) { candidates += k1 - k0; });
       tested += int64_t(candidates);
       if (near.size() < candidates) near.resize(2 * candidates + 64);
       int32_t* __restrict out = near.data();

@@ -421,7 +421,8 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   auto addRecorder = [&](World& w) -> Status {
     const ToolEffect* plate = nullptr;
     for (const auto& e : w.core().effects())
-      if (auto* t = dynamic_cast<const ToolEffect*>(e.get()); t && t->spec().name == d.tool) plate = t;
+      if (auto* t = dynamic_cast<const ToolEffect*>(e.get()); t && t->spec().name == d.tool)
+        plate = t;
     if (!plate) return Error{cfg.file + ": plate_drag.tool: the tool was not added"};
     w.addEffect(std::make_unique<DragRecorder>(*plate, st, avg));
     return {};
