@@ -441,7 +441,11 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
       if (added) added = addRecorder(w);
     });
     if (!added) return added.error();
-    if (!loaded) return loaded.error();
+    // (a checkpoint of another build of the drag, e.g. one from before the drag series was
+    // an effect, holds other effects: say how to go on)
+    if (!loaded)
+      return Error{loaded.error().message + "; if the drag was checkpointed by another build "
+                   "of the engine, pass --overwrite to start it again"};
     world = std::make_unique<World>(std::move(*loaded));
     res.removedForInsertion = st.removed;
     if (!opt.quiet) std::fprintf(stderr, "dem: resuming %s at step %lld\n", ckpt.c_str(), (long long)world->stepCount());
