@@ -11,6 +11,16 @@
 
 namespace dem {
 
+namespace {
+
+// The list's reference positions, which the kick-drift measures displacements against
+ReferencePositions referenceOf(const NeighborList& l) {
+  return {l.refX.data(), l.refY.data(), l.refZ.data(),
+          {l.refOrigin[0], l.refOrigin[1], l.refOrigin[2]}};
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------- WorldCore
 
 WorldCore::WorldCore(std::shared_ptr<const Model> model)
@@ -93,11 +103,8 @@ void WorldCore::ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
   const OwnedParticles own{t, nt, i0, i1};
   for (Effect* e : c.onOwned_) e->addOwnedForces(c, own);
   if (c.fuseNext_) {
-    const NeighborList& l = c.list;
-    const ReferencePositions ref{l.refX.data(), l.refY.data(), l.refZ.data(),
-                                 {l.refOrigin[0], l.refOrigin[1], l.refOrigin[2]}};
-    c.movedBy_[t] =
-        c.kickKickDrift_(c.particles, 0.5 * c.dt, c.dt, c.model_->gravity, ref, i0, i1);
+    c.movedBy_[t] = c.kickKickDrift_(c.particles, 0.5 * c.dt, c.dt, c.model_->gravity,
+                                     referenceOf(c.list), i0, i1);
   } else if (c.kickOwned_) {
     c.kickRange_(c.particles, 0.5 * c.dt, c.model_->gravity, i0, i1);
   }
@@ -152,9 +159,7 @@ Status WorldCore::stepOnce(bool fuseNext) {
     ahead_ = false;
     ++stepsBegunAhead;
   } else if (list.refX.size() == particles.size()) {
-    const ReferencePositions ref{list.refX.data(), list.refY.data(), list.refZ.data(),
-                                 {list.refOrigin[0], list.refOrigin[1], list.refOrigin[2]}};
-    moved2 = kickDrift_(particles, h, dt, model_->gravity, ref, pairBuffer.split);
+    moved2 = kickDrift_(particles, h, dt, model_->gravity, referenceOf(list), pairBuffer.split);
   } else {  // no list for these particles yet
     kick_(particles, h, model_->gravity, pairBuffer.split);
     drift(particles, dt);
