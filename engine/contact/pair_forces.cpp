@@ -94,14 +94,19 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
 // (the loop waits on each). Prefetching them a little ahead lets the misses overlap. The
 // distance test reads the partner's position and radius: prefetched kSelectPrefetch pairs
 // ahead. The law reads its velocity, spin and inverse mass, and the contact's last history:
-// prefetched one block of kLawPrefetchBlock contacts ahead, the law running block by block.
+// prefetched one block of kLawBlock contacts ahead, the law running block by block.
 // A prefetch changes no value, so results are the same bit for bit. On a bed that fits in
 // the caches it only costs instructions: the plate drag of 8,500 particles ran 5% slower
 // with it (change 8), so on 1 thread it runs from kPrefetchMinParticles (pair_forces.hpp)
 // up. On 2 threads a partner across the split is in the other core's cache, as far away as
 // memory here: there the chunks with such partners prefetch at any size (changes 15, 22).
 inline constexpr int64_t kSelectPrefetch = 32;
-inline constexpr int64_t kLawPrefetchBlock = 64;
+// On a bed larger than the caches (prefetchAll) a partner far along the curve comes from
+// memory, a longer trip than 32 distance tests take: 64 ahead ran the bed of 1e6 1.02x
+// faster on 1 thread and 1e5 1.01-1.04x, where the chunks at a 15,000 bed's 2-thread split
+// ran 0.99x with it (docs/performance.md, change 28).
+inline constexpr int64_t kSelectPrefetchLarge = 64;
+inline constexpr int64_t kLawBlock = 64;
 // A result the sums read more than kFarChunks chunks after the chunk that wrote it has left
 // the core's L2 (a chunk's particles, pairs, history and results are about 0.3 MB): its
 // posOf entry and result lines are prefetched before the reading chunk's law (farPair).
@@ -113,7 +118,8 @@ inline constexpr int64_t kFarChunks = 2;
   asm volatile("");
 }
 
-// Step 1 of a chunk, over its range [k0, k1) of the list (owners ownChunk[k - k0]): the
+// Step 1 of a chunk, over its range [k0, k1) of the list (owners ownChunk[k - k0]; with
+// kPrefetch, each partner's state prefetched `ahead` pairs before its test): the
 // touching pairs' indices compacted into out[0..count) (the thread's scratch) with their
 // owners beside them (owner[c]) and where their last history is (last[c]: the pair's posOf
 // of the last evaluation, 0 if it did not touch), and before[k - k0] the count of touching
@@ -121,7 +127,8 @@ inline constexpr int64_t kFarChunks = 2;
 // pair's slot is reset to 0 (not touching). Returns the count.
 template <int kW, bool kPrefetch>
 int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForceBuffer& b,
-                       int64_t k0, int64_t k1, const int32_t* __restrict ownChunk,
+                       int64_t k0, int64_t k1, int64_t ahead,
+                       const int32_t* __restrict ownChunk,
                        int32_t* __restrict out, int32_t* __restrict owner,
                        int32_t* __restrict before, int32_t* __restrict last) {
   const int32_t* __restrict par = nl.partner.data();
@@ -132,12 +139,12 @@ int64_t selectTouching(const ParticleState& p, const NeighborList& nl, PairForce
   int32_t* __restrict pos = b.posOf.data();
   int64_t c = 0;
   for (int64_t k = k0; k < k1; ++k) {
-    if constexpr (kPrefetch) {  // the partner kSelectPrefetch pairs ahead
-      const int32_t ahead = par[std::min<int64_t>(k + kSelectPrefetch, k1 - 1)];
-      prefetchLine(x + ahead);
-      prefetchLine(y + ahead);
-      prefetchLine(z + ahead);
-      prefetchLine(rad + ahead);
+    if constexpr (kPrefetch) {  // the partner `ahead` pairs ahead
+      const int32_t j = par[std::min<int64_t>(k + ahead, k1 - 1)];
+      prefetchLine(x + j);
+      prefetchLine(y + j);
+      prefetchLine(z + j);
+      prefetchLine(rad + j);
     }
     const int32_t i = ownChunk[k - k0], j = par[k];
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
@@ -253,9 +260,10 @@ template <bool kRotation>
 // thread's arena at slots slot0, slot0 + 1, ... (addressed as tag | slot): the force and the
 // partner's torque direction; with rolling the owner's torque direction, which only the
 // owner's own-row sum reads, goes to the chunk's scratch ownTorque (3 x count). The history
-// is gathered from last (lastHistoryOf) and goes to the same slots of the thread's history
+// is read from last (lastHistoryOf) and goes to the same slots of the thread's history
 // block. The loop has no branch (contact_law.hpp) and vectorises: particle data and the last
-// history are gathered by index, results and history stored contiguously. Not inlined, so
+// history are gathered by index (the history loaded as a run where its slots follow each
+// other: `runs`), results and history stored contiguously. Not inlined, so
 // that a profile shows the law apart from the sums, and so that GCC's choice to vectorise it
 // does not hang on what surrounds it (one version of the sums beside it made GCC 12 leave the
 // full model scalar).
@@ -267,7 +275,8 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
                                   const int32_t* __restrict touching,
                                   const int32_t* __restrict owner, int64_t count,
                                   PairResultArena& arena, int32_t tag,
-                                  PairResult* __restrict ownTorque, bool prefetchAhead) {
+                                  PairResult* __restrict ownTorque, bool prefetchAhead,
+                                  bool runs, int64_t& runBlocks, int64_t& gatherBlocks) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
   PairResult* __restrict out = arena.data.data() + slot0;
@@ -281,7 +290,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   int32_t* __restrict pos = b.posOf.data();
   // one material for every particle (the usual bed): its row, read once
   const PairParams uni = table.rows[(kUniform ? nl.material : 0) * (table.nMaterials + 1)];
-  // the state the law reads of contact c's partner, and c's last history (kLawPrefetchBlock)
+  // the state the law reads of contact c's partner, and c's last history (kLawBlock)
   const auto prefetch = [&](int64_t c) {
     const int32_t j = par[touching[c]];
     prefetchLine(p.vx + j);
@@ -295,15 +304,12 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
     }
     for (int q = 0; q < kW; ++q) prefetchLine(hin + q * lcap + lastAt[c]);
   };
-  // without the prefetch (a bed in cache), one block
-  const int64_t block = prefetchAhead ? kLawPrefetchBlock : std::max<int64_t>(count, 1);
-  if (prefetchAhead)
-    for (int64_t c = 0; c < std::min(count, block); ++c) prefetch(c);
-  for (int64_t c0 = 0; c0 < count; c0 += block) {
-    const int64_t c1 = std::min(count, c0 + block);
-    if (prefetchAhead)
-      for (int64_t c = c1; c < std::min(count, c1 + block); ++c) prefetch(c);
-    // the law for contacts [c0, c1): one branch-free loop that vectorises
+  // the law for contacts [c0, c1): one branch-free loop that vectorises. The last history is
+  // gathered through lastAt, or, where the block's contacts read consecutive slots (kRun: at
+  // rest 95% of the blocks, since a contact keeps its place in the order from step to step),
+  // loaded from them as a run: vector loads instead of gathers, the same values.
+  const auto law = [&]<bool kRun>(int64_t c0, int64_t c1) {
+    const int64_t shift = kRun ? lastAt[c0] - c0 : 0;  // contact c's slot, in a run
 #pragma GCC ivdep
     for (int64_t c = c0; c < c1; ++c) {
       const int32_t k = touching[c];
@@ -311,7 +317,8 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
       const ContactGeometry g = pairGeometry<kRotation>(p, i, j);
       const PairParams& pp = kUniform ? uni : table.rows[mat[i] * table.nMaterials + mat[j]];
       double h[kW > 0 ? kW : 1];
-      for (int q = 0; q < kW; ++q) h[q] = hin[q * lcap + lastAt[c]];
+      for (int q = 0; q < kW; ++q)
+        h[q] = hin[q * lcap + (kRun ? shift + c : int64_t(lastAt[c]))];
       const ContactForce f =
           contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
       for (int q = 0; q < kW; ++q) hout[q * hcap + c] = h[q];
@@ -333,6 +340,25 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
         out[5 * cap + c] = PairResult(f.utz);
       }
     }
+  };
+  // blocks of kLawBlock contacts, each prefetching the next one's state (on a bed larger
+  // than the caches, or split between threads) and each read as a run or gathered
+  const int64_t block = kLawBlock;
+  if (prefetchAhead)
+    for (int64_t c = 0; c < std::min(count, block); ++c) prefetch(c);
+  for (int64_t c0 = 0; c0 < count; c0 += block) {
+    const int64_t c1 = std::min(count, c0 + block);
+    if (prefetchAhead)
+      for (int64_t c = c1; c < std::min(count, c1 + block); ++c) prefetch(c);
+    bool run = kW > 0 && runs;  // the block's contacts read consecutive slots
+    for (int64_t c = c0 + 1; c < c1; ++c) run &= lastAt[c] == lastAt[c - 1] + 1;
+    if constexpr (kW > 0) ++(run ? runBlocks : gatherBlocks);
+    if constexpr (kW > 0)
+      if (run) {
+        law.template operator()<true>(c0, c1);
+        continue;
+      }
+    law.template operator()<false>(c0, c1);
   }
 }
 
@@ -682,10 +708,11 @@ void pairForces(PairKernelArgs& a) {
   // 35.6 with it and 36.7 without (docs/performance.md, change 22).
   const bool prefetchAll = n >= kPrefetchMinParticles;
   const int32_t* rowStart = nl.rowStart.data();
-  int64_t contacts = 0;
+  int64_t contacts = 0, runBlocks = 0, gatherBlocks = 0;
   int team = 1;
   const int64_t expected = b.evaluated ? int64_t(b.contacts) : carried;
-#pragma omp parallel num_threads(threads) if (parallel) reduction(+ : contacts)
+#pragma omp parallel num_threads(threads) if (parallel) \
+    reduction(+ : contacts, runBlocks, gatherBlocks)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     if (t == 0) team = nt;
@@ -749,10 +776,11 @@ void pairForces(PairKernelArgs& a) {
       // (a team smaller than the plan's splits the chunks evenly: all of them may cross)
       const bool prefetch =
           prefetchAll || (nt > 1 && (!planned || b.chunkCrosses.empty() || b.chunkCrosses[c]));
+      const int64_t ahead = prefetchAll ? kSelectPrefetchLarge : kSelectPrefetch;
       const int64_t count =
-          prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ownChunk, scratch.data(), owner,
-                                              before, lastAt)
-                   : selectTouching<kW, false>(p, nl, b, k0, k1, ownChunk, scratch.data(),
+          prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
+                                              owner, before, lastAt)
+                   : selectTouching<kW, false>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
                                                owner, before, lastAt);
       const HistorySource last =
           kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
@@ -770,13 +798,13 @@ void pairForces(PairKernelArgs& a) {
         growExactly(ownTorque, std::size_t(3 * count + 3 * count / 8 + 64));
       const int32_t* mine = scratch.data();
       if (uniform)
-        contactsOf<kFriction, kRolling, kRotation, true>(p, nl, b, last, lastAt, hnext,
-                                                         a.table, a.dt, mine, owner, count,
-                                                         arena, tag, ownTorque.data(), prefetch);
+        contactsOf<kFriction, kRolling, kRotation, true>(
+            p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
+            ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
       else
-        contactsOf<kFriction, kRolling, kRotation, false>(p, nl, b, last, lastAt, hnext,
-                                                          a.table, a.dt, mine, owner, count,
-                                                          arena, tag, ownTorque.data(), prefetch);
+        contactsOf<kFriction, kRolling, kRotation, false>(
+            p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
+            ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
       // each particle's own row: its contacts are consecutive, from the first of its row
       const PairResult* r = arena.data.data() + arena.used;
       for (int64_t i = i0; i < i1; ++i)
@@ -828,6 +856,8 @@ void pairForces(PairKernelArgs& a) {
   // as a chunk's contacts' history, 19 B per particle of a 10,000-particle bed at 2 threads)
   for (std::vector<double>& v : b.historyIn) std::vector<double>().swap(v);
   b.contacts = std::size_t(contacts);
+  b.historyRunBlocks += runBlocks;
+  b.historyGatherBlocks += gatherBlocks;
   b.evaluated = true;
   if (team > 1 && team == b.planThreads) updateThreadPaces(b);
 }

@@ -103,6 +103,11 @@ struct PairForceBuffer {
   // (docs/performance.md, change 26). Tests set 0 or 2 to force one kernel.
   double sparseBelow = 0.25;
   int64_t sparseEvaluations = 0;  // evaluations that took the sparse kernel
+  // The law reads a block of contacts' last history as a run of slots, with vector loads,
+  // where their slots are consecutive (at rest nearly every block), and gathers it otherwise;
+  // the same values either way (pair_forces.cpp, contactsOf). Tests switch the runs off.
+  bool historyRuns = true;
+  int64_t historyRunBlocks = 0, historyGatherBlocks = 0;  // blocks read each way, all steps
   // the plan for planThreads threads (0: none yet), rebuilt with the list: chunk c is
   // particles [chunkStart[c], chunkStart[c + 1]); thread t takes chunks [threadChunk[t],
   // threadChunk[t + 1]); particles summed after chunk c are planOrder[planStart[c] ..

@@ -107,6 +107,37 @@ TEST_CASE("the sparse and the dense pair kernels give the same bytes", "[world][
   checkSameState(chosen, dense);
 }
 
+// The law loads a block's last history as a run where the block's contacts read consecutive
+// slots, and gathers it otherwise (PairForceBuffer::historyRuns): the settling box, whose
+// contacts form, break and move between steps, with the runs and with every block gathered,
+// on 1 and 2 threads: the same bytes, and both ways taken in the first.
+TEST_CASE("the law's history read as runs or gathered gives the same bytes",
+          "[world][determinism]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  const int threads = GENERATE(1, 2);
+  omp_set_num_threads(threads);
+  World runs(m), gathered(m);
+  gathered.core().pairBuffer.historyRuns = false;
+  for (World* w : {&runs, &gathered}) {
+    fill(*w);
+    REQUIRE(w->resolveTimeStep().ok());
+    REQUIRE(w->step(kSteps).ok());
+  }
+  omp_set_num_threads(saved);
+  const PairForceBuffer& r = runs.core().pairBuffer;
+  const PairForceBuffer& g = gathered.core().pairBuffer;
+  std::printf("history blocks (%d threads): %lld runs, %lld gathered\n", threads,
+              (long long)r.historyRunBlocks, (long long)r.historyGatherBlocks);
+  CHECK(r.historyRunBlocks > r.historyGatherBlocks / 4);
+  CHECK(r.historyGatherBlocks > 0);
+  CHECK(g.historyRunBlocks == 0);
+  // (on 2 threads the chunks, and so the blocks, follow the threads' measured paces)
+  if (threads == 1) CHECK(g.historyGatherBlocks == r.historyRunBlocks + r.historyGatherBlocks);
+  REQUIRE(runs.stats().contacts > 300);
+  checkSameState(runs, gathered);
+}
+
 namespace {
 
 // A bed of at least kPrefetchMinParticles takes the pair forces' large-bed path: the
