@@ -116,7 +116,8 @@ def machine_block(name):
         out.append("Memory, bytes per particle (from vector capacities after the run; peak RSS "
                    "from VmHWM, one World per process, minus the RSS before the bed was built). "
                    "The cell grid is held only while the list is rebuilt: it is not in the "
-                   "totals (the peak RSS has it).")
+                   "totals (the peak RSS has it). The contact history is the springs of the "
+                   "particle pairs and of the wall contacts.")
         out.append("")
         out.append("| particles | particle state | neighbour list | pair buffer | contact history "
                    "| walls + other | total | total without history | cell grid (rebuild) "

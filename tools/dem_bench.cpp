@@ -483,8 +483,10 @@ Memory measureMemory(const World& w) {
     m.rebuildGrid = bytesOf(grid.cellStart) + bytesOf(grid.cellItems) + bytesOf(grid.cellOf);
   }
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
-    m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->hist) +
-              bytesOf(wc->force);
+    // the wall contacts' springs are contact history too (issue 2 counts memory as at most
+    // 300 B per particle plus the contact history), the candidates are not
+    m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->force);
+    m.history += bytesOf(wc->hist);
   }
   m.other = bytesOf(c.slotOfId);
   return m;
