@@ -350,14 +350,15 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
     const int64_t c1 = std::min(count, c0 + block);
     if (prefetchAhead)
       for (int64_t c = c1; c < std::min(count, c1 + block); ++c) prefetch(c);
-    bool run = kW > 0 && runs;  // the block's contacts read consecutive slots
-    for (int64_t c = c0 + 1; c < c1; ++c) run &= lastAt[c] == lastAt[c - 1] + 1;
-    if constexpr (kW > 0) ++(run ? runBlocks : gatherBlocks);
-    if constexpr (kW > 0)
+    if constexpr (kW > 0) {
+      bool run = runs;  // the block's contacts read consecutive slots
+      for (int64_t c = c0 + 1; c < c1; ++c) run &= lastAt[c] == lastAt[c - 1] + 1;
+      ++(run ? runBlocks : gatherBlocks);
       if (run) {
         law.template operator()<true>(c0, c1);
         continue;
       }
+    }
     law.template operator()<false>(c0, c1);
   }
 }
