@@ -559,10 +559,15 @@ void ToolEffect::endOfStep(WorldCore& w) {
 }
 
 void ToolEffect::writeCsvRow(double time) {
+  // (appended piece by piece: for "," + std::string&&, GCC 12 warns a false -Wrestrict)
   std::string row = fmt(time);
-  for (int a = 0; a < 3; ++a) row += "," + fmt(refPoint[a]);
+  const auto field = [&](double v) {
+    row += ',';
+    row += fmt(v);
+  };
+  for (int a = 0; a < 3; ++a) field(refPoint[a]);
   for (int q = 0; q < 4; ++q)
-    for (int a = 0; a < 3; ++a) row += "," + fmt(csvI_[q][a] / csvTime_);
+    for (int a = 0; a < 3; ++a) field(csvI_[q][a] / csvTime_);
   row += "\n";
   if (std::fwrite(row.data(), 1, row.size(), csv_) != row.size() || std::fflush(csv_) != 0)
     csvError_ = spec_.report.csv + ": write failed";
