@@ -306,7 +306,7 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   };
   // the law for contacts [c0, c1): one branch-free loop that vectorises. The last history is
   // gathered through lastAt, or, where the block's contacts read consecutive slots (kRun: at
-  // rest 95% of the blocks, since a contact keeps its place in the order from step to step),
+  // rest 93-95% of the blocks, since a contact keeps its place in the order from step to step),
   // loaded from them as a run: vector loads instead of gathers, the same values.
   const auto law = [&]<bool kRun>(int64_t c0, int64_t c1) {
     const int64_t shift = kRun ? lastAt[c0] - c0 : 0;  // contact c's slot, in a run
