@@ -341,7 +341,11 @@ std::string sectionCsv(const SectionFields& f, const SectionExtras& ex) {
                             xz ? p.z() : p.y(), f.ux[k], f.uy[k], f.uz[k], sp, f.phi[k],
                             f.gammaDot[k], f.phiLocal[k]);
       out.append(b, std::size_t(m));
-      if (!ex.deltaPhi.empty()) out += "," + num(ex.deltaPhi[k]);
+      // (two appends: for "," + std::string&&, GCC 12 warns a false -Wrestrict)
+      if (!ex.deltaPhi.empty()) {
+        out += ',';
+        out += num(ex.deltaPhi[k]);
+      }
       if (!ex.insideTool.empty()) out += ex.insideTool[k] ? ",1" : ",0";
       out += "\n";
     }
