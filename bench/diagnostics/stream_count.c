@@ -20,7 +20,9 @@ int main(int argc, char** argv) {
   const size_t total = (size_t)(argc > 1 ? atol(argv[1]) : 400) << 20;
   const int reps = argc > 2 ? atoi(argv[2]) : 3;
   const int ks[] = {2, 4, 8, 12, 16, 24, 32, 40, 48};
-  const size_t pad = 8 * 37;  // doubles between arrays: 37 lines, so no two share a cache set
+  // doubles between arrays: 37 lines (prime to the 64 sets of a 4 KB stride), so element i of
+  // each array falls in another cache set even when the arrays' size is a power of two
+  const size_t pad = 8 * 37;
   double* buf = aligned_alloc(4096, ((total / 8 + 48 * pad) * 8 + 4095) / 4096 * 4096);
   if (!buf) return 1;
   for (size_t i = 0; i < total / 8 + 48 * pad; ++i) buf[i] = (double)i * 1e-9;

@@ -343,13 +343,12 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
   };
   // blocks of kLawBlock contacts, each prefetching the next one's state (on a bed larger
   // than the caches, or split between threads) and each read as a run or gathered
-  const int64_t block = kLawBlock;
   if (prefetchAhead)
-    for (int64_t c = 0; c < std::min(count, block); ++c) prefetch(c);
-  for (int64_t c0 = 0; c0 < count; c0 += block) {
-    const int64_t c1 = std::min(count, c0 + block);
+    for (int64_t c = 0; c < std::min(count, kLawBlock); ++c) prefetch(c);
+  for (int64_t c0 = 0; c0 < count; c0 += kLawBlock) {
+    const int64_t c1 = std::min(count, c0 + kLawBlock);
     if (prefetchAhead)
-      for (int64_t c = c1; c < std::min(count, c1 + block); ++c) prefetch(c);
+      for (int64_t c = c1; c < std::min(count, c1 + kLawBlock); ++c) prefetch(c);
     if constexpr (kW > 0) {
       bool run = runs;  // the block's contacts read consecutive slots
       for (int64_t c = c0 + 1; c < c1; ++c) run &= lastAt[c] == lastAt[c - 1] + 1;
@@ -708,6 +707,7 @@ void pairForces(PairKernelArgs& a) {
   // with it and 32.8 without, against 32.4 on 1 thread, while the chunks at the split ran
   // 35.6 with it and 36.7 without (docs/performance.md, change 22).
   const bool prefetchAll = n >= kPrefetchMinParticles;
+  const int64_t ahead = prefetchAll ? kSelectPrefetchLarge : kSelectPrefetch;  // (the test's)
   const int32_t* rowStart = nl.rowStart.data();
   int64_t contacts = 0, runBlocks = 0, gatherBlocks = 0;
   int team = 1;
@@ -777,7 +777,6 @@ void pairForces(PairKernelArgs& a) {
       // (a team smaller than the plan's splits the chunks evenly: all of them may cross)
       const bool prefetch =
           prefetchAll || (nt > 1 && (!planned || b.chunkCrosses.empty() || b.chunkCrosses[c]));
-      const int64_t ahead = prefetchAll ? kSelectPrefetchLarge : kSelectPrefetch;
       const int64_t count =
           prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
                                               owner, before, lastAt)
