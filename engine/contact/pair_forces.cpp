@@ -1,4 +1,5 @@
 #include "core/parallel.hpp"
+#include "core/spin_barrier.hpp"
 #include "contact/pair_forces.hpp"
 
 #include <omp.h>
@@ -712,10 +713,13 @@ void pairForces(PairKernelArgs& a) {
   int64_t contacts = 0, runBlocks = 0, gatherBlocks = 0;
   int team = 1;
   const int64_t expected = b.evaluated ? int64_t(b.contacts) : carried;
+  // the barrier after the chunk loops: a spinning one, not libgomp's (core/spin_barrier.hpp)
+  SpinBarrier chunksDone;
 #pragma omp parallel num_threads(threads) if (parallel) \
     reduction(+ : contacts, runBlocks, gatherBlocks)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    bool sense = false;
     if (t == 0) team = nt;
     const bool planned = nt == b.planThreads;  // same for every thread of the team
     const double loopStart = planned && nt > 1 ? omp_get_wtime() : 0.0;
@@ -817,7 +821,7 @@ void pairForces(PairKernelArgs& a) {
           gatherInPairs<kRotation, kSparse>(view, b.planOrder[q]);
     }
     const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
-#pragma omp barrier
+    chunksDone.wait(nt, sense);
     if (planned) {
       // each thread the deferred particles of its own chunks (planDeferred is in ascending
       // slot order), so that their forces are written by the thread that integrates them
