@@ -7,7 +7,7 @@
 #  2. ThreadSanitizer for the threaded kernels (clang, LLVM's libomp with its Archer tool, so
 #     TSan sees OpenMP's barriers and tasks): the tests that run 2 threads and compare with 1
 #     (world_reproducibility_test, world_owned_forces_test, world_fused_steps_test,
-#     neighbor_list_test, hard_stability_test, hard_tool_test),
+#     neighbor_list_test, hard_stability_test, hard_tool_test, core_spin_barrier_test),
 #     with OMP_NUM_THREADS=2.
 # Any sanitizer report fails the script.
 #   .ci/sanitize.sh [asan|tsan|all]     (default all)
@@ -51,7 +51,7 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" > build-tsan.log 2>&1 \
     || { cat build-tsan.log; exit 1; }
   tsan_targets=(world_reproducibility_test world_owned_forces_test world_fused_steps_test
-                neighbor_list_test hard_stability_test hard_tool_test)
+                neighbor_list_test hard_stability_test hard_tool_test core_spin_barrier_test)
   cmake --build build-tsan -j"$jobs" --target "${tsan_targets[@]}" >> build-tsan.log 2>&1 \
     || { tail -50 build-tsan.log; exit 1; }
   t1=$(date +%s)

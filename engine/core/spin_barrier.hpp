@@ -4,8 +4,12 @@
 // thread sleeps: 1.2 us a barrier on these VMs against 0.07 us spinning
 // (bench/diagnostics/sync_cost.cpp; docs/performance.md, change 29). A waiter that has spun
 // long yields its core, so that more threads than cores (tests run side by side, a sanitizer)
-// still make progress.
+// still make progress; with OMP_WAIT_POLICY=passive (waiting threads should not spin, as
+// the tests ask of OpenMP) it yields at once.
+#include <strings.h>
+
 #include <atomic>
+#include <cstdlib>
 #include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -27,8 +31,9 @@ class SpinBarrier {
       released_.store(sense, std::memory_order_release);
       return;
     }
+    const int spinsBeforeYield = spinsBeforeYieldOf();
     for (int spins = 0; released_.load(std::memory_order_acquire) != sense; ++spins) {
-      if (spins < kSpinsBeforeYield) {
+      if (spins < spinsBeforeYield) {
 #if defined(__x86_64__) || defined(__i386__)
         _mm_pause();
 #endif
@@ -39,8 +44,15 @@ class SpinBarrier {
   }
 
  private:
-  // about 0.1-0.3 ms of pauses: longer than any wait of a step on its own cores
-  static constexpr int kSpinsBeforeYield = 1 << 14;
+  // a few tenths of a millisecond of pauses, longer than a step waits on cores of its own;
+  // none when OpenMP's waiting threads are asked not to spin
+  static int spinsBeforeYieldOf() {
+    static const int spins = [] {
+      const char* policy = std::getenv("OMP_WAIT_POLICY");
+      return policy && strcasecmp(policy, "passive") == 0 ? 0 : 1 << 14;
+    }();
+    return spins;
+  }
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<bool> released_{false};
 };
