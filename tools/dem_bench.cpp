@@ -869,14 +869,16 @@ int runPlain(const Args& a) {
   // is not counted, so one-thread numbers are steadier than by the clock on the wall
   // the share of the law's blocks of contacts that read their last history as a run of
   // slots (PairForceBuffer::historyRuns; docs/performance.md, change 28), warm-up included
+  // and the steps that ran in the region of the step before (chained, change 30)
   const PairForceBuffer& pb = w->core().pairBuffer;
   const int64_t blocks = pb.historyRunBlocks + pb.historyGatherBlocks;
   std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %.3e per CPU-second, "
-                       "%lld rebuilds in all, %.1f%% of %lld history blocks read as runs\n",
+                       "%lld rebuilds in all, %.1f%% of %lld history blocks read as runs, "
+                       "%lld steps chained in all\n",
                (long long)steps, double(w->particleCount()) * steps / dt,
                double(w->particleCount()) * steps / dc, (long long)w->core().list.builds,
                blocks > 0 ? 100.0 * double(pb.historyRunBlocks) / double(blocks) : 0.0,
-               (long long)blocks);
+               (long long)blocks, (long long)w->core().stepsChained);
   return 0;
 }
 

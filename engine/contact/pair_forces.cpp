@@ -710,160 +710,194 @@ void pairForces(PairKernelArgs& a) {
   const bool prefetchAll = n >= kPrefetchMinParticles;
   const int64_t ahead = prefetchAll ? kSelectPrefetchLarge : kSelectPrefetch;  // (the test's)
   const int32_t* rowStart = nl.rowStart.data();
-  int64_t contacts = 0, runBlocks = 0, gatherBlocks = 0;
   int team = 1;
-  const int64_t expected = b.evaluated ? int64_t(b.contacts) : carried;
-  // the barrier after the chunk loops: a spinning one, not libgomp's (core/spin_barrier.hpp)
-  SpinBarrier chunksDone;
-#pragma omp parallel num_threads(threads) if (parallel) \
-    reduction(+ : contacts, runBlocks, gatherBlocks)
+  // each thread's counts of the step in hand, summed when it is done
+  int64_t threadContacts[kMaxPairThreads] = {}, threadRuns[kMaxPairThreads] = {},
+          threadGathers[kMaxPairThreads] = {};
+  // what an evaluation leaves for the next one, on one thread once all are done
+  const auto finishEvaluation = [&] {
+    // posOf now addresses this step's history: it becomes the last
+    for (int t = 0; t < team; ++t)
+      std::swap(hist.last[std::size_t(t)], hist.next[std::size_t(t)]);
+    // a copy of the last history is needed only in a step after the thread split moved (a
+    // rebuild's new plan, another thread count): freed, not held between steps (it is as
+    // large as a chunk's contacts' history, 19 B per particle of a 10,000-particle bed at 2
+    // threads)
+    for (std::vector<double>& v : b.historyIn) std::vector<double>().swap(v);
+    int64_t contacts = 0;
+    for (int t = 0; t < team; ++t) {
+      contacts += threadContacts[t];
+      b.historyRunBlocks += threadRuns[t];
+      b.historyGatherBlocks += threadGathers[t];
+    }
+    b.contacts = std::size_t(contacts);
+    b.evaluated = true;
+    if (kSparse) ++b.sparseEvaluations;
+    if (team > 1 && team == b.planThreads) updateThreadPaces(b);
+    for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
+      lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
+  };
+  // the barrier after the chunk loops and those between chained steps: spinning ones, not
+  // libgomp's (core/spin_barrier.hpp)
+  SpinBarrier barrier;
+  bool chainOn = false;
+#pragma omp parallel num_threads(threads) if (parallel)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     bool sense = false;
     if (t == 0) team = nt;
     const bool planned = nt == b.planThreads;  // same for every thread of the team
-    const double loopStart = planned && nt > 1 ? omp_get_wtime() : 0.0;
-    std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
-    std::vector<PairResult>& ownTorque = b.ownTorque[std::size_t(t)];
-    PairResultArena& arena = b.arenas[std::size_t(t)];
-    HistoryBlock& hnext = hist.next[std::size_t(t)];
-    std::vector<double>& hin = b.historyIn[std::size_t(t)];
-    const int32_t tag = int32_t(t + 1) << kArenaShift;
-    arena.used = 0;
-    // the owned effects' contacts, evaluated before the pair sums (OwnedHook): work before
-    // the barrier, which the plan balances, not after it
-    if (a.owned.prepare) {
-      const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
-      a.owned.prepare(a.owned.ctx, t, nt, own.first, own.second);
-    }
-    // the plan's chunks; a team smaller than asked for splits them evenly
-    const int64_t c0 = planned ? b.threadChunk[t] : nc * t / nt;
-    const int64_t c1 = planned ? b.threadChunk[t + 1] : nc * (t + 1) / nt;
-    // room for this thread's share of the contacts expected (the last evaluation's, or the
-    // carried history's), so that a step rarely grows its blocks while holding the old ones
-    const int64_t pairsHere = rowStart[chunkStart[c1]] - rowStart[chunkStart[c0]];
-    ensureSlots(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
-    views[t + 1] = {arena.data.data(), arena.cap};
-    // the scratch for this thread's largest chunk, allocated once
-    int64_t mostPairs = 0;
-    for (int64_t c = c0; c < c1; ++c)
-      mostPairs =
-          std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
-    growExactly(scratch, std::size_t(5 * mostPairs + 2));
-    for (int64_t c = c0; c < c1; ++c) {
-      const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];
-      const int64_t k0 = rowStart[i0], k1 = rowStart[i1];
-      // the chunk's touching pairs, their owners, where their last history is, where each
-      // row's contacts start, and every pair's owner
-      const int64_t m = k1 - k0;
-      int32_t* owner = scratch.data() + m;
-      int32_t* lastAt = owner + m;
-      int32_t* before = lastAt + m;
-      int32_t* ownChunk = before + (m + 1);
-      ownersOfChunk(rowStart, i0, i1, ownChunk);
-      // the far results this chunk's planned sums will read, prefetched so that their
-      // misses overlap with each other and with the chunk's law instead of stalling the
-      // sums one by one; and the posOf entries of the next chunk's, which give their
-      // addresses (final: their chunks are done)
-      if (planned && !b.farStart.empty()) {
-        const int32_t* far = b.farPair.data();
-        const int32_t* pos = b.posOf.data();
-        for (int32_t q = b.farStart[c]; q < b.farStart[c + 1]; ++q) {
-          const int32_t s = pos[far[q]];
-          const ArenaView av = views[s >> kArenaShift];
-          const PairResult* r = av.base + (s & kSlotMask);
-          for (int comp = 0; comp < kComps; ++comp) prefetchLine(r + comp * av.cap);
+    // one step's pair forces and owned part a pass; more passes where the steps chain
+    for (;;) {
+      int64_t contacts = 0, runBlocks = 0, gatherBlocks = 0;
+      const int64_t expected = b.evaluated ? int64_t(b.contacts) : carried;
+      const double loopStart = planned && nt > 1 ? omp_get_wtime() : 0.0;
+      std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
+      std::vector<PairResult>& ownTorque = b.ownTorque[std::size_t(t)];
+      PairResultArena& arena = b.arenas[std::size_t(t)];
+      HistoryBlock& hnext = hist.next[std::size_t(t)];
+      std::vector<double>& hin = b.historyIn[std::size_t(t)];
+      const int32_t tag = int32_t(t + 1) << kArenaShift;
+      arena.used = 0;
+      // the owned effects' contacts, evaluated before the pair sums (OwnedHook): work before
+      // the barrier, which the plan balances, not after it
+      if (a.owned.prepare) {
+        const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
+        a.owned.prepare(a.owned.ctx, t, nt, own.first, own.second);
+      }
+      // the plan's chunks; a team smaller than asked for splits them evenly
+      const int64_t c0 = planned ? b.threadChunk[t] : nc * t / nt;
+      const int64_t c1 = planned ? b.threadChunk[t + 1] : nc * (t + 1) / nt;
+      // room for this thread's share of the contacts expected (the last evaluation's, or the
+      // carried history's), so that a step rarely grows its blocks while holding the old ones
+      const int64_t pairsHere = rowStart[chunkStart[c1]] - rowStart[chunkStart[c0]];
+      ensureSlots(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
+      views[t + 1] = {arena.data.data(), arena.cap};
+      // the scratch for this thread's largest chunk, allocated once
+      int64_t mostPairs = 0;
+      for (int64_t c = c0; c < c1; ++c)
+        mostPairs =
+            std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
+      growExactly(scratch, std::size_t(5 * mostPairs + 2));
+      for (int64_t c = c0; c < c1; ++c) {
+        const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];
+        const int64_t k0 = rowStart[i0], k1 = rowStart[i1];
+        // the chunk's touching pairs, their owners, where their last history is, where each
+        // row's contacts start, and every pair's owner
+        const int64_t m = k1 - k0;
+        int32_t* owner = scratch.data() + m;
+        int32_t* lastAt = owner + m;
+        int32_t* before = lastAt + m;
+        int32_t* ownChunk = before + (m + 1);
+        ownersOfChunk(rowStart, i0, i1, ownChunk);
+        // the far results this chunk's planned sums will read, prefetched so that their
+        // misses overlap with each other and with the chunk's law instead of stalling the
+        // sums one by one; and the posOf entries of the next chunk's, which give their
+        // addresses (final: their chunks are done)
+        if (planned && !b.farStart.empty()) {
+          const int32_t* far = b.farPair.data();
+          const int32_t* pos = b.posOf.data();
+          for (int32_t q = b.farStart[c]; q < b.farStart[c + 1]; ++q) {
+            const int32_t s = pos[far[q]];
+            const ArenaView av = views[s >> kArenaShift];
+            const PairResult* r = av.base + (s & kSlotMask);
+            for (int comp = 0; comp < kComps; ++comp) prefetchLine(r + comp * av.cap);
+          }
+          if (c + 1 < c1)
+            for (int32_t q = b.farStart[c + 1]; q < b.farStart[c + 2]; ++q)
+              prefetchLine(pos + far[q]);
         }
-        if (c + 1 < c1)
-          for (int32_t q = b.farStart[c + 1]; q < b.farStart[c + 2]; ++q)
-            prefetchLine(pos + far[q]);
+        // (a team smaller than the plan's splits the chunks evenly: all of them may cross)
+        const bool prefetch =
+            prefetchAll || (nt > 1 && (!planned || b.chunkCrosses.empty() || b.chunkCrosses[c]));
+        const int64_t count =
+            prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
+                                                owner, before, lastAt)
+                     : selectTouching<kW, false>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
+                                                 owner, before, lastAt);
+        const HistorySource last =
+            kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
+        if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
+          std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
+                       "forces; run with more threads\n", int(kSlotMask));
+          std::abort();
+        }
+        if (arena.used + count > arena.cap) {
+          const int64_t need = arena.used + count;
+          ensureSlots(arena, hnext, kW, need, kComps, need * (c1 - c0) / (c - c0 + 1));
+          views[t + 1] = {arena.data.data(), arena.cap};
+        }
+        if (kRolling && ownTorque.size() < std::size_t(3 * count))
+          growExactly(ownTorque, std::size_t(3 * count + 3 * count / 8 + 64));
+        const int32_t* mine = scratch.data();
+        if (uniform)
+          contactsOf<kFriction, kRolling, kRotation, true>(
+              p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
+              ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
+        else
+          contactsOf<kFriction, kRolling, kRotation, false>(
+              p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
+              ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
+        // each particle's own row: its contacts are consecutive, from the first of its row
+        const PairResult* r = arena.data.data() + arena.used;
+        for (int64_t i = i0; i < i1; ++i)
+          sumOwnRow<kRotation, kRolling>(p, i, r, arena.cap, ownTorque.data(), count,
+                                         before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
+        arena.used += count;
+        contacts += count;
+        if (planned)
+          for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
+            gatherInPairs<kRotation, kSparse>(view, b.planOrder[q]);
       }
-      // (a team smaller than the plan's splits the chunks evenly: all of them may cross)
-      const bool prefetch =
-          prefetchAll || (nt > 1 && (!planned || b.chunkCrosses.empty() || b.chunkCrosses[c]));
-      const int64_t count =
-          prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
-                                              owner, before, lastAt)
-                   : selectTouching<kW, false>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
-                                               owner, before, lastAt);
-      const HistorySource last =
-          kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
-      if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
-        std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
-                     "forces; run with more threads\n", int(kSlotMask));
-        std::abort();
-      }
-      if (arena.used + count > arena.cap) {
-        const int64_t need = arena.used + count;
-        ensureSlots(arena, hnext, kW, need, kComps, need * (c1 - c0) / (c - c0 + 1));
-        views[t + 1] = {arena.data.data(), arena.cap};
-      }
-      if (kRolling && ownTorque.size() < std::size_t(3 * count))
-        growExactly(ownTorque, std::size_t(3 * count + 3 * count / 8 + 64));
-      const int32_t* mine = scratch.data();
-      if (uniform)
-        contactsOf<kFriction, kRolling, kRotation, true>(
-            p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
-            ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
-      else
-        contactsOf<kFriction, kRolling, kRotation, false>(
-            p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
-            ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
-      // each particle's own row: its contacts are consecutive, from the first of its row
-      const PairResult* r = arena.data.data() + arena.used;
-      for (int64_t i = i0; i < i1; ++i)
-        sumOwnRow<kRotation, kRolling>(p, i, r, arena.cap, ownTorque.data(), count,
-                                       before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
-      arena.used += count;
-      contacts += count;
-      if (planned)
-        for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
-          gatherInPairs<kRotation, kSparse>(view, b.planOrder[q]);
-    }
-    const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
-    chunksDone.wait(nt, sense);
-    if (planned) {
-      // each thread the deferred particles of its own chunks (planDeferred is in ascending
-      // slot order), so that their forces are written by the thread that integrates them
-      // (ThreadSplit): split any other way, their force lines went to the other core and
-      // back at the kick (change 18). Its pace counts this part too, so the plan gives a
-      // thread with more of them fewer chunks. (The region's end is the barrier.)
-      const int32_t* d = b.planDeferred.data();
-      const int64_t nd = int64_t(b.planDeferred.size());
-      const int32_t* d0 = std::lower_bound(d, d + nd, int32_t(b.chunkStart[b.threadChunk[t]]));
-      const int32_t* d1 = std::lower_bound(d, d + nd, int32_t(b.chunkStart[b.threadChunk[t + 1]]));
-      const double deferredStart = nt > 1 ? omp_get_wtime() : 0.0;
-      gatherDeferred<kRotation>(view, d, d0 - d, d1 - d, kComps);
-      // this thread's particles are complete: the owned forces and the closing half-kick
-      // (OwnedHook), timed with the rest, so that the plan balances them too
-      if (a.owned.fn) {
-        const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
-        a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
-      }
-      if (nt > 1)
-        b.threadSeconds[std::size_t(t)] =
-            (loopEnd - loopStart) + (omp_get_wtime() - deferredStart);
-    } else {
+      const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
+      barrier.wait(nt, sense);
+      if (planned) {
+        // each thread the deferred particles of its own chunks (planDeferred is in ascending
+        // slot order), so that their forces are written by the thread that integrates them
+        // (ThreadSplit): split any other way, their force lines went to the other core and
+        // back at the kick (change 18). Its pace counts this part too, so the plan gives a
+        // thread with more of them fewer chunks.
+        const int32_t* d = b.planDeferred.data();
+        const int64_t nd = int64_t(b.planDeferred.size());
+        const int32_t* d0 = std::lower_bound(d, d + nd, b.chunkStart[b.threadChunk[t]]);
+        const int32_t* d1 = std::lower_bound(d, d + nd, b.chunkStart[b.threadChunk[t + 1]]);
+        const double deferredStart = nt > 1 ? omp_get_wtime() : 0.0;
+        gatherDeferred<kRotation>(view, d, d0 - d, d1 - d, kComps);
+        // this thread's particles are complete: the owned forces and the closing half-kick
+        // (OwnedHook), timed with the rest, so that the plan balances them too
+        if (a.owned.fn) {
+          const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
+          a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+        }
+        if (nt > 1)
+          b.threadSeconds[std::size_t(t)] =
+              (loopEnd - loopStart) + (omp_get_wtime() - deferredStart);
+      } else {
 #pragma omp for schedule(static)
-      for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation, kSparse>(view, i);
-      // (the loop's end is a barrier: every particle is complete)
-      if (a.owned.fn) {
-        const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
-        a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+        for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation, kSparse>(view, i);
+        // (the loop's end is a barrier: every particle is complete)
+        if (a.owned.fn) {
+          const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
+          a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+        }
       }
+      threadContacts[t] = contacts;
+      threadRuns[t] = runBlocks;
+      threadGathers[t] = gatherBlocks;
+      if (!a.chain.next) break;  // (the region's end is the barrier)
+      // the step is done on every thread: thread 0 finishes it and may begin the next one,
+      // which runs here if the same plan and kernel serve it, while the others wait
+      barrier.wait(nt, sense);
+      if (t == 0) {
+        finishEvaluation();
+        const bool sparseNext = double(b.contacts) < b.sparseBelow * double(np);
+        chainOn = a.chain.next(a.chain.ctx, !b.paceReplan && sparseNext == kSparse);
+      }
+      barrier.wait(nt, sense);
+      if (!chainOn) break;
     }
   }
-  // posOf now addresses this step's history: it becomes the last
-  for (int t = 0; t < team; ++t) std::swap(hist.last[std::size_t(t)], hist.next[std::size_t(t)]);
-  // a copy of the last history is needed only in a step after the thread split moved (a
-  // rebuild's new plan, another thread count): freed, not held between steps (it is as large
-  // as a chunk's contacts' history, 19 B per particle of a 10,000-particle bed at 2 threads)
-  for (std::vector<double>& v : b.historyIn) std::vector<double>().swap(v);
-  b.contacts = std::size_t(contacts);
-  b.historyRunBlocks += runBlocks;
-  b.historyGatherBlocks += gatherBlocks;
-  b.evaluated = true;
-  if (team > 1 && team == b.planThreads) updateThreadPaces(b);
+  if (!a.chain.next) finishEvaluation();
 }
 
 // The sparse kernel where the list's last evaluation touched few of its pairs (a bed
@@ -875,10 +909,9 @@ void pairForcesFor(PairKernelArgs& a) {
   PairForceBuffer& b = *a.buffer;
   const bool sparse =
       b.evaluated && double(b.contacts) < b.sparseBelow * double(a.list->pairs());
-  if (sparse) {
-    ++b.sparseEvaluations;
+  if (sparse)
     pairForces<F, R, W, true>(a);
-  } else
+  else
     pairForces<F, R, W, false>(a);
 }
 

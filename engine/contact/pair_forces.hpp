@@ -164,6 +164,18 @@ struct OwnedHook {
   void* ctx = nullptr;
 };
 
+// Steps that run one after the other in one pair forces' region (WorldCore::steps). After
+// each step's pair forces and owned part, thread 0 calls next while the other threads wait
+// at a spinning barrier: it finishes that step (its effects) and may begin the next one; if
+// it returns true, that step's pair forces run in the same region, which saves the start and
+// the end of another (libgomp makes a system call at each, about 2 us a step together on
+// these VMs: docs/performance.md, change 30). canChain says whether the kernel's plan and
+// variant serve another step as they stand. With next unset, the region runs one step.
+struct ChainHook {
+  bool (*next)(void* ctx, bool canChain) = nullptr;
+  void* ctx = nullptr;
+};
+
 struct PairKernelArgs {
   ParticleState* particles;
   const NeighborList* list;
@@ -172,6 +184,7 @@ struct PairKernelArgs {
   PairTableView table;
   double dt;
   OwnedHook owned{};
+  ChainHook chain{};
 };
 
 using PairKernel = void (*)(PairKernelArgs&);

@@ -43,7 +43,7 @@ KickDriftKernel selectKickDrift(bool gravity, bool rotation);
 // the largest squared displacement since ref, NaN when a position is not finite) on particles
 // [i0, i1), in the calling thread, in one pass: the same operations as kickRange then
 // kickDrift, so the same results bit for bit. Used inside the pair forces' region when
-// nothing looks at the particles between the two steps (WorldCore::stepOnce): the second
+// nothing looks at the particles between the two steps (WorldCore::steps): the second
 // sweep over the state, from memory on a large bed, is saved.
 using KickKickDriftKernel = double (*)(ParticleState&, double halfDt, double dt,
                                        const Vec3& gravity, const ReferencePositions& ref,

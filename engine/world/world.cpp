@@ -1,8 +1,10 @@
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <iterator>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "contact/wall_forces.hpp"
 #include "dem/world.hpp"
@@ -113,15 +115,29 @@ void WorldCore::ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
 bool WorldCore::forcesThenKick(bool kick, bool fuse) {
   if (!listValid) rebuild();
   PairKernelArgs args{&particles, &list, &history, &pairBuffer, tableView(), dt};
+  prepareForces(kick, fuse);
+  if (!onOwned_.empty() || kickOwned_)
+    args.owned = {onOwned_.empty() ? nullptr : &WorldCore::prepareOwnedForces,
+                  &WorldCore::ownedForces, this};
+  // a fused step, with steps of this World::step call after it: the region may run them too,
+  // each finished and the next begun by chainNext (ChainHook)
+  const bool chain = fuseNext_ && chainLeft_ > 0;
+  if (chain) args.chain = {&WorldCore::chainNext, this};
+  chained_ = chain;
+  kernel_.forces(args);  // overwrites forces and torques with the pair sums, then the owned part
+  if (chain) return true;  // every step the region ran is finished (kicked in it)
+  return afterForces();
+}
+
+void WorldCore::prepareForces(bool kick, bool fuse) {
   // the kick needs every force of its particles: with a kPhaseForces effect still to add, it
   // waits for them, outside the region
   kickOwned_ = kick && onForces_.empty();
   fuseNext_ = kickOwned_ && fuse && list.refX.size() == particles.size();
   if (fuseNext_) std::fill(std::begin(movedBy_), std::end(movedBy_), 0.0);
-  if (!onOwned_.empty() || kickOwned_)
-    args.owned = {onOwned_.empty() ? nullptr : &WorldCore::prepareOwnedForces,
-                  &WorldCore::ownedForces, this};
-  kernel_.forces(args);  // overwrites forces and torques with the pair sums, then the owned part
+}
+
+bool WorldCore::afterForces() {
   for (Effect* e : onOwned_) e->afterOwnedForces(*this);
   for (Effect* e : onForces_) e->addForces(*this);
   forcesValid = true;
@@ -140,6 +156,39 @@ bool WorldCore::forcesThenKick(bool kick, bool fuse) {
   return kicked;
 }
 
+bool WorldCore::chainNext(void* ctx, bool canChain) {
+  // (inside a parallel region: an exception must not leave it; steps() rethrows it outside)
+  WorldCore& c = *static_cast<WorldCore*>(ctx);
+  try {
+    return c.chainStep(canChain);
+  } catch (...) {
+    c.chainException_ = std::current_exception();
+    return false;
+  }
+}
+
+bool WorldCore::chainStep(bool canChain) {
+  afterForces();  // (kicked in the region: a chained step is a fused one)
+  endStep();
+  // the next step, begun here only when its forces are valid (nothing after the last
+  // evaluation changed them) and it has steps after it; the last step of a call never fuses
+  if (chainLeft_ == 0 || !forcesValid) return false;
+  --chainLeft_;
+  bool fuse = false;
+  chainStatus_ = beginStep(chainLeft_ > 0, fuse);
+  chainBegun_ = true;
+  chainFuse_ = fuse;
+  // its pair forces here when nothing has to happen first outside the region (a rebuild, a
+  // new plan, the other kernel variant) and it fuses with the step after it
+  if (!chainStatus_ || !canChain || !listValid || !fuse ||
+      list.refX.size() != particles.size())
+    return false;
+  prepareForces(true, fuse);
+  chainBegun_ = false;
+  ++stepsChained;
+  return true;
+}
+
 bool WorldCore::touchedBetweenSteps() const {
   const StepEnd end{step + 1, time + dt};  // as endOfStep will see them
   for (const Effect* e : between_)
@@ -147,7 +196,7 @@ bool WorldCore::touchedBetweenSteps() const {
   return false;
 }
 
-Status WorldCore::stepOnce(bool fuseNext) {
+Status WorldCore::beginStep(bool fuseNext, bool& fuse) {
   if (!forcesValid) computeForces();
   for (Effect* e : onBegin_) e->beginStep(*this);
   const double h = 0.5 * dt;
@@ -178,11 +227,38 @@ Status WorldCore::stepOnce(bool fuseNext) {
   if (moved2 > half * half) listValid = false;
   // the next step's first half here too, when no effect between the two steps looks at the
   // particles
-  const bool fuse = fuseNext && !touchedBetweenSteps();
-  if (!forcesThenKick(true, fuse)) kick_(particles, h, model_->gravity, pairBuffer.split);
+  fuse = fuseNext && !touchedBetweenSteps();
+  return {};
+}
+
+void WorldCore::endStep() {
   time += dt;
   ++step;
   for (Effect* e : onEnd_) e->endOfStep(*this);
+}
+
+Status WorldCore::steps(int64_t n) {
+  for (int64_t k = 0; k < n;) {
+    bool fuse = false;
+    if (chainBegun_) {  // begun by the last region's chainNext, its forces still to compute
+      chainBegun_ = false;
+      if (!chainStatus_) return std::exchange(chainStatus_, Status{});
+      fuse = chainFuse_;
+    } else if (Status s = beginStep(k + 1 < n, fuse); !s) {
+      return s;
+    }
+    const int64_t before = step;
+    chainLeft_ = n - k - 1;
+    const bool kicked = forcesThenKick(true, fuse);
+    chainLeft_ = 0;
+    if (chainException_) std::rethrow_exception(std::exchange(chainException_, nullptr));
+    if (!chained_) {
+      if (!kicked) kick_(particles, 0.5 * dt, model_->gravity, pairBuffer.split);
+      endStep();
+    }
+    chained_ = false;
+    k += step - before;
+  }
   return {};
 }
 
@@ -265,11 +341,7 @@ Status World::step(int64_t n) {
     Status s = resolveTimeStep();
     if (!s) return s;
   }
-  for (int64_t k = 0; k < n; ++k) {
-    Status s = c.stepOnce(k + 1 < n);  // the last step leaves the particles in step
-    if (!s) return s;
-  }
-  return {};
+  return c.steps(n);  // (its last step leaves the particles in step)
 }
 
 void World::setFriction(double muS, double muR) {

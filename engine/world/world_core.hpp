@@ -1,5 +1,6 @@
 #pragma once
 // The World's implementation, visible to effects inside the engine (walls, tools, analysis).
+#include <exception>
 #include <memory>
 #include <vector>
 
@@ -38,17 +39,19 @@ class WorldCore {
   TimeStepLimits limits;
   bool forcesValid = false;  // particle forces belong to the current positions
   bool listValid = false;
-  int64_t stepsBegunAhead = 0;  // steps whose first half the step before did (stepOnce)
+  int64_t stepsBegunAhead = 0;  // steps whose first half the step before did (steps)
+  int64_t stepsChained = 0;     // steps whose pair forces ran in the step before's region
 
-  // One step of velocity Verlet. With fuseNext (World::step, every step of a call but its
-  // last), when no effect that runs between this step and the next (kPhaseEndOfStep,
-  // kPhaseBeginStep) touches the particles there (Effect::touchesParticlesAt) and each
-  // thread kicks its own particles in the pair forces' region, the
-  // next step's half-kick and drift are done there too (kickKickDrift), and the next
-  // stepOnce starts from them: one sweep over the particles a step instead of two, the same
-  // results bit for bit. Between the two calls the particles are half a step ahead, which
-  // nothing sees: World::step's last step never fuses.
-  Status stepOnce(bool fuseNext = false);
+  // n steps of velocity Verlet (World::step). Every step but the last of a call fuses with
+  // the next one when no effect that runs between the two (kPhaseEndOfStep, kPhaseBeginStep)
+  // touches the particles there (Effect::touchesParticlesAt) and each thread kicks its own
+  // particles in the pair forces' region: the next step's half-kick and drift are done there
+  // too (kickKickDrift), and the next step starts from them, one sweep over the particles a
+  // step instead of two, the same results bit for bit. Between the two the particles are
+  // half a step ahead, which nothing sees. Fused steps also chain: the region goes on with
+  // the next step's pair forces while the same list, plan and kernel serve it (ChainHook,
+  // chainNext), one parallel region for many steps.
+  Status steps(int64_t n);
   // neighbour list, history carry, spatial sort, effects' onRebuild
   // The pairs' history, by ids (pendingHistory and the current list's)
   CarriedHistory historyByIds() const;
@@ -62,7 +65,7 @@ class WorldCore {
   // The same, then with `kick` the closing half-kick of every particle: inside the pair
   // forces' region, each thread on its own particles, when no kPhaseForces effect has to add
   // after the owned ones. Returns whether it kicked (else the caller kicks).
-  // With `fuse` too, and when it kicked there, also the next step's first half (stepOnce).
+  // With `fuse` too, and when it kicked there, also the next step's first half (steps).
   bool forcesThenKick(bool kick, bool fuse = false);
   PairTableView tableView() const {
     return {&table.pair(0, 0), int(table.size())};
@@ -92,8 +95,27 @@ class WorldCore {
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<Effect*> onBegin_, onRebuild_, onOwned_, onForces_, onEnd_;
   std::vector<Effect*> between_;  // onEnd_ and onBegin_, each effect once
-  // whether an effect between this step and the next touches the particles (stepOnce)
+  // whether an effect between this step and the next touches the particles (beginStep)
   bool touchedBetweenSteps() const;
+  // A step is beginStep, forcesThenKick (the half-kick after it where the region did not do
+  // it) and endStep. beginStep: the begin effects, the first half-kick and drift (or what the
+  // last region did of them), the rebuild criterion, and whether this step fuses (fuse).
+  Status beginStep(bool fuseNext, bool& fuse);
+  void endStep();  // time and step advance; the end effects
+  // forcesThenKick's parts: what the region's owned part does this evaluation, and what
+  // follows the region (the effects after the owned forces, the fused displacement)
+  void prepareForces(bool kick, bool fuse);
+  bool afterForces();
+  // between two chained steps, on thread 0 in the region: finishes the step that ran,
+  // begins the next, and says whether its pair forces run there too (ChainHook)
+  static bool chainNext(void* ctx, bool canChain);
+  bool chainStep(bool canChain);
+  int64_t chainLeft_ = 0;      // steps of this call after the one in hand
+  bool chained_ = false;       // the last forcesThenKick chained (its steps are finished)
+  bool chainBegun_ = false;    // chainNext began a step that did not run in its region
+  bool chainFuse_ = false;     // ... whether that step fuses
+  Status chainStatus_;         // ... and what beginning it returned
+  std::exception_ptr chainException_;  // thrown by an effect in chainNext
   // what each thread does with its own particles in the pair forces' region (OwnedHook)
   static void prepareOwnedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);
   static void ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1);

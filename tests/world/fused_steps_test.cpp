@@ -1,6 +1,7 @@
 // World::step(n) begins each step of a call but its last inside the step before
-// (WorldCore::stepOnce): the next step's half-kick and drift in the pair forces' region. It may
-// do so only where no effect between the two steps looks at the particles
+// (WorldCore::steps): the next step's half-kick and drift in the pair forces' region, and
+// where the list, plan and kernel allow it that step's pair forces too, in the same region
+// (chained). It may do so only where no effect between the two steps looks at the particles
 // (Effect::touchesParticlesAt). These tests run a scene with every kind of effect that runs
 // between steps (a moving tool, the watchdog, the domain guard, the output files, effects of
 // their own that read the particles now and then or never) in calls of many steps, and
@@ -13,6 +14,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -184,6 +186,12 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
   CHECK(f.stepsBegunAhead == expected);
   CHECK(expected > kSteps / 2);
   CHECK(single.world->core().stepsBegunAhead == 0);
+  // and chained: a step chains when it and the step before both fuse, unless a rebuild, a
+  // new plan or the other kernel variant comes between them (435 of 792 here)
+  INFO("chained " << f.stepsChained << " of " << expected << " fused");
+  CHECK(f.stepsChained > expected / 4);
+  CHECK(f.stepsChained < expected);
+  CHECK(single.world->core().stepsChained == 0);
 
   // the same bytes, history, records and files
   const auto a = test::bytesBySlot(fused.world->particles()),
@@ -204,4 +212,51 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
   CHECK(slurp(root / "fused" / output::kSeriesFile) == slurp(root / "single" / output::kSeriesFile));
   CHECK(slurp(root / "fused" / output::snapshotName(2)) == slurp(root / "single" / output::snapshotName(2)));
   fs::remove_all(root);
+}
+
+namespace {
+
+// Makes one particle's force NaN in the evaluation at the end of step `at` (its owned part,
+// inside the pair forces' region), as a blow-up would.
+class PoisonAt : public Effect {
+ public:
+  explicit PoisonAt(int64_t at) : at_(at) {}
+  std::string name() const override { return "poison"; }
+  uint32_t phases() const override { return kPhaseOwnedForces; }
+  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override {
+    if (w.step + 1 == at_ && own.begin <= 0 && 0 < own.end)
+      w.particles.fz[0] = std::numeric_limits<double>::quiet_NaN();
+  }
+
+ private:
+  int64_t at_;
+};
+
+}  // namespace
+
+TEST_CASE("a state that stops being finite inside chained steps stops the call where one "
+          "step a call stops", "[world][determinism]") {
+  const int saved = omp_get_max_threads();
+  const int threads = GENERATE(1, 2);
+  omp_set_num_threads(threads);
+  const auto model = test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
+  World chained(model), single(model);
+  for (World* w : {&chained, &single}) {
+    test::fillFallingColumn(*w, 7, false);
+    REQUIRE(w->resolveTimeStep().ok());
+    w->addEffect(std::make_unique<PoisonAt>(150));
+  }
+  const Status a = chained.step(300);
+  Status b;
+  for (int k = 0; k < 300 && b.ok(); ++k) b = single.step(1);
+  omp_set_num_threads(saved);
+  // the call ran in chains up to the poisoned step: 149 of its steps on this scene, less one
+  // for each new plan the threads' paces may have asked for
+  CHECK(chained.core().stepsChained >= 140);
+  REQUIRE_FALSE(a.ok());
+  REQUIRE_FALSE(b.ok());
+  CHECK(a.error().message == b.error().message);
+  CHECK(a.error().message.find("no longer finite at step 150") != std::string::npos);
+  CHECK(chained.stepCount() == single.stepCount());
+  CHECK(chained.stepCount() == 150);
 }

@@ -220,7 +220,7 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
 
 // World::step(n) does each step's first half (half-kick, drift) at the end of the step before
 // it, inside the pair forces' region, when no effect runs between the steps
-// (WorldCore::stepOnce): the same operations in one sweep instead of two. Stepping one call
+// (WorldCore::steps): the same operations in one sweep instead of two. Stepping one call
 // at a time never does; both must give the same bytes, on 1 and 2 threads.
 TEST_CASE("n steps in one call, each begun by the step before, equal n calls of one step, bit "
           "for bit", "[world][determinism]") {

@@ -69,9 +69,12 @@ class Effect {
   // changes the particles (positions, velocities, spins, forces, their number). Where no
   // kPhaseEndOfStep or kPhaseBeginStep effect does, World::step does the next step's half-kick
   // and drift inside this step's pair forces' region, and between the two the particles are
-  // half a step ahead (WorldCore::stepOnce; docs/performance.md, changes 24 and 25). The
+  // half a step ahead (WorldCore::steps; docs/performance.md, changes 24, 25 and 30). The
   // default is the safe answer. An effect that looks at the particles every N steps says at
   // which; one that moves only its own body or reads only its own state (a tool) says never.
+  // At such a step its endOfStep, and the next step's beginStep, may run on one thread inside
+  // the pair forces' region while the other threads wait (chained steps): little work there,
+  // and an OpenMP loop in them would run on that thread alone.
   // Called once a step, before the step's forces, never per particle.
   virtual bool touchesParticlesAt(const WorldCore&, const StepEnd&) const { return true; }
   // Checkpointing: an effect with state of its own (contact history, a tool's pose) returns
