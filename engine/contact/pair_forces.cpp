@@ -555,12 +555,27 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
     for (int32_t c = b.threadChunk[t]; c < b.threadChunk[t + 1]; ++c) threadOf[c] = t;
   for (int64_t c = 0; c < nc; ++c)
     for (int32_t i = b.chunkStart[c]; i < b.chunkStart[c + 1]; ++i) chunkOf[i] = int32_t(c);
-  // the first and last chunk of each particle's pairs: its own, and its in-pairs' owners'
+  // the first and last chunk of each particle's pairs: its own, and its in-pairs' owners';
+  // and the chunks with a partner in another thread's run, whose state the other core wrote
+  // last (on a bed below kPrefetchMinParticles; above it every chunk prefetches). One pass
+  // over the list, chunk by chunk: a chunk's pairs are one run of it.
+  const bool marks = threads > 1 && n < kPrefetchMinParticles;
+  b.chunkCrosses.assign(marks ? std::size_t(nc) : 0, 0);
   std::vector<int32_t> lo(chunkOf), hi(chunkOf);
-  nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
-    lo[j] = std::min(lo[j], chunkOf[i]);
-    hi[j] = std::max(hi[j], chunkOf[i]);
-  });
+  const int32_t* partner = nl.partner.data();
+  for (int32_t c = 0; c < int32_t(nc); ++c) {
+    const int32_t k0 = rowStart[b.chunkStart[c]], k1 = rowStart[b.chunkStart[c + 1]];
+    for (int32_t k = k0; k < k1; ++k) {
+      const int32_t j = partner[k];
+      lo[j] = std::min(lo[j], c);
+      hi[j] = std::max(hi[j], c);
+    }
+    if (marks) {
+      bool crosses = false;
+      for (int32_t k = k0; k < k1; ++k) crosses |= threadOf[chunkOf[partner[k]]] != threadOf[c];
+      b.chunkCrosses[std::size_t(c)] = uint8_t(crosses);
+    }
+  }
   std::vector<int32_t> last(n);
   b.planStart.assign(nc + 1, 0);
   b.planDeferred.clear();
@@ -578,15 +593,6 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   std::vector<int32_t> fill(b.planStart.begin(), b.planStart.end() - 1);
   for (int64_t i = 0; i < n; ++i)
     if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
-  // the chunks with a partner in another thread's run: the partner's state was last written
-  // by the other core (on a bed below kPrefetchMinParticles; above it every chunk prefetches)
-  const bool marks = threads > 1 && n < kPrefetchMinParticles;
-  b.chunkCrosses.assign(marks ? std::size_t(nc) : 0, 0);
-  if (marks)
-    nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
-      const int32_t c = chunkOf[i];
-      b.chunkCrosses[std::size_t(c)] |= uint8_t(threadOf[c] != threadOf[chunkOf[j]]);
-    });
   // the far pairs of each chunk's planned sums, by the chunk that reads them
   b.farStart.clear();
   b.farPair.clear();
