@@ -123,7 +123,6 @@ bool WorldCore::forcesThenKick(bool kick, bool fuse) {
   // each finished and the next begun by chainNext (ChainHook)
   const bool chain = fuseNext_ && chainLeft_ > 0;
   if (chain) args.chain = {&WorldCore::chainNext, this};
-  chained_ = chain;
   kernel_.forces(args);  // overwrites forces and torques with the pair sums, then the owned part
   if (chain) return true;  // every step the region ran is finished (kicked in it)
   return afterForces();
@@ -252,11 +251,11 @@ Status WorldCore::steps(int64_t n) {
     const bool kicked = forcesThenKick(true, fuse);
     chainLeft_ = 0;
     if (chainException_) std::rethrow_exception(std::exchange(chainException_, nullptr));
-    if (!chained_) {
+    // a chained region finished every step it ran (the count moved); else finish this one
+    if (step == before) {
       if (!kicked) kick_(particles, 0.5 * dt, model_->gravity, pairBuffer.split);
       endStep();
     }
-    chained_ = false;
     k += step - before;
   }
   return {};

@@ -111,7 +111,6 @@ class WorldCore {
   static bool chainNext(void* ctx, bool canChain);
   bool chainStep(bool canChain);
   int64_t chainLeft_ = 0;      // steps of this call after the one in hand
-  bool chained_ = false;       // the last forcesThenKick chained (its steps are finished)
   bool chainBegun_ = false;    // chainNext began a step that did not run in its region
   bool chainFuse_ = false;     // ... whether that step fuses
   Status chainStatus_;         // ... and what beginning it returned
