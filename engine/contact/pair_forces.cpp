@@ -694,8 +694,11 @@ void pairForces(PairKernelArgs& a) {
   static const double kZeroHistory[1] = {};
   HistoryView lastHistory[kMaxPairThreads + 1] = {};
   lastHistory[0] = {kZeroHistory, 0};
-  for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
-    lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
+  const auto viewLastHistory = [&] {  // (again after each step of a chain: the blocks swap)
+    for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
+      lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
+  };
+  viewLastHistory();
   // each thread's contacts go to its own arena; no count is shared between threads, and an
   // arena grows only in its own thread
   constexpr int kComps = resultComponents(kRotation, kRolling);
@@ -740,8 +743,7 @@ void pairForces(PairKernelArgs& a) {
     b.evaluated = true;
     if (kSparse) ++b.sparseEvaluations;
     if (team > 1 && team == b.planThreads) updateThreadPaces(b);
-    for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
-      lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
+    viewLastHistory();
   };
   // the barrier after the chunk loops and those between chained steps: spinning ones, not
   // libgomp's (core/spin_barrier.hpp)
