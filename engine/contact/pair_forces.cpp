@@ -490,6 +490,32 @@ void gatherDeferred(const GatherView& v, const int32_t* __restrict list, int64_t
   }
 }
 
+// The owned part (OwnedHook::fn) of the chunks a thread's loop has completed, a call for each
+// run of up to kOwnedRunChunks consecutive chunks: one call per chunk cost the settling bed of
+// 1e4 on 2 threads 3-4% (each call goes through the effects and the kick's dispatch), and 4
+// chunks of a bed at rest (about 0.6 MB) still fit in the core's L2. A run waits for the next
+// chunk only while that could extend it; add() takes chunks in ascending order.
+inline constexpr int64_t kOwnedRunChunks = 4;
+struct OwnedRuns {
+  const OwnedHook& hook;
+  int t, nt;
+  const int32_t* chunkStart;
+  int64_t first = -1, end = -1;  // the run waiting: chunks [first, end)
+  void add(int64_t c) {
+    if (first >= 0 && c == end && end - first < kOwnedRunChunks) {
+      ++end;
+      return;
+    }
+    flush();
+    first = c;
+    end = c + 1;
+  }
+  void flush() {
+    if (first >= 0) hook.fn(hook.ctx, t, nt, chunkStart[first], chunkStart[end]);
+    first = -1;
+  }
+};
+
 // The chunks for `threads` threads, and which particles can be summed right after which
 // chunk (see the header). Each thread gets a contiguous run of particles balanced by work
 // and by the threads' measured paces (updateThreadPaces),
@@ -593,6 +619,28 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
   std::vector<int32_t> fill(b.planStart.begin(), b.planStart.end() - 1);
   for (int64_t i = 0; i < n; ++i)
     if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
+  // the owned part of each chunk, in the loop after the chunk that completes the last of its
+  // particles (the chunk's own or a later one), or after the barrier (-1) if one of its
+  // particles is summed there
+  std::vector<int32_t> ready(std::max<int64_t>(nc, 1));
+  b.ownedStart.assign(std::size_t(nc) + 1, 0);
+  for (int64_t c = 0; c < nc; ++c) {
+    int32_t r = int32_t(c);
+    for (int32_t i = b.chunkStart[c]; i < b.chunkStart[c + 1] && r >= 0; ++i)
+      r = last[i] < 0 ? -1 : std::max(r, last[i]);
+    ready[c] = r;
+    if (r >= 0) ++b.ownedStart[std::size_t(r) + 1];
+  }
+  for (int64_t c = 0; c < nc; ++c) b.ownedStart[c + 1] += b.ownedStart[c];
+  b.ownedChunk.resize(std::size_t(b.ownedStart[nc]));
+  b.ownedLate.clear();
+  std::copy(b.ownedStart.begin(), b.ownedStart.end() - 1, fill.begin());
+  for (int64_t c = 0; c < nc; ++c) {
+    if (ready[c] >= 0)
+      b.ownedChunk[std::size_t(fill[ready[c]]++)] = int32_t(c);
+    else
+      b.ownedLate.push_back(int32_t(c));
+  }
   // the far pairs of each chunk's planned sums, by the chunk that reads them
   b.farStart.clear();
   b.farPair.clear();
@@ -787,6 +835,7 @@ void pairForces(PairKernelArgs& a) {
         mostPairs =
             std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
       growExactly(scratch, std::size_t(5 * mostPairs + 2));
+      OwnedRuns ownedRuns{a.owned, t, nt, chunkStart};
       for (int64_t c = c0; c < c1; ++c) {
         const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];
         const int64_t k0 = rowStart[i0], k1 = rowStart[i1];
@@ -853,10 +902,16 @@ void pairForces(PairKernelArgs& a) {
                                          before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
         arena.used += count;
         contacts += count;
-        if (planned)
+        if (planned) {
           for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
             gatherInPairs<kRotation, kSparse>(view, b.planOrder[q]);
+          // the owned part of the chunks now complete, their particles still in cache
+          if (a.owned.fn)
+            for (int32_t q = b.ownedStart[c]; q < b.ownedStart[c + 1]; ++q)
+              ownedRuns.add(b.ownedChunk[q]);
+        }
       }
+      ownedRuns.flush();
       const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
       barrier.wait(nt, sense);
       if (planned) {
@@ -872,10 +927,15 @@ void pairForces(PairKernelArgs& a) {
         const double deferredStart = nt > 1 ? omp_get_wtime() : 0.0;
         gatherDeferred<kRotation>(view, d, d0 - d, d1 - d, kComps);
         // this thread's particles are complete: the owned forces and the closing half-kick
-        // (OwnedHook), timed with the rest, so that the plan balances them too
+        // (OwnedHook) of its chunks that the loop left, timed with the rest, so that the
+        // plan balances them too
         if (a.owned.fn) {
-          const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
-          a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+          const int32_t* late = b.ownedLate.data();
+          const int64_t nl = int64_t(b.ownedLate.size());
+          for (const int32_t* c = std::lower_bound(late, late + nl, b.threadChunk[t]);
+               c < late + nl && *c < b.threadChunk[t + 1]; ++c)
+            ownedRuns.add(*c);
+          ownedRuns.flush();
         }
         if (nt > 1)
           b.threadSeconds[std::size_t(t)] =
@@ -948,7 +1008,8 @@ std::size_t PairForceBuffer::bytes() const {
   for (const auto& v : ownTorque) s += v.capacity() * sizeof(PairResult);
   for (const auto& v : historyIn) s += v.capacity() * sizeof(double);
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
-                        &planDeferred, &farStart, &farPair})
+                        &planDeferred, &ownedStart, &ownedChunk, &ownedLate, &farStart,
+                        &farPair})
     s += v->capacity() * sizeof(int32_t);
   s += split.start.capacity() * sizeof(int64_t) + chunkCrosses.capacity();
   for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);

@@ -117,6 +117,13 @@ struct PairForceBuffer {
   bool evaluated = false;       // posOf holds an evaluation of this list
   std::vector<int32_t> chunkStart, threadChunk;
   std::vector<int32_t> planStart, planOrder, planDeferred;
+  // The owned part (OwnedHook::fn: walls, tools, the closing half-kick and the next drift)
+  // of chunk ownedChunk[q] runs in the chunk loop after chunk c, ownedStart[c] <= q <
+  // ownedStart[c + 1]: after the chunk that completes the last of its particles, so that it
+  // finds them in cache (on a bed larger than the caches a sweep of its own after the loop
+  // read them back from memory). Chunks with a particle summed after the barrier,
+  // ownedLate (ascending), run it there.
+  std::vector<int32_t> ownedStart, ownedChunk, ownedLate;
   // the plan's cut of the particles between its threads (chunkStart at threadChunk), which
   // the integration and the walls follow (core/thread_split.hpp)
   ThreadSplit split;
@@ -153,10 +160,11 @@ struct PairTableView {
   int nMaterials = 0;
 };
 
-// Called by each thread of the pair forces' region with its particles [i0, i1) (WorldCore:
-// the kPhaseOwnedForces effects and the closing half-kick): prepare at the region's start,
-// fn once their sums are complete. Their time counts in the thread's pace, so the plan
-// balances them too.
+// Called by each thread of the pair forces' region (WorldCore: the kPhaseOwnedForces effects
+// and the closing half-kick): prepare once at the region's start with the thread's particles
+// [i0, i1); fn on runs of them, disjoint and together all of them, each once its sums are
+// complete (in the chunk loop where the plan allows: PairForceBuffer::ownedChunk). Their
+// time counts in the thread's pace, so the plan balances them too.
 struct OwnedHook {
   using Fn = void (*)(void* ctx, int t, int nt, int64_t i0, int64_t i1);
   Fn prepare = nullptr;

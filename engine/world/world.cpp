@@ -104,9 +104,11 @@ void WorldCore::ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
   WorldCore& c = *static_cast<WorldCore*>(ctx);
   const OwnedParticles own{t, nt, i0, i1};
   for (Effect* e : c.onOwned_) e->addOwnedForces(c, own);
-  if (c.fuseNext_) {
-    c.movedBy_[t] = c.kickKickDrift_(c.particles, 0.5 * c.dt, c.dt, c.model_->gravity,
-                                     referenceOf(c.list), i0, i1);
+  if (c.fuseNext_) {  // (called on several runs of the thread's particles: NaN sticks)
+    const double m = c.kickKickDrift_(c.particles, 0.5 * c.dt, c.dt, c.model_->gravity,
+                                      referenceOf(c.list), i0, i1);
+    double& most = c.movedBy_[t].value;
+    most = std::isnan(m) || std::isnan(most) ? m + most : std::max(most, m);
   } else if (c.kickOwned_) {
     c.kickRange_(c.particles, 0.5 * c.dt, c.model_->gravity, i0, i1);
   }
@@ -133,7 +135,8 @@ void WorldCore::prepareForces(bool kick, bool fuse) {
   // waits for them, outside the region
   kickOwned_ = kick && onForces_.empty();
   fuseNext_ = kickOwned_ && fuse && list.refX.size() == particles.size();
-  if (fuseNext_) std::fill(std::begin(movedBy_), std::end(movedBy_), 0.0);
+  if (fuseNext_)
+    for (ThreadMax& m : movedBy_) m.value = 0.0;
 }
 
 bool WorldCore::afterForces() {
@@ -143,9 +146,9 @@ bool WorldCore::afterForces() {
   if (fuseNext_) {  // the threads' largest displacements (a max drops NaN: tested apart)
     bool bad = false;
     double most = 0.0;
-    for (double m : movedBy_) {
-      bad |= std::isnan(m);
-      most = std::max(most, m);
+    for (const ThreadMax& m : movedBy_) {
+      bad |= std::isnan(m.value);
+      most = std::max(most, m.value);
     }
     movedAhead_ = bad ? std::numeric_limits<double>::quiet_NaN() : most;
     ahead_ = true;

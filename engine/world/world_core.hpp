@@ -124,7 +124,13 @@ class WorldCore {
   // since the list's reference positions (NaN: a position is not finite)
   bool ahead_ = false;
   double movedAhead_ = 0.0;
-  double movedBy_[kMaxPairThreads] = {};  // each thread's, in the region
+  // each thread's, in the region, on a cache line of its own: a thread writes it after each
+  // run of its chunks (PairForceBuffer::ownedChunk), and a line shared by the threads (with
+  // the flags beside it that every owned call reads) went between the cores at each write
+  struct alignas(64) ThreadMax {
+    double value = 0.0;
+  };
+  ThreadMax movedBy_[kMaxPairThreads];
 };
 
 }  // namespace dem
