@@ -501,6 +501,7 @@ struct OwnedRuns {
   int t, nt;
   const int32_t* chunkStart;
   int64_t first = -1, end = -1;  // the run waiting: chunks [first, end)
+  int64_t calls = 0;
   void add(int64_t c) {
     if (first >= 0 && c == end && end - first < kOwnedRunChunks) {
       ++end;
@@ -511,7 +512,10 @@ struct OwnedRuns {
     end = c + 1;
   }
   void flush() {
-    if (first >= 0) hook.fn(hook.ctx, t, nt, chunkStart[first], chunkStart[end]);
+    if (first >= 0) {
+      hook.fn(hook.ctx, t, nt, chunkStart[first], chunkStart[end]);
+      ++calls;
+    }
     first = -1;
   }
 };
@@ -770,7 +774,8 @@ void pairForces(PairKernelArgs& a) {
   int team = 1;
   // each thread's counts of the step in hand, summed when it is done
   int64_t threadContacts[kMaxPairThreads] = {}, threadRuns[kMaxPairThreads] = {},
-          threadGathers[kMaxPairThreads] = {};
+          threadGathers[kMaxPairThreads] = {}, threadOwnedLoop[kMaxPairThreads] = {},
+          threadOwnedAfter[kMaxPairThreads] = {};
   // what an evaluation leaves for the next one, on one thread once all are done
   const auto finishEvaluation = [&] {
     // posOf now addresses this step's history: it becomes the last
@@ -786,6 +791,8 @@ void pairForces(PairKernelArgs& a) {
       contacts += threadContacts[t];
       b.historyRunBlocks += threadRuns[t];
       b.historyGatherBlocks += threadGathers[t];
+      b.ownedCallsInLoop += threadOwnedLoop[t];
+      b.ownedCallsAfter += threadOwnedAfter[t];
     }
     b.contacts = std::size_t(contacts);
     b.evaluated = true;
@@ -906,12 +913,14 @@ void pairForces(PairKernelArgs& a) {
           for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
             gatherInPairs<kRotation, kSparse>(view, b.planOrder[q]);
           // the owned part of the chunks now complete, their particles still in cache
-          if (a.owned.fn)
+          if (a.owned.fn && b.ownedInLoop)
             for (int32_t q = b.ownedStart[c]; q < b.ownedStart[c + 1]; ++q)
               ownedRuns.add(b.ownedChunk[q]);
         }
       }
       ownedRuns.flush();
+      threadOwnedLoop[t] = ownedRuns.calls;
+      ownedRuns.calls = 0;
       const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
       barrier.wait(nt, sense);
       if (planned) {
@@ -929,13 +938,17 @@ void pairForces(PairKernelArgs& a) {
         // this thread's particles are complete: the owned forces and the closing half-kick
         // (OwnedHook) of its chunks that the loop left, timed with the rest, so that the
         // plan balances them too
-        if (a.owned.fn) {
+        if (a.owned.fn && b.ownedInLoop) {
           const int32_t* late = b.ownedLate.data();
           const int64_t nl = int64_t(b.ownedLate.size());
           for (const int32_t* c = std::lower_bound(late, late + nl, b.threadChunk[t]);
                c < late + nl && *c < b.threadChunk[t + 1]; ++c)
             ownedRuns.add(*c);
           ownedRuns.flush();
+        } else if (a.owned.fn) {
+          const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
+          a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+          ++ownedRuns.calls;
         }
         if (nt > 1)
           b.threadSeconds[std::size_t(t)] =
@@ -947,8 +960,10 @@ void pairForces(PairKernelArgs& a) {
         if (a.owned.fn) {
           const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
           a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
+          ++ownedRuns.calls;
         }
       }
+      threadOwnedAfter[t] = ownedRuns.calls;
       threadContacts[t] = contacts;
       threadRuns[t] = runBlocks;
       threadGathers[t] = gatherBlocks;

@@ -124,6 +124,10 @@ struct PairForceBuffer {
   // read them back from memory). Chunks with a particle summed after the barrier,
   // ownedLate (ascending), run it there.
   std::vector<int32_t> ownedStart, ownedChunk, ownedLate;
+  // Tests switch the owned part in the loop off (all of it after the barrier, as before):
+  // the same bits either way. The calls of the hook made each way, all steps.
+  bool ownedInLoop = true;
+  int64_t ownedCallsInLoop = 0, ownedCallsAfter = 0;
   // the plan's cut of the particles between its threads (chunkStart at threadChunk), which
   // the integration and the walls follow (core/thread_split.hpp)
   ThreadSplit split;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 
 #include "contact/contact_law.hpp"
@@ -167,12 +168,14 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
 // The results of the candidates among particles [i0, i1) added to their particles (a
 // candidate not touching adds exact zeros, as it always did).
 template <bool kRotation>
+// (A call per run of a few chunks: the candidates of [i0, i1) found by slot, not by a scan.)
 void addToolForces(const ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   ParticleState& p = w.particles;
-  const int64_t n = int64_t(c.slot.size());
-  for (int64_t k = 0; k < n; ++k) {
-    const int32_t i = c.slot[k];
-    if (i < i0 || i >= i1) continue;  // another thread's
+  const int32_t* by = c.bySlot.data();
+  const int32_t* end = by + c.bySlot.size();
+  for (const int32_t* q = std::partition_point(by, end, [&](int32_t k) { return c.slot[k] < i0; });
+       q < end && c.slot[*q] < i1; ++q) {
+    const int32_t k = *q, i = c.slot[k];
     p.fx[i] += c.fx[k];
     p.fy[i] += c.fy[k];
     p.fz[i] += c.fz[k];
@@ -489,6 +492,9 @@ void ToolEffect::onRebuild(WorldCore& w) {
     std::copy_n(hist.begin() + o * K * W, K * W, nhist.begin() + k * K * W);
   }
   slot.swap(oslot);
+  bySlot.resize(nc);
+  std::iota(bySlot.begin(), bySlot.end(), 0);
+  std::sort(bySlot.begin(), bySlot.end(), [&](int32_t a, int32_t b) { return slot[a] < slot[b]; });
   pid.swap(opid);
   deep.swap(odeep);
   triStart.swap(otriStart);
@@ -745,6 +751,7 @@ bool ToolEffect::restoreState(const std::string& bytes) {
     if (t < 0 || t >= int32_t(mesh_->triangles())) return false;
   // the records wait, keyed by id, for the rebuild that follows a load
   slot.assign(nc, -1);
+  bySlot.clear();  // (no candidate has a slot before the rebuild)
   pid = ids;
   deep.assign(nc, 0);
   triStart.assign(nc + 1, 0);

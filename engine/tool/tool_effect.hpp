@@ -74,6 +74,7 @@ class ToolEffect : public Effect {
 
   // candidates (public for the kernels)
   std::vector<int32_t> slot;
+  std::vector<int32_t> bySlot;  // the candidates in ascending slot: a run's are consecutive
   std::vector<int64_t> pid;
   std::vector<uint8_t> deep;                 // may be wholly inside a solid
   std::vector<int32_t> triStart, tris;       // CSR: candidate triangles

@@ -2,9 +2,10 @@
 // region each thread gets its own particles at the region's start (prepareOwnedForces) and
 // once their pair sums are complete (addOwnedForces), adds what it owns, and, when no
 // addForces effect follows, kicks them there.
-//  - the ranges of one evaluation cover every particle once, one per thread, in thread order,
-//    and match the split the step's other loops use; each thread prepares the same range,
-//    once, before it adds;
+//  - each thread prepares the range of the split the step's other loops use, once, before it
+//    adds; it adds runs of that range (in the chunk loop where their particles are complete,
+//    the rest after the barrier), which cover it once; the threads' ranges cover every
+//    particle once, in thread order;
 //  - what a thread sees of its particles' forces at that point is final: nothing another
 //    thread does after changes them;
 //  - an addForces effect (which moves the closing half-kick out of the region) changes no bit.
@@ -44,20 +45,20 @@ class Recorder : public Effect {
     Seen& s = seen[std::size_t(own.thread)];
     ++s.prepared;
     s.preparedRange = {own.begin, own.end};
-    s.preparedBeforeAdd = s.begin < 0;
+    s.preparedBeforeAdd = s.runs.empty();
   }
   void addOwnedForces(WorldCore& w, const OwnedParticles& own) override {
     Seen& s = seen[std::size_t(own.thread)];
     s.threads = own.threads;
-    s.begin = own.begin;
-    s.end = own.end;
-    for (int64_t i = own.begin; i < own.end; ++i) s.fz.push_back(w.particles.fz[std::size_t(i)]);
+    s.runs.emplace_back(own.begin, own.end);
+    for (int64_t i = own.begin; i < own.end; ++i)
+      s.fz.emplace_back(i, w.particles.fz[std::size_t(i)]);
   }
   void afterOwnedForces(WorldCore&) override { ++evaluations; }
   struct Seen {
     int threads = 0;
-    int64_t begin = -1, end = -1;
-    std::vector<double> fz;
+    std::vector<std::pair<int64_t, int64_t>> runs;  // [begin, end) of each call
+    std::vector<std::pair<int64_t, double>> fz;      // (slot, fz) as each call saw them
     int prepared = 0;
     std::pair<int64_t, int64_t> preparedRange{-1, -1};
     bool preparedBeforeAdd = false;
@@ -104,22 +105,35 @@ TEST_CASE("each thread gets its own particles once their forces are final", "[wo
       INFO("thread " << t);
       const Recorder::Seen& s = r->seen[std::size_t(t)];
       CHECK(s.threads == nt);
-      // contiguous, in thread order, covering every particle, and the step's split
-      CHECK(s.begin == next);
-      CHECK(std::pair<int64_t, int64_t>{s.begin, s.end} == c.pairBuffer.split.range(t, nt, n));
-      // prepared once, the same range, before its particles were added to
+      // the step's split: contiguous, in thread order, covering every particle
+      const std::pair<int64_t, int64_t> range = c.pairBuffer.split.range(t, nt, n);
+      CHECK(range.first == next);
+      next = range.second;
+      // prepared once, that range, before its particles were added to
       CHECK(s.prepared == 1);
-      CHECK(s.preparedRange == std::pair<int64_t, int64_t>{s.begin, s.end});
+      CHECK(s.preparedRange == range);
       CHECK(s.preparedBeforeAdd);
-      next = s.end;
-      // the forces it saw are the step's final ones, bit for bit (the walls, registered
-      // first, had added theirs; nothing added after)
+      // the runs added cover the range once, without a gap or an overlap
+      std::vector<std::pair<int64_t, int64_t>> runs = s.runs;
+      std::sort(runs.begin(), runs.end());
+      REQUIRE(!runs.empty());
+      int64_t at = range.first;
+      for (const auto& run : runs) {
+        CHECK(run.first == at);
+        CHECK(run.second > run.first);
+        at = run.second;
+      }
+      CHECK(at == range.second);
+      // the forces each call saw are the step's final ones, bit for bit (the walls,
+      // registered first, had added theirs; nothing added after)
+      CHECK(int64_t(s.fz.size()) == range.second - range.first);
       bool same = true;
-      for (int64_t i = s.begin; i < s.end; ++i)
-        same = same && s.fz[std::size_t(i - s.begin)] == c.particles.fz[std::size_t(i)];
+      for (const auto& [i, fz] : s.fz) same = same && fz == c.particles.fz[std::size_t(i)];
       CHECK(same);
     }
     CHECK(next == n);
+    // some of the runs were added in the chunk loop, before the barrier
+    CHECK(c.pairBuffer.ownedCallsInLoop > 0);
   }
   omp_set_num_threads(before);
 }

@@ -445,3 +445,40 @@ TEST_CASE("the stats' contact energy sums in id order: the same, bit for bit, in
   CHECK(std::memcmp(&a.elasticContact, &b.elasticContact, sizeof(double)) == 0);
   CHECK(std::memcmp(&a.kineticTranslational, &b.kineticTranslational, sizeof(double)) == 0);
 }
+
+// Each chunk's owned part (its walls' forces, the closing half-kick and the next drift) runs in
+// the chunk loop once its particles are complete, or after the barrier where one of them is
+// summed there (PairForceBuffer::ownedChunk): the settling box, whose walls touch particles
+// in both kinds of chunk, with the owned part in the loop and with all of it after the
+// barrier, on 1 and 2 threads: the same bytes, and on 2 threads both ways taken.
+TEST_CASE("the owned part in the chunk loop or after the barrier gives the same bytes",
+          "[world][determinism]") {
+  auto m = settlingModel();
+  const int saved = omp_get_max_threads();
+  const int threads = GENERATE(1, 2);
+  omp_set_num_threads(threads);
+  World inLoop(m), after(m);
+  after.core().pairBuffer.ownedInLoop = false;
+  for (World* w : {&inLoop, &after}) {
+    fill(*w);
+    REQUIRE(w->resolveTimeStep().ok());
+    REQUIRE(w->step(kSteps).ok());
+  }
+  omp_set_num_threads(saved);
+  const PairForceBuffer& l = inLoop.core().pairBuffer;
+  const PairForceBuffer& a = after.core().pairBuffer;
+  std::printf("owned calls (%d threads): %lld in the loop, %lld after the barrier; %lld "
+              "after it only\n",
+              threads, (long long)l.ownedCallsInLoop, (long long)l.ownedCallsAfter,
+              (long long)a.ownedCallsAfter);
+  // the box's 2000 particles are 4 chunks: on 1 thread every chunk's part runs in the loop
+  // (in one run), on 2 the chunks at the cut run theirs after the barrier
+  CHECK(l.ownedCallsInLoop >= kSteps);
+  if (threads == 1) CHECK(l.ownedCallsAfter == 0);
+  if (threads == 2) CHECK(l.ownedCallsAfter >= kSteps);
+  CHECK(a.ownedCallsInLoop == 0);
+  CHECK(a.ownedCallsAfter >= kSteps);
+  REQUIRE(inLoop.stats().contacts > 300);
+  REQUIRE(inLoop.stats().wallContacts > 50);
+  checkSameState(inLoop, after);
+}

@@ -30,9 +30,10 @@ enum Phase : uint32_t {
   kPhaseOwnedForces = 1u << 4,
 };
 
-// The particles [begin, end) that thread `thread` of a team of `threads` owns in a step (the
-// pair forces' split, core/thread_split.hpp): their pair sums are complete, and no other
-// thread writes their forces.
+// Particles [begin, end) of those that thread `thread` of a team of `threads` owns in a step
+// (the pair forces' split, core/thread_split.hpp): all of them for prepareOwnedForces; for
+// addOwnedForces a run of them whose pair sums are complete. No other thread writes their
+// forces.
 struct OwnedParticles {
   int thread, threads;
   int64_t begin, end;
@@ -55,12 +56,15 @@ class Effect {
   virtual void addForces(WorldCore&) {}
   // kPhaseOwnedForces: called by every thread of the region at once, each with its own
   // particles; an effect adds only to those, and a result must not depend on the split.
-  // prepareOwnedForces comes first, before the pair sums: an effect evaluates its contacts
-  // there into buffers of its own and writes no particle's force; addOwnedForces then adds
-  // them. The evaluations so run before the barrier that the sums of particles on two
-  // threads' chunks wait for, where the pair plan balances them between the threads, and
-  // only the additions after it (docs/performance.md, change 20). An effect may also do all
-  // of its work in addOwnedForces.
+  // prepareOwnedForces comes first, before the pair sums, once with the thread's particles:
+  // an effect evaluates its contacts there into buffers of its own and writes no particle's
+  // force; addOwnedForces then adds them, called on runs of the thread's particles (disjoint,
+  // together all of them), each as soon as its pair sums are complete, mostly inside the
+  // pair forces' chunk loop while they are still in cache (docs/performance.md, change 32).
+  // The evaluations so run before the barrier that the sums of particles on two threads'
+  // chunks wait for, where the pair plan balances them between the threads (change 20). An
+  // effect may also do all of its work in addOwnedForces; each call's cost should follow its
+  // run's particles, not all of the effect's (a call per few chunks).
   virtual void prepareOwnedForces(WorldCore&, const OwnedParticles&) {}
   virtual void addOwnedForces(WorldCore&, const OwnedParticles&) {}
   virtual void afterOwnedForces(WorldCore&) {}
