@@ -7,9 +7,15 @@
 // engine's beds at rest), the engine's contact law (contact/contact_law.hpp: normal, tangential
 // and rolling spring-dashpot-sliders with history) on structure-of-arrays state, chunks of 512
 // particles as in the engine: a chunk's pairs in one vectorisable loop (results in single
-// precision, history in place), its particles' own rows summed, their in-pairs gathered, and
-// their kick-drift at once (each particle's pairs are all done after its own chunk: the half
-// list's owner is the lower slot).
+// precision), its particles' own rows summed, their in-pairs gathered, and their kick-drift
+// at once (each particle's pairs are all done after its own chunk: the half list's owner is
+// the lower slot). Every pair of the list is evaluated; all touch at the start, and the law's
+// springs keep the lattice together over a timing's few hundred steps.
+//
+// HISTORY "inplace" updates each pair's history where it is; "two" reads it from one array
+// and writes it to the other, by the step's parity (the engine's last and next blocks).
+// KICK "chunk" kick-drifts a chunk's particles right after their sums; "sweep" does all of
+// them after the step's chunk loop (the engine before change 32), at depth 1 only.
 //
 // Depth D > 1 runs D steps in one sweep: step n + d works on chunk s - d L while step n works
 // on chunk s, where L chunks cover the farthest partner. Then step n + d reads only particles
@@ -24,8 +30,8 @@
 //
 //   g++ -O3 -march=native -ffp-contract=off -fno-math-errno -std=c++20 -Iengine -Iengine/include
 //       bench/diagnostics/time_skew.cpp -o /tmp/time_skew
-//   taskset -c 0 /tmp/time_skew NX NY NZ STEPS ORDER DEPTH HISTORY [REPS]
-//   e.g. /tmp/time_skew 200 200 25 24 slab 2 inplace
+//   taskset -c 0 /tmp/time_skew NX NY NZ STEPS ORDER DEPTH HISTORY KICK [REPS]
+//   e.g. /tmp/time_skew 200 200 25 24 slab 2 inplace chunk
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,8 +54,7 @@ struct Bed {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, rad, im, iI;
   std::vector<double> fx, fy, fz, tx, ty, tz;
   std::vector<int32_t> rowStart, partner, inStart, inPair;  // half list, owner = lower slot
-  // 6 components x np: in place (hist[0] only), or read from one and written to the other,
-  // by the step's parity (the engine's last and next blocks)
+  // 6 components x np: in place (hist[0] only), or read from one and written to the other
   std::vector<double> hist[2];
   bool twoHistories = false;
   std::vector<float> res[2];                                 // 6 components x np, by parity
