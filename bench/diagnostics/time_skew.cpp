@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "contact/contact_law.hpp"
+#include "neighbor/spatial_sort.hpp"  // (spread3, header only)
 
 namespace {
 
@@ -60,16 +61,6 @@ struct Bed {
   std::vector<float> res[2];                                 // 6 components x np, by parity
 };
 
-uint64_t spread3(uint64_t v) {  // 21 bits -> every third bit
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-
 Bed makeBed(int nx, int ny, int nz, bool slab) {
   Bed b;
   b.n = int64_t(nx) * ny * nz;
@@ -80,8 +71,8 @@ Bed makeBed(int nx, int ny, int nz, bool slab) {
   for (int ix = 0; ix < nx; ++ix)
     for (int iy = 0; iy < ny; ++iy)
       for (int iz = 0; iz < nz; ++iz) {
-        const uint64_t m = slab ? (uint64_t(ix) << 42) | (spread3(iy) << 1 | spread3(iz))
-                                : spread3(ix) << 2 | spread3(iy) << 1 | spread3(iz);
+        const uint64_t yz = dem::spread3(iy) << 1 | dem::spread3(iz);
+        const uint64_t m = slab ? uint64_t(ix) << 42 | yz : dem::spread3(ix) << 2 | yz;
         key[std::size_t(site(ix, iy, iz))] = {m, site(ix, iy, iz)};
       }
   std::sort(key.begin(), key.end());

@@ -7,16 +7,6 @@
 namespace dem {
 
 namespace {
-// Spreads the low 21 bits of v so two zero bits separate each (3-D Morton interleave).
-inline uint64_t spread3(uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
 // Morton codes of the particles' cells.
 std::vector<uint64_t> mortonKeys(const ParticleState& p, const CellGrid& grid) {
   const std::size_t n = p.size();

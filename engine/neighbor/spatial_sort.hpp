@@ -10,6 +10,18 @@
 
 namespace dem {
 
+// Spreads the low 21 bits of v so two zero bits separate each: spread3(x) | spread3(y) << 1 |
+// spread3(z) << 2 is the 3-D Morton code of cell (x, y, z).
+inline uint64_t spread3(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
 // The slot order of a bed too large for the caches (spatialOrder): by the Morton code of
 // the particles' grid cells (ties by id, so the order is deterministic), within the two
 // halves of the median plane across the grid's longest axis: first the particles below the
