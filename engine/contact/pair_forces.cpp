@@ -491,10 +491,10 @@ void gatherDeferred(const GatherView& v, const int32_t* __restrict list, int64_t
 }
 
 // The owned part (OwnedHook::fn) of the chunks a thread's loop has completed, a call for each
-// run of up to kOwnedRunChunks consecutive chunks: one call per chunk cost the settling bed of
-// 1e4 on 2 threads 3-4% (each call goes through the effects and the kick's dispatch), and 4
-// chunks of a bed at rest (about 0.6 MB) still fit in the core's L2. A run waits for the next
-// chunk only while that could extend it; add() takes chunks in ascending order.
+// run of up to kOwnedRunChunks consecutive chunks: fewer calls through the effects and the
+// kick's dispatch than one a chunk, while 4 chunks of a bed at rest (about 0.6 MB) still fit
+// in the core's L2 (docs/performance.md, change 32). A run waits for the next chunk only
+// while that could extend it; add() takes chunks in ascending order.
 inline constexpr int64_t kOwnedRunChunks = 4;
 struct OwnedRuns {
   const OwnedHook& hook;
