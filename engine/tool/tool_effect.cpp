@@ -166,15 +166,15 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
 }
 
 // The results of the candidates among particles [i0, i1) added to their particles (a
-// candidate not touching adds exact zeros, as it always did).
+// candidate not touching adds exact zeros, as it always did). Called once per run of a few
+// chunks (Effect::addOwnedForces): the run's candidates are found by slot, not by a scan.
 template <bool kRotation>
-// (A call per run of a few chunks: the candidates of [i0, i1) found by slot, not by a scan.)
 void addToolForces(const ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   ParticleState& p = w.particles;
   const int32_t* by = c.bySlot.data();
   const int32_t* end = by + c.bySlot.size();
-  for (const int32_t* q = std::partition_point(by, end, [&](int32_t k) { return c.slot[k] < i0; });
-       q < end && c.slot[*q] < i1; ++q) {
+  const int32_t* q0 = std::partition_point(by, end, [&](int32_t k) { return c.slot[k] < i0; });
+  for (const int32_t* q = q0; q < end && c.slot[*q] < i1; ++q) {
     const int32_t k = *q, i = c.slot[k];
     p.fx[i] += c.fx[k];
     p.fy[i] += c.fy[k];
@@ -494,7 +494,8 @@ void ToolEffect::onRebuild(WorldCore& w) {
   slot.swap(oslot);
   bySlot.resize(nc);
   std::iota(bySlot.begin(), bySlot.end(), 0);
-  std::sort(bySlot.begin(), bySlot.end(), [&](int32_t a, int32_t b) { return slot[a] < slot[b]; });
+  std::sort(bySlot.begin(), bySlot.end(),
+            [&](int32_t a, int32_t b) { return slot[a] < slot[b]; });
   pid.swap(opid);
   deep.swap(odeep);
   triStart.swap(otriStart);
