@@ -1,7 +1,8 @@
 // The accuracy study end to end on a tiny scene (tests/study/tiny_study.yaml): two noise
 // repeats and two swept settings through dem_accuracy_study. Every output is there and
 // complete, the cost estimate printed before each point matches its measured wall time within
-// a factor of two, a second call keeps the finished points, a scene is placed on the study's
+// a factor of two (in an optimised build: a sanitizer's slowdown differs between the
+// calibration block and the drag's other phases), a second call keeps the finished points, a scene is placed on the study's
 // results with a warning where it lies outside them, and --collect --keep brings back the
 // rows of points whose folders are gone.
 #include <catch2/catch.hpp>
@@ -60,6 +61,21 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::string& p) {
   }
   return rows;
 }
+
+// AddressSanitizer and ThreadSanitizer slow the calibration block (contacts at rest) and the
+// drag's other phases (bed generation, mesh contact, output) by different factors: under ASan
+// one CI run's drag took 0.45 of its estimate. The estimate is a claim about optimised builds.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kOptimisedTiming = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kOptimisedTiming = false;
+#else
+constexpr bool kOptimisedTiming = true;
+#endif
+#else
+constexpr bool kOptimisedTiming = true;
+#endif
 
 bool hasMatplotlib() { return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0; }
 
@@ -135,14 +151,23 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
     // a second or two (under ctest -j2 one point once ran at 0.26 of its estimate, the
     // calibration having shared the cores with another test)
     const double ratio = std::strtod(r.at("wall_over_estimate").c_str(), nullptr);
-    CHECK(ratio > 1.0 / 5.0);
-    CHECK(ratio < 5.0);
-    measured += std::strtod(r.at("wall_s").c_str(), nullptr);
-    estimated += std::strtod(r.at("estimated_s").c_str(), nullptr);
+    const double wall = std::strtod(r.at("wall_s").c_str(), nullptr);
+    const double est = std::strtod(r.at("estimated_s").c_str(), nullptr);
+    CHECK(est > 0.0);
+    // the printed ratio is the row's own wall time over its estimate (to the csv's digits)
+    CHECK(ratio == Approx(wall / est).epsilon(1e-3));
+    if (kOptimisedTiming) {
+      CHECK(ratio > 1.0 / 5.0);
+      CHECK(ratio < 5.0);
+    }
+    measured += wall;
+    estimated += est;
     if (r.at("setting") != "reference") CHECK((r.at("error") == "0" || r.at("error") == "1"));
   }
-  CHECK(measured > 0.5 * estimated);
-  CHECK(measured < 2.0 * estimated);
+  if (kOptimisedTiming) {
+    CHECK(measured > 0.5 * estimated);
+    CHECK(measured < 2.0 * estimated);
+  }
   const std::string js = slurp((out / "study.json").string());
   CHECK(jsonNumber(js, "noise_repeats") == 2);
   CHECK(jsonNumber(js, "finished") == 4);
