@@ -39,6 +39,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
@@ -317,10 +318,15 @@ struct Bed {
   std::vector<Sphere> spheres;  // in the order of their ids in the World
   int nx = 1, ny = 1;           // tiles (rest beds)
   std::shared_ptr<Tile> tile;   // rest beds: the history to copy into every tile
+  // --order unsorted: the particles in a random order of slots, never re-sorted (what the
+  // cost is without the spatial sort); sorted: the engine's own re-sorting (the default)
+  bool unsorted = false;
 };
 
-Bed makeBed(const std::string& kind, int64_t n, const std::string& cacheDir) {
+Bed makeBed(const std::string& kind, int64_t n, const std::string& cacheDir,
+            const std::string& order) {
   Bed b;
+  b.unsorted = order == "unsorted";
   if (kind == "rest") {
     tileLayout(n, b.nx, b.ny);
     b.tile = std::make_shared<Tile>(settledTile(cacheDir));
@@ -402,9 +408,19 @@ void copyTileHistory(World& world, const Bed& bed) {
 }
 
 std::unique_ptr<World> makeWorld(const Bed& bed, const Variant& v) {
-  auto w = std::make_unique<World>(makeModel(v, bed.box, kE, kDt));
+  std::shared_ptr<Model> model = makeModel(v, bed.box, kE, kDt);
+  if (bed.unsorted) model->neighbor.sortEvery = 0;
+  auto w = std::make_unique<World>(model);
   for (const Sphere& s : bed.spheres)
     w->addParticle(Vec3(s.x, s.y, s.z), s.r, 0, Vec3(s.vx, s.vy, s.vz));
+  if (bed.unsorted) {
+    // slots in a fixed random order, before the first list is built (ids stay as added, so
+    // the tile's springs still find their pairs)
+    std::vector<int32_t> order(bed.spheres.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(kSeed + 7));
+    w->core().particles.permute(order);
+  }
   const Status st = w->resolveTimeStep();
   if (!st) {
     std::fprintf(stderr, "dem_bench: %s\n", st.error().message.c_str());
@@ -582,7 +598,7 @@ int runSpeed(const Args& a) {
   const int64_t warmup = a.num("warmup", 20);
   std::vector<std::string> vnames = split(a.get("variants", "full,norolling,norotation,nofriction"));
   std::vector<int> threads = a.threadList("1,2");
-  const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
+  const Bed bed = makeBed(bedKind, n, a.get("cache", "."), a.get("order", "sorted"));
   // each thread count gets its own World, warmed up (list built, arenas grown) by its own
   // team as in a real run: a World shared between team sizes keeps the caches of the team
   // that built it (the two vCPUs here need not share a cache), and while settling the own
@@ -618,6 +634,7 @@ int runSpeed(const Args& a) {
       c.builds += c.w->core().list.builds - b0;
     }
   const double load = loadAverage();
+  const std::string bedLabel = bedKind + (bed.unsorted ? "-unsorted" : "");
   // per-repeat ratios, medians: against the full model at the same thread count, and 1 vs 2
   auto find = [&](const std::string& vn, int t) -> const Cell* {
     for (const Cell& c : cells)
@@ -638,7 +655,7 @@ int runSpeed(const Args& a) {
     const double med = median(c.secs);
     const WorldStats s = c.w->stats();
     std::ostringstream row;
-    row << bedKind << ',' << n << ',' << c.v->name << ',' << c.threads << ',' << reps << ','
+    row << bedLabel << ',' << n << ',' << c.v->name << ',' << c.threads << ',' << reps << ','
         << steps << ',' << fmt("%.6e", med) << ','
         << fmt("%.6e", *std::min_element(c.secs.begin(), c.secs.end())) << ','
         << fmt("%.4e", double(n) / med) << ',' << fmt("%.2f", med / double(n) * 1e9) << ','
@@ -652,7 +669,7 @@ int runSpeed(const Args& a) {
     rows.push_back(row.str());
     std::fprintf(stderr, "%-6s n=%-8lld %-10s threads=%d  median %.3e best %.3e particle-steps/s"
                          "  pairs/p %.2f  vs full %.3f (best %.3f)  vs 1 thread %.3f (best %.3f)\n",
-                 bedKind.c_str(), (long long)n, c.v->name.c_str(), c.threads, double(n) / med,
+                 bedLabel.c_str(), (long long)n, c.v->name.c_str(), c.threads, double(n) / med,
                  double(n) / best(&c), pairsPerParticle(*c.w), full ? median(rf) : NAN,
                  full ? best(full) / best(&c) : NAN, one ? median(r1) : NAN,
                  one ? best(one) / best(&c) : NAN);
@@ -674,7 +691,7 @@ int runMemory(const Args& a) {
   const long rss0 = procStatusKb("VmRSS");
   std::unique_ptr<World> w;
   {
-    const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
+    const Bed bed = makeBed(bedKind, n, a.get("cache", "."), a.get("order", "sorted"));
     w = makeWorld(bed, variantByName(a.get("variant", "full")));
   }
   omp_set_num_threads(a.threadCount(2));
@@ -743,7 +760,7 @@ int runPhases(const Args& a) {
   const int64_t steps = a.num("steps", 100);
   const Variant& v = variantByName(a.get("variant", "full"));
   std::vector<int> threads = a.threadList("1,2");
-  const Bed bed = makeBed(bedKind, n, a.get("cache", "."));
+  const Bed bed = makeBed(bedKind, n, a.get("cache", "."), a.get("order", "sorted"));
   std::unique_ptr<World> world = makeWorld(bed, v), stepped = makeWorld(bed, v);
   World& w = *world;
   WorldCore& c = w.core();
@@ -857,7 +874,7 @@ int runPhases(const Args& a) {
 // ---------------------------------------------------------------- mode: run (for perf)
 
 int runPlain(const Args& a) {
-  const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."));
+  const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."), a.get("order", "sorted"));
   std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
   omp_set_num_threads(a.threadCount(1));
   stepOrDie(*w, 20);
@@ -887,7 +904,7 @@ int runPlain(const Args& a) {
 // A checksum of the state in id order (positions, velocities, spins, forces, torques): two
 // builds or kernels that claim identical results must print the same value.
 int runHash(const Args& a) {
-  const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."));
+  const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 15000), a.get("cache", "."), a.get("order", "sorted"));
   std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
   omp_set_num_threads(a.threadCount(1));
   stepOrDie(*w, a.num("steps", 200));
@@ -915,6 +932,7 @@ void usage() {
                "  [--variants full,norolling,norotation,nofriction] [--variant full]\n"
                "  [--threads 1,2] [--reps R] [--steps S] [--warmup W] [--csv file]\n"
                "  [--cache dir]   (rest beds need N a multiple of %d)\n"
+               "  [--order sorted|unsorted]  (unsorted: random slots, never re-sorted)\n"
                "  memory --checkpoint FILE: also the peak memory of writing and reading one\n",
                kTileCount);
 }
@@ -948,13 +966,17 @@ int main(int argc, char** argv) {
                                           // structured binding)
     static const char* const kKnown[] = {"bed",   "n",     "variants", "variant", "threads",
                                          "reps",  "steps", "warmup",   "csv",     "cache",
-                                         "checkpoint", "every"};
+                                         "checkpoint", "every", "order"};
     if (std::find_if(std::begin(kKnown), std::end(kKnown),
                      [&](const char* o) { return k == o; }) == std::end(kKnown)) {
       std::fprintf(stderr, "dem_bench: unknown option --%s\n", k.c_str());
       usage();
       return 2;
     }
+  }
+  if (const std::string o = a.get("order", "sorted"); o != "sorted" && o != "unsorted") {
+    std::fprintf(stderr, "dem_bench: --order '%s': expected sorted or unsorted\n", o.c_str());
+    return 2;
   }
   if (const std::string bed = a.get("bed", "rest"); bed != "rest" && bed != "settle") {
     std::fprintf(stderr, "dem_bench: unknown bed '%s' (rest, settle)\n", bed.c_str());
@@ -973,7 +995,7 @@ int main(int argc, char** argv) {
   if (mode == "run") return runPlain(a);
   if (mode == "hash") return runHash(a);
   if (mode == "watch") {  // contacts and kinetic energy of a bed over time (diagnostics)
-    const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 2500), a.get("cache", "."));
+    const Bed bed = makeBed(a.get("bed", "rest"), a.num("n", 2500), a.get("cache", "."), a.get("order", "sorted"));
     std::unique_ptr<World> w = makeWorld(bed, variantByName(a.get("variant", "full")));
     for (int64_t k = 0, every = a.num("every", 100); k <= a.num("steps", 1000); k += every) {
       if (k > 0) stepOrDie(*w, every);
