@@ -14,7 +14,8 @@
 #   DEM_BENCH_BIN=build/tools/dem_bench ...  # use this binary (a Release build), build nothing
 #
 # Writes bench/results/<machine>/size_sweep.csv (every run) and size_sweep.md (the table,
-# with the machine's cache sizes), and prints the table. About 10 minutes on this machine.
+# with the machine's cache sizes), puts the table in README.md between the size-sweep
+# markers, and prints it. About 7 minutes on this machine.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${DEM_BENCH_BUILD:-$root/build-bench}"
@@ -55,9 +56,9 @@ for r in $(seq "$reps"); do
     done
   done
 done
-$py - "$tmp/run.csv" "$csv" "$out/size_sweep.md" "$commit" "$cpu" "$reps" "$steps" <<'EOF'
+$py - "$tmp/run.csv" "$csv" "$out/size_sweep.md" "$commit" "$cpu" "$reps" "$steps" "$root/README.md" <<'EOF'
 import csv, statistics as st, subprocess, sys, datetime
-runs, csv_out, md_out, commit, cpu, reps, steps = sys.argv[1:8]
+runs, csv_out, md_out, commit, cpu, reps, steps, readme = sys.argv[1:9]
 rows = list(csv.DictReader(open(runs)))
 with open(csv_out, "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
@@ -99,5 +100,11 @@ for n in sizes:
                  % (format(n, ","), s, s / ns[(base, "rest")], c, pc, pc / pcb, u, u / s))
 text = "\n".join(lines) + "\n"
 open(md_out, "w").write(text)
+begin, end = "<!-- size-sweep:begin -->", "<!-- size-sweep:end -->"
+doc = open(readme).read()
+if begin in doc and end in doc:
+    head, rest = doc.split(begin, 1)
+    doc = head + begin + "\n" + text + rest[rest.index(end):]
+    open(readme, "w").write(doc)
 print(text)
 EOF

@@ -44,6 +44,7 @@ TEST_CASE("the programs refuse a number option that is not a whole number in ran
       {bench + " speed --nn 5", "dem_bench: unknown option --nn"},
       {bench + " speed --variants full,bogus", "dem_bench: unknown variant 'bogus'"},
       {bench + " speed --bed loose", "dem_bench: unknown bed 'loose' (rest, settle)"},
+      {bench + " speed --order random", "dem_bench: --order 'random': expected sorted or unsorted"},
       // the host example's counts, and a length that is not finite
       {std::string(DEM_HOST_EXAMPLE_EXE) + " --substeps 2.5",
        "dem_host_example: --substeps '2.5': expected a whole number from 1 to"},
