@@ -3,7 +3,7 @@
 # every case, profiles the step with perf, writes bench/results/<machine>/*.csv and regenerates
 # the performance table (README.md block, docs/perf_table.md).
 #
-#   bench/run_core_bench.sh            # full run, about 10 minutes on 2 cores
+#   bench/run_core_bench.sh            # full run, about 4 minutes on 2 cores
 #   DEM_BENCH_QUICK=1 bench/run_core_bench.sh   # 1e4 and 15000 only, about 1 minute
 #   DEM_BENCH_MACHINE=name ...         # results folder name (default: CPU model + CPU count)
 #   DEM_BENCH_BIN=build/tools/dem_bench ...   # use this binary, build nothing
@@ -79,8 +79,11 @@ run speed --bed rest --n 10000 --reps 7 --steps 400 --csv "$out/speed.csv"
 run speed --bed rest --n 15000 --reps 7 --steps 400 --csv "$out/speed.csv"   # the LIGGGHTS bed
 if [ "$quick" = 0 ]; then
   run speed --bed rest --n 100000 --reps 5 --steps 60 --csv "$out/speed.csv"
-  # (5 repeats: with 3, one slow moment of the machine set the 2-thread column's best)
-  run speed --bed rest --n 1000000 --reps 5 --steps 10 --warmup 2 --csv "$out/speed.csv"
+  # (5 repeats: with 3, one slow moment of the machine set the 2-thread column's best.
+  # 30 steps a block: with 10 (0.5 s on 2 threads) the 8 Worlds of 500 MB taking turns cost
+  # each block's first steps more than a long run pays, and 2 threads went 1.78x against
+  # 1.81x with 30 in one sitting, where one World alone (thread_ceiling.sh) went 1.92x)
+  run speed --bed rest --n 1000000 --reps 5 --steps 30 --warmup 2 --csv "$out/speed.csv"
 fi
 # beds settling: the full model; each block spans neighbour rebuilds. The 1e4 bed's blocks
 # are 1500 steps (about 0.15 s): at 300 (0.03 s) one of this VM's 15 us gaps in one repeat
