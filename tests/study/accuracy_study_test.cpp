@@ -2,9 +2,9 @@
 // repeats and two swept settings through dem_accuracy_study. Every output is there and
 // complete, the cost estimate printed before each point matches its measured wall time within
 // a factor of two (in an optimised build: a sanitizer's slowdown differs between the
-// calibration block and the drag's other phases), a second call keeps the finished points, a scene is placed on the study's
-// results with a warning where it lies outside them, and --collect --keep brings back the
-// rows of points whose folders are gone.
+// calibration block and the drag's other phases), a second call keeps the finished points, a
+// scene is placed on the study's results with a warning where it lies outside them, and
+// --collect --keep brings back the rows of points whose folders are gone.
 #include <catch2/catch.hpp>
 
 #include <cmath>
