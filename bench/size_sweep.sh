@@ -82,7 +82,7 @@ lines = []
 lines.append("Cost per particle-step against the bed's size (`bench/size_sweep.sh`; commit %s, %s; "
              "dem_bench's bed at rest, full model, 1 thread pinned to cpu%s, medians of %s "
              "interleaved repeats of %s steps). Caches as getconf reports them (a VM may report its socket's whole L3, not its core complex's): L1d %s, L2 %s, L3 %s. The bed takes about "
-             "500 B per particle (the memory table), so 1e4 particles are 5 MB and 1e6 are 500 MB."
+             "500 B per particle (the memory table), so 1e4 particles are 5 MB and 1e6 are 500 MB. Contacts per particle count each contact at both of its particles; ns per contact is the step's time over its contacts."
              % (commit, datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%MZ"), cpu, reps, steps,
                 cache("LEVEL1_DCACHE_SIZE"), cache("LEVEL2_CACHE_SIZE"),
                 cache("LEVEL3_CACHE_SIZE")))
