@@ -12,6 +12,7 @@
 #   bench/size_sweep.sh                      # sizes 1e4 2e4 5e4 1e5 2e5 5e5 1e6, 3 repeats
 #   SIZES="10000 100000" REPS=2 CPU=0 STEPS=100 bench/size_sweep.sh
 #   DEM_BENCH_BIN=build/tools/dem_bench ...  # use this binary (a Release build), build nothing
+#   README= ...                              # leave README.md as it is (a trial run)
 #
 # Writes bench/results/<machine>/size_sweep.csv (every run) and size_sweep.md (the table,
 # with the machine's cache sizes), puts the table in README.md between the size-sweep
@@ -28,6 +29,7 @@ steps="${STEPS:-100}"
 model="$(lscpu | sed -n 's/^Model name: *//p' | head -1)"
 machine="${DEM_BENCH_MACHINE:-$(echo "${model:-unknown}" | tr 'A-Z' 'a-z' | tr -cs 'a-z0-9' '-' | sed 's/-$//')-$(nproc)cpu}"
 out="$root/bench/results/$machine"
+readme="${README-$root/README.md}"
 py=/usr/bin/python3
 if [ -n "${DEM_BENCH_BIN:-}" ]; then
   bench="$DEM_BENCH_BIN"
@@ -56,7 +58,7 @@ for r in $(seq "$reps"); do
     done
   done
 done
-$py - "$tmp/run.csv" "$csv" "$out/size_sweep.md" "$commit" "$cpu" "$reps" "$steps" "$root/README.md" <<'EOF'
+$py - "$tmp/run.csv" "$csv" "$out/size_sweep.md" "$commit" "$cpu" "$reps" "$steps" "$readme" <<'EOF'
 import csv, statistics as st, subprocess, sys, datetime
 runs, csv_out, md_out, commit, cpu, reps, steps, readme = sys.argv[1:9]
 rows = list(csv.DictReader(open(runs)))
@@ -101,7 +103,7 @@ for n in sizes:
 text = "\n".join(lines) + "\n"
 open(md_out, "w").write(text)
 begin, end = "<!-- size-sweep:begin -->", "<!-- size-sweep:end -->"
-doc = open(readme).read()
+doc = open(readme).read() if readme else ""
 if begin in doc and end in doc:
     head, rest = doc.split(begin, 1)
     doc = head + begin + "\n" + text + rest[rest.index(end):]
