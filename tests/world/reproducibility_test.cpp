@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -45,11 +46,14 @@ void checkSameState(const World& a, const World& b) {
 constexpr int64_t kSteps = 3000;
 
 // The settling box of model m, filled and run kSteps steps on `threads` OpenMP threads
-// (left set to that count).
-World settledOn(const std::shared_ptr<const Model>& m, int threads) {
+// (left set to that count); `setUp` sets the pair buffer's switches first (a code path that
+// must not change a value).
+World settledOn(const std::shared_ptr<const Model>& m, int threads,
+                const std::function<void(PairForceBuffer&)>& setUp = {}) {
   omp_set_num_threads(threads);
   REQUIRE(omp_get_max_threads() == threads);
   World w(m);
+  if (setUp) setUp(w.core().pairBuffer);
   fill(w);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(kSteps).ok());
@@ -116,14 +120,8 @@ TEST_CASE("the law's history read as runs or gathered gives the same bytes",
   auto m = settlingModel();
   const int saved = omp_get_max_threads();
   const int threads = GENERATE(1, 2);
-  omp_set_num_threads(threads);
-  World runs(m), gathered(m);
-  gathered.core().pairBuffer.historyRuns = false;
-  for (World* w : {&runs, &gathered}) {
-    fill(*w);
-    REQUIRE(w->resolveTimeStep().ok());
-    REQUIRE(w->step(kSteps).ok());
-  }
+  const World runs = settledOn(m, threads);
+  const World gathered = settledOn(m, threads, [](PairForceBuffer& b) { b.historyRuns = false; });
   omp_set_num_threads(saved);
   const PairForceBuffer& r = runs.core().pairBuffer;
   const PairForceBuffer& g = gathered.core().pairBuffer;
@@ -456,14 +454,8 @@ TEST_CASE("the owned part in the chunk loop or after the barrier gives the same 
   auto m = settlingModel();
   const int saved = omp_get_max_threads();
   const int threads = GENERATE(1, 2);
-  omp_set_num_threads(threads);
-  World inLoop(m), after(m);
-  after.core().pairBuffer.ownedInLoop = false;
-  for (World* w : {&inLoop, &after}) {
-    fill(*w);
-    REQUIRE(w->resolveTimeStep().ok());
-    REQUIRE(w->step(kSteps).ok());
-  }
+  const World inLoop = settledOn(m, threads);
+  const World after = settledOn(m, threads, [](PairForceBuffer& b) { b.ownedInLoop = false; });
   omp_set_num_threads(saved);
   const PairForceBuffer& l = inLoop.core().pairBuffer;
   const PairForceBuffer& a = after.core().pairBuffer;
