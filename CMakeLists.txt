@@ -8,6 +8,14 @@ option(DEM_BUILD_TOOLS "Build the command-line programs in tools/" ${PROJECT_IS_
 # On by default: the contact loop vectorises with the CPU's widest gathers (2.2x on AVX-512).
 # Package builds and binaries that travel to other CPUs set it OFF.
 option(DEM_NATIVE "Tune for this machine's CPU (-march=native); off for binaries that travel" ON)
+# The precision of the per-contact results between the contact law and the particle sums, for
+# scenes that do not set precision.pair_results (docs/config.md "precision"; what it costs and
+# moves: docs/accuracy.md).
+set(DEM_PAIR_RESULTS "single" CACHE STRING "Default precision of pair results: single or double")
+set_property(CACHE DEM_PAIR_RESULTS PROPERTY STRINGS single double)
+if(NOT DEM_PAIR_RESULTS MATCHES "^(single|double)$")
+  message(FATAL_ERROR "DEM_PAIR_RESULTS is '${DEM_PAIR_RESULTS}'; expected single or double")
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -5,6 +5,7 @@ set(DEM_ENGINE_SOURCES
   model/material_table.cpp
   model/size_distribution.cpp
   model/model.cpp
+  model/precision.cpp
   neighbor/cell_grid.cpp
   neighbor/neighbor_list.cpp
   neighbor/spatial_sort.cpp
@@ -65,6 +66,12 @@ endif()
 # the same struct differently (and crash). One alignment for everyone who links the engine
 # keeps the ABI independent of CPU flags; the hot loops use plain arrays, not Eigen.
 target_compile_definitions(dem_engine PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+
+# the build's default pair-result precision, read by model/precision.cpp alone
+if(DEM_PAIR_RESULTS STREQUAL "double")
+  set_source_files_properties(model/precision.cpp PROPERTIES COMPILE_DEFINITIONS
+                              DEM_DEFAULT_PAIR_RESULTS_DOUBLE=1)
+endif()
 
 if(DEM_WITH_BULLET AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/bullet/CMakeLists.txt)
   add_subdirectory(coupling/bullet)

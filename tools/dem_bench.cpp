@@ -767,7 +767,8 @@ int runPhases(const Args& a) {
   omp_set_num_threads(threads.front());
   stepOrDie(w, 20);
   stepOrDie(*stepped, 20);
-  const PairKernelChoice kernel = selectPairKernel(c.model().effects);
+  const PairKernelChoice kernel =
+      selectPairKernel(c.model().effects, c.model().precision.resolvedPairResults());
   const KickKernel kick = selectKick(c.model().effects.gravity, c.model().effects.rotation);
   WallContacts* walls = c.findEffect<WallContacts>();
   double rmax = 0.0;

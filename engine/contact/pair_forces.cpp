@@ -34,14 +34,17 @@ void regrow(std::vector<T>& data, int64_t oldCap, int64_t cap, int comps, int64_
 // so far. It sizes for `projected` slots (the step's need extrapolated from the chunks done),
 // with slack, so that the first step allocates about once (each growth holds the old and the
 // new block at once: the peak memory) and a slowly growing contact count reallocates a few
-// times in a run, not every step. Only the arena's own thread calls it.
+// times in a run, not every step. Only the arena's own thread calls it. R is the kernel's
+// result type.
+template <class R>
 void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int comps,
                  int64_t projected) {
-  if (a.comps != comps) a = PairResultArena{{}, 0, 0, comps};  // another kernel's layout
+  if (a.comps != comps || a.width != int(sizeof(R)))  // another kernel's layout
+    a = PairResultArena{{}, 0, 0, comps, int(sizeof(R))};
   if (slots > a.cap) {
     const int64_t want = std::max(slots, projected);
     const int64_t cap = std::max(want + want / 16 + 256, a.cap + a.cap / 4);
-    regrow(a.data, a.cap, cap, comps, a.used);
+    regrow(a.data.get<R>(), a.cap, cap, comps, a.used);
     a.cap = cap;
   }
   // the history block has one more slot, its last, that stays zero (HistoryBlock)
@@ -69,7 +72,8 @@ struct BlockView {
   const T* base;
   int64_t cap;
 };
-using ArenaView = BlockView<PairResult>;
+template <class R>
+using ArenaView = BlockView<R>;
 using HistoryView = BlockView<double>;
 
 // The owners of a chunk's pairs [k0, k1), own[k - k0] (m + 1 entries, m = k1 - k0), from the
@@ -268,7 +272,7 @@ template <bool kRotation>
 // that a profile shows the law apart from the sums, and so that GCC's choice to vectorise it
 // does not hang on what surrounds it (one version of the sums beside it made GCC 12 leave the
 // full model scalar).
-template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
+template <bool kFriction, bool kRolling, bool kRotation, bool kUniform, class R>
 [[gnu::noinline]] void contactsOf(const ParticleState& ps, const NeighborList& nl,
                                   PairForceBuffer& b, HistorySource last,
                                   const int32_t* __restrict lastAt, HistoryBlock& hnext,
@@ -276,11 +280,11 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
                                   const int32_t* __restrict touching,
                                   const int32_t* __restrict owner, int64_t count,
                                   PairResultArena& arena, int32_t tag,
-                                  PairResult* __restrict ownTorque, bool prefetchAhead,
+                                  R* __restrict ownTorque, bool prefetchAhead,
                                   bool runs, int64_t& runBlocks, int64_t& gatherBlocks) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const int64_t slot0 = arena.used, cap = arena.cap;
-  PairResult* __restrict out = arena.data.data() + slot0;
+  R* __restrict out = arena.data.get<R>().data() + slot0;
   double* __restrict hout = kW > 0 ? hnext.data.data() + slot0 : nullptr;  // (none: kW 0)
   const int64_t hcap = hnext.cap;
   const double* __restrict hin = last.src;
@@ -324,21 +328,21 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
           contactLaw<kFriction, kRolling>(pp, dt, g, h, kRolling ? h + (kFriction ? 3 : 0) : h);
       for (int q = 0; q < kW; ++q) hout[q * hcap + c] = h[q];
       pos[k] = tag | int32_t(slot0 + c);
-      out[c] = PairResult(f.fx);
-      out[cap + c] = PairResult(f.fy);
-      out[2 * cap + c] = PairResult(f.fz);
+      out[c] = R(f.fx);
+      out[cap + c] = R(f.fy);
+      out[2 * cap + c] = R(f.fz);
       // (rolling implies rotation, Model::validate)
       if constexpr (kRolling) {
-        out[3 * cap + c] = PairResult(f.utx - f.urx);  // the partner's
-        out[4 * cap + c] = PairResult(f.uty - f.ury);
-        out[5 * cap + c] = PairResult(f.utz - f.urz);
-        ownTorque[c] = PairResult(f.utx + f.urx);  // the owner's, summed at once (scratch)
-        ownTorque[count + c] = PairResult(f.uty + f.ury);
-        ownTorque[2 * count + c] = PairResult(f.utz + f.urz);
+        out[3 * cap + c] = R(f.utx - f.urx);  // the partner's
+        out[4 * cap + c] = R(f.uty - f.ury);
+        out[5 * cap + c] = R(f.utz - f.urz);
+        ownTorque[c] = R(f.utx + f.urx);  // the owner's, summed at once (scratch)
+        ownTorque[count + c] = R(f.uty + f.ury);
+        ownTorque[2 * count + c] = R(f.utz + f.urz);
       } else if constexpr (kRotation) {
-        out[3 * cap + c] = PairResult(f.utx);  // both sides'
-        out[4 * cap + c] = PairResult(f.uty);
-        out[5 * cap + c] = PairResult(f.utz);
+        out[3 * cap + c] = R(f.utx);  // both sides'
+        out[4 * cap + c] = R(f.uty);
+        out[5 * cap + c] = R(f.utz);
       }
     }
   };
@@ -366,9 +370,9 @@ template <bool kFriction, bool kRolling, bool kRotation, bool kUniform>
 // Particle i's own row, its contacts c in [first, last) of the chunk just evaluated (arena
 // slots slot0 + c), summed in row order (ascending partner id) into its force and, unscaled,
 // its torque: the first part of its sum (see gatherInPairs).
-template <bool kRotation, bool kRolling>
-[[gnu::always_inline]] inline void sumOwnRow(ParticleState& p, int64_t i, const PairResult* r,
-                                             int64_t cap, const PairResult* ownTorque,
+template <bool kRotation, bool kRolling, class R>
+[[gnu::always_inline]] inline void sumOwnRow(ParticleState& p, int64_t i, const R* r,
+                                             int64_t cap, const R* ownTorque,
                                              int64_t count, int32_t first, int32_t last) {
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
   for (int32_t c = first; c < last; ++c) {
@@ -404,21 +408,22 @@ template <bool kRotation, bool kRolling>
 // +0 never is (exact cancellation rounds to +0). Where most pairs are out of contact (a bed
 // settling or flying) the branch is predicted and saves each of them a dependent load; in a
 // dense bed it only costs (PairForceBuffer::sparseBelow).
+template <class R>
 struct GatherView {
   const int32_t *__restrict pos, *__restrict inStart, *__restrict inPair;
-  const ArenaView* arenas;
+  const ArenaView<R>* arenas;
   double *__restrict fxo, *__restrict fyo, *__restrict fzo;
   double *__restrict txo, *__restrict tyo, *__restrict tzo;
   const double* __restrict rad;
   GatherView(ParticleState& p, const NeighborList& nl, const PairForceBuffer& b,
-             const ArenaView* views)
+             const ArenaView<R>* views)
       : pos(b.posOf.data()), inStart(nl.inStart.data()), inPair(nl.inPair.data()),
         arenas(views), fxo(p.fx.data()), fyo(p.fy.data()), fzo(p.fz.data()),
         txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
 };
 
-template <bool kRotation, bool kSkipZero = false>
-[[gnu::always_inline]] inline void gatherInPairs(const GatherView& v, int64_t i) {
+template <bool kRotation, bool kSkipZero = false, class R>
+[[gnu::always_inline]] inline void gatherInPairs(const GatherView<R>& v, int64_t i) {
   double fx = v.fxo[i], fy = v.fyo[i], fz = v.fzo[i];
   double tx = 0, ty = 0, tz = 0;
   if constexpr (kRotation) {
@@ -430,8 +435,8 @@ template <bool kRotation, bool kSkipZero = false>
     const int32_t s = v.pos[v.inPair[q]];
     if constexpr (kSkipZero)
       if (s == 0) continue;  // out of contact: the zero result
-    const ArenaView a = v.arenas[s >> kArenaShift];
-    const PairResult* __restrict r = a.base + (s & kSlotMask);
+    const ArenaView<R> a = v.arenas[s >> kArenaShift];
+    const R* __restrict r = a.base + (s & kSlotMask);
     const int64_t c = a.cap;
     fx -= r[0];
     fy -= r[c];
@@ -460,8 +465,8 @@ template <bool kRotation, bool kSkipZero = false>
 // in-pair. Prefetched two stages ahead (the posOf entries and partial sums, then the results
 // they point to), the misses of several particles overlap (change 16). The sums themselves
 // are gatherInPairs', in its order: the results are the same bit for bit.
-template <bool kRotation>
-void gatherDeferred(const GatherView& v, const int32_t* __restrict list, int64_t q0, int64_t q1,
+template <bool kRotation, class R>
+void gatherDeferred(const GatherView<R>& v, const int32_t* __restrict list, int64_t q0, int64_t q1,
                     int comps) {
   constexpr int64_t kAhead = 8;
   const auto prefetchEntries = [&](int64_t q) {
@@ -476,8 +481,8 @@ void gatherDeferred(const GatherView& v, const int32_t* __restrict list, int64_t
     for (int32_t e = v.inStart[i]; e < v.inStart[i + 1]; ++e) {
       const int32_t s = v.pos[v.inPair[e]];
       if (s == 0) continue;  // the zero result
-      const ArenaView a = v.arenas[s >> kArenaShift];
-      const PairResult* r = a.base + (s & kSlotMask);
+      const ArenaView<R> a = v.arenas[s >> kArenaShift];
+      const R* r = a.base + (s & kSlotMask);
       for (int comp = 0; comp < comps; ++comp) prefetchLine(r + comp * a.cap);
     }
   };
@@ -709,7 +714,7 @@ void updateThreadPaces(PairForceBuffer& b) {
 // barrier), sums each of the chunk's particles' own row, and completes the particles whose
 // pairs are now all evaluated (the gather plan). The rest, particles with pairs on two
 // threads, are completed after one barrier.
-template <bool kFriction, bool kRolling, bool kRotation, bool kSparse>
+template <bool kFriction, bool kRolling, bool kRotation, bool kSparse, class R>
 void pairForces(PairKernelArgs& a) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   ParticleState& p = *a.particles;
@@ -757,10 +762,10 @@ void pairForces(PairKernelArgs& a) {
   b.arenas.resize(std::size_t(threads));
   // views[0]: the zero result of pairs out of contact, in memory no thread ever moves (a
   // thread's planned sums read it while another thread may be growing its own arena)
-  static const PairResult kZeroResult[1] = {};
-  ArenaView views[kMaxPairThreads + 1] = {};
+  static const R kZeroResult[1] = {};
+  ArenaView<R> views[kMaxPairThreads + 1] = {};
   views[0] = {kZeroResult, 0};
-  const GatherView view(p, nl, b, views);
+  const GatherView<R> view(p, nl, b, views);
   // on a bed larger than the caches, every chunk; on a smaller bed split between threads, the
   // chunks with a partner across the split, last written by the other core, a trip as slow
   // as a load from memory on these machines (change 15). A chunk whose partners are all in
@@ -816,7 +821,7 @@ void pairForces(PairKernelArgs& a) {
       const int64_t expected = b.evaluated ? int64_t(b.contacts) : carried;
       const double loopStart = planned && nt > 1 ? omp_get_wtime() : 0.0;
       std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
-      std::vector<PairResult>& ownTorque = b.ownTorque[std::size_t(t)];
+      std::vector<R>& ownTorque = b.ownTorque[std::size_t(t)].get<R>();
       PairResultArena& arena = b.arenas[std::size_t(t)];
       HistoryBlock& hnext = hist.next[std::size_t(t)];
       std::vector<double>& hin = b.historyIn[std::size_t(t)];
@@ -834,8 +839,8 @@ void pairForces(PairKernelArgs& a) {
       // room for this thread's share of the contacts expected (the last evaluation's, or the
       // carried history's), so that a step rarely grows its blocks while holding the old ones
       const int64_t pairsHere = rowStart[chunkStart[c1]] - rowStart[chunkStart[c0]];
-      ensureSlots(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
-      views[t + 1] = {arena.data.data(), arena.cap};
+      ensureSlots<R>(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
+      views[t + 1] = {arena.data.get<R>().data(), arena.cap};
       // the scratch for this thread's largest chunk, allocated once
       int64_t mostPairs = 0;
       for (int64_t c = c0; c < c1; ++c)
@@ -863,8 +868,8 @@ void pairForces(PairKernelArgs& a) {
           const int32_t* pos = b.posOf.data();
           for (int32_t q = b.farStart[c]; q < b.farStart[c + 1]; ++q) {
             const int32_t s = pos[far[q]];
-            const ArenaView av = views[s >> kArenaShift];
-            const PairResult* r = av.base + (s & kSlotMask);
+            const ArenaView<R> av = views[s >> kArenaShift];
+            const R* r = av.base + (s & kSlotMask);
             for (int comp = 0; comp < kComps; ++comp) prefetchLine(r + comp * av.cap);
           }
           if (c + 1 < c1)
@@ -888,24 +893,24 @@ void pairForces(PairKernelArgs& a) {
         }
         if (arena.used + count > arena.cap) {
           const int64_t need = arena.used + count;
-          ensureSlots(arena, hnext, kW, need, kComps, need * (c1 - c0) / (c - c0 + 1));
-          views[t + 1] = {arena.data.data(), arena.cap};
+          ensureSlots<R>(arena, hnext, kW, need, kComps, need * (c1 - c0) / (c - c0 + 1));
+          views[t + 1] = {arena.data.get<R>().data(), arena.cap};
         }
         if (kRolling && ownTorque.size() < std::size_t(3 * count))
           growExactly(ownTorque, std::size_t(3 * count + 3 * count / 8 + 64));
         const int32_t* mine = scratch.data();
         if (uniform)
-          contactsOf<kFriction, kRolling, kRotation, true>(
+          contactsOf<kFriction, kRolling, kRotation, true, R>(
               p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
               ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
         else
-          contactsOf<kFriction, kRolling, kRotation, false>(
+          contactsOf<kFriction, kRolling, kRotation, false, R>(
               p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
               ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
         // each particle's own row: its contacts are consecutive, from the first of its row
-        const PairResult* r = arena.data.data() + arena.used;
+        const R* r = arena.data.get<R>().data() + arena.used;
         for (int64_t i = i0; i < i1; ++i)
-          sumOwnRow<kRotation, kRolling>(p, i, r, arena.cap, ownTorque.data(), count,
+          sumOwnRow<kRotation, kRolling, R>(p, i, r, arena.cap, ownTorque.data(), count,
                                          before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
         arena.used += count;
         contacts += count;
@@ -987,40 +992,43 @@ void pairForces(PairKernelArgs& a) {
 // settling or flying), else the dense one. Either gives the same bits. (A branch on the
 // choice inside the dense kernel's loop, even one never taken, cost a bed at rest 3-4%:
 // docs/performance.md, change 26.)
-template <bool F, bool R, bool W>
+template <bool F, bool R, bool W, class Res>
 void pairForcesFor(PairKernelArgs& a) {
   PairForceBuffer& b = *a.buffer;
   const bool sparse =
       b.evaluated && double(b.contacts) < b.sparseBelow * double(a.list->pairs());
   if (sparse)
-    pairForces<F, R, W, true>(a);
+    pairForces<F, R, W, true, Res>(a);
   else
-    pairForces<F, R, W, false>(a);
+    pairForces<F, R, W, false, Res>(a);
 }
 
-// The checked-in table of compiled kernels, indexed by (friction, rolling, rotation)
-// (LAMMPS's sub-model registry, resolved at build time).
-template <bool F, bool R, bool W>
+// The checked-in table of compiled kernels, indexed by (result precision, friction, rolling,
+// rotation) (LAMMPS's sub-model registry, resolved at build time).
+template <class Res, bool F, bool R, bool W>
 constexpr PairKernelChoice entry() {
-  return {&pairForcesFor<F, R, W>, (F ? 3 : 0) + (R ? 3 : 0)};
+  return {&pairForcesFor<F, R, W, Res>, (F ? 3 : 0) + (R ? 3 : 0)};
 }
+template <class Res>
 constexpr PairKernelChoice kTable[2][2][2] = {
-    {{entry<false, false, false>(), entry<false, false, true>()},
-     {entry<false, true, false>(), entry<false, true, true>()}},
-    {{entry<true, false, false>(), entry<true, false, true>()},
-     {entry<true, true, false>(), entry<true, true, true>()}},
+    {{entry<Res, false, false, false>(), entry<Res, false, false, true>()},
+     {entry<Res, false, true, false>(), entry<Res, false, true, true>()}},
+    {{entry<Res, true, false, false>(), entry<Res, true, false, true>()},
+     {entry<Res, true, true, false>(), entry<Res, true, true, true>()}},
 };
 
 }  // namespace
 
-PairKernelChoice selectPairKernel(const EffectSet& e) {
-  return kTable[e.friction][e.rolling][e.rotation];
+PairKernelChoice selectPairKernel(const EffectSet& e, PairResultPrecision precision) {
+  return precision == PairResultPrecision::Double
+             ? kTable<double>[e.friction][e.rolling][e.rotation]
+             : kTable<float>[e.friction][e.rolling][e.rotation];
 }
 
 std::size_t PairForceBuffer::bytes() const {
   std::size_t s = 0;
-  for (const auto& a : arenas) s += a.data.capacity() * sizeof(PairResult);
-  for (const auto& v : ownTorque) s += v.capacity() * sizeof(PairResult);
+  for (const auto& a : arenas) s += a.data.bytes();
+  for (const auto& v : ownTorque) s += v.bytes();
   for (const auto& v : historyIn) s += v.capacity() * sizeof(double);
   for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
                         &planDeferred, &ownedStart, &ownedChunk, &ownedLate, &farStart,

@@ -21,6 +21,7 @@
 // and in which order, does not, so forces are bit-identical for any thread count.
 // The sub-models a scene uses pick one compiled kernel from the table in pair_forces.cpp;
 // a disabled sub-model costs no branch and no history or buffer memory.
+#include <type_traits>
 #include <vector>
 
 #include "contact/pair_history.hpp"
@@ -46,15 +47,28 @@ inline constexpr int64_t kPairChunk = 512;
 // with a partner in another thread's run prefetch it (changes 15 and 22).
 inline constexpr int64_t kPrefetchMinParticles = 32768;
 
-// A contact's results are stored in single precision and summed in double (the "mixed"
-// precision of LAMMPS's GPU package). The law itself, the history and every sum stay double;
-// only the value carried from the law to the sums is rounded, to 6e-8 of a contact force,
-// and both sides of a contact read the same rounded value, so momentum stays exactly
-// conserved. Half the bytes of a double result: the arenas are the largest per-particle
-// cost after the state, and on a bed larger than the caches their traffic is the step's
-// (docs/performance.md, change 7). The owner's torque direction with rolling, which lives
-// only in a chunk's scratch, is rounded the same way, like the partner's in the arena.
-using PairResult = float;
+// A contact's results travel from the law to the sums in the scene's PairResultPrecision
+// (dem/model.hpp): each kernel is compiled for float and for double results. The law, the
+// history and every sum stay double; with float only the value carried from the law to the
+// sums is rounded, to 6e-8 of a contact force, and both sides of a contact read the same
+// rounded value, so momentum stays exactly conserved. A float result is half the bytes of a
+// double: the arenas are the largest per-particle cost after the state, and on a bed larger
+// than the caches their traffic is the step's (docs/performance.md#single-precision-results;
+// what it moves in a drag: docs/accuracy.md). The owner's torque direction with rolling,
+// which lives only in a chunk's scratch, is carried the same way.
+//
+// Storage for results of either precision: a kernel uses one of the two vectors.
+struct PairResultVector {
+  std::vector<float> single;
+  std::vector<double> dbl;
+  template <class R>
+  std::vector<R>& get() {
+    if constexpr (std::is_same_v<R, float>) return single; else return dbl;
+  }
+  std::size_t bytes() const {
+    return single.capacity() * sizeof(float) + dbl.capacity() * sizeof(double);
+  }
+};
 
 // Per-contact results of one thread, sized by its contacts (not its list pairs): component
 // q of slot s is data[q * cap + s]. Components: the force on the owner f (3), then, with
@@ -68,10 +82,11 @@ constexpr int resultComponents(bool rotation, bool rolling) {
 // One cache line each (alignas): a thread writes its own arena's count every chunk, and two
 // arenas in one line would send that line between the cores at each write.
 struct alignas(64) PairResultArena {
-  std::vector<PairResult> data;
+  PairResultVector data;
   int64_t cap = 0;   // slots per component
   int64_t used = 0;  // slots filled this step
-  int comps = 0;     // components per slot (3, 6 or 9: the kernel's)
+  int comps = 0;     // components per slot (3 or 6: the kernel's)
+  int width = 0;     // bytes per component value (4 or 8: the kernel's)
 };
 
 // A result's address in posOf: 1 + the arena's thread in the high bits, the slot in the low
@@ -94,7 +109,7 @@ struct PairForceBuffer {
   // owners' torque directions (3 per contact), summed before the next chunk
   std::vector<std::vector<int32_t>> touching;
   std::vector<std::vector<double>> historyIn;
-  std::vector<std::vector<PairResult>> ownTorque;
+  std::vector<PairResultVector> ownTorque;
   std::size_t contacts = 0;  // touching pairs at the last compute
   // When the last evaluation touched fewer than this fraction of the list's pairs (a bed
   // settling or flying), the sums skip the in-pairs out of contact, in a kernel of their
@@ -206,8 +221,9 @@ struct PairKernelChoice {
   int historyWidth;   // doubles of history per contact
 };
 
-// The kernel for a scene's effects. Rolling requires rotation (Model::validate checks).
-PairKernelChoice selectPairKernel(const EffectSet& effects);
+// The kernel for a scene's effects and pair-result precision. Rolling requires rotation
+// (Model::validate checks).
+PairKernelChoice selectPairKernel(const EffectSet& effects, PairResultPrecision precision);
 
 // Sizes the buffer for a new list (called after each rebuild, before PairHistory::attach
 // addresses the carried history): no pair has touched yet.

@@ -324,6 +324,22 @@ void readNeighbor(Model& m, const YamlMap& root) {
       int(nb.integer("sort_every", m.neighbor.sortEvery, Range::between(0, 1e9)));
 }
 
+void readPrecision(Model& m, const YamlMap& root) {
+  auto pr = root.find("precision");
+  if (!pr) return;
+  const YamlMap p = pr->asMap();
+  p.allowKeys({"pair_results"});
+  if (auto v = p.find("pair_results")) {
+    const std::string s = v->asString();
+    if (s == "single")
+      m.precision.pairResults = PairResultPrecision::Single;
+    else if (s == "double")
+      m.precision.pairResults = PairResultPrecision::Double;
+    else
+      v->failExpected("single or double");
+  }
+}
+
 void readOutput(Model& m, const YamlMap& root) {
   auto o = root.find("output");
   if (!o) return;
@@ -362,7 +378,8 @@ std::shared_ptr<const Model> buildModel(const std::string& text, const std::stri
   // plate_drag and sweep belong to the plate-drag study (study/plate_drag_config.cpp), which
   // reads the same file
   root.allowKeys({"name", "materials", "interactions", "effects", "gravity", "container", "bed",
-                  "tools", "time_step", "neighbor", "output", "run", "plate_drag", "sweep"});
+                  "tools", "time_step", "neighbor", "precision", "output", "run", "plate_drag",
+                  "sweep"});
   auto m = std::make_shared<Model>();
   m->sourceFile = file;
   m->name = root.optString("name").value_or("");
@@ -387,6 +404,7 @@ std::shared_ptr<const Model> buildModel(const std::string& text, const std::stri
   }
   readTimeStep(*m, root);
   readNeighbor(*m, root);
+  readPrecision(*m, root);
   readOutput(*m, root);
   readRun(*m, root);
   // the whole-model checks (shared with code-built models)

@@ -62,6 +62,7 @@ AccuracySettings settingsOf(const Model& m, const BedSizes& bed) {
                                                            : m.neighbor.skinFraction;
   s.rolling = m.effects.rolling;
   s.rotation = m.effects.rotation;
+  s.pairResults = m.precision.resolvedPairResults();
   return s;
 }
 // The reference settings of a study's scene (a falling bed: no file is read).
@@ -96,6 +97,7 @@ Status applySettings(Model& m, const AccuracySettings& s, const AccuracySettings
   m.neighbor.skinFraction = s.skinFraction;
   m.effects.rotation = s.rotation;
   m.effects.rolling = s.rolling && s.rotation;  // rolling needs rotation
+  m.precision.pairResults = s.pairResults;
   return m.validate();
 }
 
@@ -253,7 +255,8 @@ Result<AccuracyStudy> loadAccuracyStudy(const std::string& path) {
     }
     // the swept settings, one at a time
     const YamlMap sw = root.require("sweep", "the swept settings").asMap();
-    sw.allowKeys({"dt_fraction", "kn", "size_scale", "skin_fraction", "effects_off"});
+    sw.allowKeys({"dt_fraction", "kn", "size_scale", "skin_fraction", "effects_off",
+                  "pair_results"});
     auto add = [&](const std::string& setting, const std::string& value, AccuracySettings s,
                    bool reuse) {
       AccuracyPoint p;
@@ -306,6 +309,20 @@ Result<AccuracyStudy> loadAccuracyStudy(const std::string& path) {
         if ((name == "rolling" && !st.reference.rolling) || (name == "rotation" && !st.reference.rotation))
           e.fail("the scene has no " + name + " to switch off");
         add("effects_off", name, s, false);
+      }
+    // the other precision of the pair results, through the reference bed: the same packing,
+    // only the rounding of the contact results between the law and the sums changes
+    if (auto v = sw.find("pair_results"))
+      for (const YamlValue& e : v->asList(1, "a list of single, double")) {
+        const std::string name = e.asString();
+        AccuracySettings s = st.reference;
+        if (name == "single") s.pairResults = PairResultPrecision::Single;
+        else if (name == "double") s.pairResults = PairResultPrecision::Double;
+        else e.failExpected("single or double");
+        if (s.pairResults == st.reference.pairResults)
+          e.fail("'" + name + "' is the reference's precision (the scene's precision."
+                 "pair_results, or the build's default); expected the other one");
+        add("pair_results", name, s, true);
       }
     // every point's scene must be valid before anything runs
     for (const AccuracyPoint& p : st.points) {
@@ -387,6 +404,8 @@ Result<PlateDragResult> runAccuracyPoint(const AccuracyStudy& study, const Accur
     j.number("skin_fraction", p.s.skinFraction);
     j.boolean("rolling", cfg->model->effects.rolling);
     j.boolean("rotation", cfg->model->effects.rotation);
+    j.string("pair_results",
+             pairResultPrecisionName(cfg->model->precision.resolvedPairResults()));
     j.integer("estimated_particles", est->particles);
     j.number("estimated_dt_s", est->dt);
     j.integer("estimated_prepare_steps", p.reuseBed ? 0 : est->prepareSteps);
@@ -462,7 +481,8 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
   // the columns before the deviations: a kept row gives them as it was measured
   std::string leadHeader =
       "point,scene,setting,value,seed,is_reference,bed_reused,dt_fraction,dt_s,kn_N_per_m,"
-      "size_scale,d50_m,skin_fraction,rolling,rotation,particles,steps,wall_s,drag_wall_s,"
+      "size_scale,d50_m,skin_fraction,rolling,rotation,pair_results,particles,steps,wall_s,"
+      "drag_wall_s,"
       "bed_wall_s,estimated_s,wall_over_estimate,particle_steps_per_s,particle_steps_per_cpu_s,"
       "threads,calibration_block,engine_version,bed_engine_version,peak_memory_bytes,"
       "estimated_memory_bytes,max_overlap_over_d,phi0,Z,mean_drag_N,sigma_drag_N,"
@@ -472,7 +492,11 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
 
   std::optional<KeptTable> kept;
   if (!keptCsv.empty()) {
-    auto t = readKeptTable(keptCsv, lead);
+    // pair_results came later: a kept table without it gives the column empty (not known)
+    std::vector<std::string> need;
+    for (const std::string& c : lead)
+      if (c != "pair_results") need.push_back(c);
+    auto t = readKeptTable(keptCsv, need);
     if (!t) return t.error();
     kept = std::move(*t);
   }
@@ -578,7 +602,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
         if (c) csv << ',';
         // the reference is this study's: a kept reference repeat may not be it any more
         if (lead[c] == "is_reference") csv << (r.p == &referencePoint(study) ? 1 : 0);
-        else csv << kept->cell(*r.kept, lead[c]);
+        else if (kept->csv.col(lead[c]) >= 0) csv << kept->cell(*r.kept, lead[c]);
       }
     } else {
       const std::string& s = r.summary;
@@ -594,7 +618,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
           << num(io::jsonNumber(s, "dt_s")) << ',' << num(r.p->s.kn) << ',' << num(r.p->s.sizeScale)
           << ',' << num(io::jsonNumber(j, "d50_m")) << ',' << num(r.p->s.skinFraction) << ','
           << (js(j, "rolling") == "true" ? 1 : 0) << ',' << (js(j, "rotation") == "true" ? 1 : 0)
-          << ',' << js(s, "particles") << ',' << js(s, "steps") << ',' << num(wall) << ','
+          << ',' << js(j, "pair_results") << ',' << js(s, "particles") << ',' << js(s, "steps") << ',' << num(wall) << ','
           << num(io::jsonNumber(s, "drag_wall_time_s")) << ','
           << num(io::jsonNumber(s, "bed_wall_time_s")) << ',' << num(est) << ','
           << num(est > 0.0 ? wall / est : std::nan("")) << ','
@@ -656,6 +680,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
   j.number("reference_skin_fraction", study.reference.skinFraction);
   j.boolean("reference_rolling", study.reference.rolling);
   j.boolean("reference_rotation", study.reference.rotation);
+  j.string("reference_pair_results", pairResultPrecisionName(study.reference.pairResults));
   j.number("largest_stable_dt_fraction", [&] {
     const TimeStepLimits lim = limitsOf(*study.base.model);
     return lim.valid ? lim.stableLimit / lim.contactTime : std::nan("");
@@ -885,6 +910,24 @@ Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& sc
       out.push_back({"effects        " + off + " off: studied; " + verdict(*row), field(*row, "error") == "1"});
     else
       out.push_back({"effects        " + off + " off: not studied", true});
+  }
+  // the precision of the pair results: the study's reference's, or a studied point
+  const std::string prec = pairResultPrecisionName(here.pairResults);
+  const std::string refPrec = field(*ref, "pair_results");
+  if (refPrec.empty()) {  // a study.csv from before the column: its precision is not known
+    out.push_back({"pair_results   " + prec + ": the study does not record the precision it "
+                   "ran in (docs/precision.md measures the two)", false});
+  } else if (prec == refPrec) {
+    out.push_back({"pair_results   " + prec + ": the study's reference", false});
+  } else {
+    const std::vector<std::string>* row = nullptr;
+    for (const auto& r : csv.rows)
+      if (field(r, "setting") == "pair_results" && field(r, "value") == prec) row = &r;
+    if (row)
+      out.push_back({"pair_results   " + prec + ": studied; " + verdict(*row),
+                     field(*row, "error") == "1"});
+    else
+      out.push_back({"pair_results   " + prec + ": not studied", true});
   }
   return out;
 }

@@ -2,7 +2,7 @@
 // The accuracy study of the plate drag (issue 6): what each numerical setting costs and how
 // far it moves the measured forces. From a reference scene, one setting at a time is swept
 // (the time step as a fraction of the contact time, k_n, the particle size, the Verlet skin,
-// an optional effect switched off); every point is one runPlateDrag in its own folder, so an
+// an optional effect switched off, the precision of the pair results); every point is one runPlateDrag in its own folder, so an
 // interrupted study resumes and finished points are kept. The noise floor comes from repeats
 // of the reference with other bed seeds: a deviation is called an error only when it exceeds
 // `errorThreshold` times their sample standard deviation.
@@ -30,15 +30,18 @@ struct AccuracySettings {
   double sizeScale = 1.0;     // diameters x this, count / this^3 (same bed depth)
   double skinFraction = 0.0;  // Verlet skin / smallest diameter
   bool rolling = true, rotation = true;
+  PairResultPrecision pairResults = PairResultPrecision::Single;  // the scene's, resolved
 };
 
 struct AccuracyPoint {
   std::string name;      // folder name: "reference_seed_1", "dt_fraction_0.05", ...
-  std::string setting;   // "reference", "dt_fraction", "kn", "size_scale", "skin_fraction", "effects_off"
-  std::string value;     // as written in the CSV: a number, or "rolling" / "rotation"
+  // "reference", "dt_fraction", "kn", "size_scale", "skin_fraction", "effects_off",
+  // "pair_results"
+  std::string setting;
+  std::string value;     // as written in the CSV: a number, "rolling" / "rotation", "double"
   uint64_t seed = 1;     // bed seed
   AccuracySettings s;
-  bool reuseBed = false; // drags through the reference run's bed (dt and k_n points)
+  bool reuseBed = false; // drags through the reference run's bed (dt, k_n, precision points)
 };
 
 struct AccuracyStudy {

@@ -637,6 +637,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   j.string("bed_engine_version", res.bedEngineVersion.empty() ? "not recorded" : res.bedEngineVersion);
   j.integer("particles", res.particles);
   j.number("dt_s", res.dt);
+  j.string("pair_results", pairResultPrecisionName(cfg.model->precision.resolvedPairResults()));
   j.integer("steps", res.steps);
   j.number("phi0", res.phi0);
   j.number("Z", res.Z);

@@ -28,7 +28,7 @@ ReferencePositions referenceOf(const NeighborList& l) {
 WorldCore::WorldCore(std::shared_ptr<const Model> model)
     : table(model->materials), model_(std::move(model)) {
   const EffectSet& e = model_->effects;
-  kernel_ = selectPairKernel(e);
+  kernel_ = selectPairKernel(e, model_->precision.resolvedPairResults());
   kick_ = selectKick(e.gravity, e.rotation);
   kickRange_ = selectKickRange(e.gravity, e.rotation);
   kickDrift_ = selectKickDrift(e.gravity, e.rotation);

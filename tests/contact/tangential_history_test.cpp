@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include "dem/world.hpp"
@@ -22,9 +23,12 @@ using test::slotOf;
 
 namespace {
 
-// Two touching spheres (ids 0 and 1, no gravity) with friction and rolling compiled in.
-std::shared_ptr<Model> pairModel(int sortEvery = 20) {
+// Two touching spheres (ids 0 and 1, no gravity) with friction and rolling compiled in; the
+// pair results in `precision` (unset: the build's default).
+std::shared_ptr<Model> pairModel(int sortEvery = 20,
+                                 std::optional<PairResultPrecision> precision = {}) {
   auto m = std::make_shared<Model>();
+  m->precision.pairResults = precision;
   const int g = m->materials.add({"glass", 2610});
   m->materials.setPair(g, g, test::pairParams(1e5, 2.5e4, 0.9, 0.5, 0.1));
   m->effects.friction = m->effects.rotation = m->effects.rolling = true;
@@ -74,6 +78,16 @@ WorldCore& sprungPair(World& w, double r, double ov) {
   return c;
 }
 
+// How close a contact force that reaches a particle is to the law's value, relative to the
+// force. The history and the law are double either way. A single-precision result rounds each
+// component to within 2^-24 = 6.0e-8 of itself, so a force vector is off by at most 6.0e-8 of
+// its length (and its component along any unit vector by as much): 1e-7 allows that and not
+// twice it. A double result keeps the law's value; 1e-9 leaves room for the sums' round-off.
+// A wrong spring would be off by 5e-3 N, the spring force itself, in either.
+double resultTolerance(const Model& m) {
+  return m.precision.resolvedPairResults() == PairResultPrecision::Double ? 1e-9 : 1e-7;
+}
+
 // force on particle id 0
 Vec3 forceOn0(const WorldCore& c) {
   const std::size_t a = slotOf(c.particles, 0);
@@ -84,7 +98,11 @@ Vec3 forceOn0(const WorldCore& c) {
 
 TEST_CASE("a static tangential spring turns with a rigidly rotating pair, its length kept",
           "[contact][history]") {
-  World w(pairModel());
+  const PairResultPrecision precision =
+      GENERATE(PairResultPrecision::Single, PairResultPrecision::Double);
+  INFO("pair results: " << pairResultPrecisionName(precision));
+  World w(pairModel(20, precision));
+  const double tol = resultTolerance(w.model());
   const double r = 0.5e-3, ov = 1e-6;
   WorldCore& c = touchingPair(w, r, ov);
   // a tangential spring along x, well inside the Coulomb limit (0.5 * kn * ov = 0.05 N)
@@ -109,14 +127,13 @@ TEST_CASE("a static tangential spring turns with a rigidly rotating pair, its le
     const Eigen::AngleAxisd rot(total, Vec3::UnitY());
     const Vec3 expected = rot * h0, n = rot * Vec3::UnitZ();
     CHECK((historyOfPair(c) - expected).norm() < 1e-12 * h0.norm());
-    // the tangential force is -k_t h (no slip, no dashpot at rest): it turned with the pair.
-    // A contact's force reaches the particle rounded to single precision (PairResult,
-    // pair_forces.hpp), to 2e-7 of the whole force, where the history itself is exact to
-    // 1e-12 (a wrong spring would be off by 5e-3 N, the spring force itself)
+    // the tangential force is -k_t h (no slip, no dashpot at rest): it turned with the pair,
+    // to the precision of the pair results (resultTolerance), where the history itself is
+    // exact to 1e-12
     const Vec3 f = forceOn0(c);
     const Vec3 ft = f - f.dot(n) * n;
-    CHECK((ft + kt * expected).norm() < 2e-7 * f.norm());
-    CHECK(f.dot(n) == Approx(1e5 * ov).epsilon(2e-7));
+    CHECK((ft + kt * expected).norm() < tol * f.norm());
+    CHECK(f.dot(n) == Approx(1e5 * ov).epsilon(tol));
   }
 
   SECTION("rotation about an axis normal to n but oblique to the spring: it follows the "
@@ -159,7 +176,7 @@ TEST_CASE("contact history is dropped when the contact opens", "[contact][histor
   const Vec3 f = forceOn0(c);
   CHECK(f.x() == 0.0);
   CHECK(f.y() == 0.0);
-  CHECK(f.z() == Approx(1e5 * ov).epsilon(2e-7));  // (a single-precision result)
+  CHECK(f.z() == Approx(1e5 * ov).epsilon(resultTolerance(w.model())));
   const std::size_t a = slotOf(c.particles, 0);
   CHECK(c.particles.tx[a] == 0.0);
   CHECK(c.particles.ty[a] == 0.0);

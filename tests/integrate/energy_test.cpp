@@ -1,6 +1,7 @@
 // Velocity Verlet is symplectic: an elastic (e = 1), frictionless gas of 1000 spheres in a
 // box of walls, without gravity, keeps its total energy (kinetic + elastic, pairs and walls)
-// over 1e5 steps and many collisions.
+// over 1e5 steps and many collisions, with the pair results in single and in double precision
+// (bench/pair_precision.sh reads the drift this prints for each).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -17,8 +18,9 @@ namespace {
 
 // 1000 spheres of d = 1 mm at 10% solid fraction in a 17.4 mm box, random velocities
 // (|v| <= 1 m/s), k_n giving about 1% overlap at 1 m/s.
-World elasticGas(double stepsPerContact) {
+World elasticGas(double stepsPerContact, PairResultPrecision precision) {
   auto m = std::make_shared<Model>();
+  m->precision.pairResults = precision;
   const int g = m->materials.add({"glass", 2610});
   const int wm = m->materials.add({"wall", 0.0});
   m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 1.0));
@@ -54,12 +56,14 @@ double totalEnergy(const World& w) {
 
 TEST_CASE("an elastic frictionless gas keeps its total energy to 1e-4 over 1e5 steps",
           "[integrate][energy]") {
+  const PairResultPrecision precision =
+      GENERATE(PairResultPrecision::Single, PairResultPrecision::Double);
   // t_c/50 (dt = 5.1e-7 s, 0.05 s simulated, each sphere collides about 20 times)
   const double stepsPerContact = 50;
   const int64_t steps = std::getenv("DEM_ENERGY_STEPS")
                             ? std::atoll(std::getenv("DEM_ENERGY_STEPS"))
                             : int64_t(100000);
-  World w = elasticGas(stepsPerContact);
+  World w = elasticGas(stepsPerContact, precision);
   const double e0 = totalEnergy(w);
   double worst = 0.0;
   std::size_t contactsSeen = 0, wallContactsSeen = 0;
@@ -71,9 +75,10 @@ TEST_CASE("an elastic frictionless gas keeps its total energy to 1e-4 over 1e5 s
     wallContactsSeen += st.wallContacts;
     worst = std::max(worst, std::fabs(totalEnergy(w) / e0 - 1.0));
   }
-  std::printf("elastic gas, %lld steps at t_c/%.0f: max |E/E0 - 1| = %.2e, contacts seen %zu "
-              "(pairs) %zu (walls)\n",
-              (long long)steps, stepsPerContact, worst, contactsSeen, wallContactsSeen);
+  std::printf("elastic gas, pair results %s, %lld steps at t_c/%.0f: max |E/E0 - 1| = %.3e, "
+              "final E/E0 - 1 = %.3e, contacts seen %zu (pairs) %zu (walls)\n",
+              pairResultPrecisionName(precision), (long long)steps, stepsPerContact, worst,
+              totalEnergy(w) / e0 - 1.0, contactsSeen, wallContactsSeen);
   CHECK(worst < 1e-4);
   CHECK(contactsSeen > 100);  // collisions happened while sampling
   CHECK(wallContactsSeen > 10);

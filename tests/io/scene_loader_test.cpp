@@ -268,6 +268,26 @@ TEST_CASE("optional sections take the documented defaults", "[io]") {
   CHECK(m.run.duration == 0.0);
 }
 
+TEST_CASE("precision.pair_results picks single or double, unset follows the build's default",
+          "[io][precision]") {
+  auto unset = loadModelFromString(kBase, "scene.yaml");
+  REQUIRE(unset.ok());
+  CHECK_FALSE((*unset)->precision.pairResults.has_value());
+  CHECK((*unset)->precision.resolvedPairResults() == defaultPairResultPrecision());
+  for (const auto& [name, want] : {std::pair{"single", PairResultPrecision::Single},
+                                   std::pair{"double", PairResultPrecision::Double}}) {
+    auto m = loadModelFromString(kBase + "precision: {pair_results: " + name + "}\n",
+                                 "scene.yaml");
+    INFO((m.ok() ? std::string() : m.error().message));
+    REQUIRE(m.ok());
+    CHECK((*m)->precision.resolvedPairResults() == want);
+    CHECK(std::string(pairResultPrecisionName(want)) == name);
+  }
+  CHECK_ERROR(kBase + "precision: {pair_results: half}\n",
+              "scene.yaml:15: precision.pair_results: expected single or double, got 'half'");
+  CHECK_ERROR(kBase + "precision: {pair_result: double}\n", "pair_results");
+}
+
 TEST_CASE("a falling bed is checked against the container and its sizes", "[io]") {
   const std::string bed = R"(bed:
   falling:

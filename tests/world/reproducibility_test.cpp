@@ -79,6 +79,35 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   checkSameState(one, two);
 }
 
+// The double-precision pair results are a kernel of their own: the same bits on any thread
+// count, and not the single-precision kernel's bits (the switch reaches the kernel), while
+// the bed settles to the same state within what a rounding amplified by 3000 steps of a
+// granular collapse allows: the mean height to 1% of a diameter.
+TEST_CASE("double-precision pair results are bit-identical with 1 and 2 threads, and differ "
+          "from single only by rounding", "[world][determinism][precision]") {
+  auto base = settlingModel();
+  auto dbl = std::make_shared<Model>(*base);
+  dbl->precision.pairResults = PairResultPrecision::Double;
+  auto sgl = std::make_shared<Model>(*base);
+  sgl->precision.pairResults = PairResultPrecision::Single;
+  const int saved = omp_get_max_threads();
+  World one = settledOn(dbl, 1);
+  World two = settledOn(dbl, 2);
+  World single = settledOn(sgl, 1);
+  omp_set_num_threads(saved);
+  checkSameState(one, two);
+  const auto x = test::bytesBySlot(one.particles()), y = test::bytesBySlot(single.particles());
+  CHECK((x.size() != y.size() || std::memcmp(x.data(), y.data(), x.size()) != 0));
+  const auto meanHeight = [](const World& w) {
+    double z = 0.0;
+    for (double v : w.particles().z) z += v;
+    return z / double(w.particles().size());
+  };
+  std::printf("pair results double vs single after %lld steps: mean height %.6e vs %.6e m\n",
+              (long long)kSteps, meanHeight(one), meanHeight(single));
+  CHECK(std::fabs(meanHeight(one) - meanHeight(single)) < 0.01 * 1e-3);
+}
+
 // The sums skip the in-pairs out of contact when few pairs touch (PairForceBuffer::
 // sparseBelow), in a kernel of their own: the settling box, which starts with no contact and
 // ends packed, in the sparse kernel always, in the dense one always, and as the engine

@@ -3,6 +3,7 @@
 // YAML by loadModel, or in code) and shared by any number of Worlds (MuJoCo's mjModel).
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,28 @@ struct NeighborSpec {
   int sortEvery = 20;     // re-sort particles (spatial_sort.hpp) every N rebuilds (0: never)
 };
 
+// The precision in which a contact's results (its force, and with rotation its torque
+// directions) travel from the contact law to the particles' sums (contact/pair_forces.hpp).
+// The law, the contact history and every sum are double either way. Single halves the bytes
+// of the per-contact result arenas, the step's largest traffic after the particle state, and
+// rounds each contact's force to 6e-8 of itself before the sum; both sides of a contact read
+// the same value, so momentum stays exactly conserved in either. What each costs and moves
+// is measured in docs/accuracy.md and docs/config.md "precision".
+enum class PairResultPrecision : uint8_t { Single, Double };
+
+// The build's default (CMake DEM_PAIR_RESULTS, "single" unless configured otherwise).
+PairResultPrecision defaultPairResultPrecision();
+// "single" / "double"
+const char* pairResultPrecisionName(PairResultPrecision p);
+
+struct PrecisionSpec {
+  // unset: the build's default (defaultPairResultPrecision)
+  std::optional<PairResultPrecision> pairResults;
+  PairResultPrecision resolvedPairResults() const {
+    return pairResults.value_or(defaultPairResultPrecision());
+  }
+};
+
 struct OutputSpec {
   std::string directory;         // empty: no files
   double vtuInterval = 0.0;      // s between .vtu snapshots; 0: none
@@ -106,6 +129,7 @@ struct Model {
   BedSpec bed;
   TimeStepSpec timeStep;
   NeighborSpec neighbor;
+  PrecisionSpec precision;
   OutputSpec output;
   RunSpec run;
 
