@@ -14,7 +14,8 @@
 //           neighbour rebuilds, the regime of bed preparation.
 // Variants (the optional effects, each removed in turn):
 //  full = gravity + walls + friction + rolling + rotation, norolling, norotation (friction
-//  only, no spin), nofriction (normal contact only).
+//  only, no spin), nofriction (normal contact only); full_single and full_double: the full
+//  model with the pair results in that precision (full: the build's default).
 //
 // Modes (each prints CSV rows to --csv, appending, header when the file is new):
 //  speed   : particle-steps/s for the variants x thread counts, interleaved repeats, medians
@@ -40,6 +41,7 @@
 #include <memory>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -71,6 +73,7 @@ constexpr uint64_t kSeed = 20240611;
 struct Variant {
   std::string name;
   bool friction, rolling, rotation;
+  std::optional<PairResultPrecision> results = {};  // unset: the build's default
 };
 
 const std::vector<Variant> kVariants = {
@@ -78,13 +81,16 @@ const std::vector<Variant> kVariants = {
     {"norolling", true, false, true},
     {"norotation", true, false, false},
     {"nofriction", false, false, false},
+    // the full model with the pair results in each precision (bench/pair_precision.sh)
+    {"full_single", true, true, true, PairResultPrecision::Single},
+    {"full_double", true, true, true, PairResultPrecision::Double},
 };
 
 const Variant& variantByName(const std::string& n) {
   for (const Variant& v : kVariants)
     if (v.name == n) return v;
   std::fprintf(stderr, "dem_bench: unknown variant '%s' (full, norolling, norotation, "
-                       "nofriction)\n", n.c_str());
+                       "nofriction, full_single, full_double)\n", n.c_str());
   std::exit(2);
 }
 
@@ -109,6 +115,7 @@ std::shared_ptr<Model> makeModel(const Variant& v, const Aabb& box, double e, do
   m->effects.friction = v.friction;
   m->effects.rolling = v.rolling;
   m->effects.rotation = v.rotation;
+  m->precision.pairResults = v.results;
   m->container = box;
   // open-top box: floor and four sides, normals into the domain
   m->walls = {{"floor", box.lo, Vec3::UnitZ(), steel},

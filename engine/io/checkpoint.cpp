@@ -37,10 +37,6 @@ uint64_t modelFingerprint(const Model& m) {
   w.put<uint64_t>(m.materials.size());
   for (std::size_t i = 0; i < m.materials.size(); ++i) w.putString(m.materials.material(int(i)).name);
   w.put<uint64_t>(m.walls.size());
-  // double pair results give other bits than single ones, so a run resumes in the precision
-  // it was written in; single adds nothing, which keeps the checkpoints written before the
-  // setting existed (all single) readable
-  if (m.precision.resolvedPairResults() == PairResultPrecision::Double) w.put<uint8_t>(2);
   return io::fnv1a64(w.bytes.data(), w.bytes.size());
 }
 

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -82,10 +83,11 @@ WorldCore& sprungPair(World& w, double r, double ov) {
 // force. The history and the law are double either way. A single-precision result rounds each
 // component to within 2^-24 = 6.0e-8 of itself, so a force vector is off by at most 6.0e-8 of
 // its length (and its component along any unit vector by as much): 1e-7 allows that and not
-// twice it. A double result keeps the law's value; 1e-9 leaves room for the sums' round-off.
+// twice it. A double result keeps the law's value (measured: 9e-16): 1e-12, the bound on the
+// history itself, leaves room for the law's round-off.
 // A wrong spring would be off by 5e-3 N, the spring force itself, in either.
 double resultTolerance(const Model& m) {
-  return m.precision.resolvedPairResults() == PairResultPrecision::Double ? 1e-9 : 1e-7;
+  return m.precision.resolvedPairResults() == PairResultPrecision::Double ? 1e-12 : 1e-7;
 }
 
 // force on particle id 0
@@ -132,6 +134,10 @@ TEST_CASE("a static tangential spring turns with a rigidly rotating pair, its le
     // exact to 1e-12
     const Vec3 f = forceOn0(c);
     const Vec3 ft = f - f.dot(n) * n;
+    // (bench/pair_precision.sh reads this line)
+    std::printf("rotating spring, pair results %s: |F_t + k_t h| / |F| = %.3e, "
+                "|F_n / (k_n ov) - 1| = %.3e\n", pairResultPrecisionName(precision),
+                (ft + kt * expected).norm() / f.norm(), std::fabs(f.dot(n) / (1e5 * ov) - 1.0));
     CHECK((ft + kt * expected).norm() < tol * f.norm());
     CHECK(f.dot(n) == Approx(1e5 * ov).epsilon(tol));
   }

@@ -205,11 +205,29 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   auto at = dem::placeOnAccuracyStudy(st->base, dem::fallingBedSizes(*st->base.model),
                                       (out / "study.csv").string());
   REQUIRE(at.ok());
-  REQUIRE(at->size() == 6);  // header, dt, k_n, size, skin, effects
+  REQUIRE(at->size() == 7);  // header, dt, k_n, size, skin, effects, pair results
   for (std::size_t k = 1; k < at->size(); ++k) {
     INFO((*at)[k].text);
     CHECK((*at)[k].text.find("not studied") == std::string::npos);
   }
+  // the study ran in the build's default precision: the scene's is its reference
+  CHECK((*at)[6].text.find(std::string("pair_results   ") +
+                           dem::pairResultPrecisionName(dem::defaultPairResultPrecision()) +
+                           ": the study's reference") != std::string::npos);
+  CHECK_FALSE((*at)[6].warning);
+  // the other precision, which this study did not run, is said to be not studied
+  dem::AccuracyPoint other = st->points.front();
+  other.s.pairResults = other.s.pairResults == dem::PairResultPrecision::Single
+                            ? dem::PairResultPrecision::Double
+                            : dem::PairResultPrecision::Single;
+  auto otherCfg = dem::pointConfig(*st, other);
+  REQUIRE(otherCfg.ok());
+  auto otherAt = dem::placeOnAccuracyStudy(*otherCfg, dem::fallingBedSizes(*otherCfg->model),
+                                           (out / "study.csv").string());
+  REQUIRE(otherAt.ok());
+  REQUIRE(otherAt->size() == 7);
+  CHECK((*otherAt)[6].warning);
+  CHECK((*otherAt)[6].text.find("not studied") != std::string::npos);
   dem::AccuracyPoint stiff = st->points.front();
   stiff.s.kn *= 100.0;
   auto cfg = dem::pointConfig(*st, stiff);
@@ -238,7 +256,7 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
     REQUIRE(sizes.ok());
     auto notes = dem::placeOnAccuracyStudy(fileScene, *sizes, (out / "study.csv").string());
     REQUIRE(notes.ok());
-    REQUIRE(notes->size() == 6);
+    REQUIRE(notes->size() == 7);  // header, five settings, pair results
     return *notes;
   };
   const auto same = placeFile("same_sizes.txt", 3.0);

@@ -1,0 +1,20 @@
+# The precision of the pair results (precision.pair_results, docs/config.md "precision") on the
+# small plate-drag scene: the reference runs single (the build's default), and the double
+# point drags through the reference run's bed, so that only the rounding of each contact's
+# result between the law and the sums differs. The noise floor comes from the reference
+# repeated on three packings. Run it with
+#   nice -n 5 build/tools/dem_accuracy_study configs/accuracy_precision.yaml --jobs 2 --threads 1
+# The drag and its windows are the accuracy study's (configs/accuracy_small.yaml). Its results
+# are kept in docs/precision_data/ and read in docs/precision.md (bench/pair_precision.sh).
+scene: plate_drag_small.yaml
+output: out/accuracy-precision
+noise_seeds: [1, 2, 3]
+reuse_bed: true
+error_threshold: 2
+drag:
+  distance_mm: 40
+  steady_window_mm: [25, 40]
+  yield_distance_mm: 12.5
+  phi_f_ranges_mm: [[5, 15], [15, 25]]
+sweep:
+  pair_results: [double]
