@@ -4,6 +4,9 @@ function(dem_add_tool name)
   target_link_libraries(${name} PRIVATE dem::engine)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine)
   target_compile_options(${name} PRIVATE -ffp-contract=off -Wall -Wextra)
+  # what --version prints beside the engine's source commit (cli_help.hpp)
+  target_compile_definitions(${name} PRIVATE DEM_PROJECT_VERSION="${PROJECT_VERSION}"
+                                             DEM_BUILD_TYPE="$<CONFIG>")
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 

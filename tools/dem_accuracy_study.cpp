@@ -30,6 +30,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
@@ -41,12 +42,27 @@ namespace {
 // The exit status of a point (and of the study) stopped with its checkpoint on request.
 constexpr int kStoppedExit = 3;
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: dem_accuracy_study STUDY.yaml [--jobs N] [--threads N] [--out DIR] "
-               "[--list] [--collect] [--keep STUDY.csv] [--point NAME] [--no-plots] [--quiet]\n");
-  return 2;
-}
+const dem::cli::Program kProgram{
+    "dem_accuracy_study",
+    "usage: dem_accuracy_study STUDY.yaml [options]\n"
+    "The accuracy study of the plate drag (docs/accuracy.md): runs every point of the study,\n"
+    "each in its own process and folder, then writes study.csv, study.json and accuracy.png.\n"
+    "Started again, it keeps the finished points and resumes the others.\n"
+    "  --jobs N          points run at a time (default 1)\n"
+    "  --threads N       OpenMP threads of each point (default 1)\n"
+    "  --out DIR         output folder (default: the study's output)\n"
+    "  --list            print the points and their rough cost, run nothing\n"
+    "  --collect         only rewrite the tables and the plot from the points there\n"
+    "  --keep STUDY.csv  with --collect: take the rows of points whose folders are gone from\n"
+    "                    a study.csv kept earlier\n"
+    "  --point NAME      run that one point in this process (what each child does)\n"
+    "  --no-plots        no accuracy.png (tools/plot_accuracy.py)\n"
+    "  --quiet           no line per finished point (a failed one still has its line); with\n"
+    "                    --point, no progress lines\n"
+    "  -h, --help        this text\n"
+    "  --version         the program, the engine's source commit and the build type\n"
+    "Exit status 0 when every point finished, 1 on an error or a failed point, 2 on bad usage,\n"
+    "3 when stopped with checkpoints (Ctrl-C or SIGTERM: the same command resumes).\n"};
 
 std::string quote(const std::string& s) {
   std::string q = "'";
@@ -79,13 +95,14 @@ void plot(const char* argv0, const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return usage();
+  if (argc < 2) return dem::cli::badUsage(kProgram);
   dem::installStopOnSignals();
   std::string file, out, only, keep;
   int jobs = 1, threads = 1;
   bool list = false, collectOnly = false, plots = true, quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (const auto rc = dem::cli::standardOption(kProgram, a)) return *rc;
     if ((a == "--jobs" || a == "--threads") && i + 1 < argc) {
       const auto n = dem::cli::wholeNumberOption("dem_accuracy_study", a.c_str(), argv[++i], 1,
                                                  dem::cli::kMaxThreads);
@@ -99,16 +116,15 @@ int main(int argc, char** argv) {
     else if (a == "--collect") collectOnly = true;
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") quiet = true;
-    else if (!a.empty() && a[0] != '-' && file.empty()) file = a;
-    else if (a == "--jobs" || a == "--threads" || a == "--out" || a == "--point" || a == "--keep") {
-      std::fprintf(stderr, "dem_accuracy_study: %s needs a value\n", a.c_str());  // (last)
-      return usage();
-    } else {
-      std::fprintf(stderr, "dem_accuracy_study: unknown argument '%s'\n", a.c_str());
-      return usage();
-    }
+    else if (a == "--jobs" || a == "--threads" || a == "--out" || a == "--point" || a == "--keep")
+      return dem::cli::missingValue(kProgram, a);  // (the last argument)
+    else if (!a.empty() && a[0] == '-') return dem::cli::unknownOption(kProgram, a);
+    else if (file.empty()) file = a;
+    else
+      return dem::cli::usageError(kProgram, "more than one study file ('%s', '%s')",
+                                  file.c_str(), a.c_str());
   }
-  if (file.empty()) return usage();
+  if (file.empty()) return dem::cli::badUsage(kProgram);
   if (!keep.empty() && !collectOnly) {
     // a run would start the kept points again, having no folders for them
     std::fprintf(stderr, "dem_accuracy_study: --keep goes with --collect (run the points, then "

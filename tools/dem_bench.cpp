@@ -45,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "contact/pair_forces.hpp"
 #include "contact/wall_forces.hpp"
@@ -926,53 +927,65 @@ int runHash(const Args& a) {
   return 0;
 }
 
-void usage() {
-  std::fprintf(stderr,
-               "usage: dem_bench speed|memory|phases|run|hash|tile [--bed rest|settle] [--n N]\n"
-               "  [--variants full,norolling,norotation,nofriction] [--variant full]\n"
-               "  [--threads 1,2] [--reps R] [--steps S] [--warmup W] [--csv file]\n"
-               "  [--cache dir]   (rest beds need N a multiple of %d)\n"
-               "  [--order sorted|unsorted]  (unsorted: random slots, never re-sorted)\n"
-               "  memory --checkpoint FILE: also the peak memory of writing and reading one\n",
-               kTileCount);
-}
+const dem::cli::Program kProgram{
+    "dem_bench",
+    "usage: dem_bench MODE [--OPTION VALUE ...]\n"
+    "The core benchmark: worlds built in code (glass-like spheres in an open-top box), no YAML.\n"
+    "Modes (speed, memory and phases append CSV rows to --csv, a header when the file is new):\n"
+    "  speed    particle-steps/s for the variants x thread counts, interleaved repeats, medians\n"
+    "  memory   bytes per particle from vector capacities, and the process peak RSS (VmHWM)\n"
+    "  phases   time per phase of the step, each run on its own\n"
+    "  run      just steps (for perf record)\n"
+    "  hash     a checksum of the state after the steps (identical results print the same)\n"
+    "  watch    contacts and kinetic energy of a bed over time (diagnostics)\n"
+    "  tile     settle the rest bed's tile once and cache it\n"
+    "Options:\n"
+    "  --bed rest|settle          a settled bed (copies of one cached tile) or a loose, moving\n"
+    "                             one (default rest)\n"
+    "  --n N                      particles (a rest bed: a multiple of " +
+        std::to_string(kTileCount) + ")\n"
+    "  --variants V,W,...         speed: the variants (full,norolling,norotation,nofriction)\n"
+    "  --variant V                the other modes: the variant (default full)\n"
+    "  --threads N or N,M,...     thread counts (a list for speed and phases)\n"
+    "  --reps R                   speed, phases: repeats\n"
+    "  --steps S                  steps (per repeat)\n"
+    "  --warmup W                 speed: steps before the timing\n"
+    "  --csv FILE                 the CSV file (default <mode>.csv)\n"
+    "  --cache DIR                where the rest bed's tile is cached (default .)\n"
+    "  --order sorted|unsorted    unsorted: random slots, never re-sorted (default sorted)\n"
+    "  --checkpoint FILE          memory: also the peak memory of writing and reading one\n"
+    "  --every N                  watch: steps between rows (default 100)\n"
+    "  -h, --help                 this text\n"
+    "  --version                  the program, the engine's source commit and the build type\n"};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    usage();
-    return 2;
-  }
-  Args a;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    std::string k = argv[i];
-    if (k.rfind("--", 0) != 0) {
-      usage();
-      return 2;
-    }
-    a.kv[k.substr(2)] = argv[i + 1];
-  }
-  if ((argc - 2) % 2 != 0) {
-    usage();
-    return 2;
-  }
-  // the numeric options, checked before any bed is made or any file written
+  if (argc < 2) return dem::cli::badUsage(kProgram);
   const std::string mode = argv[1];
+  if (const auto rc = dem::cli::standardOption(kProgram, mode)) return *rc;
+  static const char* const kModes[] = {"speed", "memory", "phases", "run",
+                                       "hash",  "watch",  "tile"};
+  if (std::find(std::begin(kModes), std::end(kModes), mode) == std::end(kModes))
+    return mode.rfind("-", 0) == 0 ? dem::cli::unknownOption(kProgram, mode)
+                                   : dem::cli::usageError(kProgram, "unknown mode '%s'",
+                                                          mode.c_str());
   // every option checked before any bed is made or any file written: a misspelt one is an
   // error, not ignored
-  for (const auto& option : a.kv) {
-    const std::string& k = option.first;  // (a plain name: clang's lambdas cannot capture a
-                                          // structured binding)
-    static const char* const kKnown[] = {"bed",   "n",     "variants", "variant", "threads",
-                                         "reps",  "steps", "warmup",   "csv",     "cache",
-                                         "checkpoint", "every", "order"};
-    if (std::find_if(std::begin(kKnown), std::end(kKnown),
-                     [&](const char* o) { return k == o; }) == std::end(kKnown)) {
-      std::fprintf(stderr, "dem_bench: unknown option --%s\n", k.c_str());
-      usage();
-      return 2;
-    }
+  static const char* const kKnown[] = {"bed",   "n",     "variants", "variant", "threads",
+                                       "reps",  "steps", "warmup",   "csv",     "cache",
+                                       "checkpoint", "every", "order"};
+  Args a;
+  for (int i = 2; i < argc; i += 2) {
+    const std::string k = argv[i];
+    if (const auto rc = dem::cli::standardOption(kProgram, k)) return *rc;
+    if (k.rfind("--", 0) != 0)
+      return dem::cli::usageError(kProgram, "expected --OPTION VALUE after the mode, got '%s'",
+                                  k.c_str());
+    if (std::find(std::begin(kKnown), std::end(kKnown), k.substr(2)) == std::end(kKnown))
+      return dem::cli::unknownOption(kProgram, k);
+    if (i + 1 >= argc) return dem::cli::missingValue(kProgram, k);
+    a.kv[k.substr(2)] = argv[i + 1];
   }
   if (const std::string o = a.get("order", "sorted"); o != "sorted" && o != "unsorted") {
     std::fprintf(stderr, "dem_bench: --order '%s': expected sorted or unsorted\n", o.c_str());
@@ -1014,6 +1027,5 @@ int main(int argc, char** argv) {
                  t.spheres.size(), t.pairs.size(), t.walls.size());
     return 0;
   }
-  usage();
-  return 2;
+  return 2;  // (not reached: the mode was checked)
 }

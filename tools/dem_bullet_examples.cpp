@@ -35,6 +35,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "analysis/packing.hpp"
+#include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
@@ -332,22 +333,41 @@ int runBucket(const Options& o) {
   return 0;
 }
 
+const dem::cli::Program kProgram{
+    "dem_bullet_examples",
+    "usage: dem_bullet_examples box|bucket [options]\n"
+    "Two-way coupling of mesh tools with Bullet rigid bodies (dem::bullet); run from the\n"
+    "repository root (the scenes are read from configs/).\n"
+    "  box          configs/bullet_box_drop.yaml: a free box let go above the bed lands and\n"
+    "               rests on it\n"
+    "  bucket       configs/bullet_bucket.yaml: a bucket on a motor-driven hinge sweeps\n"
+    "               through the bed and lifts the load out\n"
+    "  --seconds T  simulated time (default 0.25 for box, 3 for bucket)\n"
+    "  --substeps K DEM steps per Bullet step (default 10)\n"
+    "  --threads N  OpenMP threads\n"
+    "  --every N    Bullet steps per printed row (default 20)\n"
+    "  -h, --help   this text\n"
+    "  --version    the program, the engine's source commit and the build type\n"
+    "Exit status 0 on success, 1 on an error, 2 on bad usage.\n"};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: dem_bullet_examples box|bucket [--seconds T] [--substeps K] "
-                         "[--threads N] [--every N]\n");
-    return 2;
-  }
+  if (argc < 2) return dem::cli::badUsage(kProgram);
   const std::string which = argv[1];
+  if (const auto rc = dem::cli::standardOption(kProgram, which)) return *rc;
+  if (which != "box" && which != "bucket")
+    return which.rfind("-", 0) == 0
+               ? dem::cli::unknownOption(kProgram, which)
+               : dem::cli::usageError(kProgram, "expected 'box' or 'bucket', got '%s'",
+                                      which.c_str());
   Options o;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "dem_bullet_examples: %s needs a value\n", a.c_str());
-      return 2;
-    }
+    if (const auto rc = dem::cli::standardOption(kProgram, a)) return *rc;
+    if (a != "--seconds" && a != "--substeps" && a != "--threads" && a != "--every")
+      return dem::cli::unknownOption(kProgram, a);
+    if (i + 1 >= argc) return dem::cli::missingValue(kProgram, a);
     const char* text = argv[++i];
     // counts are whole numbers (2.5 substeps is a typo, not 2)
     auto count = [&](int64_t hi) {
@@ -369,13 +389,7 @@ int main(int argc, char** argv) {
       const auto v = count(1 << 30);
       if (!v) return 2;
       o.every = int(*v);
-    } else {
-      std::fprintf(stderr, "dem_bullet_examples: unknown option '%s'\n", a.c_str());
-      return 2;
     }
   }
-  if (which == "box") return runBox(o);
-  if (which == "bucket") return runBucket(o);
-  std::fprintf(stderr, "dem_bullet_examples: expected 'box' or 'bucket', got '%s'\n", which.c_str());
-  return 2;
+  return which == "box" ? runBox(o) : runBucket(o);
 }

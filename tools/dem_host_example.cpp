@@ -23,6 +23,7 @@
 #include <string>
 
 #include "analysis/packing.hpp"
+#include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "dem/model.hpp"
 #include "dem/tool.hpp"
@@ -31,6 +32,23 @@
 #include "prepare/falling_bed.hpp"
 
 namespace {
+
+const dem::cli::Program kProgram{
+    "dem_host_example",
+    "usage: dem_host_example [SCENE.yaml] [options]\n"
+    "The embedding API's host loop: builds a World from the scene, prepares the bed, lowers the\n"
+    "first tool's tip into the bed and drags it along +x, setting its target pose, stepping K\n"
+    "substeps and reading the mean force and torque on each call; prints a row every N calls.\n"
+    "  SCENE.yaml         a bed and a host-driven tool (default configs/host_example.yaml)\n"
+    "  --substeps K       DEM steps per host call (default 20)\n"
+    "  --threads N        OpenMP threads\n"
+    "  --depth-mm D       the tip's depth under the free surface, mm (default 8)\n"
+    "  --distance-mm L    the drag's length along +x, mm (default 30)\n"
+    "  --speed V          plunge and drag speed, m/s (default 0.1)\n"
+    "  --every N          host calls per printed row (default 10)\n"
+    "  -h, --help         this text\n"
+    "  --version          the program, the engine's source commit and the build type\n"
+    "Exit status 0 on success, 1 on an error, 2 on bad usage.\n"};
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "dem_host_example: %s\n", msg.c_str());
@@ -44,13 +62,12 @@ int main(int argc, char** argv) {
   int64_t substeps = 20;
   double depth = 8e-3, distance = 30e-3, speed = 0.1;
   int every = 10;
+  bool sceneGiven = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (const auto rc = dem::cli::standardOption(kProgram, a)) return *rc;
     auto value = [&](const char* flag) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "dem_host_example: %s needs a value\n", flag);
-        std::exit(2);
-      }
+      if (i + 1 >= argc) std::exit(dem::cli::missingValue(kProgram, flag));
       return argv[++i];
     };
     auto num = [&](const char* flag) {
@@ -70,12 +87,13 @@ int main(int argc, char** argv) {
     else if (a == "--distance-mm") distance = 1e-3 * num("--distance-mm");
     else if (a == "--speed") speed = num("--speed");
     else if (a == "--every") every = int(count("--every", 1 << 30));
-    else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "usage: dem_host_example [SCENE.yaml] [--substeps K] [--threads N] "
-                           "[--depth-mm D] [--distance-mm L] [--speed V] [--every N]\n");
-      return 2;
-    } else {
+    else if (!a.empty() && a[0] == '-') return dem::cli::unknownOption(kProgram, a);
+    else if (!sceneGiven) {
       scene = a;
+      sceneGiven = true;
+    } else {
+      return dem::cli::usageError(kProgram, "more than one scene file ('%s', '%s')",
+                                  scene.c_str(), a.c_str());
     }
   }
 

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
@@ -37,14 +38,31 @@
 
 namespace {
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] "
-               "[--threads N] [--overwrite] [--no-resume] [--no-plots] [--quiet] "
-               "[--accuracy STUDY.csv] [--packings K,L,...] [--wall-limit SECONDS] [--collect] "
-               "[--bed DIR]\n");
-  return 2;
-}
+const dem::cli::Program kProgram{
+    "dem_plate_drag",
+    "usage: dem_plate_drag SCENE.yaml [options]\n"
+    "The plate drag of Kobayakawa et al. (2018) from a YAML scene: prints the cost estimate and\n"
+    "where the settings sit on the accuracy study, prepares the bed (once), drags the plate and\n"
+    "writes drag.csv, surface profiles, summary.json and plots into the output folder.\n"
+    "  --out DIR             output folder (default: the scene's output.directory)\n"
+    "  --sweep               run the scene's packings and fit phi_c (the paper's Figs. 3, 5, 6)\n"
+    "  --estimate            print particles, steps, memory and projected time without running\n"
+    "  --packings K,L,...    run only those packings of the sweep (split a sweep across\n"
+    "                        processes or machines); no fit\n"
+    "  --collect             fit the finished packings without running anything\n"
+    "  --wall-limit SECONDS  stop at the first checkpoint after SECONDS, in the bed's\n"
+    "                        preparation or the drag (exit code 3; the same command resumes it)\n"
+    "  --bed DIR             drag through another run's prepared bed (its bed/ folder)\n"
+    "  --accuracy STUDY.csv  place the scene on this study (default: docs/accuracy_data/*/)\n"
+    "  --threads N           OpenMP threads\n"
+    "  --overwrite           redo a finished run\n"
+    "  --no-resume           start again rather than continue from a checkpoint\n"
+    "  --no-plots            no drag.png and surface.png (tools/plot_plate_drag.py)\n"
+    "  --quiet               no progress lines or notes on stderr\n"
+    "  -h, --help            this text\n"
+    "  --version             the program, the engine's source commit and the build type\n"
+    "Exit status 0 on success, 1 on an error, 2 on bad usage, 3 when stopped with a checkpoint\n"
+    "(--wall-limit, Ctrl-C or SIGTERM: the same command resumes the run).\n"};
 
 // The plots come from matplotlib through tools/plot_plate_drag.py; a missing matplotlib costs
 // the pictures, never the data.
@@ -129,12 +147,13 @@ bool parsePackings(const std::string& text, std::vector<int>& out) {
 
 int main(int argc, char** argv) {
   dem::installStopOnSignals();
-  if (argc < 2) return usage();
+  if (argc < 2) return dem::cli::badUsage(kProgram);
   std::string scene, out, accuracy;
   bool sweep = false, estimateOnly = false, plots = true;
   dem::PlateDragOptions opt;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (const auto rc = dem::cli::standardOption(kProgram, a)) return *rc;
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--sweep") sweep = true;
     else if (a == "--estimate") estimateOnly = true;
@@ -168,17 +187,16 @@ int main(int argc, char** argv) {
       }
       sweep = true;
     }
-    else if (!a.empty() && a[0] != '-' && scene.empty()) scene = a;
     else if (a == "--out" || a == "--threads" || a == "--accuracy" || a == "--wall-limit" ||
-             a == "--packings" || a == "--bed") {  // (the last argument: its value is missing)
-      std::fprintf(stderr, "dem_plate_drag: %s needs a value\n", a.c_str());
-      return usage();
-    } else {
-      std::fprintf(stderr, "dem_plate_drag: unknown argument '%s'\n", a.c_str());
-      return usage();
-    }
+             a == "--packings" || a == "--bed")  // (the last argument: its value is missing)
+      return dem::cli::missingValue(kProgram, a);
+    else if (!a.empty() && a[0] == '-') return dem::cli::unknownOption(kProgram, a);
+    else if (scene.empty()) scene = a;
+    else
+      return dem::cli::usageError(kProgram, "more than one scene file ('%s', '%s')",
+                                  scene.c_str(), a.c_str());
   }
-  if (scene.empty()) return usage();
+  if (scene.empty()) return dem::cli::badUsage(kProgram);
   if (!opt.bedDir.empty()) {
     // one prepared bed, several scenes that differ in their tools (a tool-shape study); a
     // sweep prepares a bed per packing

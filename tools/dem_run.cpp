@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 
+#include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "dem/model.hpp"
 #include "core/stop_request.hpp"
@@ -17,16 +18,20 @@
 
 namespace {
 
-void usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: dem_run SCENE.yaml [--out DIR] [--resume] [--overwrite] [--threads N] "
-               "[--quiet]\n"
-               "  --out DIR      output folder (default: the scene's output.directory)\n"
-               "  --resume       continue from DIR/run.ckpt; a finished run is left as it is\n"
-               "  --overwrite    replace a finished run in DIR\n"
-               "  --threads N    OpenMP threads (results do not depend on N)\n"
-               "  --quiet        no settings, estimate or progress on stderr\n");
-}
+const dem::cli::Program kProgram{
+    "dem_run",
+    "usage: dem_run SCENE.yaml [--out DIR] [--resume] [--overwrite] [--threads N] [--quiet]\n"
+    "Runs one scene: prepares (or reuses) the bed, runs the scene's duration with its outputs\n"
+    "and leaves final.ckpt and summary.json in the output folder.\n"
+    "  --out DIR      output folder (default: the scene's output.directory)\n"
+    "  --resume       continue from DIR/run.ckpt; a finished run is left as it is\n"
+    "  --overwrite    replace a finished run in DIR\n"
+    "  --threads N    OpenMP threads (results do not depend on N)\n"
+    "  --quiet        no settings, estimate or progress on stderr\n"
+    "  -h, --help     this text\n"
+    "  --version      the program, the engine's source commit and the build type\n"
+    "Exit status 0 on success, 1 on an error, 2 on bad usage, 3 when stopped with a checkpoint\n"
+    "(Ctrl-C or SIGTERM: the same command resumes the run).\n"};
 
 std::string bytes(double b) {
   char s[32];
@@ -45,11 +50,9 @@ int main(int argc, char** argv) {
   dem::RunOptions opt;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (const auto rc = dem::cli::standardOption(kProgram, a)) return *rc;
     auto value = [&](const char* flag) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "dem_run: %s needs a value\n", flag);
-        std::exit(2);
-      }
+      if (i + 1 >= argc) std::exit(dem::cli::missingValue(kProgram, flag));
       return argv[++i];
     };
     if (a == "--out") {
@@ -65,25 +68,16 @@ int main(int argc, char** argv) {
       opt.threads = int(*n);
     } else if (a == "--quiet") {
       opt.quiet = true;
-    } else if (a == "-h" || a == "--help") {
-      usage(stdout);
-      return 0;
     } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "dem_run: unknown option '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
+      return dem::cli::unknownOption(kProgram, a);
     } else if (scene.empty()) {
       scene = a;
     } else {
-      std::fprintf(stderr, "dem_run: more than one scene file ('%s', '%s')\n", scene.c_str(),
-                   a.c_str());
-      return 2;
+      return dem::cli::usageError(kProgram, "more than one scene file ('%s', '%s')",
+                                  scene.c_str(), a.c_str());
     }
   }
-  if (scene.empty()) {
-    usage(stderr);
-    return 2;
-  }
+  if (scene.empty()) return dem::cli::badUsage(kProgram);
 
   auto model = dem::loadModel(scene);
   if (!model) {

@@ -41,7 +41,7 @@ TEST_CASE("the programs refuse a number option that is not a whole number in ran
       {bench + " speed --threads 1,x", "dem_bench: --threads 'x': expected a whole number from 1 to 4096"},
       {bench + " hash --threads 0", "dem_bench: --threads '0': expected a whole number from 1 to 4096"},
       // dem_bench's other options, checked before it settles a bed
-      {bench + " speed --nn 5", "dem_bench: unknown option --nn"},
+      {bench + " speed --nn 5", "dem_bench: unknown option '--nn'"},
       {bench + " speed --variants full,bogus", "dem_bench: unknown variant 'bogus'"},
       {bench + " speed --bed loose", "dem_bench: unknown bed 'loose' (rest, settle)"},
       {bench + " speed --order random", "dem_bench: --order 'random': expected sorted or unsorted"},
