@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
-# Installs every build dependency from Debian's packages on a fresh machine (Debian 12).
-# Idempotent: packages already present are skipped. Extra package names given as arguments
-# are installed too (tools/install_fuzz_deps.sh uses that).
+# Usage: tools/install_deps.sh [PACKAGE...]
+# Installs every build dependency from Debian's packages on a fresh machine (Debian 12), with
+# apt-get, as root or through sudo. Idempotent: packages already present are skipped. Extra
+# package names given as arguments are installed too (tools/install_fuzz_deps.sh uses that).
 set -euo pipefail
+. "$(dirname "$0")/cli_help.sh" "$@"
+for p in "$@"; do
+  case "$p" in -*) dem_usage_error "unknown option '$p'" ;; esac
+done
 pkgs=(build-essential cmake libeigen3-dev libyaml-cpp-dev catch2 libassimp-dev libfcl-dev
       libbullet-dev libomp-dev python3 python3-matplotlib python3-numpy "$@")
 missing=()

@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
+# Usage: tools/keep_sweep_data.sh SWEEP_DIR KEEP_DIR
 # Copies the small outputs of a plate-drag sweep (summaries, drag series, surface profiles,
 # the field probe's summaries, last vertical section and figures; not the beds, checkpoints
-# or per-frame images) into a folder kept in the repository, for tools/make_results_doc.py.
+# or per-frame images) of SWEEP_DIR into KEEP_DIR, a folder kept in the repository, for
+# tools/make_results_doc.py; for example
 #   tools/keep_sweep_data.sh out/medium docs/results_data/medium
 set -euo pipefail
+. "$(dirname "$0")/cli_help.sh" "$@"
+for a in "$@"; do
+  case "$a" in -*) dem_usage_error "unknown option '$a'" ;; esac
+done
+[ $# -eq 2 ] || dem_usage_error "expected two folders, SWEEP_DIR and KEEP_DIR"
 src="$1"; dst="$2"
 mkdir -p "$dst"
 for f in sweep.csv sweep_fit.json fig3_phi_f.png fig5_drag_Z.png fig6_yield.png; do
