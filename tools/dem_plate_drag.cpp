@@ -57,7 +57,7 @@ const dem::cli::Program kProgram{
     "  --threads N           OpenMP threads\n"
     "  --overwrite           redo a finished run\n"
     "  --no-resume           start again rather than continue from a checkpoint\n"
-    "  --no-plots            no drag.png and surface.png (tools/plot_plate_drag.py)\n"
+    "  --no-plots            no plots (drag.png, surface.png, the sweep's figures)\n"
     "  --quiet               no progress lines or notes on stderr\n"
     "  -h, --help            this text\n"
     "  --version             the program, the engine's source commit and the build type\n"

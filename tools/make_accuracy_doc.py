@@ -161,10 +161,10 @@ def skin_bed_words(r, ref):
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--study", help="a study's output folder to copy into --data first")
-    ap.add_argument("--data", required=True)
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--data", required=True, help="the study's commit-ready copy the page is written from")
+    ap.add_argument("--out", required=True, help="the page (docs/accuracy.md)")
     ap.add_argument("--how-run", default="one core per point, at most two points at a time, on a 2-core "
                     "machine shared with other jobs that kept its load well above two",
                     help="how the points ran, for the wall-time caveat")

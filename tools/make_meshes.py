@@ -14,10 +14,10 @@ Usage: python3 tools/make_meshes.py [output folder, default meshes/]. Plain pyth
 packages); writes ASCII STL (plate) and binary STL (blade, bucket) directly. Deterministic: re-running it
 gives byte-identical files.
 """
+import argparse
 import math
 import os
 import struct
-import sys
 
 
 
@@ -151,7 +151,10 @@ def bucket():
 
 
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "meshes")
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out", nargs="?", default=os.path.join(os.path.dirname(__file__), "..", "meshes"),
+                    help="the output folder (default meshes/)")
+    out = ap.parse_args().out
     os.makedirs(out, exist_ok=True)
     v, t = plate()
     write_ascii_stl(os.path.join(out, "plate.stl"), v, t, "plate")

@@ -254,13 +254,13 @@ def fields_section(name, d, figdir):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--small-run")
-    ap.add_argument("--small-sweep")
-    ap.add_argument("--medium-run")
-    ap.add_argument("--medium-sweep")
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--small-run", metavar="DIR", help="the small scene's drag (its output folder)")
+    ap.add_argument("--small-sweep", metavar="DIR", help="the small scene's sweep (its output folder)")
+    ap.add_argument("--medium-run", metavar="DIR", help="the medium scene's drag")
+    ap.add_argument("--medium-sweep", metavar="DIR", help="the medium scene's sweep (with its fields)")
     ap.add_argument("--notes", help="a markdown file with the honest reading, appended")
-    ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs", "results.md"))
+    ap.add_argument("--out", help="the page (default docs/results.md)", default=os.path.join(os.path.dirname(__file__), "..", "docs", "results.md"))
     a = ap.parse_args()
     figdir = os.path.join(os.path.dirname(a.out), "figures")
     os.makedirs(figdir, exist_ok=True)

@@ -16,10 +16,7 @@ import json
 import math
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+plt = None  # matplotlib.pyplot, imported by main
 
 MEASURES = [
     ("mean_drag_N", "<F_D>", True),
@@ -44,12 +41,17 @@ def work(r):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("study_dir")
-    ap.add_argument("--out")
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("study_dir", help="the study's output folder (study.csv, study.json)")
+    ap.add_argument("--out", help="the picture (default STUDY_DIR/accuracy.png)")
     ap.add_argument("--speed", type=float, help="particle-steps/s for the wall-time note (default: the reference run's)")
     ap.add_argument("--speed-source", default="", help="where --speed was measured")
     a = ap.parse_args()
+    # matplotlib after the command line, so that --help answers without it
+    global plt
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
     with open(os.path.join(a.study_dir, "study.csv")) as f:
         rows = list(csv.DictReader(f))
     with open(os.path.join(a.study_dir, "study.json")) as f:

@@ -21,12 +21,8 @@ import argparse
 import json
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
+# matplotlib and numpy, imported by main
+np = plt = Rectangle = None
 
 
 def read(path):
@@ -168,11 +164,19 @@ def window_plot(d, meta, window, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("dir")
-    ap.add_argument("--frame", type=int, default=-1)
-    ap.add_argument("--window", type=float, nargs=2, metavar=("FROM_MM", "TO_MM"))
-    ap.add_argument("--out")
+    ap.add_argument("dir", metavar="FIELDS_DIR", help="the field probe's folder")
+    ap.add_argument("--frame", type=int, default=-1, help="the sections' frame (default: the last)")
+    ap.add_argument("--window", type=float, nargs=2, metavar=("FROM_MM", "TO_MM"),
+                    help="the X window of the averaged profile")
+    ap.add_argument("--out", help="the pictures' folder (default FIELDS_DIR)")
     a = ap.parse_args()
+    # matplotlib after the command line, so that --help answers without it
+    global np, plt, Rectangle
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.patches import Rectangle
     out = a.out or a.dir
     os.makedirs(out, exist_ok=True)
     meta = json.load(open(os.path.join(a.dir, "fields.json")))

@@ -6,15 +6,12 @@
                                         before and after)
     plot_plate_drag.py sweep SWEEP_DIR  Figs. 3, 5, 6 of Kobayakawa et al. (2018) from sweep.csv
 """
+import argparse
 import csv
 import json
 import os
-import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+plt = None  # matplotlib.pyplot, imported by main
 
 
 def read_csv(path):
@@ -109,7 +106,18 @@ def plot_sweep(d):
     plt.close(fig)
 
 
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", choices=("run", "sweep"), help="one run's plots or a sweep's figures")
+    ap.add_argument("dir", help="the run's or the sweep's output folder")
+    a = ap.parse_args()
+    # matplotlib after the command line, so that --help answers without it
+    global plt
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    (plot_run if a.what == "run" else plot_sweep)(a.dir)
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("run", "sweep"):
-        sys.exit(__doc__)
-    (plot_run if sys.argv[1] == "run" else plot_sweep)(sys.argv[2])
+    main()
