@@ -1,4 +1,4 @@
-// dem_accuracy_study: the accuracy study of the plate drag (issue 6, docs/accuracy.md).
+// dem_accuracy_study: the accuracy study of the plate drag (docs/accuracy.md).
 //
 //   dem_accuracy_study STUDY.yaml [--jobs N] [--threads N] [--out DIR] [--list] [--collect]
 //                      [--keep STUDY.csv] [--point NAME] [--no-plots] [--quiet]

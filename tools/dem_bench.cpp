@@ -1,6 +1,7 @@
-// dem_bench: the core benchmark (issue 2, "Benchmark"). Worlds are built in code, no YAML.
+// dem_bench: the core benchmark (docs/performance.md, "Core benchmark"). Worlds are built in
+// code, no YAML.
 //
-// Scene: the bed of the LIGGGHTS reference in the issue, glass-like spheres of diameter
+// Scene: the bed of the LIGGGHTS reference run (docs/liggghts.md), glass-like spheres of diameter
 // uniform in 5.25-6.6 mm, density 2500 kg/m^3, k_n 1e5 N/m, k_t = k_n/4, e 0.9, mu_s 0.3,
 // mu_r 0.03, dt 2.5e-6 s, an open-top box (floor and four side walls) under gravity.
 //
@@ -247,7 +248,7 @@ Tile settledTile(const std::string& cacheDir) {
     std::fprintf(stderr, "dem_bench: tile time step refused\n");
     std::exit(1);
   }
-  // rest: weight times diameter is ~1e-5 J per particle; stop 1e5 times below that
+  // rest: weight times diameter is ~1e-5 J per particle; at rest is 1e5 times below that
   const double threshold = 1e-10;
   double ke = 0.0;
   while (w.time() < 3.0) {
@@ -500,8 +501,9 @@ Memory measureMemory(const World& w) {
     m.rebuildGrid = bytesOf(grid.cellStart) + bytesOf(grid.cellItems) + bytesOf(grid.cellOf);
   }
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
-    // the wall contacts' springs are contact history too (issue 2 counts memory as at most
-    // 300 B per particle plus the contact history), the candidates are not
+    // the wall contacts' springs are contact history too (the memory target is at most 300 B
+    // per particle plus the contact history: docs/performance.md, Memory), the candidates
+    // are not
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->force);
     m.history += bytesOf(wc->hist);
   }
@@ -886,8 +888,8 @@ int runPlain(const Args& a) {
   // CPU time of the process (all its threads): on a shared machine, time spent descheduled
   // is not counted, so one-thread numbers are steadier than by the clock on the wall
   // the share of the law's blocks of contacts that read their last history as a run of
-  // slots (PairForceBuffer::historyRuns; docs/performance.md, change 28), warm-up included
-  // and the steps that ran in the region of the step before (chained, change 30)
+  // slots (PairForceBuffer::historyRuns), warm-up included, and the steps whose pair forces
+  // ran in the parallel region of the step before (WorldCore::stepsChained)
   const PairForceBuffer& pb = w->core().pairBuffer;
   const int64_t blocks = pb.historyRunBlocks + pb.historyGatherBlocks;
   std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %.3e per CPU-second, "

@@ -260,7 +260,8 @@ def main():
     ap.add_argument("--medium-run", metavar="DIR", help="the medium scene's drag")
     ap.add_argument("--medium-sweep", metavar="DIR", help="the medium scene's sweep (with its fields)")
     ap.add_argument("--notes", help="a markdown file with the honest reading, appended")
-    ap.add_argument("--out", help="the page (default docs/results.md)", default=os.path.join(os.path.dirname(__file__), "..", "docs", "results.md"))
+    ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs", "results.md"),
+                    help="the page (default docs/results.md)")
     a = ap.parse_args()
     figdir = os.path.join(os.path.dirname(a.out), "figures")
     os.makedirs(figdir, exist_ok=True)

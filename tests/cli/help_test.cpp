@@ -89,7 +89,8 @@ TEST_CASE("every program in tools/ answers --help, -h and --version, and refuses
   programs.push_back({"dem_bullet_examples", DEM_BULLET_EXAMPLES_EXE, "box",
                       {"box", "bucket", "--seconds", "--substeps", "--threads", "--every"}});
 #else
-  WARN("dem_bullet_examples is not built (no Bullet: tools/dem_bullet_examples.cmake); not checked");
+  WARN("dem_bullet_examples is not built (no Bullet: tools/dem_bullet_examples.cmake); "
+       "not checked");
 #endif
   const fs::path dir = emptyDir("cli_help");
   for (const Program& p : programs) {
