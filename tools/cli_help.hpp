@@ -64,6 +64,17 @@ inline int missingValue(const Program& p, std::string_view option) {
   return usageError(p, "%.*s needs a value", int(option.size()), option.data());
 }
 
+// An argument that is none of the program's options: its one file (`what`: "scene file"), kept
+// in `file`; nullopt then. An unknown option or a second file is a usage error: 2.
+inline std::optional<int> fileArgument(const Program& p, const std::string& arg, std::string& file,
+                                       const char* what) {
+  if (!arg.empty() && arg[0] == '-') return unknownOption(p, arg);
+  if (!file.empty())
+    return usageError(p, "more than one %s ('%s', '%s')", what, file.c_str(), arg.c_str());
+  file = arg;
+  return std::nullopt;
+}
+
 // A command line without what the program needs (its scene, say): the usage on stderr, 2.
 inline int badUsage(const Program& p) {
   std::fputs(p.usage.c_str(), stderr);

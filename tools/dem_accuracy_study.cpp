@@ -118,11 +118,8 @@ int main(int argc, char** argv) {
     else if (a == "--quiet") quiet = true;
     else if (a == "--jobs" || a == "--threads" || a == "--out" || a == "--point" || a == "--keep")
       return dem::cli::missingValue(kProgram, a);  // (the last argument)
-    else if (!a.empty() && a[0] == '-') return dem::cli::unknownOption(kProgram, a);
-    else if (file.empty()) file = a;
-    else
-      return dem::cli::usageError(kProgram, "more than one study file ('%s', '%s')",
-                                  file.c_str(), a.c_str());
+    else if (const auto rc = dem::cli::fileArgument(kProgram, a, file, "study file"))
+      return *rc;
   }
   if (file.empty()) return dem::cli::badUsage(kProgram);
   if (!keep.empty() && !collectOnly) {

@@ -58,11 +58,10 @@ int fail(const std::string& msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scene = "configs/host_example.yaml";
+  std::string scene;
   int64_t substeps = 20;
   double depth = 8e-3, distance = 30e-3, speed = 0.1;
   int every = 10;
-  bool sceneGiven = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (const auto rc = dem::cli::standardOption(kProgram, a)) return *rc;
@@ -87,15 +86,10 @@ int main(int argc, char** argv) {
     else if (a == "--distance-mm") distance = 1e-3 * num("--distance-mm");
     else if (a == "--speed") speed = num("--speed");
     else if (a == "--every") every = int(count("--every", 1 << 30));
-    else if (!a.empty() && a[0] == '-') return dem::cli::unknownOption(kProgram, a);
-    else if (!sceneGiven) {
-      scene = a;
-      sceneGiven = true;
-    } else {
-      return dem::cli::usageError(kProgram, "more than one scene file ('%s', '%s')",
-                                  scene.c_str(), a.c_str());
-    }
+    else if (const auto rc = dem::cli::fileArgument(kProgram, a, scene, "scene file"))
+      return *rc;
   }
+  if (scene.empty()) scene = "configs/host_example.yaml";
 
   // 1. the World, from a YAML scene (dem::Model could equally be filled in code)
   dem::Result<std::shared_ptr<const dem::Model>> model = dem::loadModel(scene);

@@ -190,11 +190,8 @@ int main(int argc, char** argv) {
     else if (a == "--out" || a == "--threads" || a == "--accuracy" || a == "--wall-limit" ||
              a == "--packings" || a == "--bed")  // (the last argument: its value is missing)
       return dem::cli::missingValue(kProgram, a);
-    else if (!a.empty() && a[0] == '-') return dem::cli::unknownOption(kProgram, a);
-    else if (scene.empty()) scene = a;
-    else
-      return dem::cli::usageError(kProgram, "more than one scene file ('%s', '%s')",
-                                  scene.c_str(), a.c_str());
+    else if (const auto rc = dem::cli::fileArgument(kProgram, a, scene, "scene file"))
+      return *rc;
   }
   if (scene.empty()) return dem::cli::badUsage(kProgram);
   if (!opt.bedDir.empty()) {

@@ -68,13 +68,8 @@ int main(int argc, char** argv) {
       opt.threads = int(*n);
     } else if (a == "--quiet") {
       opt.quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      return dem::cli::unknownOption(kProgram, a);
-    } else if (scene.empty()) {
-      scene = a;
-    } else {
-      return dem::cli::usageError(kProgram, "more than one scene file ('%s', '%s')",
-                                  scene.c_str(), a.c_str());
+    } else if (const auto rc = dem::cli::fileArgument(kProgram, a, scene, "scene file")) {
+      return *rc;
     }
   }
   if (scene.empty()) return dem::cli::badUsage(kProgram);
