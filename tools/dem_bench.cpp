@@ -1,6 +1,7 @@
-// dem_bench: the core benchmark (issue 2, "Benchmark"). Worlds are built in code, no YAML.
+// dem_bench: the core benchmark (docs/performance.md, "Core benchmark"). Worlds are built in
+// code, no YAML.
 //
-// Scene: the bed of the LIGGGHTS reference in the issue, glass-like spheres of diameter
+// Scene: the bed of the LIGGGHTS reference run (docs/liggghts.md), glass-like spheres of diameter
 // uniform in 5.25-6.6 mm, density 2500 kg/m^3, k_n 1e5 N/m, k_t = k_n/4, e 0.9, mu_s 0.3,
 // mu_r 0.03, dt 2.5e-6 s, an open-top box (floor and four side walls) under gravity.
 //
@@ -47,6 +48,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "contact/pair_forces.hpp"
 #include "contact/wall_forces.hpp"
@@ -253,7 +255,7 @@ Tile settledTile(const std::string& cacheDir) {
     std::fprintf(stderr, "dem_bench: tile time step refused\n");
     std::exit(1);
   }
-  // rest: weight times diameter is ~1e-5 J per particle; stop 1e5 times below that
+  // rest: weight times diameter is ~1e-5 J per particle; at rest is 1e5 times below that
   const double threshold = 1e-10;
   double ke = 0.0;
   while (w.time() < 3.0) {
@@ -506,8 +508,9 @@ Memory measureMemory(const World& w) {
     m.rebuildGrid = bytesOf(grid.cellStart) + bytesOf(grid.cellItems) + bytesOf(grid.cellOf);
   }
   if (const WallContacts* wc = c.findEffect<WallContacts>()) {
-    // the wall contacts' springs are contact history too (issue 2 counts memory as at most
-    // 300 B per particle plus the contact history), the candidates are not
+    // the wall contacts' springs are contact history too (the memory target is at most 300 B
+    // per particle plus the contact history: docs/performance.md, Memory), the candidates
+    // are not
     m.walls = bytesOf(wc->slot) + bytesOf(wc->pid) + bytesOf(wc->wall) + bytesOf(wc->force);
     m.history += bytesOf(wc->hist);
   }
@@ -893,8 +896,8 @@ int runPlain(const Args& a) {
   // CPU time of the process (all its threads): on a shared machine, time spent descheduled
   // is not counted, so one-thread numbers are steadier than by the clock on the wall
   // the share of the law's blocks of contacts that read their last history as a run of
-  // slots (PairForceBuffer::historyRuns; docs/performance.md, change 28), warm-up included
-  // and the steps that ran in the region of the step before (chained, change 30)
+  // slots (PairForceBuffer::historyRuns), warm-up included, and the steps whose pair forces
+  // ran in the parallel region of the step before (WorldCore::stepsChained)
   const PairForceBuffer& pb = w->core().pairBuffer;
   const int64_t blocks = pb.historyRunBlocks + pb.historyGatherBlocks;
   std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %.3e per CPU-second, "
@@ -934,53 +937,65 @@ int runHash(const Args& a) {
   return 0;
 }
 
-void usage() {
-  std::fprintf(stderr,
-               "usage: dem_bench speed|memory|phases|run|hash|tile [--bed rest|settle] [--n N]\n"
-               "  [--variants full,norolling,norotation,nofriction] [--variant full]\n"
-               "  [--threads 1,2] [--reps R] [--steps S] [--warmup W] [--csv file]\n"
-               "  [--cache dir]   (rest beds need N a multiple of %d)\n"
-               "  [--order sorted|unsorted]  (unsorted: random slots, never re-sorted)\n"
-               "  memory --checkpoint FILE: also the peak memory of writing and reading one\n",
-               kTileCount);
-}
+const dem::cli::Program kProgram{
+    "dem_bench",
+    "usage: dem_bench MODE [--OPTION VALUE ...]\n"
+    "The core benchmark: worlds built in code (glass-like spheres in an open-top box), no YAML.\n"
+    "Modes (speed, memory and phases append CSV rows to --csv, a header when the file is new):\n"
+    "  speed    particle-steps/s for the variants x thread counts, interleaved repeats, medians\n"
+    "  memory   bytes per particle from vector capacities, and the process peak RSS (VmHWM)\n"
+    "  phases   time per phase of the step, each run on its own\n"
+    "  run      just steps (for perf record)\n"
+    "  hash     a checksum of the state after the steps (identical results print the same)\n"
+    "  watch    contacts and kinetic energy of a bed over time (diagnostics)\n"
+    "  tile     settle the rest bed's tile once and cache it\n"
+    "Options:\n"
+    "  --bed rest|settle          a settled bed (copies of one cached tile) or a loose, moving\n"
+    "                             one (default rest)\n"
+    "  --n N                      particles (a rest bed: a multiple of " +
+        std::to_string(kTileCount) + ")\n"
+    "  --variants V,W,...         speed: the variants (full,norolling,norotation,nofriction)\n"
+    "  --variant V                the other modes: the variant (default full)\n"
+    "  --threads N or N,M,...     thread counts (a list for speed and phases)\n"
+    "  --reps R                   speed, phases: repeats\n"
+    "  --steps S                  steps (per repeat)\n"
+    "  --warmup W                 speed: steps before the timing\n"
+    "  --csv FILE                 the CSV file (default <mode>.csv)\n"
+    "  --cache DIR                where the rest bed's tile is cached (default .)\n"
+    "  --order sorted|unsorted    unsorted: random slots, never re-sorted (default sorted)\n"
+    "  --checkpoint FILE          memory: also the peak memory of writing and reading one\n"
+    "  --every N                  watch: steps between rows (default 100)\n"
+    "  -h, --help                 this text\n"
+    "  --version                  the program, the engine's source commit and the build type\n"};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    usage();
-    return 2;
-  }
-  Args a;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    std::string k = argv[i];
-    if (k.rfind("--", 0) != 0) {
-      usage();
-      return 2;
-    }
-    a.kv[k.substr(2)] = argv[i + 1];
-  }
-  if ((argc - 2) % 2 != 0) {
-    usage();
-    return 2;
-  }
-  // the numeric options, checked before any bed is made or any file written
+  if (argc < 2) return dem::cli::badUsage(kProgram);
   const std::string mode = argv[1];
+  if (const auto rc = dem::cli::standardOption(kProgram, mode)) return *rc;
+  static const char* const kModes[] = {"speed", "memory", "phases", "run",
+                                       "hash",  "watch",  "tile"};
+  if (std::find(std::begin(kModes), std::end(kModes), mode) == std::end(kModes))
+    return mode.rfind("-", 0) == 0 ? dem::cli::unknownOption(kProgram, mode)
+                                   : dem::cli::usageError(kProgram, "unknown mode '%s'",
+                                                          mode.c_str());
   // every option checked before any bed is made or any file written: a misspelt one is an
   // error, not ignored
-  for (const auto& option : a.kv) {
-    const std::string& k = option.first;  // (a plain name: clang's lambdas cannot capture a
-                                          // structured binding)
-    static const char* const kKnown[] = {"bed",   "n",     "variants", "variant", "threads",
-                                         "reps",  "steps", "warmup",   "csv",     "cache",
-                                         "checkpoint", "every", "order"};
-    if (std::find_if(std::begin(kKnown), std::end(kKnown),
-                     [&](const char* o) { return k == o; }) == std::end(kKnown)) {
-      std::fprintf(stderr, "dem_bench: unknown option --%s\n", k.c_str());
-      usage();
-      return 2;
-    }
+  static const char* const kKnown[] = {"bed",   "n",     "variants", "variant", "threads",
+                                       "reps",  "steps", "warmup",   "csv",     "cache",
+                                       "checkpoint", "every", "order"};
+  Args a;
+  for (int i = 2; i < argc; i += 2) {
+    const std::string k = argv[i];
+    if (const auto rc = dem::cli::standardOption(kProgram, k)) return *rc;
+    if (k.rfind("--", 0) != 0)
+      return dem::cli::usageError(kProgram, "expected --OPTION VALUE after the mode, got '%s'",
+                                  k.c_str());
+    if (std::find(std::begin(kKnown), std::end(kKnown), k.substr(2)) == std::end(kKnown))
+      return dem::cli::unknownOption(kProgram, k);
+    if (i + 1 >= argc) return dem::cli::missingValue(kProgram, k);
+    a.kv[k.substr(2)] = argv[i + 1];
   }
   if (const std::string o = a.get("order", "sorted"); o != "sorted" && o != "unsorted") {
     std::fprintf(stderr, "dem_bench: --order '%s': expected sorted or unsorted\n", o.c_str());
@@ -1022,6 +1037,5 @@ int main(int argc, char** argv) {
                  t.spheres.size(), t.pairs.size(), t.walls.size());
     return 0;
   }
-  usage();
-  return 2;
+  return 2;  // (not reached: the mode was checked)
 }
