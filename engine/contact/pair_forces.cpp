@@ -92,7 +92,7 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
   }
 }
 
-// Software prefetch of the partners' state (docs/performance.md, change 8). A chunk's
+// Software prefetch of the partners' state (docs/performance.md#prefetch). A chunk's
 // partners beyond its own particles lie where the Morton curve comes back to their region,
 // often far ahead in the arrays; on a bed larger than the caches each such partner misses in
 // every array the kernels read, and the misses of the law's AVX-512 gathers do not overlap
@@ -102,14 +102,15 @@ void ownersOfChunk(const int32_t* __restrict rowStart, int64_t i0, int64_t i1,
 // prefetched one block of kLawBlock contacts ahead, the law running block by block.
 // A prefetch changes no value, so results are the same bit for bit. On a bed that fits in
 // the caches it only costs instructions: the plate drag of 8,500 particles ran 5% slower
-// with it (change 8), so on 1 thread it runs from kPrefetchMinParticles (pair_forces.hpp)
-// up. On 2 threads a partner across the split is in the other core's cache, as far away as
-// memory here: there the chunks with such partners prefetch at any size (changes 15, 22).
+// with it, so on 1 thread it runs from kPrefetchMinParticles (pair_forces.hpp) up. On 2
+// threads a partner across the split is in the other core's cache, as far away as memory
+// here: there the chunks with such partners prefetch at any size
+// (docs/performance.md#prefetch-at-cut).
 inline constexpr int64_t kSelectPrefetch = 32;
 // On a bed larger than the caches (prefetchAll) a partner far along the curve comes from
 // memory, a longer trip than 32 distance tests take: 64 ahead ran the bed of 1e6 1.02x
 // faster on 1 thread and 1e5 1.01-1.04x, where the chunks at a 15,000 bed's 2-thread split
-// ran 0.99x with it (docs/performance.md, change 28).
+// ran 0.99x with it (docs/performance.md#prefetch).
 inline constexpr int64_t kSelectPrefetchLarge = 64;
 inline constexpr int64_t kLawBlock = 64;
 // A result the sums read more than kFarChunks chunks after the chunk that wrote it has left
@@ -460,11 +461,11 @@ template <bool kRotation, bool kSkipZero = false, class R>
 
 // The sums after the barrier, of list[q0 .. q1): particles with pairs on two threads' chunks,
 // whose partial sums, posOf entries and results the other thread wrote. Each such line comes
-// from the other core's cache, as slow as memory here (change 15), and a sum's loads depend
-// on each other (posOf, then the result it points to), so one by one they stall at every
-// in-pair. Prefetched two stages ahead (the posOf entries and partial sums, then the results
-// they point to), the misses of several particles overlap (change 16). The sums themselves
-// are gatherInPairs', in its order: the results are the same bit for bit.
+// from the other core's cache, as slow as memory here, and a sum's loads depend on each other
+// (posOf, then the result it points to), so one by one they stall at every in-pair.
+// Prefetched two stages ahead (the posOf entries and partial sums, then the results they
+// point to), the misses of several particles overlap (docs/performance.md#deferred-sums). The
+// sums themselves are gatherInPairs', in its order: the results are the same bit for bit.
 template <bool kRotation, class R>
 void gatherDeferred(const GatherView<R>& v, const int32_t* __restrict list, int64_t q0, int64_t q1,
                     int comps) {
@@ -498,7 +499,7 @@ void gatherDeferred(const GatherView<R>& v, const int32_t* __restrict list, int6
 // The owned part (OwnedHook::fn) of the chunks a thread's loop has completed, a call for each
 // run of up to kOwnedRunChunks consecutive chunks: fewer calls through the effects and the
 // kick's dispatch than one a chunk, while 4 chunks of a bed at rest (about 0.6 MB) still fit
-// in the core's L2 (docs/performance.md, change 32). A run waits for the next chunk only
+// in the core's L2 (docs/performance.md#owned-part). A run waits for the next chunk only
 // while that could extend it; add() takes chunks in ascending order.
 inline constexpr int64_t kOwnedRunChunks = 4;
 struct OwnedRuns {
@@ -681,9 +682,9 @@ void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bo
 // smoothed paces say the plan's split lags by more than kReplanLag (the slowest thread's
 // work over its pace, against the mean), but not sooner than kReplanEvery evaluations after
 // the plan: a plan costs a serial pass over the list, and the step after it copies the
-// history it moved between threads (lastHistoryOf). Session 11's split re-cut every 32
-// evaluations whether it lagged or not, and lost its gain to that (docs/performance.md,
-// change 13); this one re-cuts only when the two cores' speeds have moved apart (change 17).
+// history it moved between threads (lastHistoryOf). A split re-cut every 32 evaluations
+// whether it lagged or not lost its gain to that; this one re-cuts only when the two cores'
+// speeds have moved apart (docs/performance.md#pace-balancing).
 constexpr double kPaceGain = 0.05;
 constexpr double kReplanLag = 0.04;
 constexpr int64_t kReplanEvery = 64;
@@ -768,11 +769,11 @@ void pairForces(PairKernelArgs& a) {
   const GatherView<R> view(p, nl, b, views);
   // on a bed larger than the caches, every chunk; on a smaller bed split between threads, the
   // chunks with a partner across the split, last written by the other core, a trip as slow
-  // as a load from memory on these machines (change 15). A chunk whose partners are all in
+  // as a load from memory on these machines. A chunk whose partners are all in
   // its own thread's run finds them in its core's cache, as on one thread, and the prefetch
   // only costs it instructions: in the 2-thread plate drag such chunks ran 35.0 ns a contact
   // with it and 32.8 without, against 32.4 on 1 thread, while the chunks at the split ran
-  // 35.6 with it and 36.7 without (docs/performance.md, change 22).
+  // 35.6 with it and 36.7 without (docs/performance.md#prefetch-at-cut).
   const bool prefetchAll = n >= kPrefetchMinParticles;
   const int64_t ahead = prefetchAll ? kSelectPrefetchLarge : kSelectPrefetch;  // (the test's)
   const int32_t* rowStart = nl.rowStart.data();
@@ -932,8 +933,8 @@ void pairForces(PairKernelArgs& a) {
         // each thread the deferred particles of its own chunks (planDeferred is in ascending
         // slot order), so that their forces are written by the thread that integrates them
         // (ThreadSplit): split any other way, their force lines went to the other core and
-        // back at the kick (change 18). Its pace counts this part too, so the plan gives a
-        // thread with more of them fewer chunks.
+        // back at the kick (docs/performance.md#thread-split). Its pace counts this part too,
+        // so the plan gives a thread with more of them fewer chunks.
         const int32_t* d = b.planDeferred.data();
         const int64_t nd = int64_t(b.planDeferred.size());
         const int32_t* d0 = std::lower_bound(d, d + nd, b.chunkStart[b.threadChunk[t]]);
@@ -991,7 +992,7 @@ void pairForces(PairKernelArgs& a) {
 // The sparse kernel where the list's last evaluation touched few of its pairs (a bed
 // settling or flying), else the dense one. Either gives the same bits. (A branch on the
 // choice inside the dense kernel's loop, even one never taken, cost a bed at rest 3-4%:
-// docs/performance.md, change 26.)
+// docs/performance.md#sparse-gather.)
 template <bool F, bool R, bool W, class Res>
 void pairForcesFor(PairKernelArgs& a) {
   PairForceBuffer& b = *a.buffer;

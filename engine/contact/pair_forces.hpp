@@ -36,15 +36,15 @@ namespace dem {
 // Particles per chunk at most: a chunk's particles, pairs, history and results fit in a
 // core's L2. Each thread holds scratch for one chunk (its pair lists and, with rolling, its
 // owners' torques): at 1024 that was 28 B per particle of a 10,000-particle bed at 2 threads,
-// at 512 it is half, for the same speed within the noise (docs/performance.md, memory).
+// at 512 it is half, for the same speed within the noise (docs/performance.md#memory-cuts).
 inline constexpr int64_t kPairChunk = 512;
 
 // Beds of at least this many particles take the large-bed path of the pair forces: the
 // partners' state and the far in-pair results are prefetched (pair_forces.cpp). On a bed
 // that fits in the caches a prefetch only costs instructions on 1 thread; the threshold
-// lies between the 15,000 (no gain measured) and the 1e5 (0.65x the pair forces' time) of
-// docs/performance.md, changes 8 and 14. On a smaller bed split between threads, the chunks
-// with a partner in another thread's run prefetch it (changes 15 and 22).
+// lies between the 15,000 (no gain measured) and the 1e5 (0.65x the pair forces' time)
+// (docs/performance.md#prefetch). On a smaller bed split between threads, the chunks with a
+// partner in another thread's run prefetch it (docs/performance.md#prefetch-at-cut).
 inline constexpr int64_t kPrefetchMinParticles = 32768;
 
 // A contact's results travel from the law to the sums in the scene's PairResultPrecision
@@ -53,7 +53,7 @@ inline constexpr int64_t kPrefetchMinParticles = 32768;
 // sums is rounded, to 6e-8 of a contact force, and both sides of a contact read the same
 // rounded value, so momentum stays exactly conserved. A float result is half the bytes of a
 // double: the arenas are the largest per-particle cost after the state, and on a bed larger
-// than the caches their traffic is the step's (docs/performance.md#single-precision-results;
+// than the caches their traffic is the step's (docs/performance.md#single-precision;
 // what it moves in a drag: docs/accuracy.md). The owner's torque direction with rolling,
 // which lives only in a chunk's scratch, is carried the same way.
 //
@@ -115,7 +115,7 @@ struct PairForceBuffer {
   // settling or flying), the sums skip the in-pairs out of contact, in a kernel of their
   // own, instead of adding their zero results; the same bits either way (pair_forces.cpp,
   // gatherInPairs). Measured: a settling bed at 4% touching 1.08-1.10x faster
-  // (docs/performance.md, change 26). Tests set 0 or 2 to force one kernel.
+  // (docs/performance.md#sparse-gather). Tests set 0 or 2 to force one kernel.
   double sparseBelow = 0.25;
   int64_t sparseEvaluations = 0;  // evaluations that took the sparse kernel
   // The law reads a block of contacts' last history as a run of slots, with vector loads,
@@ -153,14 +153,14 @@ struct PairForceBuffer {
   std::vector<int32_t> farStart, farPair;
   // Per chunk of a plan for several threads on a bed below kPrefetchMinParticles: 1 if one of
   // its pairs has its partner in another thread's run. Only those chunks prefetch their
-  // partners' state there (pair_forces.cpp, change 22); empty for one thread and on a larger
-  // bed, where every chunk prefetches.
+  // partners' state there (docs/performance.md#prefetch-at-cut); empty for one thread and on
+  // a larger bed, where every chunk prefetches.
   std::vector<uint8_t> chunkCrosses;
   // Per thread of the plan: its work in the plan's units, its chunk loop's seconds at the
   // last evaluation, and its pace (work per second, relative to the team's mean, smoothed
   // over evaluations), which weighs the split of the next plan. The two cores of a shared
   // machine can run the same loads up to 1.5x apart, and which one is slow changes from run
-  // to run (docs/performance.md, change 13). The split never changes a result: sums run in
+  // to run (docs/performance.md#pace-balancing). The split never changes a result: sums run in
   // id order whichever thread does them.
   std::vector<double> threadWork, threadSeconds, threadPace;
   // The plan is made again before the next evaluation when the paces say its split lags:
@@ -196,7 +196,7 @@ struct OwnedHook {
 // at a spinning barrier: it finishes that step (its effects) and may begin the next one; if
 // it returns true, that step's pair forces run in the same region, which saves the start and
 // the end of another (libgomp makes a system call at each, about 2 us a step together on
-// these VMs: docs/performance.md, change 30). canChain says whether the kernel's plan and
+// these VMs: docs/performance.md#chained-steps). canChain says whether the kernel's plan and
 // variant serve another step as they stand. With next unset, the region runs one step.
 struct ChainHook {
   bool (*next)(void* ctx, bool canChain) = nullptr;

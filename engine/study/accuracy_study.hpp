@@ -1,5 +1,5 @@
 #pragma once
-// The accuracy study of the plate drag (issue 6): what each numerical setting costs and how
+// The accuracy study of the plate drag: what each numerical setting costs and how
 // far it moves the measured forces. From a reference scene, one setting at a time is swept
 // (the time step as a fraction of the contact time, k_n, the particle size, the Verlet skin,
 // an optional effect switched off, the precision of the pair results); every point is one runPlateDrag in its own folder, so an
