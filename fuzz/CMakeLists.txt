@@ -1,4 +1,4 @@
-# libFuzzer targets for the three readers of untrusted files (issue 7): the YAML scene loader,
+# libFuzzer targets for the three readers of untrusted files: the YAML scene loader,
 # the mesh loader and the checkpoint reader. A project of its own, so the main build is not
 # touched; .ci/fuzz.sh configures it with clang:
 #   CC=clang CXX=clang++ cmake -S fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \

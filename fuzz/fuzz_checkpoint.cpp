@@ -3,9 +3,10 @@
 // reaches the reader's own checks (inputs whose first byte is 0xff are used raw instead, to
 // test the header and checksum paths). Never a crash, an abort or a sanitizer report.
 // With DEM_FUZZ_STEP=1 a checkpoint that loads is also stepped twice (whatever the reader
-// accepts should be safe to run); off by default, because a loaded particle with a huge
-// finite velocity still reaches a known overflow in CellGrid::build (neighbor/cell_grid.cpp,
-// int(floor(span / cell)) before the cell-count cap; see the issue 7 report).
+// accepts should be safe to run); off by default, since it fuzzes the step rather than the
+// reader. A loaded particle with a huge finite velocity is what stepping finds: CellGrid::build
+// clamps the cell count in double before it becomes an int, so such a particle widens the
+// cells instead of overflowing (neighbor/cell_grid.cpp).
 #include <unistd.h>
 
 #include <cstddef>

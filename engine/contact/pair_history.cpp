@@ -113,8 +113,8 @@ std::vector<int64_t> PairHistory::slotsFor(int64_t matched) {
   // A rebuild's contacts fit in the blocks as they are: they held the last step's contacts,
   // of which the carried ones are a subset. Kept, with their caps, the blocks are neither
   // freed and zeroed here nor regrown by the next two steps (a step keeps a block whose cap
-  // matches its thread's arena): before, the three allocations were about a fifth of a
-  // rebuild's time at 1e5, in memset and page faults (docs/performance.md, change 12). A
+  // matches its thread's arena): freeing and regrowing them, three allocations, took about a
+  // fifth of a rebuild's time at 1e5, in memset and page faults (docs/performance.md#rebuild). A
   // block's last slot, its zero, is never written (HistoryBlock), so it needs no zeroing.
   const int64_t perBlock = kSlotMask - 1;  // the slots a posOf entry can name
   const auto slots = [&](const HistoryBlock& b) {

@@ -7,9 +7,9 @@
 // half the list's pairs at rest), written with contiguous stores. The next step reads it back
 // through the pair's posOf entry of the last evaluation (pair_forces.hpp); a pair that did
 // not touch then (posOf 0) starts from zero. Two blocks per thread, swapped after each step:
-// `last`, read, and `next`, written. Before, the history was one array in list order, read
-// and written with gathers and scatters; on a bed larger than the caches that cost the most
-// of the step's memory traffic (docs/performance.md, change 6).
+// `last`, read, and `next`, written. One array in list order, read and written with gathers
+// and scatters, would touch nearly every line of it twice a step on a bed larger than the
+// caches: the pair forces at 1e5 ran 10% faster this way (docs/performance.md#history).
 //
 // Across a rebuild the history leaves the list keyed by particle ids (CarriedHistory) and
 // comes back into the `last` blocks' own memory, in the new list's order, addressed by its

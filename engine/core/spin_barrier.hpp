@@ -2,7 +2,7 @@
 // A barrier for the threads of one parallel region that spins on a cache line. libgomp's
 // barrier makes the last thread to arrive call futex_wake, a system call, whether or not a
 // thread sleeps: 1.2 us a barrier on these VMs against 0.07 us spinning
-// (bench/diagnostics/sync_cost.cpp; docs/performance.md, change 29). A waiter that has spun
+// (bench/diagnostics/sync_cost.cpp; docs/performance.md#spin-barrier). A waiter that has spun
 // long yields its core, so that more threads than cores (tests run side by side, a sanitizer)
 // still make progress; with OMP_WAIT_POLICY=passive (waiting threads should not spin, as
 // the tests ask of OpenMP) it yields at once.

@@ -5,7 +5,7 @@
 // drag it sat at 0.55-0.60 of the particles. A loop split evenly beside it gives the particles
 // between the two cuts to the other thread, and every step their state and force lines cross
 // between the cores twice (written by one, read by the other), each trip as slow as a load
-// from memory on these machines (docs/performance.md, change 18). The integration and the
+// from memory on these machines (docs/performance.md#thread-split). The integration and the
 // walls follow the pair plan's cut instead. The split never changes a result: every such loop
 // computes each particle on its own, whichever thread does it.
 #include <cstdint>

@@ -15,7 +15,7 @@ namespace {
 // Plain restrict pointers and an omp simd loop, like kickDrift: through the vectors'
 // operator[] the compiler cannot tell the arrays apart, and the loop stayed scalar, with
 // every store reloading what followed it (5.7% of a 2-thread plate drag's samples against
-// kickDrift's 2.3%, which does more; docs/performance.md, change 18).
+// kickDrift's 2.3%, which does more; docs/performance.md#kick-loops).
 template <bool kGravity, bool kRotation>
 void kickRange(ParticleState& p, double h, const Vec3& g, int64_t i0, int64_t i1) {
   const double gx = g.x(), gy = g.y(), gz = g.z();
@@ -69,8 +69,8 @@ void halfKick(ParticleState& p, double h, const Vec3& g, const ThreadSplit& spli
 // half-kick of the step before first, with the same force (kickKickDrift). Its kick is
 // halfKick's, written out again over the same restrict pointers (it must give the same
 // numbers as a kick then a drift): one kick body shared through a struct of pointers made a
-// whole plate drag 6-9% slower on 1 and 2 threads (session 17, 5 interleaved pairs), the
-// compiler no longer telling the arrays apart.
+// whole plate drag 6-9% slower on 1 and 2 threads, the compiler no longer telling the arrays
+// apart (docs/performance.md#kick-loops).
 template <bool kGravity, bool kRotation, bool kTwice>
 double kickDriftRange(ParticleState& p, double h, double dt, const Vec3& g,
                       const ReferencePositions& ref, int64_t i0, int64_t i1) {

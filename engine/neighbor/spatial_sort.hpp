@@ -36,10 +36,10 @@ inline uint64_t spread3(uint64_t v) {
 // 1,935 lines of the 9 moving-state arrays with the plain curve; with the halves, 372 pairs
 // and 684 lines, and with the layers packed, 504 lines; a fiftieth of the slots away from the
 // middle, about 1,800, 1,000 and 800 (bench/split_lines.py). The halves made the 2-thread
-// drag 1.01-1.05x faster and the layers about 1% more (docs/performance.md, change 21; the
-// drag is sorted in slabs since change 23). The forces do not depend on the slot order (the
-// sums run in id order), and one thread loses nothing measurable: the pairs across the plane
-// are a layer one cell thick.
+// drag 1.01-1.05x faster and the layers about 1% more (docs/performance.md#median-halves; the
+// drag itself, below kSlabOrderMaxParticles, is sorted in slabs). The forces do not depend on
+// the slot order (the sums run in id order), and one thread loses nothing measurable: the
+// pairs across the plane are a layer one cell thick.
 std::vector<int32_t> mortonOrder(const ParticleState& p, const CellGrid& grid);
 
 // The slot order by slab, one cell thick across the grid's longest axis, then by the Morton
@@ -50,7 +50,7 @@ std::vector<int32_t> mortonOrder(const ParticleState& p, const CellGrid& grid);
 // curve's jumps put some of them thousands of slots away. And any cut of the slots between
 // threads is a plane, with a partial slab at it, wherever the pair plan puts it: the plan's
 // cut follows the threads' paces, and in the plate drag sat at 0.53-0.55 of the slots, past
-// the median halves' layers. Measured against mortonOrder (docs/performance.md, change 23):
+// the median halves' layers. Measured against mortonOrder (docs/performance.md#slab-order):
 // 1.006-1.054x on 1 thread and 1.035-1.070x on 2 at 1e4 and 15,000 particles at rest; on a
 // bed of 1e5, 0.96-0.99x, the slabs holding thousands of particles, so large beds keep the
 // Morton curve.

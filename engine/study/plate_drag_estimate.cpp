@@ -29,7 +29,7 @@ namespace {
 // No gravity (it would drag the layers along the walls), no tool. Its contacts neither open
 // nor form, so it times the same problem in every run (tests/study/plate_drag_estimate_test).
 // It is still lighter than a drag: no plate, no rebuilds, and a lattice's regular neighbours.
-// Side by side in one sitting (session 12), real drags ran at 0.70-0.74 of its speed on the
+// Side by side in one sitting, real drags ran at 0.70-0.74 of its speed on the
 // small scene (1.45e7 block, 1.06e7 drag on 1 thread; 2.6-2.8e7 and 1.9e7 on 2) and at 0.59
 // on the medium scene (2.4e7, 1.4e7 on 2 threads); in a slower sitting the small scene's
 // drag ran at 1.00 of it on 1 thread and 0.70 on 2 (bench/estimate_check.sh measures it).

@@ -26,7 +26,7 @@ enum Phase : uint32_t {
   // (afterOwnedForces). These effects add before the kPhaseForces ones. When a scene has no
   // kPhaseForces effect, each thread also does the closing half-kick of its particles there:
   // the step has two parallel regions fewer, and each thread integrates forces it just wrote
-  // (docs/performance.md, change 19).
+  // (docs/performance.md#owned-part).
   kPhaseOwnedForces = 1u << 4,
 };
 
@@ -60,9 +60,9 @@ class Effect {
   // an effect evaluates its contacts there into buffers of its own and writes no particle's
   // force; addOwnedForces then adds them, called on runs of the thread's particles (disjoint,
   // together all of them), each as soon as its pair sums are complete, mostly inside the
-  // pair forces' chunk loop while they are still in cache (docs/performance.md, change 32).
+  // pair forces' chunk loop while they are still in cache (docs/performance.md#owned-part).
   // The evaluations so run before the barrier that the sums of particles on two threads'
-  // chunks wait for, where the pair plan balances them between the threads (change 20). An
+  // chunks wait for, where the pair plan balances them between the threads (same section). An
   // effect may also do all of its work in addOwnedForces; each call's cost should follow its
   // run's particles, not all of the effect's (a call per few chunks).
   virtual void prepareOwnedForces(WorldCore&, const OwnedParticles&) {}
@@ -73,7 +73,7 @@ class Effect {
   // changes the particles (positions, velocities, spins, forces, their number). Where no
   // kPhaseEndOfStep or kPhaseBeginStep effect does, World::step does the next step's half-kick
   // and drift inside this step's pair forces' region, and between the two the particles are
-  // half a step ahead (WorldCore::steps; docs/performance.md, changes 24, 25 and 30). The
+  // half a step ahead (WorldCore::steps; docs/performance.md#fused-steps and #chained-steps). The
   // default is the safe answer. An effect that looks at the particles every N steps says at
   // which; one that moves only its own body or reads only its own state (a tool) says never.
   // At such a step its endOfStep, and the next step's beginStep, may run on one thread inside
