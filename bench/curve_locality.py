@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """How far apart in memory the neighbours of a bed sit after sorting along a Morton or a
-Hilbert curve of the cells (docs/performance.md, Profile, session 12).
+Hilbert curve of the cells (docs/performance.md#spatial-sort).
 
     /usr/bin/python3 bench/curve_locality.py NX NY NZ     # e.g. 203 203 25: the 1e6 slab
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The core benchmark (issue 2, "Benchmark"): builds dem_bench (Release, -march=native), runs
+# The core benchmark: builds dem_bench (Release, -march=native), runs
 # every case, profiles the step with perf, writes bench/results/<machine>/*.csv and regenerates
 # the performance table (README.md block, docs/perf_table.md).
 #
@@ -87,7 +87,7 @@ if [ "$quick" = 0 ]; then
 fi
 # beds settling: the full model; each block spans neighbour rebuilds. The 1e4 bed's blocks
 # are 1500 steps (about 0.15 s): at 300 (0.03 s) one of this VM's 15 us gaps in one repeat
-# moved its 2-thread ratio by 0.1 (docs/performance.md, change 27)
+# moved its 2-thread ratio by 0.1 (docs/performance.md#core-benchmark)
 run speed --bed settle --n 10000 --variants full --reps 5 --steps 1500 --csv "$out/speed.csv"
 if [ "$quick" = 0 ]; then
   run speed --bed settle --n 100000 --variants full --reps 3 --steps 200 --csv "$out/speed.csv"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# How the cost of a particle-step grows with the bed (issue 2, item 7: "cost per particle-step
-# flat from 1e4 to 1e6"), and what the spatial sort does for it. dem_bench's bed at rest,
+# How the cost of a particle-step grows with the bed (the benchmark's target: "cost per
+# particle-step flat from 1e4 to 1e6"), and what the spatial sort does for it
+# (docs/performance.md#bed-size). dem_bench's bed at rest,
 # full model, one thread pinned to one core, at each size twice:
 #   sorted:   the engine as it runs (particles re-sorted along the Morton curve, or in slabs
 #             on beds that fit in the caches, every 20 list builds);

@@ -2,9 +2,9 @@
 """How many neighbour pairs, and lines of moving state, cross the cut between two threads'
 slots, for the plain Morton curve of the cells, for the curve within the two halves of the
 median plane across the longest axis, for that order with the layers within one cell of the
-plane packed next to each other (the engine's order since change 21,
-neighbor/spatial_sort.hpp), and for that order with its plane at the cut itself (tried in
-session 22 and not kept: docs/performance.md).
+plane packed next to each other (the engine's order on beds from kSlabOrderMaxParticles up,
+neighbor/spatial_sort.hpp), and for that order with its plane at the cut itself (tried and
+dropped: docs/performance.md#tried-and-dropped).
 
     /usr/bin/python3 bench/split_lines.py out/liggghts/bed.csv     # the plate drag's bed
 
@@ -14,10 +14,10 @@ plate drag's. Cells of the list's cutoff (2 r_max + skin) from the particles' lo
 as the engine's grid. For a cut at a fraction f of the slots it prints the pairs whose ends
 lie on both sides, the particles at their ends, and the cache lines those particles occupy
 in the 9 arrays a thread writes and the other reads (position, velocity, spin: 8 doubles a
-line): each such line is a trip between the cores every step (docs/performance.md,
-change 21). The pair plan cuts near, not at, the middle (its split balances work and the
-threads' paces): cuts at 0.48-0.54 are printed (the timing drag's sat at 0.53-0.55 with the
-median plane).
+line): each such line is a trip between the cores every step
+(docs/performance.md#median-halves). The pair plan cuts near, not at, the middle (its split
+balances work and the threads' paces): cuts at 0.48-0.54 are printed (the timing drag's sat
+at 0.53-0.55 with the median plane).
 """
 import sys
 
@@ -60,8 +60,8 @@ median = np.sort(x[:, axis])[n // 2]
 orders = {
     'plain Morton': lambda f: np.lexsort((np.arange(n), key)),
     'median halves': lambda f: np.lexsort((np.arange(n), key, x[:, axis] >= median)),
-    'median layers': lambda f: layered(0.5),  # the engine's (change 21)
-    'layers at cut': layered,  # the plane at the plan's cut (session 22, not kept)
+    'median layers': lambda f: layered(0.5),  # the engine's (mortonOrder)
+    'layers at cut': layered,  # the plane at the plan's cut (tried and dropped)
 }
 print(f"{n} particles, extent {np.ptp(x, 0) * 1e3} mm, {len(pairs)} list pairs, "
       f"longest axis {'xyz'[axis]}")

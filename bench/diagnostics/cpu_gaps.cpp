@@ -2,7 +2,7 @@
 // machine takes the core away (interrupts, and on a VM the hypervisor, which the guest's
 // own counters do not show). Every gap longer than 3 us over 2 s is counted.
 //   g++ -O2 bench/diagnostics/cpu_gaps.cpp -o /tmp/cpu_gaps && taskset -c 0 /tmp/cpu_gaps
-// Run it with nothing else on the machine. docs/performance.md, after change 20.
+// Run it with nothing else on the machine. docs/performance.md#noise.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

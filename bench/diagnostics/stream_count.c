@@ -1,7 +1,7 @@
 // How one core's streaming bandwidth depends on the number of arrays read at once: a sum
 // over K arrays (each 1/K of the working set, offset so that no two alias in the caches),
 // element by element, one of them written back. The step reads some 40 particle, list,
-// history and result arrays in the same sweep (docs/performance.md, session 24), and a
+// history and result arrays in the same sweep (docs/performance.md#large-beds), and a
 // working set past the L3 drops from about 20 GB/s at 16 streams to 5-10 at 24-48 here.
 //
 //   cc -O2 -march=native -o /tmp/stream_count bench/diagnostics/stream_count.c

@@ -2,9 +2,9 @@
 // parallel region (fork and join), and the engine's spinning barrier (engine/core/
 // spin_barrier.hpp, the one inside the pair forces' region), each repeated in a tight loop.
 //   g++ -O2 -fopenmp -Iengine bench/diagnostics/sync_cost.cpp -o /tmp/sync_cost && /tmp/sync_cost 200000
-// docs/performance.md, after change 20 and change 29. (Until change 29 the spinning barrier
-// was one of this file's own, the same sense-reversing pair of atomics, timed with and
-// without a pause in its loop: 0.069 and 0.080 us then.)
+// docs/performance.md#noise and #spin-barrier. (A spinning barrier of this file's own, the
+// same sense-reversing pair of atomics, timed with and without a pause in its loop, took
+// 0.069 and 0.080 us.)
 #include <omp.h>
 
 #include <cstdio>

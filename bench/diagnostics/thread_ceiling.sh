@@ -20,7 +20,7 @@
 # On these 2-vCPU machines one core can run 0.7-0.8x the other, for minutes at a time, and
 # the host can place the two vCPUs on two core complexes (a line takes about 220 ns), on one
 # (50-80 ns), or on the two hyperthreads of one core (35-47 ns, and two drags at once run at
-# about 0.6x each: docs/performance.md, session 21). So the ceiling can be well below 2 and a
+# about 0.6x each: docs/performance.md#noise). So the ceiling can be well below 2 and a
 # 1.8x speedup out of reach of any code. Stop anything else running first.
 set -euo pipefail
 if [ $# -lt 2 ]; then

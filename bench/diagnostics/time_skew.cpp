@@ -1,6 +1,6 @@
 // Whether running several steps in one sweep over the particles (time skewing) makes the cost
 // per particle-step of a bed larger than the caches that of a bed inside them: the question
-// behind issue 2's flat cost from 1e4 to 1e6 particles (docs/performance.md, session 26).
+// behind a flat cost from 1e4 to 1e6 particles (docs/performance.md#step-model).
 //
 // A stand-alone model of the engine's step, not the engine: a jittered cubic lattice of
 // spheres, each touching its 6 face neighbours (3 pairs a particle in a half list, about the
@@ -15,7 +15,8 @@
 // HISTORY "inplace" updates each pair's history where it is; "two" reads it from one array
 // and writes it to the other, by the step's parity (the engine's last and next blocks).
 // KICK "chunk" kick-drifts a chunk's particles right after their sums; "sweep" does all of
-// them after the step's chunk loop (the engine before change 32), at depth 1 only.
+// them after the step's chunk loop (what the engine did before its owned part moved into the
+// loop: docs/performance.md#owned-part), at depth 1 only.
 //
 // Depth D > 1 runs D steps in one sweep: step n + d works on chunk s - d L while step n works
 // on chunk s, where L chunks cover the farthest partner. Then step n + d reads only particles

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Our engine against LIGGGHTS 3.8 on the same plate drag (project issue 6, item 4), and on
-# issue 2's bed at rest. One script, from the repository root of a fresh Debian 12 machine:
+# Our engine against LIGGGHTS 3.8 on the same plate drag, and on the core benchmark's bed at
+# rest. One script, from the repository root of a fresh Debian 12 machine:
 #
 #   bench/liggghts/run_compare.sh
 #
@@ -27,8 +27,8 @@
 # force runs even when finished ones are there).
 # Results stay in out/liggghts/; a second run reuses the prepared beds and redoes the timing
 # and noise runs (the force runs too with LIG_REDO=1). 52 minutes on the 2 shared cores of
-# the project machine at load 6-10; 9 minutes (525-551 s) on them otherwise idle (session 6:
-# LIG_REDO=1 with 3 beds, or 2 new beds of 5).
+# the project machine at load 6-10; 9 minutes (525-551 s) on them otherwise idle (LIG_REDO=1
+# with 3 beds, or 2 new beds of 5).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="$(pwd)"
@@ -142,7 +142,7 @@ for r in $(seq 1 "$reps"); do
   done
 done
 
-# the bed at rest (issue 2): dem_bench's settled tile, cached in build/bench-cache
+# the bed at rest (the core benchmark's): dem_bench's settled tile, cached in build/bench-cache
 mkdir -p build/bench-cache
 # one thread: the tile settles in under a minute; two threads on a busy machine take many times longer
 OMP_NUM_THREADS=1 $nice_ build/tools/dem_bench tile --cache build/bench-cache

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # How the cost of a particle-step grows with the bed, in our engine and in LIGGGHTS 3.8, on
-# issue 2's bed at rest (dem_bench's settled tile of 2500 particles, copied as dem_bench
-# lays it out; LIGGGHTS reads the same positions through prepare.py rest). Issue 2 asks for
-# a cost per particle-step flat from 1e4 to 1e6; this shows what the peer code does on the
-# same machine between a bed that fits in the L3 and beds that do not.
+# the core benchmark's bed at rest (dem_bench's settled tile of 2500 particles, copied as
+# dem_bench lays it out; LIGGGHTS reads the same positions through prepare.py rest). The
+# benchmark asks for a cost per particle-step flat from 1e4 to 1e6; this shows what the peer
+# code does on the same machine between a bed that fits in the L3 and beds that do not
+# (docs/performance.md#against-liggghts).
 #
 #   bench/liggghts/size_scaling.sh ["15000 100000"] [REPS]
 #
