@@ -165,8 +165,8 @@ A('Machine: %s; %s; LIGGGHTS %s (Debian package `liggghts`, MPI only: no OpenMP 
 A('A cache line from one vCPU to the other (`bench/diagnostics/core_to_core.c`): %s at the start, %s at '
   'the end. About 220 ns is a trip between two core complexes, 50-80 ns one within a shared L3, 35-47 ns '
   'between the two hyperthreads of one core, where two workers share one core\'s units: the host\'s '
-  'placement of the two vCPUs bounds what 2 workers of either code can gain (docs/performance.md, '
-  'session 21).\n' % (meta.get('core to core at start', '?'), meta.get('core to core at end', '?')))
+  'placement of the two vCPUs bounds what 2 workers of either code can gain '
+  '(docs/performance.md#noise).\n' % (meta.get('core to core at start', '?'), meta.get('core to core at end', '?')))
 A('## Speed: particle-steps per second\n')
 A('Every repeat runs our engine and LIGGGHTS back to back at 1 worker, both pinned to the same core (cpu0 in '
   'odd repeats, cpu1 in even ones: the two vCPUs of this machine can run at 0.75x of each other for hours, '
