@@ -2,20 +2,24 @@
 """Regenerates the performance table from the committed benchmark CSVs.
 
 Reads bench/results/<machine>/{speed,memory,phases}.csv and machine.txt (written by
-bench/run_core_bench.sh), renders one markdown block per machine and writes it
+bench/run_core_bench.sh) and the LIGGGHTS comparison's page, docs/liggghts.md (written by
+bench/liggghts/run_compare.sh), renders one markdown block per machine and writes it
   - to docs/perf_table.md (always), and
   - between the markers <!-- perf-table:begin --> and <!-- perf-table:end --> in README.md,
     when README.md has them (nothing else in README.md is touched).
+Nothing is rerun: the table is regenerated from those stored files alone.
 Standard library only. Usage: bench/update_readme.py [--check]  (--check: exit 1 if stale)
 """
 import csv
 import os
+import re
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULTS = os.path.join(ROOT, "bench", "results")
 BEGIN, END = "<!-- perf-table:begin -->", "<!-- perf-table:end -->"
-LIGGGHTS = 5e6  # particle-steps/s on one core, 15,000-particle bed at rest (issue 2)
+LIGGGHTS_DOC = os.path.join(ROOT, "docs", "liggghts.md")
+NOT_SIDE_BY_SIDE = "\u2014"  # the "vs LIGGGHTS" cell of a row LIGGGHTS did not run side by side
 
 
 def read_csv(path):
@@ -25,12 +29,39 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+def liggghts_rest():
+    """The bed at rest as bench/liggghts/run_compare.sh timed it, ours and LIGGGHTS side by side
+    on one core. Its raw outputs stay in out/liggghts/ (not committed); what is stored is the
+    page it writes through bench/liggghts/report.py, docs/liggghts.md, whose machine line and
+    "Bed at rest, N particles" table are read here. Returns a dict (cpu, date, commit, n, ours,
+    liggghts, ratio: the page's median of the per-repeat ratios at 1 worker) or None."""
+    if not os.path.exists(LIGGGHTS_DOC):
+        return None
+    text = open(LIGGGHTS_DOC).read()
+    m = re.search(r"^Machine: ([^;]*); ([^;]*); .*; ([^;]*); load average at start", text, re.M)
+    sec = re.search(r"^### Bed at rest, ([\d,]+) particles", text, re.M)
+    if not m or not sec:
+        return None
+    row = re.search(r"^\| 1 \| ([0-9.e+-]+) \| ([0-9.e+-]+) \| ([0-9.]+)x \|",
+                    text[sec.end():].split("\n## ", 1)[0], re.M)
+    if not row:
+        return None
+    return {"cpu": m.group(1).strip(), "date": m.group(2).strip(), "commit": m.group(3).strip(),
+            "n": int(sec.group(1).replace(",", "")), "ours": float(row.group(1)),
+            "liggghts": float(row.group(2)), "ratio": row.group(3)}
+
+
+def built_clean(lig):
+    """Whether the comparison ran on a committed build (no uncommitted changes recorded)."""
+    return bool(lig) and "uncommitted" not in lig["commit"] and "dirty" not in lig["commit"]
+
+
 def sci(v):
     m, e = f"{float(v):.2e}".split("e")
     return f"{m}e{int(e)}"
 
 
-def machine_block(name):
+def machine_block(name, lig):
     d = os.path.join(RESULTS, name)
     speed = read_csv(os.path.join(d, "speed.csv"))
     memory = read_csv(os.path.join(d, "memory.csv"))
@@ -72,6 +103,9 @@ def machine_block(name):
                "rebuilds per 1000 steps | vs LIGGGHTS 1 core |")
     out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     keys = sorted({(r["bed"], int(r["n"])) for r in speed}, key=lambda k: (k[0] != "rest", k[1]))
+    # the only ratio to LIGGGHTS shown is the one measured side by side, on the bed and machine
+    # LIGGGHTS ran (the comparison's own run, not this table's rate); every other row gets none
+    lig_row = (("rest", lig["n"]) if built_clean(lig) and lig["cpu"] == info.get("cpu") else None)
     for bed, n in keys:
         r1, r2 = row(bed, n, "full", 1), row(bed, n, "full", 2)
         if not r1:
@@ -84,7 +118,7 @@ def machine_block(name):
             f"{1e9 / float(r1['best_particle_steps_per_s']):.0f} | "
             f"{float(r1['pairs_per_particle']):.2f} | "
             f"{float(r1['contacts_per_particle']):.2f} | {float(r1['rebuilds_per_1000_steps']):.1f} | "
-            f"{float(r1['best_particle_steps_per_s']) / LIGGGHTS:.2f}x |")
+            f"{lig['ratio'] + 'x' if (bed, n) == lig_row else NOT_SIDE_BY_SIDE} |")
     out.append("")
 
     # optional effects
@@ -161,10 +195,27 @@ def machine_block(name):
 def render():
     machines = sorted(m for m in os.listdir(RESULTS)
                       if os.path.isdir(os.path.join(RESULTS, m))) if os.path.isdir(RESULTS) else []
-    blocks = [b for b in (machine_block(m) for m in machines) if b]
+    lig = liggghts_rest()
+    blocks = [b for b in (machine_block(m, lig) for m in machines) if b]
     head = ("Core benchmark (`bench/run_core_bench.sh`; method and profile in "
-            "[docs/performance.md](docs/performance.md)). Reference: LIGGGHTS 3.8 does about "
-            "5e6 particle-steps/s on one core for the 15,000-particle bed at rest.")
+            "[docs/performance.md](docs/performance.md)). ")
+    if built_clean(lig):
+        head += (f"vs LIGGGHTS 1 core: ours over LIGGGHTS 3.8, one core each, measured side by "
+                 f"side by `bench/liggghts/run_compare.sh` on the {lig['n']:,}-particle bed at "
+                 f"rest ([docs/liggghts.md](docs/liggghts.md): {lig['cpu']}, commit "
+                 f"{lig['commit'].split()[0]}, {lig['date']}; LIGGGHTS "
+                 f"{sci(lig['liggghts'])}, ours {sci(lig['ours'])} particle-steps/s there), "
+                 "not against this table's own "
+                 f"rates; {NOT_SIDE_BY_SIDE} where LIGGGHTS did not run the same bed side by side "
+                 "(every other row, the settling beds included).")
+    elif lig:
+        head += (f"vs LIGGGHTS 1 core: {NOT_SIDE_BY_SIDE} in every row: the stored comparison "
+                 f"([docs/liggghts.md](docs/liggghts.md), {lig['date']}) ran on a build with "
+                 f"uncommitted changes (at {lig['commit'].split()[0]}); rerun "
+                 "`bench/liggghts/run_compare.sh` on a committed build.")
+    else:
+        head += (f"vs LIGGGHTS 1 core: {NOT_SIDE_BY_SIDE} in every row: no side-by-side LIGGGHTS "
+                 "run is stored (`bench/liggghts/run_compare.sh` writes docs/liggghts.md).")
     body = "\n\n".join(blocks) if blocks else "No results yet: run bench/run_core_bench.sh."
     return f"{BEGIN}\n{head}\n\n{body}\n{END}\n"
 

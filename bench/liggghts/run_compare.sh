@@ -179,4 +179,6 @@ done
 echo "wall time of the comparison: $(( $(date +%s) - t_start )) s" >> "$out/machine.txt"
 echo "core to core at end: $(bench/diagnostics/core_to_core.sh)" >> "$out/machine.txt"
 $py bench/liggghts/report.py "$out" "$doc"
+# the README's "vs LIGGGHTS 1 core" column is read from this page (bench/update_readme.py)
+[ "$doc" = docs/liggghts.md ] && $py bench/update_readme.py
 log "done in $(( $(date +%s) - t_start )) s: $doc"
