@@ -66,11 +66,14 @@ def main():
     with open(os.path.join(a.study, "study.json")) as f:
         sj = json.load(f)
     ref = next((r for r in study if r["is_reference"] == "1"), None)
-    dbl = next((r for r in study if r["setting"] == "pair_results" and r["value"] == "double"),
-               None)
-    if ref is None or dbl is None:
-        sys.exit("pair_precision_report: the study has no reference or no pair_results double "
-                 "point; run configs/accuracy_precision.yaml to the end")
+    # the drags through the reference's bed in each precision: the reference and the control
+    # (dt_fraction points a few parts in a million off), and the pair_results points
+    same_bed = [r for r in study if r is ref or
+                (r["bed_reused"] == "1" and r["setting"] in ("dt_fraction", "pair_results"))]
+    group = {p: [r for r in same_bed if r["pair_results"] == p] for p in ("single", "double")}
+    if ref is None or not group["double"] or len(group["single"]) < 2:
+        sys.exit("pair_precision_report: the study needs its reference, a pair_results point "
+                 "and the dt_fraction control; run configs/accuracy_precision.yaml to the end")
 
     # cost: medians per (n, threads), double over single
     cost = []
@@ -162,38 +165,69 @@ def main():
     measures = [("mean_drag_N", "<F_D>", "N"), ("sigma_drag_N", "sigma_F", "N"),
                 ("fmax_over_f10", "F_max/F_D(yield)", "")]
     L.append("The plate drag (`configs/accuracy_precision.yaml`: the small scene, %s particles, "
-             "a 40 mm drag; the double point drags through the single reference's bed, so only "
-             "the precision differs; the noise spread is the sample standard deviation over %s "
-             "packings of the reference). Points run by engine %s." % (
-                 ref["particles"], sj.get("noise_repeats", "?"), ref.get("engine_version", "?")))
+             "a 40 mm drag). Every drag here goes through the single reference's bed, so the "
+             "packing is the same; each precision ran at the reference's step and at steps "
+             "changed by a few parts in a million (dt / t_c = %s), a perturbation too small to "
+             "be physics, whose spread is this bed's chaotic divergence. Mean and sample "
+             "standard deviation of each group; the difference of the means in standard errors "
+             "(Welch); and, for scale, the packing noise (the sample standard deviation over %s "
+             "beds of the reference). Points run by engine %s." % (
+                 ref["particles"], ", ".join(sorted({r["dt_fraction"] for r in same_bed})),
+                 sj.get("noise_repeats", "?"),
+                 ", ".join(sorted({r.get("engine_version", "?") for r in study}))))
     L.append("")
-    L.append("| measure | single (reference) | double | double - single | in noise spreads | noise spread |")
+    L.append("| measure | single: mean +- std (n) | double: mean +- std (n) | double - single | in standard errors | packing noise |")
     L.append("|---|---:|---:|---:|---:|---:|")
+    worst = 0.0
     for key, label, unit in measures:
+        vals = {p: [float(r[key]) for r in group[p]] for p in group}
+        mean = {p: statistics.fmean(v) for p, v in vals.items()}
+        std = {p: statistics.stdev(v) if len(v) > 1 else float("nan") for p, v in vals.items()}
+        se2 = sum(std[p] ** 2 / len(vals[p]) for p in vals if len(vals[p]) > 1)
+        t = (mean["double"] - mean["single"]) / se2 ** 0.5 if se2 > 0 else float("nan")
+        if t == t:
+            worst = max(worst, abs(t))
         spread = sj.get("noise_spread_" + key)
-        L.append("| %s | %.4g %s | %.4g %s | %+.3g %s (%+.1f%%) | %.2f | %.3g %s |" % (
-            label, float(ref[key]), unit, float(dbl[key]), unit, float(dbl["dev_" + key]), unit,
-            100.0 * float(dbl["rel_dev_" + key]), float(dbl["z_" + key]),
-            float(spread) if spread is not None else float("nan"), unit))
+        u = (" " + unit) if unit else ""
+        L.append("| %s | %.4g +- %.2g%s (%d) | %.4g +- %.2g%s (%d) | %+.3g%s (%+.1f%%) | %.2f | %.3g%s |" % (
+            label, mean["single"], std["single"], u, len(vals["single"]), mean["double"],
+            std["double"], u, len(vals["double"]), mean["double"] - mean["single"], u,
+            100.0 * (mean["double"] - mean["single"]) / abs(mean["single"]), t,
+            float(spread) if spread is not None else float("nan"), u))
     L.append("")
-    worst = max(float(dbl["z_" + k]) for k, _, _ in measures)
-    ratios = [c["ratio"] for c in cost]
+    L.append("Each drag:")
+    L.append("")
+    for r in same_bed:
+        L.append("- %s (%s, dt = %s t_c): %s" % (
+            r["point"], r["pair_results"], r["dt_fraction"],
+            ", ".join("%s %.4g" % (lab, float(r[k])) for k, lab, _ in measures)))
+    L.append("")
     L.append("## Reading")
     L.append("")
-    L.append("- The drag's measures move by at most %.2f noise spreads between the two "
-             "precisions (the study calls a deviation an error above %s): %s." % (
-                 worst, sj.get("error_threshold", 2),
-                 "within the packing noise" if dbl["error"] == "0" else
-                 "ABOVE the packing noise"))
-    L.append("- Energy is conserved to the same order in both; the history test sees single's "
-             "rounding (about 1e-8 of the force) and double's round-off (about 1e-15).")
+    L.append("- Between the precisions the drag's means differ by at most %.1f standard errors "
+             "of the difference: %s." % (
+                 worst, "no difference that these drags resolve" if worst < 2.0 else
+                 "A DIFFERENCE ABOVE TWO STANDARD ERRORS"))
+    ratios = [c["ratio"] for c in cost]
+    es, ed = energy["single"][0], energy["double"][0]
+    L.append("- The elastic gas keeps its energy to %.1e (single) and %.1e (double) over 1e5 "
+             "steps: %s. The history test sees single's rounding, %.1e of the force, and "
+             "double's round-off, %.1e." % (
+                 es, ed, "the same order, so the integrator's own error at t_c/50 sets it, not "
+                 "the rounding" if max(es, ed) < 3.0 * min(es, ed) else
+                 "%s conserves it markedly better" % ("double" if ed < es else "single"),
+                 history["single"][0], history["double"][0]))
     if ratios:
         L.append("- Double results cost %.2fx to %.2fx the time of single ones per "
-                 "particle-step here (median %.2fx)." % (
-                     min(ratios), max(ratios), statistics.median(ratios)))
+                 "particle-step here (median %.2fx), and the pair buffer %s." % (
+                     min(ratios), max(ratios), statistics.median(ratios), ", ".join(
+                         "%+.0f B per particle at %s" % (
+                             float(mem[(n, "full_double")]["pair_buffer_B"]) -
+                             float(mem[(n, "full_single")]["pair_buffer_B"]), "{:,}".format(n))
+                         for n in sorted({k[0] for k in mem})
+                         if (n, "full_single") in mem and (n, "full_double") in mem)))
     L.append("- The default stays `single`%s." % (
-        " when double costs more and single moves no measure a user reads beyond the noise"
-        if dbl["error"] == "0" else
+        ": it moves no measure of the drag beyond what the drags resolve" if worst < 2.0 else
         "; THIS RUN DOES NOT SUPPORT THAT: see above"))
     L.append("")
     with open(a.doc, "w") as f:

@@ -18,9 +18,11 @@ drag:
   yield_distance_mm: 12.5
   phi_f_ranges_mm: [[5, 15], [15, 25]]
 sweep:
-  pair_results: [double]
+  # double at the reference's step and at the control's: four drags through the bed in each
+  # precision, so that the two are compared as samples, mean against mean
+  pair_results: {precisions: [double], dt_fractions: [0.16, 0.160001, 0.160002, 0.160003]}
   # the control: the reference with its step changed by 6e-6 to 2e-5 of itself, through the
   # same bed. A perturbation that small changes no physics; what it moves is the chaotic
-  # divergence of one bed's drag, the scale against which the double point's deviation on
-  # that bed is read (the packing noise is the scale across beds).
+  # divergence of one bed's drag, the scale against which a deviation on that bed is read
+  # (the packing noise is the scale across beds).
   dt_fraction: [0.160001, 0.160002, 0.160003]

@@ -311,9 +311,28 @@ Result<AccuracyStudy> loadAccuracyStudy(const std::string& path) {
         add("effects_off", name, s, false);
       }
     // the other precision of the pair results, through the reference bed: the same packing,
-    // only the rounding of the contact results between the law and the sums changes
-    if (auto v = sw.find("pair_results"))
-      for (const YamlValue& e : v->asList(1, "a list of single, double")) {
+    // only the rounding of the contact results between the law and the sums changes. As a
+    // map, {precisions: [...], dt_fractions: [...]}, each precision runs at each of those
+    // steps: with fractions a few parts in a million apart, repeats of the drag through one
+    // bed that differ by a perturbation too small to be physics, whose spread is the bed's
+    // chaotic divergence (compare with dt_fraction points at the same fractions)
+    if (auto v = sw.find("pair_results")) {
+      std::vector<YamlValue> names;
+      std::vector<double> fractions{st.reference.dtFraction};
+      if (v->isMap()) {
+        const YamlMap pm = v->asMap();
+        pm.allowKeys({"precisions", "dt_fractions"});
+        names = pm.require("precisions", "a list of single, double").asList(
+            1, "a list of single, double");
+        if (auto f = pm.find("dt_fractions")) {
+          fractions.clear();
+          for (const YamlValue& e : f->asList(1, "a list of fractions of the contact time"))
+            fractions.push_back(e.asDouble(Range::between(0.0, stable, true, false)));
+        }
+      } else {
+        names = v->asList(1, "a list of single, double, or a map {precisions, dt_fractions}");
+      }
+      for (const YamlValue& e : names) {
         const std::string name = e.asString();
         AccuracySettings s = st.reference;
         if (name == "single") s.pairResults = PairResultPrecision::Single;
@@ -322,9 +341,21 @@ Result<AccuracyStudy> loadAccuracyStudy(const std::string& path) {
         if (s.pairResults == st.reference.pairResults)
           e.fail("'" + name + "' is the reference's precision (the scene's precision."
                  "pair_results, or the build's default); expected the other one");
-        add("pair_results", name, s, true);
+        for (double f : fractions) {
+          s.dtFraction = f;
+          const bool atReference = f == st.reference.dtFraction;
+          add("pair_results", name, s, true);
+          if (!atReference) st.points.back().name += "_dt_fraction_" + fmt(f);
+        }
       }
-    // every point's scene must be valid before anything runs
+    }
+    // every point's scene must be valid before anything runs, in a folder of its own
+    std::vector<std::string> names;
+    for (const AccuracyPoint& p : st.points) names.push_back(p.name);
+    std::sort(names.begin(), names.end());
+    if (auto d = std::adjacent_find(names.begin(), names.end()); d != names.end())
+      root.require("sweep", "").fail("point '" + *d + "' is swept twice; expected each value "
+                                     "once");
     for (const AccuracyPoint& p : st.points) {
       auto c = pointConfig(st, p);
       if (!c) root.require("sweep", "").fail(p.name + ": " + c.error().message);
@@ -921,8 +952,8 @@ Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& sc
     out.push_back({"pair_results   " + prec + ": the study's reference", false});
   } else {
     const std::vector<std::string>* row = nullptr;
-    for (const auto& r : csv.rows)
-      if (field(r, "setting") == "pair_results" && field(r, "value") == prec) row = &r;
+    for (const auto& r : csv.rows)  // the first: at the reference's step, where it ran there
+      if (!row && field(r, "setting") == "pair_results" && field(r, "value") == prec) row = &r;
     if (row)
       out.push_back({"pair_results   " + prec + ": studied; " + verdict(*row),
                      field(*row, "error") == "1"});
