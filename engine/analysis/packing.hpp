@@ -22,7 +22,7 @@ SurfaceMap measureSurface(const ParticleState& p, const Aabb& footprint, int nx,
 struct PackingStats {
   // Bulk volume fraction: the particle volume in the bed's interior slab (the footprint inset
   // by one column from its sides, from one column above the floor to one column below the
-  // mean free surface; spheres cut by the slab's planes count their exact part) over the
+  // mean free surface; spheres cut by the slab's faces count their exact part) over the
   // slab's volume. Free of the wall, floor and rough-surface layers, which in a scaled bed
   // only a few tens of diameters deep would otherwise bias phi low by several percent.
   double phi = 0.0;
@@ -36,6 +36,11 @@ struct PackingStats {
 
 // Volume of a sphere (centre height zc, radius r) between the planes z = a and z = b.
 double sphereSliceVolume(double zc, double r, double a, double b);
+
+// Volume of the sphere (centre c, radius r) inside the box b, m^3: exact where only the z
+// planes cut it, else the z integral of the exact disk-rectangle area by adaptive
+// Gauss-Legendre between the heights where the cut changes shape (to about 1e-12 r^3).
+double sphereBoxVolume(const Vec3& c, double r, const Aabb& b);
 
 // phi and phiUnderSurface over the footprint (floor at footprint.lo.z), with surface columns
 // and slab margins about `column` wide (two mean diameters is a good choice); Z from the
