@@ -154,10 +154,14 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
     CHECK(jsonNumber(s, "particles") > 1300);
     CHECK(jsonNumber(s, "dt_s") > 0.0);
     CHECK(jsonNumber(s, "mean_drag_N") > 0.0);  // the bed resists the plate
-    // (packing 0 pours nearly frictionless, mu_s0 0.05: 0.642 and 0.654 in two runs that
-    // differ only in rounding, in a box 9 beads wide)
+    // a poured bed of nearly equal spheres (d 2.8-3.2 mm) is a random packing, between
+    // random loose packing (about 0.55 for frictional spheres) and random close packing
+    // (about 0.64). phi_0 is the interior slab's, 2 d from walls, floor and surface: the
+    // nearly frictionless pour (packing 0, mu_s0 0.05) comes closest to close packing, at
+    // 0.630 +- 0.002 over six seeds; the two-layer frictional one reads 0.567. Above 0.65 the
+    // bed has crystallised or the measure counts wrongly.
     CHECK(jsonNumber(s, "phi0") > 0.55);
-    CHECK(jsonNumber(s, "phi0") < 0.67);
+    CHECK(jsonNumber(s, "phi0") < 0.65);
     CHECK(jsonNumber(s, "Z") > 3.0);
     CHECK(jsonNumber(s, "fmax_N") >= jsonNumber(s, "f10_N"));
     CHECK(jsonNumber(s, "particle_steps_per_s") > 0.0);

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "analysis/packing.hpp"
 #include "core/stop_request.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
@@ -106,13 +107,27 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
   CHECK(ra->dt == Approx(0.1 * ra->contactTime).epsilon(1e-12));
   CHECK(ra->dt < ra->stableStepLimit);
   CHECK(ra->steps == std::llround(0.02 / ra->dt));
-  // a poured bed of frictional beads: loose random packing, a few contacts per bead. In a
-  // box 6 beads wide phi_0 is a coarse number (the free surface over 200 beads): it moved
-  // from 0.672 to 0.683 when the pair results went to single precision, and to 0.718 when the
-  // owner's rolling torque did (chaos, not physics: the 3000-bead beds of falling_bed_test
-  // moved by 0.002-0.003 and stay in their bounds)
-  CHECK(ra->phi0 > 0.45);
-  CHECK(ra->phi0 < 0.75);
+  // phi_0 is the packing of the bed's interior slab, two mean diameters in from the walls,
+  // floor and free surface (analysis/packing.hpp)
+  {
+    auto bed = World::loadCheckpoint(model, (fs::path(a) / "bed.ckpt").string());
+    REQUIRE(bed.ok());
+    const double dMean = bed->particles().meanDiameter();
+    CHECK(ra->phi0 == measurePacking(*bed, model->container, 2.0 * dMean).phi);
+    // A box 6 beads wide has no bulk: that slab is 2 x 2 x 1.8 d here, about 7 beads'
+    // volume, and its phi_0 scatters by +-0.03 from seed to seed (0.57-0.68 over twelve
+    // seeds), a number of the box rather than of the packing. The largest window it affords,
+    // one diameter in (4 x 4 x 3.8 d, about 70 beads' volume), reads 0.597 +- 0.007 over the
+    // twelve seeds (the second wall layer inside it averages out over a layer period). A
+    // poured bed of frictional beads is a random packing: between random loose packing
+    // (about 0.55) and random close packing (about 0.64 for beads within 10% of one size).
+    // Above it the bed has crystallised or the measure counts wrongly.
+    const double phi = measurePacking(*bed, model->container, dMean).phi;
+    INFO("phi one diameter in from the walls, floor and surface: " << phi);
+    CHECK(phi > 0.55);
+    CHECK(phi < 0.64);
+  }
+  // a few contacts per bead
   CHECK(ra->coordination > 2.5);
   CHECK(ra->coordination < 7.0);
   CHECK(ra->settleTime >= 0.06);
