@@ -148,27 +148,28 @@ TEST_CASE("a zero-thickness shell dragged through a bed at 0.5 m/s: no bead cros
 }
 
 TEST_CASE("beads pinched between the plate and the end wall (gap 0.8 d): finite, all inside the "
-          "container and outside the plate, overlap < 0.5 d, speed within the squeeze's elastic "
-          "release",
+          "container and outside the plate, overlap < 0.5 d, speed <= K x plate speed, K the "
+          "squeeze's elastic release over the plate speed",
           "[hard][tool][pinch]") {
-  const double d = 1e-3;
+  const double d = 1e-3, kn = 1e5;
   const Aabb box{Vec3::Zero(), Vec3(12e-3, 4.2e-3, 60e-3)};
-  auto m = toolBedModel(box);
+  auto m = toolBedModel(box, kn);
   World w(m);
   latticeBed(w, 9, 4, 4, 0.49e-3, 1.05e-3, Vec3(1.6e-3, 0, 0), 0.01e-3, 0.0, 13);
   REQUIRE(w.resolveTimeStep().ok());
   // plate 1 mm thick, across the channel (0.1 mm from the side walls), 0.1 to 15 mm high;
-  // at 1 m/s from x = 0.2 mm to a face 0.8 d from the end wall, then held there
+  // at V = 1 m/s from x = 0.2 mm to a face 0.8 d from the end wall, then held there
+  const double V = 1.0;
   ToolSpec s = test::toolSpecFrom(test::boxMesh(Vec3(0, 0.1e-3, 0.1e-3), Vec3(1e-3, 4.1e-3, 15e-3)));
   s.name = "plate";
   s.position = Vec3(0.2e-3, 0, 0);
   const double xEnd = box.hi.x() - 0.8 * d - 1e-3;
   const double travel = xEnd - s.position.x();
   s.motion.kind = ToolMotionSpec::Kind::Waypoints;
-  s.motion.waypoints = {{0.0, s.position, Quat::Identity()}, {travel / 1.0, Vec3(xEnd, 0, 0), Quat::Identity()}};
+  s.motion.waypoints = {{0.0, s.position, Quat::Identity()}, {travel / V, Vec3(xEnd, 0, 0), Quat::Identity()}};
   Result<ToolId> t = addTool(w, s);
   REQUIRE(t.ok());
-  const int64_t moveSteps = int64_t(travel / 1.0 / w.dt()) + 1;
+  const int64_t moveSteps = int64_t(travel / V / w.dt()) + 1;
   std::size_t outside = 0, inPlate = 0;
   auto check = [&](World& x) {
     const double px = toolPose(x, *t).position.x();
@@ -193,20 +194,26 @@ TEST_CASE("beads pinched between the plate and the end wall (gap 0.8 d): finite,
   std::printf("pinch: %zu samples outside the container, %zu inside the plate\n", outside, inPlate);
   CHECK(outside == 0);
   CHECK(inPlate == 0);
-  // a prescribed plate is infinitely strong: two beads side by side in the closing gap are
-  // squeezed until they escape upward, at the speed their overlap releases (delta omega), not
-  // at the plate's. What must hold: no bead passes another, the plate or the wall (overlap
-  // < 0.5 d) and the escape stays bounded by what the squeeze stored: a bead pressed by two
-  // springs at the largest overlap seen leaves at most at delta sqrt(2 k_n / m). (The speed
-  // itself is chaotic: 21 m/s in the GCC build, 53 m/s in the clang one of .ci/sanitize.sh;
-  // the bound is about 170 m/s. Energy creation is the energy-rise check below.)
+  // The speed bound, as a multiple K of the boundary speed V like every case here. A bead
+  // struck by a moving boundary leaves at up to (1 + e) V: the other cases allow 3 V. A
+  // prescribed plate is infinitely strong, though: two beads side by side in the closing gap
+  // are squeezed until they escape upward, at the speed their stored overlap releases, set
+  // by the contact stiffness and not by V. A bead pressed by two springs at overlap delta
+  // leaves at most at delta sqrt(2 k_n / m), so K = delta_max sqrt(2 k_n / m_min) / V, with
+  // delta_max the largest overlap seen (under 0.5 d: no bead passes another, the plate or
+  // the wall). Here K is about 190; the measured speed is chaotic, 21-53 V across builds.
+  // Energy creation is the energy-rise check below.
   CHECK(r.maxOverlap < 0.5);
-  double mMin = INFINITY;
-  for (std::size_t i = 0; i < p.size(); ++i) mMin = std::min(mMin, 1.0 / p.invMass[i]);
-  const double release = r.maxOverlap * 2 * 0.49e-3 * std::sqrt(2.0 * 1e5 / mMin);
-  std::printf("pinch: max speed %.3g m/s, elastic release of the largest overlap %.3g m/s\n",
-              r.maxSpeed, release);
-  CHECK(r.maxSpeed <= release);
+  double mMin = INFINITY, rMax = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    mMin = std::min(mMin, 1.0 / p.invMass[i]);
+    rMax = std::max(rMax, p.radius[i]);
+  }
+  // maxOverlap is over the diameter of the pair's smaller bead: at most 2 rMax
+  const double K = r.maxOverlap * 2 * rMax * std::sqrt(2.0 * kn / mMin) / V;
+  std::printf("pinch: max speed %.3g V, elastic release of the largest overlap K = %.3g V\n",
+              r.maxSpeed / V, K);
+  CHECK(r.maxSpeed <= K * V);
   CHECK(r.largestRise <= 0.02 * r.scale);
 }
 
