@@ -1,5 +1,6 @@
-# Hard cases (numerical stability), runtime guards and bad input: issue 7. Pass criteria are
-# in each test's name.
+# Hard cases: numerical stability at the limits (stiff, damped, overlapping, polydisperse,
+# long at rest; tools through, pinching and on broken meshes), runtime guards, and bad input
+# that must give a clear error and never a crash. Each test's name states its pass criterion.
 dem_add_test(hard_stability_test hard/stability_test.cpp)
 dem_add_test(hard_tool_test hard/tool_hard_test.cpp)
 dem_add_test(hard_guard_test hard/guard_test.cpp)
