@@ -421,8 +421,8 @@ def main():
                  "against the measured wall time: measured / estimated between %s and %s over the %d points. "
                  "On this shared machine the load changed by several times between a point's estimate and "
                  "its run, so the ratio mixes the estimator's error with the load; the back-to-back check "
-                 "is the test `tests/study/accuracy_study_test.cpp` (within a factor of two on a tiny "
-                 "scene). The estimate counts the bed's preparation at its longest (settle plus the full "
+                 "is `bench/estimate_check.sh --study` (the unit test's tiny study, run with nothing "
+                 "else busy). The estimate counts the bed's preparation at its longest (settle plus the full "
                  "relax limit), and calibrates its speed on %s." % (g(min(ratios), 2), g(max(ratios), 2),
                                                                    len(ratios), block_words(rows)))
         L.append("")

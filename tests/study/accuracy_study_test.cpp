@@ -1,10 +1,11 @@
 // The accuracy study end to end on a tiny scene (tests/study/tiny_study.yaml): two noise
 // repeats and two swept settings through dem_accuracy_study. Every output is there and
-// complete, the cost estimate printed before each point matches its measured wall time within
-// a factor of two (in an optimised build: a sanitizer's slowdown differs between the
-// calibration block and the drag's other phases), a second call keeps the finished points, a
-// scene is placed on the study's results with a warning where it lies outside them, and
-// --collect --keep brings back the rows of points whose folders are gone.
+// complete, each point's cost estimate and its wall time over it are in study.csv, a second
+// call keeps the finished points, a scene is placed on the study's results with a warning
+// where it lies outside them, and --collect --keep brings back the rows of points whose
+// folders are gone. How close the estimate comes to the wall time is a benchmark's question
+// (bench/estimate_check.sh --study runs this study and prints the ratios): under ctest -j2 the
+// wall time depends on what runs beside it.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -61,21 +62,6 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::string& p) {
   }
   return rows;
 }
-
-// AddressSanitizer and ThreadSanitizer slow the calibration block (contacts at rest) and the
-// drag's other phases (bed generation, mesh contact, output) by different factors: under ASan
-// one CI run's drag took 0.45 of its estimate. The estimate is a claim about optimised builds.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kOptimisedTiming = false;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kOptimisedTiming = false;
-#else
-constexpr bool kOptimisedTiming = true;
-#endif
-#else
-constexpr bool kOptimisedTiming = true;
-#endif
 
 bool hasMatplotlib() { return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0; }
 
@@ -135,7 +121,6 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
 
   const auto rows = readCsv((out / "study.csv").string());
   REQUIRE(rows.size() == 4);
-  double measured = 0.0, estimated = 0.0;
   for (const auto& r : rows) {
     INFO(r.at("point"));
     for (const char* c : {"wall_s", "drag_wall_s", "estimated_s", "particle_steps_per_s",
@@ -145,28 +130,22 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
                           "z_sigma_drag_N", "z_fmax_over_f10", "z_phi_f"})
       CHECK_FALSE(r.at(c).empty());
     CHECK(std::strtod(r.at("mean_drag_N").c_str(), nullptr) > 0.0);
-    // the estimate printed before the point ran, against its measured wall time: within a
-    // factor of two over the study (below); each point within five, since on a shared
-    // machine the load can change between the calibration and the run of a point lasting
-    // a second or two (under ctest -j2 one point once ran at 0.26 of its estimate, the
-    // calibration having shared the cores with another test)
+    // the estimate printed before the point ran, and the point's wall time over it: the
+    // row's own wall time over its own estimate (to the csv's digits)
     const double ratio = std::strtod(r.at("wall_over_estimate").c_str(), nullptr);
     const double wall = std::strtod(r.at("wall_s").c_str(), nullptr);
     const double est = std::strtod(r.at("estimated_s").c_str(), nullptr);
+    CHECK(wall > 0.0);
     CHECK(est > 0.0);
-    // the printed ratio is the row's own wall time over its estimate (to the csv's digits)
     CHECK(ratio == Approx(wall / est).epsilon(1e-3));
-    if (kOptimisedTiming) {
-      CHECK(ratio > 1.0 / 5.0);
-      CHECK(ratio < 5.0);
-    }
-    measured += wall;
-    estimated += est;
+    // the estimate is the one written to the point's folder before it ran, the wall time
+    // the one its summary reports
+    const fs::path dir = out / r.at("point");
+    CHECK(jsonNumber(slurp((dir / "point.json").string()), "estimated_wall_s") ==
+          Approx(est).epsilon(1e-6));
+    CHECK(jsonNumber(slurp((dir / "summary.json").string()), "wall_time_s") ==
+          Approx(wall).epsilon(1e-6));
     if (r.at("setting") != "reference") CHECK((r.at("error") == "0" || r.at("error") == "1"));
-  }
-  if (kOptimisedTiming) {
-    CHECK(measured > 0.5 * estimated);
-    CHECK(measured < 2.0 * estimated);
   }
   const std::string js = slurp((out / "study.json").string());
   CHECK(jsonNumber(js, "noise_repeats") == 2);
