@@ -4,12 +4,13 @@
 // case of each class) with the classes and shapes they do not.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+
+#include <sys/resource.h>
 
 #include "dem/model.hpp"
 #include "dem/tool.hpp"
@@ -362,29 +363,46 @@ TEST_CASE("a non-manifold mesh file loads as a shell and says so",
   CHECK(has(m->report.text(), "warning: 1 non-manifold edges"));
 }
 
-TEST_CASE("a binary STL of 1e6 triangles loads within seconds", "[hard][input][mesh][large]") {
+TEST_CASE("a binary STL of 1e6 triangles loads whole, welded, in memory linear in its size",
+          "[hard][input][mesh][large]") {
   // a 500 x 1000 grid of quads (2 triangles each): welded to 501 x 1001 vertices
+  const int nx = 500, ny = 1000;
   const std::string p = scratch("bad_mesh") + "/large.stl";
-  {
-    ToolMeshData d = test::planeMesh(0, 0.5, 0, 1.0, 500, 1000);
-    test::writeBinaryStl(p, d);
-    const auto t0 = std::chrono::steady_clock::now();
-    Result<ToolMesh> built = buildToolMesh(d.vertices, d.triangles, "code");
-    REQUIRE(built.ok());
-    std::printf("large mesh: buildToolMesh alone %.2f s\n",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+  test::writeBinaryStl(p, test::planeMesh(0, 0.5, 0, 1.0, nx, ny));
   Result<ToolMesh> m = loadToolMesh(p, 1.0);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   REQUIRE(m.ok());
-  std::printf("large mesh: %zu triangles, %zu vertices, loaded and built in %.2f s\n",
-              m->triangles(), m->v.size(), secs);
-  CHECK(m->triangles() == 1000000);
-  CHECK(m->v.size() == 501u * 1001u);
-  // a guard against a quadratic weld or build (hours at 1e6 triangles), not a speed claim:
-  // 4-8 s on a quiet 2-core machine, 42 s while a 2-thread sweep and the suite shared it
-  CHECK(secs < 180.0);
+  INFO(m->report.text());
+  // every triangle kept and the sheet welded whole: the grid's edges (rows, columns and one
+  // diagonal per quad), each inner one shared by two triangles, the rim open
+  CHECK(m->triangles() == std::size_t(2 * nx * ny));
+  CHECK(m->v.size() == std::size_t((nx + 1) * (ny + 1)));
+  CHECK(m->edgeVert.size() == std::size_t(nx * (ny + 1) + (nx + 1) * ny + nx * ny));
+  CHECK(m->report.boundaryEdges == std::size_t(2 * (nx + ny)));
+  CHECK(m->report.nonManifoldEdges == 0);
+  CHECK(m->report.components == 1);
+  // Memory, counted. The mesh's arrays hold per triangle its corners, normal and edges
+  // (48 B), 1.5 edges (ends, triangle list, kind, normal: 45 B each) and 0.5 vertices
+  // (position, triangle list, normal, flag: 77 B each): 154 B, 167 B measured with the
+  // vectors' spare capacity; 200 B bounds it. The process's peak (this test case alone under
+  // ctest) adds assimp's unwelded copy, the 3e6 input corners in double, the weld's hash and
+  // the edge sort: 603 B per triangle measured; 800 B bounds it, and one more copy of the
+  // input or the mesh would pass it. Time is not checked (speed belongs to bench/): a
+  // quadratic weld or build would take hours, past ctest's timeout.
+  auto bytes = [](const auto& vec) { return vec.capacity() * sizeof(vec[0]); };
+  const ToolMesh& t = *m;
+  const std::size_t meshBytes = bytes(t.v) + bytes(t.tri) + bytes(t.normal) + bytes(t.triEdge) +
+                                bytes(t.edgeVert) + bytes(t.edgeTriStart) + bytes(t.edgeTris) +
+                                bytes(t.edgeKind) + bytes(t.edgeNormal) + bytes(t.vertTriStart) +
+                                bytes(t.vertTris) + bytes(t.vertNormal) + bytes(t.vertBoundary);
+  struct rusage ru;
+  REQUIRE(getrusage(RUSAGE_SELF, &ru) == 0);
+  const double peak = double(ru.ru_maxrss) * 1024.0;  // ru_maxrss is in kB on Linux
+  std::printf("large mesh: %zu triangles, %zu vertices; the mesh's arrays %.1f B per triangle, "
+              "the process's peak %.0f B per triangle\n",
+              t.triangles(), t.v.size(), double(meshBytes) / double(t.triangles()),
+              peak / double(t.triangles()));
+  CHECK(meshBytes < 200 * t.triangles());
+  CHECK(peak < 800.0 * double(t.triangles()));
   std::filesystem::remove(p);
 }
 
