@@ -47,7 +47,7 @@ class ToolEffect : public Effect {
   void prepareOwnedForces(WorldCore& w, const OwnedParticles& own) override;
   void addOwnedForces(WorldCore& w, const OwnedParticles& own) override;
   void afterOwnedForces(WorldCore& w) override;
-  // both, in a parallel region of its own (benchmarks: tests/tool/tool_bench.cpp)
+  // both, in a parallel region of its own (benchmarks: bench/tool_bench.cpp)
   void addForces(WorldCore& w) override;
   void endOfStep(WorldCore& w) override;
   // beginStep moves the tool and endOfStep sums its wrench: neither looks at a particle

@@ -4,7 +4,6 @@
 // World (files, schedule, a resumed run writing the same files).
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -560,69 +559,4 @@ TEST_CASE("a bad field spec is an error naming the field", "[analysis][fields]")
   f = FieldSpec{};
   f.width = -1;
   CHECK(validateFieldSpec(f).error().message.find("width") != std::string::npos);
-}
-
-// Cost of the probe in a resting bed: steps with no probe, with the probe sampling every 20
-// steps, and the time of one sample (line + both sections). Hidden: run with
-//   fields_test "[.bench]"
-TEST_CASE("field probe cost", "[.bench]") {
-  const int nx = 60, ny = 25, nz = 20;  // 30,000 touching spheres
-  const double L[3] = {nx * kD, ny * kD, nz * kD};
-  auto m = std::make_shared<Model>();
-  const int g = m->materials.add({"glass", kRho});
-  const int wm = m->materials.add({"wall", 0.0});
-  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 0.9, 0.3, 0.03));
-  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 0.9, 0.3, 0.03));
-  EffectSet& e = m->effects;
-  e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
-  Aabb box;
-  box.hi = Vec3(L[0], L[1], 2 * L[2]);
-  test::addBoxWalls(*m, box, wm);
-  m->timeStep.fractionOfContactTime = 0.16;
-  REQUIRE(m->validate().ok());
-  auto run = [&](bool withProbe, int steps) {
-    World w(m);
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i)
-          w.addParticle(Vec3((i + 0.5) * kD, (j + 0.5) * kD, (k + 0.5) * kD), 0.5 * kD, g);
-    REQUIRE(w.resolveTimeStep().ok());
-    REQUIRE(w.step(50).ok());  // the first rebuilds
-    FieldProbe* fp = nullptr;
-    if (withProbe) {
-      FieldSpec f;
-      f.rate = 1.0 / (20 * w.dt());
-      f.sectionEvery = 10;
-      auto p = makeFieldProbe(f, std::string(DEM_BINARY_DIR) + "/test_out/fields_bench");
-      REQUIRE(p.ok());
-      fp = p->get();
-      w.addEffect(std::move(*p));
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    REQUIRE(w.step(steps).ok());
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%s: %d steps of %zu particles in %.3f s (%.3g particle-steps/s)", withProbe ? "probe" : "no probe",
-                steps, w.particleCount(), s, double(steps) * w.particleCount() / s);
-    if (fp)
-      std::printf("; %d samples, %d frames, %.3f s sampling = %.1f ms per sample", fp->samples(), fp->frames(),
-                  fp->sampleSeconds(), 1e3 * fp->sampleSeconds() / std::max(1, fp->samples()));
-    std::printf("\n");
-    if (!withProbe) return;
-    // one line and one section at the defaults (spacing and w = 1 D50, R = 4 D50)
-    CgParams prm = params(CgKernel::Gaussian, kD, 4 * kD);
-    const SectionSpec ln = section(SectionSpec::Plane::XZ, 0.5 * L[1], 0, L[0], 0.5 * L[2], 0.5 * L[2], kD);
-    const SectionSpec xz = section(SectionSpec::Plane::XZ, 0.5 * L[1], 0, L[0], 0, 2 * L[2], kD);
-    const SectionSpec xy = section(SectionSpec::Plane::XY, 0.5 * L[2], 0, L[0], 0, L[1], kD);
-    for (const SectionSpec* sp : {&ln, &xz, &xy}) {
-      const auto t1 = std::chrono::steady_clock::now();
-      const SectionFields sf = computeSection(w.particles(), *sp, prm);
-      const double dt1 = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-      std::printf("  %s: %zu points in %.1f ms (%.2f us per point)\n",
-                  sp == &ln ? "line" : sp == &xz ? "xz section" : "xy section", sf.size(), 1e3 * dt1,
-                  1e6 * dt1 / double(sf.size()));
-    }
-  };
-  run(false, 400);
-  run(true, 400);
-  run(false, 400);
 }

@@ -14,7 +14,6 @@
 // compared bytewise by id.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <cmath>
@@ -305,16 +304,14 @@ TEST_CASE("a small bed at rest for 1e6 steps: no drift (< 1e-3 r), no creep (kin
   std::vector<Vec3> start(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) start[p.id[i]] = Vec3(p.x[i], p.y[i], p.z[i]);
   const double k0 = w.stats().kineticTranslational + w.stats().kineticRotational;
-  const auto t0 = std::chrono::steady_clock::now();
   REQUIRE(w.step(1000000).ok());
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   double drift = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
     drift = std::max(drift, (Vec3(p.x[i], p.y[i], p.z[i]) - start[p.id[i]]).norm());
   const WorldStats s = w.stats();
-  std::printf("rest: %zu beads, 1e6 steps (%.3g s simulated) in %.2f s wall; drift %.3g m = "
-              "%.3g r; kinetic %.3g J -> %.3g J; %zu + %zu contacts\n",
-              p.size(), 1e6 * w.dt(), secs, drift, drift / r, k0,
+  std::printf("rest: %zu beads, 1e6 steps (%.3g s simulated); drift %.3g m = %.3g r; kinetic "
+              "%.3g J -> %.3g J; %zu + %zu contacts\n",
+              p.size(), 1e6 * w.dt(), drift, drift / r, k0,
               s.kineticTranslational + s.kineticRotational, s.contacts, s.wallContacts);
   REQUIRE(allFinite(p));
   CHECK(drift < 1e-3 * r);

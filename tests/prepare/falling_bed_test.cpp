@@ -9,7 +9,6 @@
 // overlap under the bed's weight 0.02%), e = 0.5, dt = t_c/10.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -34,7 +33,6 @@ const Aabb kBox = [] {
 struct Bed {
   PackingStats packing;
   BedReport report;
-  double seconds;
 };
 
 struct Setup {
@@ -78,21 +76,18 @@ Setup setup(double muS0, int layers, int64_t count = 3000, double top = 77e-3) {
 Bed prepare(double muS0, int layers = 1) {
   auto [m, spec] = setup(muS0, layers);
   World w(m);
-  const auto t0 = std::chrono::steady_clock::now();
   Result<BedReport> rep = prepareFallingBed(w, spec);
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   REQUIRE(rep.ok());
   // phi_0 of the bed's interior (measurePacking insets its slab one column from the walls,
   // floor and surface), and the whole-bed value under the rough surface for comparison
   const PackingStats ps = measurePacking(w, kBox, 2e-3);
   std::printf("bed mu_s0=%.2f layers=%d: phi_0=%.4f (whole bed under the surface %.4f) Z=%.3f "
               "surface=%.2f mm settle=%.3f s relax=%.3f s settled=%d KE/particle=%.2e J, %lld "
-              "steps, %.1f s wall-clock\n",
+              "steps\n",
               muS0, layers, ps.phi, ps.phiUnderSurface, ps.coordination, ps.surface * 1e3,
               rep->settleTime, rep->relaxTime, int(rep->settled), rep->kineticPerParticle,
-              (long long)w.stepCount(), secs);
-  return {ps, *rep, secs};
+              (long long)w.stepCount());
+  return {ps, *rep};
 }
 
 }  // namespace

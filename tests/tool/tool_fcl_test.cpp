@@ -6,12 +6,12 @@
 //  2. our contacts are a subset of FCL's after its coincident duplicates are merged, and
 //  3. every merged FCL contact strictly inside a face is one of ours (a face point is always
 //     a local minimum of the distance).
-// The only file that includes FCL (it costs ~5 s to compile).
+// The only test that includes FCL (it costs ~5 s to compile). What each costs against the
+// other is bench/tool_bench.cpp's to measure.
 #include <catch2/catch.hpp>
 
 #include <fcl/fcl.h>
 
-#include <chrono>
 #include <random>
 
 #include "tool/mesh_contact.hpp"
@@ -67,25 +67,19 @@ TEST_CASE("contact sets agree with FCL's on random spheres", "[tool][contact][fc
   std::uniform_real_distribution<double> u(-0.3, 2.3);
   const double r = 0.25;
   int touching = 0, multi = 0;
-  double fclUs = 0.0, handUs = 0.0;
   for (int k = 0; k < 4000; ++k) {
     const Vec3 c(u(rng), u(rng), u(rng));
     // ours
     MeshHit hits[64];
-    auto t0 = std::chrono::steady_clock::now();
     const int nh = meshHits(m, c, r, allTris.data(), int(allTris.size()), hits, 64);
     MeshContact mc[8];
     const int nc = findMeshContacts(m, false, c, r, allTris.data(), int(allTris.size()), false, mc, 8);
-    auto t1 = std::chrono::steady_clock::now();
     // FCL's
     auto sphere = std::make_shared<fcl::Sphered>(r);
     fcl::CollisionObjectd sph(sphere, fcl::Transform3d(Eigen::Translation3d(c)));
     fcl::CollisionRequestd req(1000, true);
     fcl::CollisionResultd res;
     fcl::collide(&meshObj, &sph, req, res);
-    auto t2 = std::chrono::steady_clock::now();
-    handUs += std::chrono::duration<double, std::micro>(t1 - t0).count();
-    fclUs += std::chrono::duration<double, std::micro>(t2 - t1).count();
     std::vector<fcl::Contactd> fc;
     res.getContacts(fc);
     // 1. the same hits, triangle by triangle
@@ -130,6 +124,4 @@ TEST_CASE("contact sets agree with FCL's on random spheres", "[tool][contact][fc
   }
   CHECK(touching > 1000);
   CHECK(multi > 10);  // the concave edge gives two contacts
-  WARN("per sphere, 28 triangles: FCL collide " << fclUs / 4000 << " us, hand-written " << handUs / 4000
-                                                << " us (hits + contacts, all triangles)");
 }

@@ -2,7 +2,7 @@
 // lattice bed of ~1e5 particles of the paper's size (d = 0.8 mm, k_n = 1e5 N/m, dt = 1e-6 s).
 // Prints, per step: the whole step with and without the tool, the tool's cull (at a rebuild)
 // and its contact pass, and, per sphere, FCL's collide against the hand-written narrow phase.
-//   build-<you>/tests/tool_bench [particles=100000] [steps=200]
+//   build-<you>/bench/tool_bench [particles=100000] [steps=200]
 #include <fcl/fcl.h>
 
 #include <algorithm>
