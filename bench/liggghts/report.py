@@ -208,7 +208,7 @@ if loaded or contended(drag_rows):
          'take a core without any load showing inside it).'))
 A('')
 if any(r[1] for r in rest_rows):
-    A('### Bed at rest, 15,000 particles (issue 2\'s LIGGGHTS reference case)\n')
+    A('### Bed at rest, 15,000 particles (the core benchmark\'s LIGGGHTS reference bed)\n')
     A('Ours: `dem_bench speed --bed rest --n 15000 --variants full` (its settled tile copied 3 x 2, with the '
       'tile\'s spring history). LIGGGHTS: the same particle positions (`prepare.py rest` reads dem_bench\'s '
       'cached tile and copies it the same way), k_n 1e5, k_t 2.5e4, e 0.9, mu_s 0.3, mu_r 0.03 (mapped to epsd2 as in the law table below), dt 2.5e-6 s, '
@@ -229,8 +229,6 @@ if any(r[1] for r in rest_rows):
           % (zo, float(zl[0][3]) / 15000, float(zl[-1][3]) / 15000, zl[-1][0]))
     except (OSError, IndexError, KeyError, ValueError):
         pass
-    A('\nIssue 2 quoted about 5e6 particle-steps/s for LIGGGHTS on one core for this bed; the 1-worker '
-      'LIGGGHTS median measured here is %.2e.\n' % med(rest_rows[0][2]))
 
 A('## Drag force: the same scene in both codes\n')
 A('One full-length drag per code (%d particles, plate tip %.1f mm below the measured surface, %d particles '
