@@ -39,6 +39,13 @@ def parse_lines(path, pattern):
     return out
 
 
+def two_column_table(heads, values):
+    """A table of two measured numbers per precision (values: precision -> [a, b])."""
+    out = ["| pair results | %s | %s |" % heads, "|---|---:|---:|"]
+    out += ["| %s | %.2e | %.2e |" % (p, values[p][0], values[p][1]) for p in ("single", "double")]
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--tmp", required=True)
@@ -146,10 +153,7 @@ def main():
              "t_c/50; `tests/integrate/energy_test.cpp`, which requires max |E/E0 - 1| < 1e-4 "
              "in both):")
     L.append("")
-    L.append("| pair results | max abs(E/E0 - 1) | E/E0 - 1 at the end |")
-    L.append("|---|---:|---:|")
-    for p in ("single", "double"):
-        L.append("| %s | %.2e | %.2e |" % (p, energy[p][0], energy[p][1]))
+    L += two_column_table(("max abs(E/E0 - 1)", "E/E0 - 1 at the end"), energy)
     L.append("")
     L.append("A static tangential spring on a pair turned by 60 degrees "
              "(`tests/contact/tangential_history_test.cpp`): the force that reaches the particle "
@@ -157,10 +161,7 @@ def main():
              "force. The test requires 1e-7 (single: a float rounds within 6.0e-8 of itself) "
              "and 1e-12 (double):")
     L.append("")
-    L.append("| pair results | abs(F_t + k_t h) / abs(F) | abs(F_n / (k_n overlap) - 1) |")
-    L.append("|---|---:|---:|")
-    for p in ("single", "double"):
-        L.append("| %s | %.2e | %.2e |" % (p, history[p][0], history[p][1]))
+    L += two_column_table(("abs(F_t + k_t h) / abs(F)", "abs(F_n / (k_n overlap) - 1)"), history)
     L.append("")
     measures = [("mean_drag_N", "<F_D>", "N"), ("sigma_drag_N", "sigma_F", "N"),
                 ("fmax_over_f10", "F_max/F_D(yield)", "")]
