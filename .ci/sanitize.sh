@@ -3,7 +3,8 @@
 #  1. AddressSanitizer + UndefinedBehaviorSanitizer (g++, libgomp): the whole test suite, or
 #     the ctest regex given as SAN_TESTS, except two that run in the main build only: the
 #     install test (its outside project links the installed library without the sanitizer
-#     runtime) and the 1e6-triangle mesh load, a timing check (a sanitizer makes it 20x slower);
+#     runtime) and the 1e6-triangle mesh load (it bounds the process's peak memory, which the
+#     sanitizer's shadow memory inflates, and a sanitizer makes it 20x slower);
 #  2. ThreadSanitizer for the threaded kernels (clang, LLVM's libomp with its Archer tool, so
 #     TSan sees OpenMP's barriers and tasks): the tests that run 2 threads and compare with 1
 #     (world_reproducibility_test, world_owned_forces_test, world_fused_steps_test,
@@ -31,7 +32,7 @@ if [ "$what" = asan ] || [ "$what" = all ]; then
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   # assimp 5.2 leaks on some malformed meshes (the bad-input tests feed it some)
   export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp"
-  sel=(-E "^install|1e6 triangles loads within seconds")
+  sel=(-E "^install|1e6 triangles loads whole")
   [ -n "${SAN_TESTS:-}" ] && sel=(-R "$SAN_TESTS")
   (cd build-asan && ctest --output-on-failure -j"$jobs" "${sel[@]}") || status=1
   echo "sanitize: asan tests $(( $(date +%s) - t1 )) s"

@@ -53,9 +53,9 @@ inline constexpr int64_t kPrefetchMinParticles = 32768;
 // sums is rounded, to 6e-8 of a contact force, and both sides of a contact read the same
 // rounded value, so momentum stays exactly conserved. A float result is half the bytes of a
 // double: the arenas are the largest per-particle cost after the state, and on a bed larger
-// than the caches their traffic is the step's (docs/performance.md#single-precision;
-// what it moves in a drag: docs/accuracy.md). The owner's torque direction with rolling,
-// which lives only in a chunk's scratch, is carried the same way.
+// than the caches their traffic is the step's (docs/performance.md#single-precision; what
+// each precision costs and moves: docs/precision.md). The owner's torque direction with
+// rolling, which lives only in a chunk's scratch, is carried the same way.
 //
 // Storage for results of either precision: a kernel uses one of the two vectors.
 struct PairResultVector {
@@ -63,7 +63,10 @@ struct PairResultVector {
   std::vector<double> dbl;
   template <class R>
   std::vector<R>& get() {
-    if constexpr (std::is_same_v<R, float>) return single; else return dbl;
+    if constexpr (std::is_same_v<R, float>)
+      return single;
+    else
+      return dbl;
   }
   std::size_t bytes() const {
     return single.capacity() * sizeof(float) + dbl.capacity() * sizeof(double);

@@ -480,12 +480,15 @@ Result<CostEstimate> estimateCost(const Model& m) {
                       double(f.layers - 1) * layerHoldTime(f, g)) / c.dt);
   // particles, plus about 4 list pairs per particle (a half list with a skin: 3.8-3.9 in the
   // benchmark beds) of partner, in-pair and result slots (12 B), and for the half of them
-  // that touch a result (6 floats) and a history (up to 6 doubles, in two blocks: the last
-  // step's and this one's), each with 6% slack; per particle, the list's reference positions
-  // (3 floats) and row starts, wall candidates, the gather plan and the id map (40 B).
-  // dem_bench memory measures the same parts (docs/performance.md: 556 B per particle in all
-  // for the 10,000-particle bed, where this says 490).
-  const double perPair = 12.0 + 0.5 * 1.06 * (6 * 4.0 + 2 * 6 * 8.0);
+  // that touch a result (6 floats, or doubles: precision.pair_results) and a history (up to
+  // 6 doubles, in two blocks: the last step's and this one's), each with 6% slack; per
+  // particle, the list's reference positions (3 floats) and row starts, wall candidates, the
+  // gather plan and the id map (40 B). dem_bench memory measures the same parts
+  // (docs/performance.md: 556 B per particle in all for the 10,000-particle bed, where this
+  // says 490).
+  const double resultBytes =
+      m.precision.resolvedPairResults() == PairResultPrecision::Double ? 8.0 : 4.0;
+  const double perPair = 12.0 + 0.5 * 1.06 * (6 * resultBytes + 2 * 6 * 8.0);
   c.memoryBytes = double(c.particles) * (double(probe.bytesPerParticle()) + 4.0 * perPair + 40.0);
   return c;
 }

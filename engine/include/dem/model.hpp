@@ -89,7 +89,7 @@ struct NeighborSpec {
 // of the per-contact result arenas, the step's largest traffic after the particle state, and
 // rounds each contact's force to 6e-8 of itself before the sum; both sides of a contact read
 // the same value, so momentum stays exactly conserved in either. What each costs and moves
-// is measured in docs/accuracy.md and docs/config.md "precision".
+// is measured in docs/precision.md (bench/pair_precision.sh).
 enum class PairResultPrecision : uint8_t { Single, Double };
 
 // The build's default (CMake DEM_PAIR_RESULTS, "single" unless configured otherwise).
