@@ -227,9 +227,14 @@ def main():
                              float(mem[(n, "full_single")]["pair_buffer_B"]), "{:,}".format(n))
                          for n in sorted({k[0] for k in mem})
                          if (n, "full_single") in mem and (n, "full_double") in mem)))
-    L.append("- The default stays `single`%s." % (
-        ": it moves no measure of the drag beyond what the drags resolve" if worst < 2.0 else
-        "; THIS RUN DOES NOT SUPPORT THAT: see above"))
+    if worst < 2.0:
+        L.append("- The default stays `single`: it moves no measure of the drag beyond what the "
+                 "drags resolve, and it holds the smaller pair buffer%s." % (
+                     "; double costs no time here that the repeats resolve (median %.2fx)" %
+                     statistics.median(ratios) if ratios and statistics.median(ratios) < 1.03
+                     else ""))
+    else:
+        L.append("- The default `single` is NOT supported by this run: see above.")
     L.append("")
     with open(a.doc, "w") as f:
         f.write("\n".join(L))
