@@ -44,7 +44,7 @@ if [ -n "$dirty" ] && [ "$DOC" = docs/precision.md ]; then
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cache="$PWD/bench/.cache"
+cache="$BUILD/bench-cache"
 mkdir -p "$cache"
 
 echo "pair_precision: cost (bed at rest, sizes $SIZES, $REPS repeats of $STEPS steps)" >&2
