@@ -10,7 +10,7 @@ option(DEM_BUILD_TOOLS "Build the command-line programs in tools/" ${PROJECT_IS_
 option(DEM_NATIVE "Tune for this machine's CPU (-march=native); off for binaries that travel" ON)
 # The precision of the per-contact results between the contact law and the particle sums, for
 # scenes that do not set precision.pair_results (docs/config.md "precision"; what it costs and
-# moves: docs/accuracy.md).
+# moves: docs/precision.md).
 set(DEM_PAIR_RESULTS "single" CACHE STRING "Default precision of pair results: single or double")
 set_property(CACHE DEM_PAIR_RESULTS PROPERTY STRINGS single double)
 if(NOT DEM_PAIR_RESULTS MATCHES "^(single|double)$")

@@ -28,6 +28,7 @@ SETTING_WORDS = {
     "size_scale": "particle size (diameters x this, count / this^3)",
     "skin_fraction": "Verlet skin (fraction of the smallest diameter)",
     "effects_off": "optional effect switched off",
+    "pair_results": "precision of the pair results (through the reference bed)",
 }
 
 
@@ -230,10 +231,13 @@ def main():
     L.append("## What was run")
     L.append("")
     L.append("- Scene: `%s` (%s), study file `%s`." % (meta.get("scene_file"), meta.get("scene"), meta.get("study_file")))
-    L.append("- Reference settings: dt = %s t_c, k_n = %s N/m, D50 = %s mm, skin = %s d_min, rotation %s, rolling %s."
+    L.append("- Reference settings: dt = %s t_c, k_n = %s N/m, D50 = %s mm, skin = %s d_min, rotation %s, rolling %s, "
+             "pair results %s. What the precision of the pair results costs and moves is measured on its own, "
+             "single against double through one bed, in [precision.md](precision.md)."
              % (g(meta.get("reference_dt_fraction")), g(meta.get("reference_kn_N_per_m")),
                 g(1e3 * meta.get("reference_d50_m", 0)), g(meta.get("reference_skin_fraction")),
-                "on" if meta.get("reference_rotation") else "off", "on" if meta.get("reference_rolling") else "off"))
+                "on" if meta.get("reference_rotation") else "off", "on" if meta.get("reference_rolling") else "off",
+                meta.get("reference_pair_results", "not recorded in study.json")))
     win = meta.get("steady_window_m", [None, None])
     L.append("- Every point drags the plate %s mm (steady window %s-%s mm, initial yield 0-%s mm, phi_f over "
              "the x ranges %s mm behind the start) and runs without the field probe; the windows are the same for "

@@ -649,7 +649,8 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
           << num(io::jsonNumber(s, "dt_s")) << ',' << num(r.p->s.kn) << ',' << num(r.p->s.sizeScale)
           << ',' << num(io::jsonNumber(j, "d50_m")) << ',' << num(r.p->s.skinFraction) << ','
           << (js(j, "rolling") == "true" ? 1 : 0) << ',' << (js(j, "rotation") == "true" ? 1 : 0)
-          << ',' << js(j, "pair_results") << ',' << js(s, "particles") << ',' << js(s, "steps") << ',' << num(wall) << ','
+          << ',' << js(j, "pair_results") << ',' << js(s, "particles") << ',' << js(s, "steps")
+          << ',' << num(wall) << ','
           << num(io::jsonNumber(s, "drag_wall_time_s")) << ','
           << num(io::jsonNumber(s, "bed_wall_time_s")) << ',' << num(est) << ','
           << num(est > 0.0 ? wall / est : std::nan("")) << ','

@@ -1,11 +1,12 @@
 #pragma once
-// The accuracy study of the plate drag: what each numerical setting costs and how
-// far it moves the measured forces. From a reference scene, one setting at a time is swept
-// (the time step as a fraction of the contact time, k_n, the particle size, the Verlet skin,
-// an optional effect switched off, the precision of the pair results); every point is one runPlateDrag in its own folder, so an
-// interrupted study resumes and finished points are kept. The noise floor comes from repeats
-// of the reference with other bed seeds: a deviation is called an error only when it exceeds
-// `errorThreshold` times their sample standard deviation.
+// The accuracy study of the plate drag: what each numerical setting costs and how far it
+// moves the measured forces. From a reference scene, one setting at a time is swept (the
+// time step as a fraction of the contact time, k_n, the particle size, the Verlet skin, an
+// optional effect switched off, the precision of the pair results); every point is one
+// runPlateDrag in its own folder, so an interrupted study resumes and finished points are
+// kept. The noise floor comes from repeats of the reference with other bed seeds: a
+// deviation is called an error only when it exceeds `errorThreshold` times their sample
+// standard deviation.
 //
 // Output folder of a study (docs/accuracy.md, docs/config.md "Accuracy study"):
 //   <point>/          one plate drag (summary.json, drag.csv, ...) and point.json (its
