@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "dem/model.hpp"
+#include "io/tool_config.hpp"
 #include "io/yaml_reader.hpp"
-#include "tool/tool_config.hpp"
 
 namespace dem {
 

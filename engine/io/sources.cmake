@@ -4,5 +4,6 @@ list(APPEND DEM_ENGINE_SOURCES
   io/checkpoint.cpp
   io/yaml_reader.cpp
   io/scene_loader.cpp
+  io/tool_config.cpp
   io/particle_file.cpp
 )

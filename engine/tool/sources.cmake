@@ -8,5 +8,4 @@ list(APPEND DEM_ENGINE_SOURCES
   tool/tool_motion.cpp
   tool/tool_effect.cpp
   tool/tool_api.cpp
-  tool/tool_config.cpp
 )

@@ -1,9 +1,9 @@
-// The `tools:` list of a scene file (engine/tool/tool_config.cpp), then addModelTools.
+// The `tools:` list of a scene file (engine/io/tool_config.cpp), then addModelTools.
 #include <catch2/catch.hpp>
 
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
-#include "tool/tool_config.hpp"
+#include "io/tool_config.hpp"
 #include "tool/tool_scenes.hpp"
 
 using namespace dem;

@@ -1,5 +1,5 @@
 // The `tools:` list of a scene file (tool_config.hpp, docs/tools.md).
-#include "tool/tool_config.hpp"
+#include "io/tool_config.hpp"
 
 #include <cmath>
 
