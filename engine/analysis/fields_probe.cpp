@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "analysis/packing.hpp"
+#include "core/bytes.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
 #include "output/vtu_writer.hpp"
@@ -421,7 +422,7 @@ Status FieldProbe::finish() {
 
 std::string FieldProbe::saveState() const {
   if (csv_) std::fflush(csv_);
-  io::ByteWriter w;
+  ByteWriter w;
   w.put<uint32_t>(kStateVersion);
   w.put<uint8_t>(started_ ? 1 : 0);
   if (!started_) return w.bytes;
@@ -445,7 +446,7 @@ std::string FieldProbe::saveState() const {
 }
 
 bool FieldProbe::restoreState(const std::string& bytes) {
-  io::ByteReader r(bytes.data(), bytes.size());
+  ByteReader r(bytes.data(), bytes.size());
   uint32_t version = 0;
   uint8_t started = 0;
   if (!r.get(version) || version != kStateVersion || !r.get(started)) return false;

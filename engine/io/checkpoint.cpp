@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "core/bytes.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "world/world_core.hpp"
@@ -26,7 +27,7 @@ constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '1'};
 constexpr uint32_t kVersion = 2;
 
 uint64_t modelFingerprint(const Model& m) {
-  io::ByteWriter w;
+  ByteWriter w;
   const EffectSet& e = m.effects;
   w.put<uint8_t>(e.gravity);
   w.put<uint8_t>(e.rotation);
@@ -62,7 +63,7 @@ Status World::saveCheckpoint(const std::string& path) const {
   const CarriedHistory carried = c.historyByIds();
   std::vector<std::pair<std::string, std::string>> states;
   for (const auto& e : c.effects()) states.emplace_back(e->name(), e->saveState());
-  auto serialise = [&](io::ByteWriter& w) {
+  auto serialise = [&](ByteWriter& w) {
     w.append(kMagic, sizeof kMagic);
     w.put(kVersion);
     w.put(modelFingerprint(c.model()));
@@ -93,9 +94,9 @@ Status World::saveCheckpoint(const std::string& path) const {
     }
   };
   // the file's size first, so that its buffer is allocated once (ByteWriter)
-  io::ByteWriter count(true);
+  ByteWriter count(true);
   serialise(count);
-  io::ByteWriter w;
+  ByteWriter w;
   w.reserve(count.size() + sizeof(uint64_t));
   serialise(w);
   const uint64_t sum = io::fnv1a64(w.bytes.data(), w.bytes.size());
@@ -120,7 +121,7 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
   std::memcpy(&sum, b.data() + b.size() - sizeof sum, sizeof sum);
   if (io::fnv1a64(b.data(), b.size() - sizeof sum) != sum)
     return bad("checksum mismatch (truncated or corrupted)");
-  io::ByteReader r(b.data() + sizeof kMagic, b.size() - sizeof kMagic - sizeof sum);
+  ByteReader r(b.data() + sizeof kMagic, b.size() - sizeof kMagic - sizeof sum);
   uint32_t version = 0;
   uint64_t fp = 0;
   if (!r.get(version) || version < 1 || version > kVersion)

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "io/binary_io.hpp"
+#include "core/bytes.hpp"
 #include "world/world_core.hpp"
 
 namespace dem::output {
@@ -129,7 +129,7 @@ Status OutputEffect::checkpointNow() {
 }
 
 std::string OutputEffect::saveState() const {
-  io::ByteWriter w;
+  ByteWriter w;
   w.put(kStateVersion);
   w.put(startStep_);
   w.put(vtuEvery_);
@@ -145,7 +145,7 @@ std::string OutputEffect::saveState() const {
 }
 
 bool OutputEffect::restoreState(const std::string& bytes) {
-  io::ByteReader r(bytes.data(), bytes.size());
+  ByteReader r(bytes.data(), bytes.size());
   uint32_t version = 0;
   std::vector<double> times;
   const bool ok = r.get(version) && version == kStateVersion && r.get(startStep_) &&

@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include "analysis/packing.hpp"
+#include "core/bytes.hpp"
 #include "core/stop_request.hpp"
 #include "dem/version.hpp"
 #include "integrate/time_step.hpp"
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 // walls, gravity, effects, time step and neighbour settings. A bed.ckpt is reused only for
 // the same fingerprint.
 std::string bedFingerprint(const Model& m) {
-  io::ByteWriter w;
+  ByteWriter w;
   auto vec = [&](const Vec3& v) { w.put(v.x()); w.put(v.y()); w.put(v.z()); };
   const BedSpec& b = m.bed;
   w.put<int32_t>(int32_t(b.source));

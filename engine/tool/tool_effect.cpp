@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "contact/contact_law.hpp"
+#include "core/bytes.hpp"
 #include "io/binary_io.hpp"
 #include "tool/mesh_contact.hpp"
 #include "tool/tool_motion.hpp"
@@ -204,24 +205,24 @@ std::string fmt(double v) {
   return b;
 }
 
-void putV(io::ByteWriter& b, const Vec3& v) {
+void putV(ByteWriter& b, const Vec3& v) {
   b.put(v.x());
   b.put(v.y());
   b.put(v.z());
 }
-void putQ(io::ByteWriter& b, const Quat& q) {
+void putQ(ByteWriter& b, const Quat& q) {
   b.put(q.w());
   b.put(q.x());
   b.put(q.y());
   b.put(q.z());
 }
-bool getV(io::ByteReader& r, Vec3& v) {
+bool getV(ByteReader& r, Vec3& v) {
   double a, b, c;
   if (!(r.get(a) && r.get(b) && r.get(c))) return false;
   v = Vec3(a, b, c);
   return true;
 }
-bool getQ(io::ByteReader& r, Quat& q) {
+bool getQ(ByteReader& r, Quat& q) {
   double w, x, y, z;
   if (!(r.get(w) && r.get(x) && r.get(y) && r.get(z))) return false;
   q = Quat(w, x, y, z);
@@ -652,7 +653,7 @@ std::vector<TriangleLoad> ToolEffect::triangleLoads() const {
 // ---------------------------------------------------------------- checkpoint
 
 std::string ToolEffect::saveState() const {
-  io::ByteWriter b;
+  ByteWriter b;
   auto putPose = [&](const ToolPose& p) {
     putV(b, p.position);
     putQ(b, p.orientation);
@@ -712,7 +713,7 @@ std::string ToolEffect::saveState() const {
 }
 
 bool ToolEffect::restoreState(const std::string& bytes) {
-  io::ByteReader r(bytes.data(), bytes.size());
+  ByteReader r(bytes.data(), bytes.size());
   auto getPose = [&](ToolPose& p) {
     return getV(r, p.position) && getQ(r, p.orientation) && getV(r, p.velocity) &&
            getV(r, p.angularVelocity);
