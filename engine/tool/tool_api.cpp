@@ -1,10 +1,12 @@
-// The public tool API (dem/tool.hpp): thin functions over the World's ToolEffects.
+// The public tool API (dem/tool.hpp): thin functions over the World's ToolEffects. Adding a
+// tool is here too, with its files read and written through ToolFiles (tool_add.hpp;
+// run/add_tool.cpp binds them for dem::addTool); writeToolVtu is output/tool_vtu.cpp's.
 #include <filesystem>
 #include <set>
 
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
-#include "io/binary_io.hpp"
+#include "tool/tool_add.hpp"
 #include "tool/tool_effect.hpp"
 #include "world/world_core.hpp"
 
@@ -26,13 +28,13 @@ ToolEffect* toolAt(const World& w, ToolId id) {
   return id.index < int32_t(all.size()) ? all[id.index] : nullptr;
 }
 
+}  // namespace
+
 Error noTool(ToolId id) {
   return Error{"tool id " + std::to_string(id.index) + ": no such tool in this world"};
 }
 
-}  // namespace
-
-Result<ToolId> addTool(World& world, const ToolSpec& specIn) {
+Result<ToolId> addTool(World& world, const ToolSpec& specIn, const ToolFiles& files) {
   WorldCore& core = world.core();
   const MaterialTable& mt = core.table;
   ToolSpec spec = specIn;
@@ -67,7 +69,7 @@ Result<ToolId> addTool(World& world, const ToolSpec& specIn) {
   if (!(spec.report.rate >= 0.0)) return Error{who + ": report rate must be >= 0 Hz"};
   // the mesh
   Result<ToolMesh> mesh = [&]() -> Result<ToolMesh> {
-    if (!spec.mesh.empty()) return loadToolMesh(spec.mesh, spec.scale);
+    if (!spec.mesh.empty()) return files.readMesh(spec.mesh, spec.scale);
     std::vector<Vec3> v = spec.meshData.vertices;
     for (Vec3& p : v) p *= spec.scale;
     return buildToolMesh(v, spec.meshData.triangles, who + " (mesh given in code)");
@@ -79,13 +81,15 @@ Result<ToolId> addTool(World& world, const ToolSpec& specIn) {
                  std::to_string(mesh->report.boundaryEdges) + " boundary, " +
                  std::to_string(mesh->report.nonManifoldEdges) + " non-manifold edges)"};
   auto shared = std::make_shared<const ToolMesh>(std::move(*mesh));
-  core.addEffect(std::make_unique<ToolEffect>(core, spec, shared));
+  std::unique_ptr<ToolReportSink> report =
+      spec.report.csv.empty() ? nullptr : files.openReport(spec.report.csv);
+  core.addEffect(std::make_unique<ToolEffect>(core, spec, shared, std::move(report)));
   ToolEffect* t = toolAt(world, ToolId{index});
   if (Status s = t->csvStatus(); !s) return s.error();
   return ToolId{index};
 }
 
-Status addModelTools(World& world) {
+Status addModelTools(World& world, const ToolFiles& files) {
   const Model& m = world.model();
   for (const ToolSpec& s0 : m.tools) {
     ToolSpec s = s0;
@@ -93,12 +97,14 @@ Status addModelTools(World& world) {
     if (!s.report.csv.empty() && !m.output.directory.empty() &&
         std::filesystem::path(s.report.csv).is_relative())
       s.report.csv = (std::filesystem::path(m.output.directory) / s.report.csv).string();
-    Result<ToolId> r = addTool(world, s);
+    Result<ToolId> r = addTool(world, s, files);
     if (!r) return Error{(m.sourceFile.empty() ? std::string() : m.sourceFile + ": tools: ") +
                          r.error().message};
   }
   return {};
 }
+
+const ToolEffect* toolEffect(const World& world, ToolId id) { return toolAt(world, id); }
 
 int toolCount(const World& world) { return int(toolsOf(world).size()); }
 
@@ -178,58 +184,6 @@ std::vector<ToolContactInfo> toolContacts(const World& world, ToolId id) {
 std::vector<TriangleLoad> toolTriangleLoads(const World& world, ToolId id) {
   const ToolEffect* t = toolAt(world, id);
   return t ? t->triangleLoads() : std::vector<TriangleLoad>{};
-}
-
-Status writeToolVtu(const World& world, ToolId id, const std::string& path) {
-  const ToolEffect* t = toolAt(world, id);
-  if (!t) return noTool(id);
-  const ToolMesh& m = t->mesh();
-  const std::vector<TriangleLoad> loads = t->triangleLoads();
-  const Mat3 R = t->rot;
-  const Vec3 X = t->pose().position;
-  std::string s;
-  s.reserve(200 + m.v.size() * 60 + m.tri.size() * 120);
-  char b[160];
-  s += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-       "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n";
-  std::snprintf(b, sizeof b, "<Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n", m.v.size(),
-                m.tri.size());
-  s += b;
-  s += "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const Vec3& p0 : m.v) {
-    const Vec3 p = X + R * p0;
-    std::snprintf(b, sizeof b, "%.10g %.10g %.10g\n", p.x(), p.y(), p.z());
-    s += b;
-  }
-  s += "</DataArray></Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" "
-       "format=\"ascii\">\n";
-  for (const auto& tr : m.tri) {
-    std::snprintf(b, sizeof b, "%d %d %d\n", tr[0], tr[1], tr[2]);
-    s += b;
-  }
-  s += "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < m.tri.size(); ++k) s += std::to_string(3 * (k + 1)) + "\n";
-  s += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < m.tri.size(); ++k) s += "5\n";
-  s += "</DataArray>\n</Cells>\n<CellData>\n";
-  s += "<DataArray type=\"Float64\" Name=\"normal_load_N\" format=\"ascii\">\n";
-  for (const TriangleLoad& l : loads) {
-    std::snprintf(b, sizeof b, "%.10g\n", l.normal);
-    s += b;
-  }
-  s += "</DataArray>\n<DataArray type=\"Float64\" Name=\"shear_load_N\" format=\"ascii\">\n";
-  for (const TriangleLoad& l : loads) {
-    std::snprintf(b, sizeof b, "%.10g\n", l.shear);
-    s += b;
-  }
-  s += "</DataArray>\n<DataArray type=\"Float64\" Name=\"force_N\" NumberOfComponents=\"3\" "
-       "format=\"ascii\">\n";
-  for (const TriangleLoad& l : loads) {
-    std::snprintf(b, sizeof b, "%.10g %.10g %.10g\n", l.force.x(), l.force.y(), l.force.z());
-    s += b;
-  }
-  s += "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  return io::writeFileAtomic(path, s);
 }
 
 double toolSafeSpeed(const World& world, ToolId id) {

@@ -1,19 +1,17 @@
-// A rigid mesh tool: motion, culling, particle-mesh contact forces, reporting (tool_effect.hpp).
+// A rigid mesh tool: motion, culling, particle-mesh contact forces, the means it reports
+// (tool_effect.hpp).
 #include "tool/tool_effect.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
 #include <iostream>
 #include <numeric>
 #include <sstream>
 
 #include "contact/contact_law.hpp"
 #include "core/bytes.hpp"
-#include "io/binary_io.hpp"
 #include "tool/mesh_contact.hpp"
 #include "tool/tool_motion.hpp"
 #include "world/world_core.hpp"
@@ -199,12 +197,6 @@ constexpr ToolEffect::Kernel kTable[2][2][2] = {
      {entry<true, true, false>(), entry<true, true, true>()}},
 };
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
-
 void putV(ByteWriter& b, const Vec3& v) {
   b.put(v.x());
   b.put(v.y());
@@ -229,16 +221,13 @@ bool getQ(ByteReader& r, Quat& q) {
   return true;
 }
 
-const char* kCsvHeader =
-    "time_s,point_x_m,point_y_m,point_z_m,fx_N,fy_N,fz_N,tx_Nm,ty_Nm,tz_Nm,"
-    "fx_tool_N,fy_tool_N,fz_tool_N,tx_tool_Nm,ty_tool_Nm,tz_tool_Nm\n";
-
 }  // namespace
 
 // ---------------------------------------------------------------- construction
 
-ToolEffect::ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMesh> mesh)
-    : spec_(std::move(spec)), mesh_(std::move(mesh)) {
+ToolEffect::ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMesh> mesh,
+                       std::unique_ptr<ToolReportSink> report)
+    : spec_(std::move(spec)), mesh_(std::move(mesh)), report_(std::move(report)) {
   const EffectSet& e = w.model().effects;
   width = (e.friction ? 3 : 0) + (e.rolling ? 3 : 0);
   kernel_ = kTable[e.friction][e.rolling][e.rotation];
@@ -256,18 +245,9 @@ ToolEffect::ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMe
   cullQ_ = pose_.orientation;
   updateFrame();
   lastTime_ = w.time;
-  // CSV: header now, rows appended and flushed one by one
-  if (!spec_.report.csv.empty()) {
-    Status s = io::writeFileAtomic(spec_.report.csv, kCsvHeader);
-    if (s) csv_ = std::fopen(spec_.report.csv.c_str(), "ab");
-    if (!csv_) csvError_ = spec_.report.csv + ": cannot write the tool's force CSV";
-    csvBytes_ = std::strlen(kCsvHeader);
-  }
 }
 
-ToolEffect::~ToolEffect() {
-  if (csv_) std::fclose(csv_);
-}
+ToolEffect::~ToolEffect() = default;
 
 void ToolEffect::updateFrame() {
   rot = pose_.orientation.toRotationMatrix();
@@ -560,26 +540,18 @@ void ToolEffect::endOfStep(WorldCore& w) {
   meanTime_ += w.dt;
   csvTime_ += w.dt;
   ++csvSteps_;
-  if (csv_ && spec_.report.rate > 0.0) {
+  if (report_ && report_->writable() && spec_.report.rate > 0.0) {
     const int64_t every = std::max<int64_t>(1, std::llround(1.0 / (spec_.report.rate * w.dt)));
     if (csvSteps_ >= every) writeCsvRow(w.time);
   }
 }
 
 void ToolEffect::writeCsvRow(double time) {
-  // (appended piece by piece: for "," + std::string&&, GCC 12 warns a false -Wrestrict)
-  std::string row = fmt(time);
-  const auto field = [&](double v) {
-    row += ',';
-    row += fmt(v);
-  };
-  for (int a = 0; a < 3; ++a) field(refPoint[a]);
+  // the means since the last row: impulse over time
+  Vec3 mean[4];
   for (int q = 0; q < 4; ++q)
-    for (int a = 0; a < 3; ++a) field(csvI_[q][a] / csvTime_);
-  row += "\n";
-  if (std::fwrite(row.data(), 1, row.size(), csv_) != row.size() || std::fflush(csv_) != 0)
-    csvError_ = spec_.report.csv + ": write failed";
-  csvBytes_ += row.size();
+    for (int a = 0; a < 3; ++a) mean[q][a] = csvI_[q][a] / csvTime_;
+  report_->writeRow(time, refPoint, mean[0], mean[1], mean[2], mean[3]);
   for (Vec3& v : csvI_) v.setZero();
   csvTime_ = 0.0;
   csvSteps_ = 0;
@@ -680,7 +652,7 @@ std::string ToolEffect::saveState() const {
   for (const Vec3& v : csvI_) putV(b, v);
   b.put(csvTime_);
   b.put(csvSteps_);
-  b.put(csvBytes_);
+  b.put<uint64_t>(report_ ? report_->bytes() : 0);
   // contact records of particles in contact, by id
   std::vector<int64_t> ids;
   std::vector<int32_t> cnt, tri;
@@ -768,18 +740,8 @@ bool ToolEffect::restoreState(const std::string& bytes) {
   cfeat = feat;
   hist = h;
   updateFrame();
-  // the CSV: cut back to its length at the checkpoint, then append
-  if (!spec_.report.csv.empty()) {
-    if (csv_) std::fclose(csv_);
-    csv_ = nullptr;
-    std::error_code ec;
-    if (std::filesystem::file_size(spec_.report.csv, ec) < csvBytes || ec) return false;
-    std::filesystem::resize_file(spec_.report.csv, csvBytes, ec);
-    if (ec) return false;
-    csv_ = std::fopen(spec_.report.csv.c_str(), "ab");
-    if (!csv_) return false;
-    csvBytes_ = csvBytes;
-  }
+  // the CSV: cut back to its length at the checkpoint, then appended to
+  if (report_ && !report_->resumeAt(csvBytes)) return false;
   return true;
 }
 

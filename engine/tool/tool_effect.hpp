@@ -14,11 +14,11 @@
 //    sums); addOwnedForces adds them to the particles once their sums are complete;
 //  - afterOwnedForces: the tool's wrench, summed in ascending particle id (thread-count
 //    independent, and independent of when the list was rebuilt);
-//  - endOfStep: the step's wrench, the impulse-consistent means, the CSV rows.
+//  - endOfStep: the step's wrench, the impulse-consistent means, and the report's rows when
+//    they are due (written by its ToolReportSink: the tool room writes no files).
 // Neither beginStep nor endOfStep reads a particle, so a World::step call of many steps fuses
 // them (Effect::touchesParticlesAt).
 // Histories are stored in the tool frame, so they turn with the tool.
-#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,16 +26,20 @@
 #include "dem/effect.hpp"
 #include "dem/tool.hpp"
 #include "tool/tool_mesh.hpp"
+#include "tool/tool_report_sink.hpp"
 
 namespace dem {
 
+class World;
 class WorldCore;
 
 class ToolEffect : public Effect {
  public:
   static constexpr int kSlots = 6;  // contacts one particle may have with one tool
 
-  ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMesh> mesh);
+  // report: where the rows of spec.report go; null when spec.report.csv is empty
+  ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMesh> mesh,
+             std::unique_ptr<ToolReportSink> report);
   ~ToolEffect() override;
 
   std::string name() const override { return "tool:" + spec_.name; }
@@ -70,7 +74,9 @@ class ToolEffect : public Effect {
   double safeSpeed(const WorldCore& w) const;
   const std::vector<std::string>& warnings() const { return warnings_; }
   std::size_t candidates() const { return slot.size(); }
-  Status csvStatus() const { return csvError_.empty() ? Status{} : Status(Error{csvError_}); }
+  Status csvStatus() const {
+    return report_ && !report_->error().empty() ? Status(Error{report_->error()}) : Status{};
+  }
 
   // candidates (public for the kernels)
   std::vector<int32_t> slot;
@@ -134,9 +140,12 @@ class ToolEffect : public Effect {
   Vec3 csvI_[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   double csvTime_ = 0.0;
   int64_t csvSteps_ = 0;
-  std::FILE* csv_ = nullptr;
-  uint64_t csvBytes_ = 0;
-  std::string csvError_;
+  std::unique_ptr<ToolReportSink> report_;
 };
+
+// The effect of a World's tool `id` (tool_api.cpp); null when the World has no such tool.
+const ToolEffect* toolEffect(const World& world, ToolId id);
+// The error the tool API returns for an id that names no tool.
+Error noTool(ToolId id);
 
 }  // namespace dem

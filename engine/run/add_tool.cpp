@@ -1,0 +1,22 @@
+// dem::addTool and dem::addModelTools (dem/tool.hpp): the tool room's (tool/tool_add.hpp), with
+// a tool's mesh file read by io/mesh/ and its force CSV written by output/tool_report.hpp.
+#include "dem/tool.hpp"
+#include "output/tool_report.hpp"
+#include "tool/tool_add.hpp"
+#include "tool/tool_mesh.hpp"
+
+namespace dem {
+
+namespace {
+
+constexpr ToolFiles kToolFiles{&loadToolMesh, &openToolCsv};
+
+}  // namespace
+
+Result<ToolId> addTool(World& world, const ToolSpec& spec) {
+  return addTool(world, spec, kToolFiles);
+}
+
+Status addModelTools(World& world) { return addModelTools(world, kToolFiles); }
+
+}  // namespace dem
