@@ -13,6 +13,7 @@
 
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
+#include "io/mesh/mesh_loader.hpp"
 #include "tool/mesh_contact.hpp"
 #include "tool/tool_effect.hpp"
 #include "tool/tool_mesh.hpp"

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <string>
 
+#include "io/mesh/mesh_loader.hpp"
 #include "tool/tool_mesh.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {

@@ -1,9 +1,9 @@
 // dem::addTool and dem::addModelTools (dem/tool.hpp): the tool room's (tool/tool_add.hpp), with
 // a tool's mesh file read by io/mesh/ and its force CSV written by output/tool_report.hpp.
 #include "dem/tool.hpp"
+#include "io/mesh/mesh_loader.hpp"
 #include "output/tool_report.hpp"
 #include "tool/tool_add.hpp"
-#include "tool/tool_mesh.hpp"
 
 namespace dem {
 

@@ -21,6 +21,7 @@
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
+#include "io/mesh/mesh_loader.hpp"
 #include "run/progress.hpp"
 #include "run/scene_runner.hpp"
 #include "tool/tool_effect.hpp"

@@ -1,9 +1,7 @@
-# engine/tool: rigid mesh tools and particle-mesh contact. Listed explicitly.
+# engine/tool: rigid mesh tools: the mesh and its repair, culling, particle-mesh contact,
+# motion. Listed explicitly.
 list(APPEND DEM_ENGINE_SOURCES
   tool/tool_mesh.cpp
-  tool/mesh_loader.cpp
-  tool/ply_reader.cpp
-  tool/off_reader.cpp
   tool/mesh_contact.cpp
   tool/tool_motion.cpp
   tool/tool_effect.cpp

@@ -84,7 +84,6 @@ struct ToolMesh {
 Result<ToolMesh> buildToolMesh(const std::vector<Vec3>& vertices,
                                const std::vector<std::array<int32_t, 3>>& triangles,
                                const std::string& source, std::size_t nonTriangles = 0);
-// Reads a mesh file through assimp (any format it reads), scales it, and builds it.
-Result<ToolMesh> loadToolMesh(const std::string& path, double scale);
+// (Reading a mesh file into one: loadToolMesh, io/mesh/mesh_loader.hpp.)
 
 }  // namespace dem

@@ -16,6 +16,7 @@
 #include "dem/tool.hpp"
 #include "hard/hard_scenes.hpp"
 #include "io/binary_io.hpp"
+#include "io/mesh/mesh_loader.hpp"
 #include "tool/tool_mesh.hpp"
 #include "tool/tool_scenes.hpp"
 

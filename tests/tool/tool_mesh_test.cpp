@@ -3,6 +3,7 @@
 
 #include <fstream>
 
+#include "io/mesh/mesh_loader.hpp"
 #include "tool/tool_mesh.hpp"
 #include "tool/tool_scenes.hpp"
 

@@ -3,6 +3,8 @@
 // assimp). assimp does no unit conversion and keeps an STL's per-facet normals apart, so
 // DropNormals comes before JoinIdenticalVertices (else a box keeps 24 vertices and has no
 // edge adjacency); PreTransformVertices flattens multi-object files into the root frame.
+#include "io/mesh/mesh_loader.hpp"
+
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -11,8 +13,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "tool/mesh_readers.hpp"
-#include "tool/tool_mesh.hpp"
+#include "io/mesh/mesh_readers.hpp"
 
 namespace dem {
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "tool/mesh_readers.hpp"
+#include "io/mesh/mesh_readers.hpp"
 
 namespace dem {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "tool/mesh_readers.hpp"
+#include "io/mesh/mesh_readers.hpp"
 
 namespace dem {
 
