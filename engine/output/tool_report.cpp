@@ -23,7 +23,24 @@ std::string fmt(double v) {
 }  // namespace
 
 ToolCsvReport::ToolCsvReport(std::string path) : path_(std::move(path)) {
-  // the header now, whole (through a rename), then rows appended one by one
+  std::error_code ec;
+  if (!std::filesystem::exists(path_, ec) && !ec) {
+    begin();  // nothing to keep: the header at once
+    return;
+  }
+  // an earlier file (perhaps the run this World resumes): opened for appending, which tells
+  // whether it can be written without changing a byte of it
+  headerPending_ = true;
+  file_ = std::fopen(path_.c_str(), "ab");
+  if (!file_) error_ = path_ + ": cannot write the tool's force CSV";
+}
+
+void ToolCsvReport::begin() {
+  if (file_ && !headerPending_) return;
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
+  headerPending_ = false;
+  // the header, whole (through a rename), then rows appended one by one
   Status s = io::writeFileAtomic(path_, kHeader);
   if (s) file_ = std::fopen(path_.c_str(), "ab");
   if (!file_) error_ = path_ + ": cannot write the tool's force CSV";
@@ -36,6 +53,8 @@ ToolCsvReport::~ToolCsvReport() {
 
 void ToolCsvReport::writeRow(double time, const Vec3& point, const Vec3& force,
                              const Vec3& torque, const Vec3& toolForce, const Vec3& toolTorque) {
+  if (headerPending_) begin();
+  if (!file_) return;
   // (appended piece by piece: for "," + std::string&&, GCC 12 warns a false -Wrestrict)
   std::string row = fmt(time);
   for (const Vec3* v : {&point, &force, &torque, &toolForce, &toolTorque})
@@ -50,8 +69,12 @@ void ToolCsvReport::writeRow(double time, const Vec3& point, const Vec3& force,
 }
 
 bool ToolCsvReport::resumeAt(uint64_t bytes) {
+  // a checkpoint from before the run began: nothing of the file was the run's, and its first
+  // step writes the header (if opening did not, there being no file)
+  if (bytes == 0) return file_ != nullptr;
   if (file_) std::fclose(file_);
   file_ = nullptr;
+  headerPending_ = false;
   std::error_code ec;
   if (std::filesystem::file_size(path_, ec) < bytes || ec) return false;
   std::filesystem::resize_file(path_, bytes, ec);

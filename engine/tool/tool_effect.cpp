@@ -541,6 +541,7 @@ void ToolEffect::endOfStep(WorldCore& w) {
   csvTime_ += w.dt;
   ++csvSteps_;
   if (report_ && report_->writable() && spec_.report.rate > 0.0) {
+    report_->begin();  // (once: the first step replaces an earlier file)
     const int64_t every = std::max<int64_t>(1, std::llround(1.0 / (spec_.report.rate * w.dt)));
     if (csvSteps_ >= every) writeCsvRow(w.time);
   }
