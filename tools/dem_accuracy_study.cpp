@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "cli_help.hpp"
+#include "data_dir.hpp"
 #include "cli_number.hpp"
 #include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
@@ -76,20 +77,20 @@ std::string selfExe(const char* argv0) {
   return ec ? fs::absolute(argv0).string() : p.string();
 }
 
-// tools/plot_accuracy.py beside the program, in the source tree, or here
-void plot(const char* argv0, const std::string& dir) {
-  const fs::path exe = fs::weakly_canonical(fs::path(selfExe(argv0)));
-  for (const fs::path& p : {exe.parent_path() / "plot_accuracy.py",
-                            exe.parent_path().parent_path().parent_path() / "tools/plot_accuracy.py",
-                            fs::path("tools/plot_accuracy.py")}) {
-    if (!fs::exists(p)) continue;
-    const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    if (std::system((py + " " + quote(p.string()) + " " + quote(dir)).c_str()) != 0)
-      std::fprintf(stderr, "dem_accuracy_study: plotting failed (is python3-matplotlib "
-                           "installed?); study.csv and study.json are complete\n");
+// tools/plot_accuracy.py in the data folder (data_dir.hpp); a missing script or matplotlib
+// costs the picture, never the tables
+void plot(const std::string& dir) {
+  std::string missing;
+  const fs::path p = dem::cli::dataFile("tools/plot_accuracy.py", &missing);
+  if (!missing.empty()) {
+    std::fprintf(stderr, "dem_accuracy_study: %s; no plot (study.csv and study.json are "
+                         "complete)\n", missing.c_str());
     return;
   }
-  std::fprintf(stderr, "dem_accuracy_study: tools/plot_accuracy.py not found; no plot\n");
+  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if (std::system((py + " " + quote(p.string()) + " " + quote(dir)).c_str()) != 0)
+    std::fprintf(stderr, "dem_accuracy_study: plotting failed (is python3-matplotlib "
+                         "installed?); study.csv and study.json are complete\n");
 }
 
 }  // namespace
@@ -271,6 +272,6 @@ int main(int argc, char** argv) {
     return kStoppedExit;
   }
   std::fflush(stdout);
-  if (plots) plot(argv[0], study.outDir);
+  if (plots) plot(study.outDir);
   return failed || !sum->missing.empty() ? 1 : 0;
 }

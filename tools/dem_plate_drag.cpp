@@ -32,6 +32,7 @@
 
 #include "cli_help.hpp"
 #include "cli_number.hpp"
+#include "data_dir.hpp"
 #include "core/stop_request.hpp"
 #include "study/accuracy_study.hpp"
 #include "study/plate_drag.hpp"
@@ -64,41 +65,36 @@ const dem::cli::Program kProgram{
     "Exit status 0 on success, 1 on an error, 2 on bad usage, 3 when stopped with a checkpoint\n"
     "(--wall-limit, Ctrl-C or SIGTERM: the same command resumes the run).\n"};
 
-// The plots come from matplotlib through tools/plot_plate_drag.py; a missing matplotlib costs
-// the pictures, never the data.
-void plot(const char* argv0, const char* what, const std::string& dir) {
+// The plots come from matplotlib through tools/plot_plate_drag.py in the data folder
+// (data_dir.hpp); a missing script or matplotlib costs the pictures, never the data.
+void plot(const char* what, const std::string& dir) {
   namespace fs = std::filesystem;
-  const fs::path exe = fs::weakly_canonical(fs::path(argv0));
-  for (const fs::path& p : {exe.parent_path() / "plot_plate_drag.py",
-                            exe.parent_path().parent_path().parent_path() / "tools/plot_plate_drag.py",
-                            fs::path("tools/plot_plate_drag.py")}) {
-    if (!fs::exists(p)) continue;
-    // Debian's python3 (with python3-matplotlib) before whatever python3 is first on PATH
-    const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = py + " '" + p.string() + "' " + what + " '" + dir + "'";
-    if (std::system(cmd.c_str()) != 0)
-      std::fprintf(stderr, "dem_plate_drag: plotting failed (is python3-matplotlib installed?); "
-                           "the data files are complete\n");
+  std::string missing;
+  const fs::path p = dem::cli::dataFile("tools/plot_plate_drag.py", &missing);
+  if (!missing.empty()) {
+    std::fprintf(stderr, "dem_plate_drag: %s; no plots (the data files are complete)\n",
+                 missing.c_str());
     return;
   }
-  std::fprintf(stderr, "dem_plate_drag: tools/plot_plate_drag.py not found; no plots\n");
+  // Debian's python3 (with python3-matplotlib) before whatever python3 is first on PATH
+  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = py + " '" + p.string() + "' " + what + " '" + dir + "'";
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "dem_plate_drag: plotting failed (is python3-matplotlib installed?); "
+                         "the data files are complete\n");
 }
 
-// The studies in the repository's docs/accuracy_data/*/study.csv (beside the build, else
-// under the working directory), in name order; the one given with --accuracy instead.
-std::vector<std::string> studyFiles(const char* argv0, const std::string& given) {
+// The studies in the data folder's docs/accuracy_data/*/study.csv, in name order; the one
+// given with --accuracy instead.
+std::vector<std::string> studyFiles(const std::string& given) {
   namespace fs = std::filesystem;
   if (!given.empty()) return {given};
-  const fs::path exe = fs::weakly_canonical(fs::path(argv0));
-  const fs::path rel = "docs/accuracy_data";
+  const fs::path dir = dem::cli::dataFile("docs/accuracy_data", nullptr);
   std::vector<std::string> out;
-  for (const fs::path& dir : {exe.parent_path().parent_path().parent_path() / rel, rel}) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) continue;
+  std::error_code ec;
+  if (fs::is_directory(dir, ec))
     for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
       if (fs::exists(e.path() / "study.csv", ec)) out.push_back((e.path() / "study.csv").string());
-    if (!out.empty()) break;
-  }
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -260,7 +256,7 @@ int main(int argc, char** argv) {
     // a regular lattice's neighbours (plate_drag_estimate.cpp, bench/estimate_check.sh)
     std::printf("projected    %.3g s (%.3g h) of wall time; the block runs faster than a real "
                 "drag, which can take up to about 1.7 times this\n", projected, projected / 3600);
-    placeOnStudy(*cfg, e.bed, studyFiles(argv[0], accuracy));
+    placeOnStudy(*cfg, e.bed, studyFiles(accuracy));
   }
   std::fflush(stdout);
   if (estimateOnly) return 0;
@@ -284,8 +280,8 @@ int main(int argc, char** argv) {
       std::printf("partial sweep: %zu packings done; run --sweep without --packings to fit phi_c\n",
                   r->runs.size());
     if (plots) {
-      for (std::size_t k = 0; k < r->runs.size(); ++k) plot(argv[0], "run", r->runs[k].outDir);
-      if (opt.packings.empty()) plot(argv[0], "sweep", dir);
+      for (std::size_t k = 0; k < r->runs.size(); ++k) plot("run", r->runs[k].outDir);
+      if (opt.packings.empty()) plot("sweep", dir);
     }
     return 0;
   }
@@ -303,6 +299,6 @@ int main(int argc, char** argv) {
               r->phi0, r->Z, r->meanDrag, r->sigmaOverMean, r->fmaxOverF10);
   std::printf("output       %s (%.1f s, %.3g particle-steps/s)\n", r->outDir.c_str(), r->wallTime,
               r->particleStepsPerSecond);
-  if (plots) plot(argv[0], "run", r->outDir);
+  if (plots) plot("run", r->outDir);
   return 0;
 }
