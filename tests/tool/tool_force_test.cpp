@@ -289,13 +289,7 @@ std::vector<unsigned char> smallScene(int threads, int steps, const std::string&
   omp_set_num_threads(threads);
   auto m = test::toolModel(true, true, true);
   auto build = [&](World& w) {
-    ToolSpec a = test::toolSpecFrom(test::planeMesh(-0.02, 0.02, -0.02, 0.02, 8, 8));
-    a.name = "sheet";
-    a.orientation = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX()));
-    a.motion.kind = ToolMotionSpec::Kind::Ramp;
-    a.motion.velocity = Vec3(0.05, 0, 0.02);
-    a.motion.accelTime = 0.002;
-    REQUIRE(addTool(w, a).ok());
+    REQUIRE(addTool(w, test::rampingSheet()).ok());
     ToolSpec b = test::toolSpecFrom(test::boxMesh(Vec3(-0.005, -0.005, 0.004), Vec3(0.005, 0.005, 0.008)));
     b.name = "block";
     REQUIRE(addTool(w, b).ok());

@@ -35,14 +35,9 @@ void spit(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// A blade-like sheet ramping through a few hundred particles poured on it, reporting to `csv`.
+// The ramping sheet through a few hundred particles poured on it, reporting to `csv`.
 ToolSpec sheet(const std::string& csv) {
-  ToolSpec a = test::toolSpecFrom(test::planeMesh(-0.02, 0.02, -0.02, 0.02, 8, 8));
-  a.name = "sheet";
-  a.orientation = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX()));
-  a.motion.kind = ToolMotionSpec::Kind::Ramp;
-  a.motion.velocity = Vec3(0.05, 0, 0.02);
-  a.motion.accelTime = 0.002;
+  ToolSpec a = test::rampingSheet();
   a.report.csv = csv;
   a.report.rate = kRate;
   return a;

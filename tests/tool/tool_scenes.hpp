@@ -142,4 +142,16 @@ inline ToolSpec toolSpecFrom(const ToolMeshData& d, int material = 1) {
   return s;
 }
 
+// A 40 x 40 mm blade-like sheet tilted 0.2 rad about x, ramping to (0.05, 0, 0.02) m/s in
+// 2 ms: the moving tool of the small poured scenes (tool_force_test, tool_report_test).
+inline ToolSpec rampingSheet() {
+  ToolSpec a = toolSpecFrom(planeMesh(-0.02, 0.02, -0.02, 0.02, 8, 8));
+  a.name = "sheet";
+  a.orientation = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX()));
+  a.motion.kind = ToolMotionSpec::Kind::Ramp;
+  a.motion.velocity = Vec3(0.05, 0, 0.02);
+  a.motion.accelTime = 0.002;
+  return a;
+}
+
 }  // namespace dem::test
