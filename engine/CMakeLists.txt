@@ -10,11 +10,14 @@ set(DEM_ENGINE_SOURCES
   neighbor/neighbor_list.cpp
   neighbor/spatial_sort.cpp
   contact/pair_history.cpp
+  contact/pair_buffer.cpp
+  contact/pair_plan.cpp
   contact/pair_forces.cpp
   contact/wall_forces.cpp
   integrate/verlet.cpp
   integrate/time_step.cpp
   world/world.cpp
+  world/step_pipeline.cpp
   world/particle_edit.cpp
   prepare/falling_bed.cpp
   analysis/packing.cpp

@@ -777,8 +777,6 @@ int runPhases(const Args& a) {
   omp_set_num_threads(threads.front());
   stepOrDie(w, 20);
   stepOrDie(*stepped, 20);
-  const PairKernelChoice kernel =
-      selectPairKernel(c.model().effects, c.model().precision.resolvedPairResults());
   const KickKernel kick = selectKick(c.model().effects.gravity, c.model().effects.rotation);
   WallContacts* walls = c.findEffect<WallContacts>();
   double rmax = 0.0;
@@ -788,19 +786,16 @@ int runPhases(const Args& a) {
   CellGrid grid;  // the rebuild's scratch (WorldCore::rebuild frees its own): built here once
   grid.build(c.particles, cutoff);
   // evaluate and sum, chunk by chunk (pair_forces.hpp), on the bed that does not step
-  auto pairForces = [&] {
-    PairKernelArgs args{&c.particles, &c.list, &c.history, &c.pairBuffer, c.tableView(), c.dt};
-    kernel.forces(args);
-  };
+  auto pairForces = [&] { c.pipeline().pairForcesOnly(); };
   // what each phase does, per call
   std::vector<std::pair<std::string, std::function<void()>>> phases = {
       {"step_total", [&] { stepOrDie(*stepped, 1); }},
       {"pair_forces", pairForces},
       {"walls", [&] { walls->addForces(c); }},
       {"integrate", [&] {  // two half-kicks, the drift and the displacement check of one step
-         kick(c.particles, 0.0, g, c.pairBuffer.split);
+         kick(c.particles, 0.0, g, c.pairBuffer.plan.split);
          drift(c.particles, 0.0);
-         kick(c.particles, 0.0, g, c.pairBuffer.split);
+         kick(c.particles, 0.0, g, c.pairBuffer.plan.split);
          volatile double d = c.list.maxDisplacement2(c.particles);
          (void)d;
        }},
@@ -897,7 +892,7 @@ int runPlain(const Args& a) {
   // is not counted, so one-thread numbers are steadier than by the clock on the wall
   // the share of the law's blocks of contacts that read their last history as a run of
   // slots (PairForceBuffer::historyRuns), warm-up included, and the steps whose pair forces
-  // ran in the parallel region of the step before (WorldCore::stepsChained)
+  // ran in the parallel region of the step before (StepPipeline::stepsChained)
   const PairForceBuffer& pb = w->core().pairBuffer;
   const int64_t blocks = pb.historyRunBlocks + pb.historyGatherBlocks;
   std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %.3e per CPU-second, "
@@ -906,7 +901,7 @@ int runPlain(const Args& a) {
                (long long)steps, double(w->particleCount()) * steps / dt,
                double(w->particleCount()) * steps / dc, (long long)w->core().list.builds,
                blocks > 0 ? 100.0 * double(pb.historyRunBlocks) / double(blocks) : 0.0,
-               (long long)blocks, (long long)w->core().stepsChained);
+               (long long)blocks, (long long)w->core().pipeline().stepsChained);
   return 0;
 }
 

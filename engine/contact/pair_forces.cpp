@@ -8,73 +8,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <tuple>
 
 #include "contact/contact_law.hpp"
 
 namespace dem {
 
 namespace {
-
-// Reallocates `data` to `cap` slots of `comps` components (exactly: resize alone would double
-// the capacity), keeping the first `used` slots of each component.
-template <class T>
-void regrow(std::vector<T>& data, int64_t oldCap, int64_t cap, int comps, int64_t used) {
-  if (used == 0) std::vector<T>().swap(data);  // nothing to keep: free it first
-  std::vector<T> grown;
-  grown.reserve(std::size_t(cap * comps));
-  grown.resize(std::size_t(cap * comps));
-  if (used > 0)
-    for (int q = 0; q < comps; ++q)
-      std::copy_n(data.begin() + q * oldCap, used, grown.begin() + q * cap);
-  data.swap(grown);
-}
-
-// Makes room in a thread's arena, and in its history block beside it (hw components, the same
-// slots, and a zero one), for `slots` slots of `comps` components, keeping the slots filled
-// so far. It sizes for `projected` slots (the step's need extrapolated from the chunks done),
-// with slack, so that the first step allocates about once (each growth holds the old and the
-// new block at once: the peak memory) and a slowly growing contact count reallocates a few
-// times in a run, not every step. Only the arena's own thread calls it. R is the kernel's
-// result type.
-template <class R>
-void ensureSlots(PairResultArena& a, HistoryBlock& h, int hw, int64_t slots, int comps,
-                 int64_t projected) {
-  if (a.comps != comps || a.width != int(sizeof(R)))  // another kernel's layout
-    a = PairResultArena{{}, 0, 0, comps, int(sizeof(R))};
-  if (slots > a.cap) {
-    const int64_t want = std::max(slots, projected);
-    const int64_t cap = std::max(want + want / 16 + 256, a.cap + a.cap / 4);
-    regrow(a.data.get<R>(), a.cap, cap, comps, a.used);
-    a.cap = cap;
-  }
-  // the history block has one more slot, its last, that stays zero (HistoryBlock)
-  if (hw > 0 && h.cap != a.cap + 1) {  // grown just now, or last step's block (swapped in)
-    regrow(h.data, h.cap, a.cap + 1, hw, std::min(a.used, std::max<int64_t>(h.cap - 1, 0)));
-    h.cap = a.cap + 1;
-  }
-}
-
-// Grows a scratch vector to at least n elements, to exactly n (resize alone would double
-// the capacity: a thread's chunk scratch, sized by its largest chunk, held twice over).
-template <class T>
-void growExactly(std::vector<T>& v, std::size_t n) {
-  if (v.size() >= n) return;
-  v.reserve(n);
-  v.resize(n);
-}
-
-// Where each thread's arena (or history block) is, for the gather (entry t + 1 for thread t;
-// entry 0 is the zero result, or the zero history): planned sums read their own thread's
-// arena (its entry is refreshed when the arena grows) and the zero result, deferred sums any
-// arena after the barrier; the last history is read from any thread's block.
-template <class T>
-struct BlockView {
-  const T* base;
-  int64_t cap;
-};
-template <class R>
-using ArenaView = BlockView<R>;
-using HistoryView = BlockView<double>;
 
 // The owners of a chunk's pairs [k0, k1), own[k - k0] (m + 1 entries, m = k1 - k0), from the
 // row starts alone (the list stores no owner): a count of the rows that start at each pair,
@@ -113,10 +53,6 @@ inline constexpr int64_t kSelectPrefetch = 32;
 // ran 0.99x with it (docs/performance.md#prefetch).
 inline constexpr int64_t kSelectPrefetchLarge = 64;
 inline constexpr int64_t kLawBlock = 64;
-// A result the sums read more than kFarChunks chunks after the chunk that wrote it has left
-// the core's L2 (a chunk's particles, pairs, history and results are about 0.3 MB): its
-// posOf entry and result lines are prefetched before the reading chunk's law (farPair).
-inline constexpr int64_t kFarChunks = 2;
 // One prefetch. The empty asm keeps a loop of them scalar: GCC's vectoriser drops the
 // prefetches of a loop it vectorises.
 [[gnu::always_inline]] inline void prefetchLine(const void* address) {
@@ -181,7 +117,7 @@ struct HistorySource {
   const double* src;
   int64_t cap;
 };
-HistorySource lastHistoryOf(const HistoryView* lastHistory, int32_t* __restrict at, int64_t count,
+HistorySource lastHistoryOf(const BlockView* lastHistory, int32_t* __restrict at, int64_t count,
                             int width, std::vector<double>& hin) {
   int32_t block = 0;
   bool single = true;
@@ -193,18 +129,18 @@ HistorySource lastHistoryOf(const HistoryView* lastHistory, int32_t* __restrict 
     }
   }
   if (single) {
-    const HistoryView v = lastHistory[block];  // block 0: the zero history, cap 0
+    const BlockView v = lastHistory[block];  // block 0: the zero history, cap 0
     const int32_t zero = int32_t(std::max<int64_t>(v.cap - 1, 0));
     for (int64_t c = 0; c < count; ++c) at[c] = at[c] != 0 ? (at[c] & kSlotMask) : zero;
-    return {v.base, v.cap};
+    return {static_cast<const double*>(v.base), v.cap};
   }
   const int64_t cap = count + 1;  // slot count stays zero
   hin.assign(std::size_t(width * cap), 0.0);
   for (int64_t c = 0; c < count; ++c) {
     const int32_t s = at[c];
     if (s != 0) {
-      const HistoryView v = lastHistory[s >> kArenaShift];
-      const double* src = v.base + (s & kSlotMask);
+      const BlockView v = lastHistory[s >> kArenaShift];
+      const double* src = static_cast<const double*>(v.base) + (s & kSlotMask);
       for (int q = 0; q < width; ++q) hin[std::size_t(q * cap + c)] = src[q * v.cap];
     }
     at[c] = s != 0 ? int32_t(c) : int32_t(count);
@@ -412,12 +348,12 @@ template <bool kRotation, bool kRolling, class R>
 template <class R>
 struct GatherView {
   const int32_t *__restrict pos, *__restrict inStart, *__restrict inPair;
-  const ArenaView<R>* arenas;
+  const BlockView* arenas;  // R results
   double *__restrict fxo, *__restrict fyo, *__restrict fzo;
   double *__restrict txo, *__restrict tyo, *__restrict tzo;
   const double* __restrict rad;
   GatherView(ParticleState& p, const NeighborList& nl, const PairForceBuffer& b,
-             const ArenaView<R>* views)
+             const BlockView* views)
       : pos(b.posOf.data()), inStart(nl.inStart.data()), inPair(nl.inPair.data()),
         arenas(views), fxo(p.fx.data()), fyo(p.fy.data()), fzo(p.fz.data()),
         txo(p.tx.data()), tyo(p.ty.data()), tzo(p.tz.data()), rad(p.radius.data()) {}
@@ -436,8 +372,8 @@ template <bool kRotation, bool kSkipZero = false, class R>
     const int32_t s = v.pos[v.inPair[q]];
     if constexpr (kSkipZero)
       if (s == 0) continue;  // out of contact: the zero result
-    const ArenaView<R> a = v.arenas[s >> kArenaShift];
-    const R* __restrict r = a.base + (s & kSlotMask);
+    const BlockView a = v.arenas[s >> kArenaShift];
+    const R* __restrict r = static_cast<const R*>(a.base) + (s & kSlotMask);
     const int64_t c = a.cap;
     fx -= r[0];
     fy -= r[c];
@@ -482,8 +418,8 @@ void gatherDeferred(const GatherView<R>& v, const int32_t* __restrict list, int6
     for (int32_t e = v.inStart[i]; e < v.inStart[i + 1]; ++e) {
       const int32_t s = v.pos[v.inPair[e]];
       if (s == 0) continue;  // the zero result
-      const ArenaView<R> a = v.arenas[s >> kArenaShift];
-      const R* r = a.base + (s & kSlotMask);
+      const BlockView a = v.arenas[s >> kArenaShift];
+      const R* r = static_cast<const R*>(a.base) + (s & kSlotMask);
       for (int comp = 0; comp < comps; ++comp) prefetchLine(r + comp * a.cap);
     }
   };
@@ -496,519 +432,195 @@ void gatherDeferred(const GatherView<R>& v, const int32_t* __restrict list, int6
   }
 }
 
-// The owned part (OwnedHook::fn) of the chunks a thread's loop has completed, a call for each
-// run of up to kOwnedRunChunks consecutive chunks: fewer calls through the effects and the
-// kick's dispatch than one a chunk, while 4 chunks of a bed at rest (about 0.6 MB) still fit
-// in the core's L2 (docs/performance.md#owned-part). A run waits for the next chunk only
-// while that could extend it; add() takes chunks in ascending order.
-inline constexpr int64_t kOwnedRunChunks = 4;
-struct OwnedRuns {
-  const OwnedHook& hook;
-  int t, nt;
-  const int32_t* chunkStart;
-  int64_t first = -1, end = -1;  // the run waiting: chunks [first, end)
-  int64_t calls = 0;
-  void add(int64_t c) {
-    if (first >= 0 && c == end && end - first < kOwnedRunChunks) {
-      ++end;
+// The parts of one compiled kernel (pair_forces.hpp's order).
+template <bool kFriction, bool kRolling, bool kRotation, bool kSparse, class R>
+struct Kernel {
+  static constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
+  static constexpr int kComps = resultComponents(kRotation, kRolling);
+  // the zero result of pairs out of contact, in memory no thread ever moves (a thread's
+  // planned sums read it while another thread may be growing its own arena)
+  static constexpr R kZeroResult[1] = {};
+
+  // Thread t's chunks; its arena sized for its share of the contacts expected (the last
+  // evaluation's, or the carried history's), so that a step rarely grows its blocks while
+  // holding the old ones; the scratch for its largest chunk, allocated once.
+  static void beginThread(PairEvaluation& e, int t, int nt) {
+    PairForceBuffer& b = *e.buffer;
+    const NeighborList& nl = *e.list;
+    if (t == 0) e.team = nt;
+    PairThreadPass& tp = e.pass[t];
+    tp = PairThreadPass{};
+    tp.threads = nt;
+    tp.planned = nt == b.plan.planThreads;  // the same for every thread of the team
+    std::tie(tp.firstChunk, tp.endChunk) = b.plan.chunksOf(t, nt);
+    PairResultArena& arena = b.arenas[std::size_t(t)];
+    arena.used = 0;
+    const int32_t* rowStart = nl.rowStart.data();
+    const int32_t* chunkStart = b.plan.chunkStart.data();
+    const int64_t np = int64_t(nl.pairs());
+    const int64_t expected = b.evaluated ? int64_t(b.contacts) : e.carried;
+    const int64_t pairsHere =
+        rowStart[chunkStart[tp.endChunk]] - rowStart[chunkStart[tp.firstChunk]];
+    ensureSlots<R>(arena, e.history->next[std::size_t(t)], kW, 1, kComps,
+                   np > 0 ? expected * pairsHere / np : 1);
+    e.results[t + 1] = {arena.data.template get<R>().data(), arena.cap};
+    int64_t mostPairs = 0;
+    for (int64_t c = tp.firstChunk; c < tp.endChunk; ++c)
+      mostPairs =
+          std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
+    growExactly(b.touching[std::size_t(t)], std::size_t(5 * mostPairs + 2));
+  }
+
+  // Chunk c of thread t: its touching pairs, the law, its particles' own rows, and the sums
+  // the plan completes after it.
+  static void chunk(PairEvaluation& e, int t, int64_t c) {
+    ParticleState& p = *e.particles;
+    const NeighborList& nl = *e.list;
+    PairForceBuffer& b = *e.buffer;
+    const PairPlan& plan = b.plan;
+    PairThreadPass& tp = e.pass[t];
+    std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
+    std::vector<R>& ownTorque = b.ownTorque[std::size_t(t)].template get<R>();
+    PairResultArena& arena = b.arenas[std::size_t(t)];
+    HistoryBlock& hnext = e.history->next[std::size_t(t)];
+    const int32_t tag = int32_t(t + 1) << kArenaShift;
+    const int64_t n = int64_t(p.size());
+    const int32_t* rowStart = nl.rowStart.data();
+    const int64_t i0 = plan.chunkStart[std::size_t(c)], i1 = plan.chunkStart[std::size_t(c) + 1];
+    const int64_t k0 = rowStart[i0], k1 = rowStart[i1];
+    // the chunk's touching pairs, their owners, where their last history is, where each
+    // row's contacts start, and every pair's owner
+    const int64_t m = k1 - k0;
+    int32_t* owner = scratch.data() + m;
+    int32_t* lastAt = owner + m;
+    int32_t* before = lastAt + m;
+    int32_t* ownChunk = before + (m + 1);
+    ownersOfChunk(rowStart, i0, i1, ownChunk);
+    // the far results this chunk's planned sums will read, prefetched so that their misses
+    // overlap with each other and with the chunk's law instead of stalling the sums one by
+    // one; and the posOf entries of the next chunk's, which give their addresses (final:
+    // their chunks are done)
+    if (tp.planned && !plan.farStart.empty()) {
+      const int32_t* far = plan.farPair.data();
+      const int32_t* pos = b.posOf.data();
+      for (int32_t q = plan.farStart[c]; q < plan.farStart[c + 1]; ++q) {
+        const int32_t s = pos[far[q]];
+        const BlockView av = e.results[s >> kArenaShift];
+        const R* r = static_cast<const R*>(av.base) + (s & kSlotMask);
+        for (int comp = 0; comp < kComps; ++comp) prefetchLine(r + comp * av.cap);
+      }
+      if (c + 1 < tp.endChunk)
+        for (int32_t q = plan.farStart[c + 1]; q < plan.farStart[c + 2]; ++q)
+          prefetchLine(pos + far[q]);
+    }
+    // the partners' state prefetched on a bed larger than the caches, every chunk; on a
+    // smaller bed split between threads, the chunks with a partner across the split, last
+    // written by the other core, a trip as slow as a load from memory on these machines. A
+    // chunk whose partners are all in its own thread's run finds them in its core's cache,
+    // as on one thread, and the prefetch only costs it instructions: in the 2-thread plate
+    // drag such chunks ran 35.0 ns a contact with it and 32.8 without, against 32.4 on 1
+    // thread, while the chunks at the split ran 35.6 with it and 36.7 without
+    // (docs/performance.md#prefetch-at-cut). (A team smaller than the plan's splits the
+    // chunks evenly: all of them may cross.)
+    const bool prefetchAll = n >= kPrefetchMinParticles;
+    const int64_t ahead = prefetchAll ? kSelectPrefetchLarge : kSelectPrefetch;
+    const bool prefetch =
+        prefetchAll ||
+        (tp.threads > 1 && (!tp.planned || plan.chunkCrosses.empty() || plan.chunkCrosses[c]));
+    const int64_t count =
+        prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
+                                            owner, before, lastAt)
+                 : selectTouching<kW, false>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
+                                             owner, before, lastAt);
+    const HistorySource last =
+        kW > 0 ? lastHistoryOf(e.lastHistory, lastAt, count, kW, b.historyIn[std::size_t(t)])
+               : HistorySource{};
+    if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
+      std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
+                   "forces; run with more threads\n", int(kSlotMask));
+      std::abort();
+    }
+    if (arena.used + count > arena.cap) {
+      const int64_t need = arena.used + count;
+      ensureSlots<R>(arena, hnext, kW, need, kComps,
+                     need * (tp.endChunk - tp.firstChunk) / (c - tp.firstChunk + 1));
+      e.results[t + 1] = {arena.data.template get<R>().data(), arena.cap};
+    }
+    if (kRolling && ownTorque.size() < std::size_t(3 * count))
+      growExactly(ownTorque, std::size_t(3 * count + 3 * count / 8 + 64));
+    const int32_t* mine = scratch.data();
+    const bool uniform = nl.material >= 0 && nl.material < e.table.nMaterials;
+    if (uniform)
+      contactsOf<kFriction, kRolling, kRotation, true, R>(
+          p, nl, b, last, lastAt, hnext, e.table, e.dt, mine, owner, count, arena, tag,
+          ownTorque.data(), prefetch, b.historyRuns, tp.runBlocks, tp.gatherBlocks);
+    else
+      contactsOf<kFriction, kRolling, kRotation, false, R>(
+          p, nl, b, last, lastAt, hnext, e.table, e.dt, mine, owner, count, arena, tag,
+          ownTorque.data(), prefetch, b.historyRuns, tp.runBlocks, tp.gatherBlocks);
+    // each particle's own row: its contacts are consecutive, from the first of its row
+    const R* r = arena.data.template get<R>().data() + arena.used;
+    for (int64_t i = i0; i < i1; ++i)
+      sumOwnRow<kRotation, kRolling, R>(p, i, r, arena.cap, ownTorque.data(), count,
+                                        before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
+    arena.used += count;
+    tp.contacts += count;
+    if (tp.planned) {
+      const GatherView<R> view(p, nl, b, e.results);
+      for (int32_t q = plan.planStart[c]; q < plan.planStart[c + 1]; ++q)
+        gatherInPairs<kRotation, kSparse>(view, plan.planOrder[q]);
+    }
+  }
+
+  // After the barrier. With the plan, each thread the deferred particles of its own chunks
+  // (planDeferred is in ascending slot order), so that their forces are written by the
+  // thread that integrates them (ThreadSplit): split any other way, their force lines went
+  // to the other core and back at the kick (docs/performance.md#thread-split). Without it
+  // (a team the plan is not for), every particle's in-pairs, split evenly.
+  static void deferredSums(PairEvaluation& e, int t, int /*nt*/) {
+    ParticleState& p = *e.particles;
+    PairForceBuffer& b = *e.buffer;
+    const GatherView<R> view(p, *e.list, b, e.results);
+    if (e.pass[t].planned) {
+      const PairPlan& plan = b.plan;
+      const int32_t* d = plan.planDeferred.data();
+      const int64_t nd = int64_t(plan.planDeferred.size());
+      const int32_t* d0 = std::lower_bound(d, d + nd, plan.chunkStart[plan.threadChunk[t]]);
+      const int32_t* d1 = std::lower_bound(d, d + nd, plan.chunkStart[plan.threadChunk[t + 1]]);
+      gatherDeferred<kRotation>(view, d, d0 - d, d1 - d, kComps);
       return;
     }
-    flush();
-    first = c;
-    end = c + 1;
-  }
-  void flush() {
-    if (first >= 0) {
-      hook.fn(hook.ctx, t, nt, chunkStart[first], chunkStart[end]);
-      ++calls;
-    }
-    first = -1;
+    const int64_t n = int64_t(p.size());
+#pragma omp for schedule(static)
+    for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation, kSparse>(view, i);
+    // (the loop's end is a barrier: every particle is complete)
   }
 };
 
-// The chunks for `threads` threads, and which particles can be summed right after which
-// chunk (see the header). Each thread gets a contiguous run of particles balanced by work
-// and by the threads' measured paces (updateThreadPaces),
-// cut into equal chunks of at most kPairChunk. The work of particle i is counted as 1 +
-// 3 x its row's pairs + 8 x its row's contacts, the contacts those of the last evaluation
-// when posOf has them (byContacts). A pair costs its distance test and, in its partner's
-// sum, the read of its result (out of contact, the zero result); a contact adds the law and
-// the owner's sum. (Weighing pairs 1 left the main thread of a 2-thread plate drag 14-30%
-// more sum samples than the other, whose half of the box had fewer pairs per contact; 3
-// ran 1.03x and 1.07x faster in two sets of interleaved 2-thread drags, docs/performance.md.)
-// Right after a rebuild the carried history's pairs are the last evaluation's contacts; a
-// kernel without history knows only the pairs then, and its plan is made again after the
-// first evaluation.
-// (Fixed 1024-particle chunks split 15,000 particles 7 : 8 chunks, and a split by pairs
-// alone left one thread of a plate drag 30% more contacts than the other.) Where the cut
-// falls changes where results are stored and when they are summed, never the sums.
-// Particle i needs the chunks of all its pairs (its own row is in its own chunk, each
-// in-pair in its owner's); once the last of them is computed, by the thread that owns it,
-// and if the first belongs to that thread too, i is summed then, while its pairs' results
-// are still in cache; otherwise after the barrier.
-void buildGatherPlan(const NeighborList& nl, PairForceBuffer& b, int threads, bool byContacts) {
-  const int64_t n = int64_t(nl.rowStart.size()) - 1;
-  const int32_t* rowStart = nl.rowStart.data();
-  const int32_t* pos = b.posOf.data();
-  std::vector<int64_t> workBefore(std::size_t(n) + 1, 0);
-  for (int64_t i = 0; i < n; ++i) {
-    int64_t w = 1 + 3 * (rowStart[i + 1] - rowStart[i]);
-    if (byContacts)
-      for (int32_t k = rowStart[i]; k < rowStart[i + 1]; ++k) w += 8 * (pos[k] != 0);
-    workBefore[i + 1] = workBefore[i] + w;
-  }
-  const int64_t work = workBefore[n];
-  b.chunkStart.clear();
-  b.threadChunk.assign(std::size_t(threads) + 1, 0);
-  if (b.threadPace.size() != std::size_t(threads)) b.threadPace.assign(std::size_t(threads), 1.0);
-  b.threadWork.assign(std::size_t(threads), 0.0);
-  b.threadSeconds.assign(std::size_t(threads), 0.0);
-  double paceSum = 0.0, paceBefore = 0.0;
-  for (double v : b.threadPace) paceSum += v;
-  int64_t i0 = 0;
-  for (int t = 0; t < threads; ++t) {
-    // the first particle of thread t + 1: the work before it reaches the paces' share of
-    // threads 0 .. t (t + 1 equal shares while the paces are equal)
-    paceBefore += b.threadPace[std::size_t(t)];
-    const int64_t share = int64_t(double(work) * std::min(1.0, paceBefore / paceSum));
-    const int64_t i1 =
-        t + 1 < threads
-            ? std::max<int64_t>(i0, std::lower_bound(workBefore.begin(), workBefore.end(), share) -
-                                        workBefore.begin())
-            : n;
-    const int64_t len = std::min(i1, n) - i0, m = (len + kPairChunk - 1) / kPairChunk;
-    for (int64_t q = 0; q < m; ++q) b.chunkStart.push_back(int32_t(i0 + len * q / m));
-    b.threadChunk[std::size_t(t) + 1] = int32_t(b.chunkStart.size());
-    b.threadWork[std::size_t(t)] = double(workBefore[i0 + len] - workBefore[i0]);
-    i0 += len;
-  }
-  b.chunkStart.push_back(int32_t(n));
-  const int64_t nc = int64_t(b.chunkStart.size()) - 1;
-  b.split.start.resize(std::size_t(threads) + 1);
-  for (int t = 0; t <= threads; ++t) b.split.start[std::size_t(t)] = b.chunkStart[b.threadChunk[t]];
-  std::vector<int32_t> threadOf(std::max<int64_t>(nc, 1)), chunkOf(n);
-  for (int t = 0; t < threads; ++t)
-    for (int32_t c = b.threadChunk[t]; c < b.threadChunk[t + 1]; ++c) threadOf[c] = t;
-  for (int64_t c = 0; c < nc; ++c)
-    for (int32_t i = b.chunkStart[c]; i < b.chunkStart[c + 1]; ++i) chunkOf[i] = int32_t(c);
-  // the first and last chunk of each particle's pairs: its own, and its in-pairs' owners';
-  // and the chunks with a partner in another thread's run, whose state the other core wrote
-  // last (on a bed below kPrefetchMinParticles; above it every chunk prefetches). One pass
-  // over the list, chunk by chunk: a chunk's pairs are one run of it.
-  const bool marks = threads > 1 && n < kPrefetchMinParticles;
-  b.chunkCrosses.assign(marks ? std::size_t(nc) : 0, 0);
-  std::vector<int32_t> lo(chunkOf), hi(chunkOf);
-  const int32_t* partner = nl.partner.data();
-  for (int32_t c = 0; c < int32_t(nc); ++c) {
-    const int32_t k0 = rowStart[b.chunkStart[c]], k1 = rowStart[b.chunkStart[c + 1]];
-    for (int32_t k = k0; k < k1; ++k) {
-      const int32_t j = partner[k];
-      lo[j] = std::min(lo[j], c);
-      hi[j] = std::max(hi[j], c);
-    }
-    if (marks) {
-      bool crosses = false;
-      for (int32_t k = k0; k < k1; ++k) crosses |= threadOf[chunkOf[partner[k]]] != threadOf[c];
-      b.chunkCrosses[std::size_t(c)] = uint8_t(crosses);
-    }
-  }
-  std::vector<int32_t> last(n);
-  b.planStart.assign(nc + 1, 0);
-  b.planDeferred.clear();
-  for (int64_t i = 0; i < n; ++i) {
-    if (threadOf[lo[i]] == threadOf[hi[i]]) {
-      last[i] = hi[i];
-      ++b.planStart[hi[i] + 1];
-    } else {
-      last[i] = -1;
-      b.planDeferred.push_back(int32_t(i));
-    }
-  }
-  for (int64_t c = 0; c < nc; ++c) b.planStart[c + 1] += b.planStart[c];
-  b.planOrder.resize(std::size_t(b.planStart[nc]));
-  std::vector<int32_t> fill(b.planStart.begin(), b.planStart.end() - 1);
-  for (int64_t i = 0; i < n; ++i)
-    if (last[i] >= 0) b.planOrder[fill[last[i]]++] = int32_t(i);
-  // the owned part of each chunk, in the loop after the chunk that completes the last of its
-  // particles (the chunk's own or a later one), or after the barrier (-1) if one of its
-  // particles is summed there
-  std::vector<int32_t> ready(std::max<int64_t>(nc, 1));
-  b.ownedStart.assign(std::size_t(nc) + 1, 0);
-  for (int64_t c = 0; c < nc; ++c) {
-    int32_t r = int32_t(c);
-    for (int32_t i = b.chunkStart[c]; i < b.chunkStart[c + 1] && r >= 0; ++i)
-      r = last[i] < 0 ? -1 : std::max(r, last[i]);
-    ready[c] = r;
-    if (r >= 0) ++b.ownedStart[std::size_t(r) + 1];
-  }
-  for (int64_t c = 0; c < nc; ++c) b.ownedStart[c + 1] += b.ownedStart[c];
-  b.ownedChunk.resize(std::size_t(b.ownedStart[nc]));
-  b.ownedLate.clear();
-  std::copy(b.ownedStart.begin(), b.ownedStart.end() - 1, fill.begin());
-  for (int64_t c = 0; c < nc; ++c) {
-    if (ready[c] >= 0)
-      b.ownedChunk[std::size_t(fill[ready[c]]++)] = int32_t(c);
-    else
-      b.ownedLate.push_back(int32_t(c));
-  }
-  // the far pairs of each chunk's planned sums, by the chunk that reads them
-  b.farStart.clear();
-  b.farPair.clear();
-  if (n >= kPrefetchMinParticles) {
-    b.farStart.assign(std::size_t(nc) + 1, 0);
-    const auto isFar = [&](int32_t i, int32_t j) {
-      return last[j] >= 0 && int64_t(last[j]) - chunkOf[i] > kFarChunks;
-    };
-    nl.forEachPair([&](std::size_t, int32_t i, int32_t j) {
-      if (isFar(i, j)) ++b.farStart[std::size_t(last[j]) + 1];
-    });
-    for (int64_t c = 0; c < nc; ++c) b.farStart[c + 1] += b.farStart[c];
-    b.farPair.resize(std::size_t(b.farStart[nc]));
-    std::copy(b.farStart.begin(), b.farStart.end() - 1, fill.begin());
-    nl.forEachPair([&](std::size_t k, int32_t i, int32_t j) {
-      if (isFar(i, j)) b.farPair[std::size_t(fill[last[j]]++)] = int32_t(k);
-    });
-  }
-  b.planThreads = threads;
-  b.planByContacts = byContacts;
-  b.evaluationsSincePlan = 0;
-  b.paceReplan = false;
-}
+}  // namespace
 
-// Folds the last evaluation's pace of each thread of the plan (its work over its chunk
-// loop's seconds, relative to the team's mean) into threadPace. Smoothed over about 1/kPaceGain
-// evaluations, so that one step's interruption (an interrupt, a page fault) barely moves
-// the next split. The split moves when the plan is made again: after a rebuild, or once the
-// smoothed paces say the plan's split lags by more than kReplanLag (the slowest thread's
-// work over its pace, against the mean), but not sooner than kReplanEvery evaluations after
-// the plan: a plan costs a serial pass over the list, and the step after it copies the
-// history it moved between threads (lastHistoryOf). A split re-cut every 32 evaluations
-// whether it lagged or not lost its gain to that; this one re-cuts only when the two cores'
-// speeds have moved apart (docs/performance.md#pace-balancing).
-constexpr double kPaceGain = 0.05;
-constexpr double kReplanLag = 0.04;
-constexpr int64_t kReplanEvery = 64;
-void updateThreadPaces(PairForceBuffer& b) {
-  const std::size_t nt = b.threadPace.size();
-  double pace[kMaxPairThreads], mean = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (!(b.threadSeconds[t] > 0.0) || !(b.threadWork[t] > 0.0)) return;  // (nothing timed)
-    pace[t] = b.threadWork[t] / b.threadSeconds[t];
-    mean += pace[t] / double(nt);
-  }
-  for (std::size_t t = 0; t < nt; ++t)
-    b.threadPace[t] += kPaceGain * (std::clamp(pace[t] / mean, 0.25, 4.0) - b.threadPace[t]);
-  double slowest = 0.0, meanTime = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    const double time = b.threadWork[t] / b.threadPace[t];
-    slowest = std::max(slowest, time);
-    meanTime += time / double(nt);
-  }
-  if (++b.evaluationsSincePlan >= kReplanEvery && slowest > (1.0 + kReplanLag) * meanTime)
-    b.paceReplan = true;
-}
+struct PairVariant {
+  void (*beginThread)(PairEvaluation&, int t, int nt);
+  void (*chunk)(PairEvaluation&, int t, int64_t c);
+  void (*deferredSums)(PairEvaluation&, int t, int nt);
+  const void* zeroResult;
+};
 
-// One step's pair forces. The particles are cut into chunks of at most kPairChunk slots; a
-// chunk's pairs are those its particles own (a contiguous range of the list). Each thread
-// takes a contiguous run of chunks (the plan's) and, chunk by chunk, selects the touching
-// pairs, evaluates them into the chunk's own slots (no count shared between threads, no
-// barrier), sums each of the chunk's particles' own row, and completes the particles whose
-// pairs are now all evaluated (the gather plan). The rest, particles with pairs on two
-// threads, are completed after one barrier.
-template <bool kFriction, bool kRolling, bool kRotation, bool kSparse, class R>
-void pairForces(PairKernelArgs& a) {
-  constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
-  ParticleState& p = *a.particles;
-  const NeighborList& nl = *a.list;
-  PairForceBuffer& b = *a.buffer;
-  PairHistory& hist = *a.history;
-  const int64_t n = int64_t(p.size());
-  const int64_t np = int64_t(nl.pairs());
-  if (b.posOf.size() != std::size_t(np)) resizePairBuffer(b, std::size_t(np));
-  const bool uniform = nl.material >= 0 && nl.material < a.table.nMaterials;
-  const int64_t full = (n + kPairChunk - 1) / kPairChunk;  // chunks of kPairChunk
-  const bool parallel = np > kParallelMin && full > 1;
-  const int threads =
-      parallel ? std::max(1, std::min({omp_get_max_threads(), int(full), kMaxPairThreads})) : 1;
-  // posOf holds the last evaluation's contacts once the list has been evaluated once; right
-  // after a rebuild it marks the pairs whose history was carried, which touched at the last
-  // evaluation (none without history). Either way the plan weighs them as contacts at once:
-  // a plan by pairs alone is made again after the first evaluation, and each plan is a
-  // serial pass over the list (0.2 ms of the plate drag's 0.45 ms step on 2 threads).
-  int64_t carried = 0;
-  if (!b.evaluated)
-    for (const int32_t s : b.posOf) carried += s != 0;
-  const bool contactsKnown = b.evaluated || carried > 0;
-  if (b.planThreads != threads || (!b.planByContacts && contactsKnown) || b.paceReplan)
-    buildGatherPlan(nl, b, threads, contactsKnown);
-  const int64_t nc = int64_t(b.chunkStart.size()) - 1;
-  const int32_t* chunkStart = b.chunkStart.data();
-  if (b.touching.size() < std::size_t(threads)) b.touching.resize(std::size_t(threads));
-  if (b.ownTorque.size() < std::size_t(threads)) b.ownTorque.resize(std::size_t(threads));
-  if (b.historyIn.size() < std::size_t(threads)) b.historyIn.resize(std::size_t(threads));
-  // this step's history blocks, one per thread; the last step's (posOf's) are only read
-  if (hist.next.size() < std::size_t(threads)) hist.next.resize(std::size_t(threads));
-  if (hist.last.size() < std::size_t(threads)) hist.last.resize(std::size_t(threads));
-  static const double kZeroHistory[1] = {};
-  HistoryView lastHistory[kMaxPairThreads + 1] = {};
-  lastHistory[0] = {kZeroHistory, 0};
-  const auto viewLastHistory = [&] {  // (again after each step of a chain: the blocks swap)
-    for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
-      lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
-  };
-  viewLastHistory();
-  // each thread's contacts go to its own arena; no count is shared between threads, and an
-  // arena grows only in its own thread
-  constexpr int kComps = resultComponents(kRotation, kRolling);
-  b.arenas.resize(std::size_t(threads));
-  // views[0]: the zero result of pairs out of contact, in memory no thread ever moves (a
-  // thread's planned sums read it while another thread may be growing its own arena)
-  static const R kZeroResult[1] = {};
-  ArenaView<R> views[kMaxPairThreads + 1] = {};
-  views[0] = {kZeroResult, 0};
-  const GatherView<R> view(p, nl, b, views);
-  // on a bed larger than the caches, every chunk; on a smaller bed split between threads, the
-  // chunks with a partner across the split, last written by the other core, a trip as slow
-  // as a load from memory on these machines. A chunk whose partners are all in
-  // its own thread's run finds them in its core's cache, as on one thread, and the prefetch
-  // only costs it instructions: in the 2-thread plate drag such chunks ran 35.0 ns a contact
-  // with it and 32.8 without, against 32.4 on 1 thread, while the chunks at the split ran
-  // 35.6 with it and 36.7 without (docs/performance.md#prefetch-at-cut).
-  const bool prefetchAll = n >= kPrefetchMinParticles;
-  const int64_t ahead = prefetchAll ? kSelectPrefetchLarge : kSelectPrefetch;  // (the test's)
-  const int32_t* rowStart = nl.rowStart.data();
-  int team = 1;
-  // each thread's counts of the step in hand, summed when it is done
-  int64_t threadContacts[kMaxPairThreads] = {}, threadRuns[kMaxPairThreads] = {},
-          threadGathers[kMaxPairThreads] = {}, threadOwnedLoop[kMaxPairThreads] = {},
-          threadOwnedAfter[kMaxPairThreads] = {};
-  // what an evaluation leaves for the next one, on one thread once all are done
-  const auto finishEvaluation = [&] {
-    // posOf now addresses this step's history: it becomes the last
-    for (int t = 0; t < team; ++t)
-      std::swap(hist.last[std::size_t(t)], hist.next[std::size_t(t)]);
-    // a copy of the last history is needed only in a step after the thread split moved (a
-    // rebuild's new plan, another thread count): freed, not held between steps (it is as
-    // large as a chunk's contacts' history, 19 B per particle of a 10,000-particle bed at 2
-    // threads)
-    for (std::vector<double>& v : b.historyIn) std::vector<double>().swap(v);
-    int64_t contacts = 0;
-    for (int t = 0; t < team; ++t) {
-      contacts += threadContacts[t];
-      b.historyRunBlocks += threadRuns[t];
-      b.historyGatherBlocks += threadGathers[t];
-      b.ownedCallsInLoop += threadOwnedLoop[t];
-      b.ownedCallsAfter += threadOwnedAfter[t];
-    }
-    b.contacts = std::size_t(contacts);
-    b.evaluated = true;
-    if (kSparse) ++b.sparseEvaluations;
-    if (team > 1 && team == b.planThreads) updateThreadPaces(b);
-    viewLastHistory();
-  };
-  // the barrier after the chunk loops and those between chained steps: spinning ones, not
-  // libgomp's (core/spin_barrier.hpp)
-  SpinBarrier barrier;
-  bool chainOn = false;
-#pragma omp parallel num_threads(threads) if (parallel)
-  {
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    bool sense = false;
-    if (t == 0) team = nt;
-    const bool planned = nt == b.planThreads;  // same for every thread of the team
-    // one step's pair forces and owned part a pass; more passes where the steps chain
-    for (;;) {
-      int64_t contacts = 0, runBlocks = 0, gatherBlocks = 0;
-      const int64_t expected = b.evaluated ? int64_t(b.contacts) : carried;
-      const double loopStart = planned && nt > 1 ? omp_get_wtime() : 0.0;
-      std::vector<int32_t>& scratch = b.touching[std::size_t(t)];
-      std::vector<R>& ownTorque = b.ownTorque[std::size_t(t)].get<R>();
-      PairResultArena& arena = b.arenas[std::size_t(t)];
-      HistoryBlock& hnext = hist.next[std::size_t(t)];
-      std::vector<double>& hin = b.historyIn[std::size_t(t)];
-      const int32_t tag = int32_t(t + 1) << kArenaShift;
-      arena.used = 0;
-      // the owned effects' contacts, evaluated before the pair sums (OwnedHook): work before
-      // the barrier, which the plan balances, not after it
-      if (a.owned.prepare) {
-        const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
-        a.owned.prepare(a.owned.ctx, t, nt, own.first, own.second);
-      }
-      // the plan's chunks; a team smaller than asked for splits them evenly
-      const int64_t c0 = planned ? b.threadChunk[t] : nc * t / nt;
-      const int64_t c1 = planned ? b.threadChunk[t + 1] : nc * (t + 1) / nt;
-      // room for this thread's share of the contacts expected (the last evaluation's, or the
-      // carried history's), so that a step rarely grows its blocks while holding the old ones
-      const int64_t pairsHere = rowStart[chunkStart[c1]] - rowStart[chunkStart[c0]];
-      ensureSlots<R>(arena, hnext, kW, 1, kComps, np > 0 ? expected * pairsHere / np : 1);
-      views[t + 1] = {arena.data.get<R>().data(), arena.cap};
-      // the scratch for this thread's largest chunk, allocated once
-      int64_t mostPairs = 0;
-      for (int64_t c = c0; c < c1; ++c)
-        mostPairs =
-            std::max<int64_t>(mostPairs, rowStart[chunkStart[c + 1]] - rowStart[chunkStart[c]]);
-      growExactly(scratch, std::size_t(5 * mostPairs + 2));
-      OwnedRuns ownedRuns{a.owned, t, nt, chunkStart};
-      for (int64_t c = c0; c < c1; ++c) {
-        const int64_t i0 = chunkStart[c], i1 = chunkStart[c + 1];
-        const int64_t k0 = rowStart[i0], k1 = rowStart[i1];
-        // the chunk's touching pairs, their owners, where their last history is, where each
-        // row's contacts start, and every pair's owner
-        const int64_t m = k1 - k0;
-        int32_t* owner = scratch.data() + m;
-        int32_t* lastAt = owner + m;
-        int32_t* before = lastAt + m;
-        int32_t* ownChunk = before + (m + 1);
-        ownersOfChunk(rowStart, i0, i1, ownChunk);
-        // the far results this chunk's planned sums will read, prefetched so that their
-        // misses overlap with each other and with the chunk's law instead of stalling the
-        // sums one by one; and the posOf entries of the next chunk's, which give their
-        // addresses (final: their chunks are done)
-        if (planned && !b.farStart.empty()) {
-          const int32_t* far = b.farPair.data();
-          const int32_t* pos = b.posOf.data();
-          for (int32_t q = b.farStart[c]; q < b.farStart[c + 1]; ++q) {
-            const int32_t s = pos[far[q]];
-            const ArenaView<R> av = views[s >> kArenaShift];
-            const R* r = av.base + (s & kSlotMask);
-            for (int comp = 0; comp < kComps; ++comp) prefetchLine(r + comp * av.cap);
-          }
-          if (c + 1 < c1)
-            for (int32_t q = b.farStart[c + 1]; q < b.farStart[c + 2]; ++q)
-              prefetchLine(pos + far[q]);
-        }
-        // (a team smaller than the plan's splits the chunks evenly: all of them may cross)
-        const bool prefetch =
-            prefetchAll || (nt > 1 && (!planned || b.chunkCrosses.empty() || b.chunkCrosses[c]));
-        const int64_t count =
-            prefetch ? selectTouching<kW, true>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
-                                                owner, before, lastAt)
-                     : selectTouching<kW, false>(p, nl, b, k0, k1, ahead, ownChunk, scratch.data(),
-                                                 owner, before, lastAt);
-        const HistorySource last =
-            kW > 0 ? lastHistoryOf(lastHistory, lastAt, count, kW, hin) : HistorySource{};
-        if (arena.used + count > kSlotMask) {  // 2^26 contacts in one thread's share
-          std::fprintf(stderr, "dem: more than %d contacts in one thread's share of the pair "
-                       "forces; run with more threads\n", int(kSlotMask));
-          std::abort();
-        }
-        if (arena.used + count > arena.cap) {
-          const int64_t need = arena.used + count;
-          ensureSlots<R>(arena, hnext, kW, need, kComps, need * (c1 - c0) / (c - c0 + 1));
-          views[t + 1] = {arena.data.get<R>().data(), arena.cap};
-        }
-        if (kRolling && ownTorque.size() < std::size_t(3 * count))
-          growExactly(ownTorque, std::size_t(3 * count + 3 * count / 8 + 64));
-        const int32_t* mine = scratch.data();
-        if (uniform)
-          contactsOf<kFriction, kRolling, kRotation, true, R>(
-              p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
-              ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
-        else
-          contactsOf<kFriction, kRolling, kRotation, false, R>(
-              p, nl, b, last, lastAt, hnext, a.table, a.dt, mine, owner, count, arena, tag,
-              ownTorque.data(), prefetch, b.historyRuns, runBlocks, gatherBlocks);
-        // each particle's own row: its contacts are consecutive, from the first of its row
-        const R* r = arena.data.get<R>().data() + arena.used;
-        for (int64_t i = i0; i < i1; ++i)
-          sumOwnRow<kRotation, kRolling, R>(p, i, r, arena.cap, ownTorque.data(), count,
-                                         before[rowStart[i] - k0], before[rowStart[i + 1] - k0]);
-        arena.used += count;
-        contacts += count;
-        if (planned) {
-          for (int32_t q = b.planStart[c]; q < b.planStart[c + 1]; ++q)
-            gatherInPairs<kRotation, kSparse>(view, b.planOrder[q]);
-          // the owned part of the chunks now complete, their particles still in cache
-          if (a.owned.fn && b.ownedInLoop)
-            for (int32_t q = b.ownedStart[c]; q < b.ownedStart[c + 1]; ++q)
-              ownedRuns.add(b.ownedChunk[q]);
-        }
-      }
-      ownedRuns.flush();
-      threadOwnedLoop[t] = ownedRuns.calls;
-      ownedRuns.calls = 0;
-      const double loopEnd = planned && nt > 1 ? omp_get_wtime() : 0.0;
-      barrier.wait(nt, sense);
-      if (planned) {
-        // each thread the deferred particles of its own chunks (planDeferred is in ascending
-        // slot order), so that their forces are written by the thread that integrates them
-        // (ThreadSplit): split any other way, their force lines went to the other core and
-        // back at the kick (docs/performance.md#thread-split). Its pace counts this part too,
-        // so the plan gives a thread with more of them fewer chunks.
-        const int32_t* d = b.planDeferred.data();
-        const int64_t nd = int64_t(b.planDeferred.size());
-        const int32_t* d0 = std::lower_bound(d, d + nd, b.chunkStart[b.threadChunk[t]]);
-        const int32_t* d1 = std::lower_bound(d, d + nd, b.chunkStart[b.threadChunk[t + 1]]);
-        const double deferredStart = nt > 1 ? omp_get_wtime() : 0.0;
-        gatherDeferred<kRotation>(view, d, d0 - d, d1 - d, kComps);
-        // this thread's particles are complete: the owned forces and the closing half-kick
-        // (OwnedHook) of its chunks that the loop left, timed with the rest, so that the
-        // plan balances them too
-        if (a.owned.fn && b.ownedInLoop) {
-          const int32_t* late = b.ownedLate.data();
-          const int64_t nl = int64_t(b.ownedLate.size());
-          for (const int32_t* c = std::lower_bound(late, late + nl, b.threadChunk[t]);
-               c < late + nl && *c < b.threadChunk[t + 1]; ++c)
-            ownedRuns.add(*c);
-          ownedRuns.flush();
-        } else if (a.owned.fn) {
-          const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
-          a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
-          ++ownedRuns.calls;
-        }
-        if (nt > 1)
-          b.threadSeconds[std::size_t(t)] =
-              (loopEnd - loopStart) + (omp_get_wtime() - deferredStart);
-      } else {
-#pragma omp for schedule(static)
-        for (int64_t i = 0; i < n; ++i) gatherInPairs<kRotation, kSparse>(view, i);
-        // (the loop's end is a barrier: every particle is complete)
-        if (a.owned.fn) {
-          const std::pair<int64_t, int64_t> own = b.split.range(t, nt, n);
-          a.owned.fn(a.owned.ctx, t, nt, own.first, own.second);
-          ++ownedRuns.calls;
-        }
-      }
-      threadOwnedAfter[t] = ownedRuns.calls;
-      threadContacts[t] = contacts;
-      threadRuns[t] = runBlocks;
-      threadGathers[t] = gatherBlocks;
-      if (!a.chain.next) break;  // (the region's end is the barrier)
-      // the step is done on every thread: thread 0 finishes it and may begin the next one,
-      // which runs here if the same plan and kernel serve it, while the others wait
-      barrier.wait(nt, sense);
-      if (t == 0) {
-        finishEvaluation();
-        const bool sparseNext = double(b.contacts) < b.sparseBelow * double(np);
-        chainOn = a.chain.next(a.chain.ctx, !b.paceReplan && sparseNext == kSparse);
-      }
-      barrier.wait(nt, sense);
-      if (!chainOn) break;
-    }
-  }
-  if (!a.chain.next) finishEvaluation();
-}
+namespace {
 
-// The sparse kernel where the list's last evaluation touched few of its pairs (a bed
-// settling or flying), else the dense one. Either gives the same bits. (A branch on the
-// choice inside the dense kernel's loop, even one never taken, cost a bed at rest 3-4%:
-// docs/performance.md#sparse-gather.)
-template <bool F, bool R, bool W, class Res>
-void pairForcesFor(PairKernelArgs& a) {
-  PairForceBuffer& b = *a.buffer;
-  const bool sparse =
-      b.evaluated && double(b.contacts) < b.sparseBelow * double(a.list->pairs());
-  if (sparse)
-    pairForces<F, R, W, true, Res>(a);
-  else
-    pairForces<F, R, W, false, Res>(a);
-}
+template <bool F, bool R, bool W, bool S, class Res>
+constexpr PairVariant kVariant = {&Kernel<F, R, W, S, Res>::beginThread,
+                                  &Kernel<F, R, W, S, Res>::chunk,
+                                  &Kernel<F, R, W, S, Res>::deferredSums,
+                                  Kernel<F, R, W, S, Res>::kZeroResult};
 
 // The checked-in table of compiled kernels, indexed by (result precision, friction, rolling,
-// rotation) (LAMMPS's sub-model registry, resolved at build time).
+// rotation) (LAMMPS's sub-model registry, resolved at build time), each with its sparse and
+// its dense sums. (A branch on the choice inside the dense kernel's loop, even one never
+// taken, cost a bed at rest 3-4%: docs/performance.md#sparse-gather.)
 template <class Res, bool F, bool R, bool W>
 constexpr PairKernelChoice entry() {
-  return {&pairForcesFor<F, R, W, Res>, (F ? 3 : 0) + (R ? 3 : 0)};
+  return {&kVariant<F, R, W, false, Res>, &kVariant<F, R, W, true, Res>, (F ? 3 : 0) + (R ? 3 : 0)};
 }
 template <class Res>
 constexpr PairKernelChoice kTable[2][2][2] = {
@@ -1018,6 +630,21 @@ constexpr PairKernelChoice kTable[2][2][2] = {
      {entry<Res, true, true, false>(), entry<Res, true, true, true>()}},
 };
 
+// Where each thread's last history is (refreshed after each evaluation: the blocks swap).
+void viewLastHistory(PairEvaluation& e) {
+  static const double kZeroHistory[1] = {};
+  e.lastHistory[0] = {kZeroHistory, 0};
+  const PairHistory& hist = *e.history;
+  for (std::size_t t = 0; t < hist.last.size() && t < std::size_t(kMaxPairThreads); ++t)
+    e.lastHistory[t + 1] = {hist.last[t].data.data(), hist.last[t].cap};
+}
+
+// The sparse sums where the list's last evaluation touched few of its pairs (a bed settling
+// or flying), else the dense ones. Either gives the same bits.
+bool sparseNow(const PairForceBuffer& b, const NeighborList& nl) {
+  return b.evaluated && double(b.contacts) < b.sparseBelow * double(nl.pairs());
+}
+
 }  // namespace
 
 PairKernelChoice selectPairKernel(const EffectSet& e, PairResultPrecision precision) {
@@ -1026,25 +653,79 @@ PairKernelChoice selectPairKernel(const EffectSet& e, PairResultPrecision precis
              : kTable<float>[e.friction][e.rolling][e.rotation];
 }
 
-std::size_t PairForceBuffer::bytes() const {
-  std::size_t s = 0;
-  for (const auto& a : arenas) s += a.data.bytes();
-  for (const auto& v : ownTorque) s += v.bytes();
-  for (const auto& v : historyIn) s += v.capacity() * sizeof(double);
-  for (const auto* v : {&posOf, &chunkStart, &threadChunk, &planStart, &planOrder,
-                        &planDeferred, &ownedStart, &ownedChunk, &ownedLate, &farStart,
-                        &farPair})
-    s += v->capacity() * sizeof(int32_t);
-  s += split.start.capacity() * sizeof(int64_t) + chunkCrosses.capacity();
-  for (const auto& v : touching) s += v.capacity() * sizeof(int32_t);
-  return s;
+void beginPairForces(PairEvaluation& e, const PairKernelChoice& kernel) {
+  const NeighborList& nl = *e.list;
+  PairForceBuffer& b = *e.buffer;
+  PairHistory& hist = *e.history;
+  const int64_t n = int64_t(e.particles->size());
+  const int64_t np = int64_t(nl.pairs());
+  if (b.posOf.size() != std::size_t(np)) resizePairBuffer(b, std::size_t(np));
+  const int64_t full = (n + kPairChunk - 1) / kPairChunk;  // chunks of kPairChunk
+  const bool parallel = np > kParallelMin && full > 1;
+  e.threads =
+      parallel ? std::max(1, std::min({omp_get_max_threads(), int(full), kMaxPairThreads})) : 1;
+  // posOf holds the last evaluation's contacts once the list has been evaluated once; right
+  // after a rebuild it marks the pairs whose history was carried, which touched at the last
+  // evaluation (none without history). Either way the plan weighs them as contacts at once:
+  // a plan by pairs alone is made again after the first evaluation, and each plan is a
+  // serial pass over the list (0.2 ms of the plate drag's 0.45 ms step on 2 threads).
+  e.carried = 0;
+  if (!b.evaluated)
+    for (const int32_t s : b.posOf) e.carried += s != 0;
+  const bool contactsKnown = b.evaluated || e.carried > 0;
+  PairPlan& plan = b.plan;
+  if (plan.planThreads != e.threads || (!plan.planByContacts && contactsKnown) ||
+      plan.paceReplan)
+    buildPairPlan(nl, b.posOf, plan, e.threads, contactsKnown);
+  const std::size_t threads = std::size_t(e.threads);
+  if (b.touching.size() < threads) b.touching.resize(threads);
+  if (b.ownTorque.size() < threads) b.ownTorque.resize(threads);
+  if (b.historyIn.size() < threads) b.historyIn.resize(threads);
+  // this step's history blocks, one per thread; the last step's (posOf's) are only read
+  if (hist.next.size() < threads) hist.next.resize(threads);
+  if (hist.last.size() < threads) hist.last.resize(threads);
+  viewLastHistory(e);
+  // each thread's contacts go to its own arena; no count is shared between threads, and an
+  // arena grows only in its own thread
+  b.arenas.resize(threads);
+  e.sparse = sparseNow(b, nl);
+  e.variant = e.sparse ? kernel.sparse : kernel.dense;
+  e.results[0] = {e.variant->zeroResult, 0};
+  e.team = 1;
 }
 
-void resizePairBuffer(PairForceBuffer& b, std::size_t pairs) {
-  b.posOf.assign(pairs, 0);
-  b.contacts = 0;
-  b.planThreads = 0;  // the gather plan follows the list
-  b.evaluated = false;
+void beginPairThread(PairEvaluation& e, int t, int nt) { e.variant->beginThread(e, t, nt); }
+void pairChunk(PairEvaluation& e, int t, int64_t c) { e.variant->chunk(e, t, c); }
+void pairDeferredSums(PairEvaluation& e, int t, int nt) { e.variant->deferredSums(e, t, nt); }
+
+void finishPairForces(PairEvaluation& e) {
+  PairForceBuffer& b = *e.buffer;
+  PairHistory& hist = *e.history;
+  // posOf now addresses this step's history: it becomes the last
+  for (int t = 0; t < e.team; ++t) std::swap(hist.last[std::size_t(t)], hist.next[std::size_t(t)]);
+  // a copy of the last history is needed only in a step after the thread split moved (a
+  // rebuild's new plan, another thread count): freed, not held between steps (it is as
+  // large as a chunk's contacts' history, 19 B per particle of a 10,000-particle bed at 2
+  // threads)
+  for (std::vector<double>& v : b.historyIn) std::vector<double>().swap(v);
+  int64_t contacts = 0;
+  for (int t = 0; t < e.team; ++t) {
+    contacts += e.pass[t].contacts;
+    b.historyRunBlocks += e.pass[t].runBlocks;
+    b.historyGatherBlocks += e.pass[t].gatherBlocks;
+  }
+  b.contacts = std::size_t(contacts);
+  b.evaluated = true;
+  if (e.sparse) ++b.sparseEvaluations;
+  if (e.team > 1 && e.team == b.plan.planThreads) {
+    for (int t = 0; t < e.team; ++t) b.plan.threadSeconds[std::size_t(t)] = e.pass[t].seconds;
+    updateThreadPaces(b.plan);
+  }
+  viewLastHistory(e);
+}
+
+bool pairVariantServesNext(const PairEvaluation& e) {
+  return !e.buffer->plan.paceReplan && sparseNow(*e.buffer, *e.list) == e.sparse;
 }
 
 }  // namespace dem

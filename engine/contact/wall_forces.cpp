@@ -235,7 +235,7 @@ void WallContacts::addForces(WorldCore& w) {
   const int64_t n = int64_t(w.particles.size());
 #pragma omp parallel if (slot.size() > std::size_t(kParallelMin))
   {
-    const auto [i0, i1] = w.pairBuffer.split.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    const auto [i0, i1] = w.pairBuffer.plan.split.range(omp_get_thread_num(), omp_get_num_threads(), n);
     kernel_(*this, w, i0, i1);
     add_(*this, w, i0, i1);
   }

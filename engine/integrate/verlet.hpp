@@ -18,7 +18,7 @@ using KickKernel = void (*)(ParticleState&, double halfDt, const Vec3& gravity,
 KickKernel selectKick(bool gravity, bool rotation);
 
 // The same half-kick on particles [i0, i1), in the calling thread (the closing half-kick,
-// done by each thread inside the pair forces' region: world/world.cpp).
+// done by each thread inside the forces' region: world/step_pipeline.cpp).
 using KickRangeKernel = void (*)(ParticleState&, double halfDt, const Vec3& gravity, int64_t i0,
                                  int64_t i1);
 KickRangeKernel selectKickRange(bool gravity, bool rotation);
@@ -43,7 +43,7 @@ KickDriftKernel selectKickDrift(bool gravity, bool rotation);
 // the largest squared displacement since ref, NaN when a position is not finite) on particles
 // [i0, i1), in the calling thread, in one pass: the same operations as kickRange then
 // kickDrift, so the same results bit for bit. Used inside the pair forces' region when
-// nothing looks at the particles between the two steps (WorldCore::steps): the second
+// nothing looks at the particles between the two steps (world/step_pipeline.cpp): the second
 // sweep over the state, from memory on a large bed, is saved.
 using KickKickDriftKernel = double (*)(ParticleState&, double halfDt, double dt,
                                        const Vec3& gravity, const ReferencePositions& ref,

@@ -521,7 +521,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 
   // 5. drag, the force on the plate every step, averaged at the configured rate
   progress.startPhase("drag", tEnd - (st.tStart - d.relaxTime));
-  const int64_t stepsStart = w.stepCount(), aheadStart = w.core().stepsBegunAhead;
+  const int64_t stepsStart = w.stepCount(), aheadStart = w.core().pipeline().stepsBegunAhead;
   const double ckEvery = d.checkpointInterval;
   double nextCk = ckEvery > 0.0 ? w.time() + ckEvery : 1e300;
   // the largest overlap, sampled: particle pairs and walls (World::stats) and the plate
@@ -572,7 +572,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   // this call's own
   const int64_t stepsThisCall = w.stepCount() - stepsStart;
   res.stepsThisCall = stepsThisCall;
-  res.stepsBegunAhead = w.core().stepsBegunAhead - aheadStart;
+  res.stepsBegunAhead = w.core().pipeline().stepsBegunAhead - aheadStart;
   res.steps = dt > 0.0 ? int64_t(std::llround((w.time() - (st.tStart - d.relaxTime)) / dt))
                        : stepsThisCall;
   res.dragWallTime = runSeconds + std::max(0.0, dragWallBefore);

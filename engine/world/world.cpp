@@ -13,39 +13,24 @@
 
 namespace dem {
 
-namespace {
-
-// The list's reference positions, which the kick-drift measures displacements against
-ReferencePositions referenceOf(const NeighborList& l) {
-  return {l.refX.data(), l.refY.data(), l.refZ.data(),
-          {l.refOrigin[0], l.refOrigin[1], l.refOrigin[2]}};
-}
-
-}  // namespace
-
 // ---------------------------------------------------------------- WorldCore
 
 WorldCore::WorldCore(std::shared_ptr<const Model> model)
     : table(model->materials), model_(std::move(model)) {
-  const EffectSet& e = model_->effects;
-  kernel_ = selectPairKernel(e, model_->precision.resolvedPairResults());
-  kick_ = selectKick(e.gravity, e.rotation);
-  kickRange_ = selectKickRange(e.gravity, e.rotation);
-  kickDrift_ = selectKickDrift(e.gravity, e.rotation);
-  kickKickDrift_ = selectKickKickDrift(e.gravity, e.rotation);
-  history.width = kernel_.historyWidth;
+  history.width = pipeline_.historyWidth();
   // effects the model lists, in a fixed order; unlisted ones are never constructed
+  const EffectSet& e = model_->effects;
   if (e.walls && !model_->walls.empty()) addEffect(std::make_unique<WallContacts>(*model_));
 }
 
 void WorldCore::addEffect(std::unique_ptr<Effect> e) {
   const uint32_t ph = e->phases();
-  if (ph & kPhaseBeginStep) onBegin_.push_back(e.get());
-  if (ph & kPhaseRebuild) onRebuild_.push_back(e.get());
-  if (ph & kPhaseOwnedForces) onOwned_.push_back(e.get());
-  if (ph & kPhaseForces) onForces_.push_back(e.get());
-  if (ph & kPhaseEndOfStep) onEnd_.push_back(e.get());
-  if (ph & (kPhaseEndOfStep | kPhaseBeginStep)) between_.push_back(e.get());
+  if (ph & kPhaseBeginStep) phases_.begin.push_back(e.get());
+  if (ph & kPhaseRebuild) phases_.rebuild.push_back(e.get());
+  if (ph & kPhaseOwnedForces) phases_.owned.push_back(e.get());
+  if (ph & kPhaseForces) phases_.forces.push_back(e.get());
+  if (ph & kPhaseEndOfStep) phases_.end.push_back(e.get());
+  if (ph & (kPhaseEndOfStep | kPhaseBeginStep)) phases_.between.push_back(e.get());
   effects_.push_back(std::move(e));
   listValid = false;  // a new effect needs its candidates
 }
@@ -76,7 +61,7 @@ void WorldCore::rebuild() {
   history.attach(carried, list, particles, pairBuffer.posOf, nextId);
   slotOfId.assign(nextId, -1);
   for (std::size_t i = 0; i < particles.size(); ++i) slotOfId[particles.id[i]] = int32_t(i);
-  for (Effect* e : onRebuild_) e->onRebuild(*this);
+  for (Effect* e : phases_.rebuild) e->onRebuild(*this);
   listValid = true;
 }
 
@@ -92,176 +77,6 @@ void WorldCore::removeParticlesIf(const std::vector<char>& flag) {
   resizePairBuffer(pairBuffer, 0);  // the list's pairs address nothing now
   particles.removeIf(flag);
   listValid = false;
-}
-
-void WorldCore::prepareOwnedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
-  WorldCore& c = *static_cast<WorldCore*>(ctx);
-  const OwnedParticles own{t, nt, i0, i1};
-  for (Effect* e : c.onOwned_) e->prepareOwnedForces(c, own);
-}
-
-void WorldCore::ownedForces(void* ctx, int t, int nt, int64_t i0, int64_t i1) {
-  WorldCore& c = *static_cast<WorldCore*>(ctx);
-  const OwnedParticles own{t, nt, i0, i1};
-  for (Effect* e : c.onOwned_) e->addOwnedForces(c, own);
-  if (c.fuseNext_) {  // (called on several runs of the thread's particles: NaN sticks)
-    const double m = c.kickKickDrift_(c.particles, 0.5 * c.dt, c.dt, c.model_->gravity,
-                                      referenceOf(c.list), i0, i1);
-    double& most = c.movedBy_[t].value;
-    most = std::isnan(m) || std::isnan(most) ? m + most : std::max(most, m);
-  } else if (c.kickOwned_) {
-    c.kickRange_(c.particles, 0.5 * c.dt, c.model_->gravity, i0, i1);
-  }
-}
-
-bool WorldCore::forcesThenKick(bool kick, bool fuse) {
-  if (!listValid) rebuild();
-  PairKernelArgs args{&particles, &list, &history, &pairBuffer, tableView(), dt};
-  prepareForces(kick, fuse);
-  if (!onOwned_.empty() || kickOwned_)
-    args.owned = {onOwned_.empty() ? nullptr : &WorldCore::prepareOwnedForces,
-                  &WorldCore::ownedForces, this};
-  // a fused step, with steps of this World::step call after it: the region may run them too,
-  // each finished and the next begun by chainNext (ChainHook)
-  const bool chain = fuseNext_ && chainLeft_ > 0;
-  if (chain) args.chain = {&WorldCore::chainNext, this};
-  kernel_.forces(args);  // overwrites forces and torques with the pair sums, then the owned part
-  if (chain) return true;  // every step the region ran is finished (kicked in it)
-  return afterForces();
-}
-
-void WorldCore::prepareForces(bool kick, bool fuse) {
-  // the kick needs every force of its particles: with a kPhaseForces effect still to add, it
-  // waits for them, outside the region
-  kickOwned_ = kick && onForces_.empty();
-  fuseNext_ = kickOwned_ && fuse && list.refX.size() == particles.size();
-  if (fuseNext_)
-    for (ThreadMax& m : movedBy_) m.value = 0.0;
-}
-
-bool WorldCore::afterForces() {
-  for (Effect* e : onOwned_) e->afterOwnedForces(*this);
-  for (Effect* e : onForces_) e->addForces(*this);
-  forcesValid = true;
-  if (fuseNext_) {  // the threads' largest displacements (a max drops NaN: tested apart)
-    bool bad = false;
-    double most = 0.0;
-    for (const ThreadMax& m : movedBy_) {
-      bad |= std::isnan(m.value);
-      most = std::max(most, m.value);
-    }
-    movedAhead_ = bad ? std::numeric_limits<double>::quiet_NaN() : most;
-    ahead_ = true;
-  }
-  const bool kicked = kickOwned_;
-  kickOwned_ = fuseNext_ = false;
-  return kicked;
-}
-
-bool WorldCore::chainNext(void* ctx, bool canChain) {
-  // (inside a parallel region: an exception must not leave it; steps() rethrows it outside)
-  WorldCore& c = *static_cast<WorldCore*>(ctx);
-  try {
-    return c.chainStep(canChain);
-  } catch (...) {
-    c.chainException_ = std::current_exception();
-    return false;
-  }
-}
-
-bool WorldCore::chainStep(bool canChain) {
-  afterForces();  // (kicked in the region: a chained step is a fused one)
-  endStep();
-  // the next step, begun here only when its forces are valid (nothing after the last
-  // evaluation changed them) and it has steps after it; the last step of a call never fuses
-  if (chainLeft_ == 0 || !forcesValid) return false;
-  --chainLeft_;
-  bool fuse = false;
-  chainStatus_ = beginStep(chainLeft_ > 0, fuse);
-  chainBegun_ = true;
-  chainFuse_ = fuse;
-  // its pair forces here when nothing has to happen first outside the region (a rebuild, a
-  // new plan, the other kernel variant) and it fuses with the step after it
-  if (!chainStatus_ || !canChain || !listValid || !fuse ||
-      list.refX.size() != particles.size())
-    return false;
-  prepareForces(true, fuse);
-  chainBegun_ = false;
-  ++stepsChained;
-  return true;
-}
-
-bool WorldCore::touchedBetweenSteps() const {
-  const StepEnd end{step + 1, time + dt};  // as endOfStep will see them
-  for (const Effect* e : between_)
-    if (e->touchesParticlesAt(*this, end)) return true;
-  return false;
-}
-
-Status WorldCore::beginStep(bool fuseNext, bool& fuse) {
-  if (!forcesValid) computeForces();
-  for (Effect* e : onBegin_) e->beginStep(*this);
-  const double h = 0.5 * dt;
-  // kick, drift and the displacement since the last build, in one sweep (or already done,
-  // at the end of the last step's pair forces' region)
-  double moved2 = 1e300;
-  if (ahead_) {
-    moved2 = movedAhead_;
-    ahead_ = false;
-    ++stepsBegunAhead;
-  } else if (list.refX.size() == particles.size()) {
-    moved2 = kickDrift_(particles, h, dt, model_->gravity, referenceOf(list), pairBuffer.split);
-  } else {  // no list for these particles yet
-    kick_(particles, h, model_->gravity, pairBuffer.split);
-    drift(particles, dt);
-  }
-  // displacement criterion: rebuild once any particle has moved half the skin (less the
-  // reference positions' rounding)
-  const double half = list.rebuildDisplacement();
-  if (std::isnan(moved2)) {  // stop before binning non-finite positions into the grid
-    std::ostringstream s;
-    s << model_->sourceFile << ": the particle state is no longer finite at step " << step
-      << " (t = " << time << " s); the time step " << dt
-      << " s may be too large for the contacts that formed";
-    forcesValid = false;
-    return Error{s.str()};
-  }
-  if (moved2 > half * half) listValid = false;
-  // the next step's first half here too, when no effect between the two steps looks at the
-  // particles
-  fuse = fuseNext && !touchedBetweenSteps();
-  return {};
-}
-
-void WorldCore::endStep() {
-  time += dt;
-  ++step;
-  for (Effect* e : onEnd_) e->endOfStep(*this);
-}
-
-Status WorldCore::steps(int64_t n) {
-  for (int64_t k = 0; k < n;) {
-    bool fuse = false;
-    if (chainBegun_) {  // begun by the last region's chainNext, its forces still to compute
-      chainBegun_ = false;
-      if (!chainStatus_) return std::exchange(chainStatus_, Status{});
-      fuse = chainFuse_;
-    } else if (Status s = beginStep(k + 1 < n, fuse); !s) {
-      return s;
-    }
-    const int64_t before = step;
-    chainLeft_ = n - k - 1;
-    const bool kicked = forcesThenKick(true, fuse);
-    chainLeft_ = 0;
-    if (chainException_) std::rethrow_exception(std::exchange(chainException_, nullptr));
-    // a chained region finished every step it ran (the count moved); else finish this one
-    if (step == before) {
-      if (!kicked) kick_(particles, 0.5 * dt, model_->gravity, pairBuffer.split);
-      endStep();
-    }
-    k += step - before;
-  }
-  return {};
 }
 
 // ---------------------------------------------------------------- World

@@ -1,5 +1,5 @@
 // World::step(n) begins each step of a call but its last inside the step before
-// (WorldCore::steps): the next step's half-kick and drift in the pair forces' region, and
+// (world/step_pipeline.cpp): the next step's half-kick and drift in the forces' region, and
 // where the list, plan and kernel allow it that step's pair forces too, in the same region
 // (chained). It may do so only where no effect between the two steps looks at the particles
 // (Effect::touchesParticlesAt). These tests run a scene with every kind of effect that runs
@@ -183,15 +183,16 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
                         step % 103 == 0 || step % 400 == 0;
     if (!last && !looked) ++expected;
   }
-  CHECK(f.stepsBegunAhead == expected);
+  CHECK(f.pipeline().stepsBegunAhead == expected);
   CHECK(expected > kSteps / 2);
-  CHECK(single.world->core().stepsBegunAhead == 0);
+  CHECK(single.world->core().pipeline().stepsBegunAhead == 0);
   // and chained: a step chains when it and the step before both fuse, unless a rebuild, a
   // new plan or the other kernel variant comes between them (435 of 792 here)
-  INFO("chained " << f.stepsChained << " of " << expected << " fused");
-  CHECK(f.stepsChained > expected / 4);
-  CHECK(f.stepsChained < expected);
-  CHECK(single.world->core().stepsChained == 0);
+  const int64_t chained = f.pipeline().stepsChained;
+  INFO("chained " << chained << " of " << expected << " fused");
+  CHECK(chained > expected / 4);
+  CHECK(chained < expected);
+  CHECK(single.world->core().pipeline().stepsChained == 0);
 
   // the same bytes, history, records and files
   const auto a = test::bytesBySlot(fused.world->particles()),
@@ -252,7 +253,7 @@ TEST_CASE("a state that stops being finite inside chained steps stops the call w
   omp_set_num_threads(saved);
   // the call ran in chains up to the poisoned step: 149 of its steps on this scene, less one
   // for each new plan the threads' paces may have asked for
-  CHECK(chained.core().stepsChained >= 140);
+  CHECK(chained.core().pipeline().stepsChained >= 140);
   REQUIRE_FALSE(a.ok());
   REQUIRE_FALSE(b.ok());
   CHECK(a.error().message == b.error().message);

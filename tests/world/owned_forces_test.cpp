@@ -97,8 +97,8 @@ TEST_CASE("each thread gets its own particles once their forces are final", "[wo
     const int nt = r->seen[0].threads;
     REQUIRE(nt == 2);  // the region ran on two threads
     // with particles whose pairs are on both threads, and contacts to sum for them
-    REQUIRE(c.pairBuffer.planThreads == 2);
-    REQUIRE(c.pairBuffer.planDeferred.size() > 20);
+    REQUIRE(c.pairBuffer.plan.planThreads == 2);
+    REQUIRE(c.pairBuffer.plan.planDeferred.size() > 20);
     REQUIRE(c.pairBuffer.contacts > 300);
     int64_t next = 0;
     for (int t = 0; t < nt; ++t) {
@@ -106,7 +106,7 @@ TEST_CASE("each thread gets its own particles once their forces are final", "[wo
       const Recorder::Seen& s = r->seen[std::size_t(t)];
       CHECK(s.threads == nt);
       // the step's split: contiguous, in thread order, covering every particle
-      const std::pair<int64_t, int64_t> range = c.pairBuffer.split.range(t, nt, n);
+      const std::pair<int64_t, int64_t> range = c.pairBuffer.plan.split.range(t, nt, n);
       CHECK(range.first == next);
       next = range.second;
       // prepared once, that range, before its particles were added to
@@ -133,7 +133,7 @@ TEST_CASE("each thread gets its own particles once their forces are final", "[wo
     }
     CHECK(next == n);
     // some of the runs were added in the chunk loop, before the barrier
-    CHECK(c.pairBuffer.ownedCallsInLoop > 0);
+    CHECK(c.pipeline().ownedCallsInLoop > 0);
   }
   omp_set_num_threads(before);
 }

@@ -49,11 +49,11 @@ constexpr int64_t kSteps = 3000;
 // (left set to that count); `setUp` sets the pair buffer's switches first (a code path that
 // must not change a value).
 World settledOn(const std::shared_ptr<const Model>& m, int threads,
-                const std::function<void(PairForceBuffer&)>& setUp = {}) {
+                const std::function<void(WorldCore&)>& setUp = {}) {
   omp_set_num_threads(threads);
   REQUIRE(omp_get_max_threads() == threads);
   World w(m);
-  if (setUp) setUp(w.core().pairBuffer);
+  if (setUp) setUp(w.core());
   fill(w);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(kSteps).ok());
@@ -150,7 +150,8 @@ TEST_CASE("the law's history read as runs or gathered gives the same bytes",
   const int saved = omp_get_max_threads();
   const int threads = GENERATE(1, 2);
   const World runs = settledOn(m, threads);
-  const World gathered = settledOn(m, threads, [](PairForceBuffer& b) { b.historyRuns = false; });
+  const World gathered =
+      settledOn(m, threads, [](WorldCore& c) { c.pairBuffer.historyRuns = false; });
   omp_set_num_threads(saved);
   const PairForceBuffer& r = runs.core().pairBuffer;
   const PairForceBuffer& g = gathered.core().pairBuffer;
@@ -206,8 +207,8 @@ TEST_CASE("a bed on the large-bed (prefetching) path is bit-identical with 1 and
   REQUIRE(s.contacts > s.particles);  // a dense bed, not a gas
   REQUIRE(one.core().list.builds > 1);
   // the far-pair lists were made, on both teams (a Morton curve over 68 chunks jumps)
-  CHECK(!one.core().pairBuffer.farPair.empty());
-  CHECK(!two.core().pairBuffer.farPair.empty());
+  CHECK(!one.core().pairBuffer.plan.farPair.empty());
+  CHECK(!two.core().pairBuffer.plan.farPair.empty());
   checkSameState(one, two);
 }
 
@@ -226,19 +227,19 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
     fill(two);
     REQUIRE(two.resolveTimeStep().ok());
     for (int64_t s = 0; s < kSteps; ++s) {
-      two.core().pairBuffer.threadPace = pace;
+      two.core().pairBuffer.plan.threadPace = pace;
       REQUIRE(two.step().ok());
     }
     // the skew moved the split: the first thread's share of the chunks is far from half
-    const std::vector<int32_t>& tc = two.core().pairBuffer.threadChunk;
+    const std::vector<int32_t>& tc = two.core().pairBuffer.plan.threadChunk;
     REQUIRE(tc.size() == 3);
     const double first = double(tc[1]) / double(tc[2]);
     CHECK((pace[0] > 1.0 ? first > 0.7 : first < 0.3));
     CHECK(two.core().list.builds > 3);  // plans made again, from other contacts
     // the integration and the walls follow the same skewed cut (core/thread_split.hpp)
-    const std::vector<int64_t>& cut = two.core().pairBuffer.split.start;
+    const std::vector<int64_t>& cut = two.core().pairBuffer.plan.split.start;
     REQUIRE(cut.size() == 3);
-    CHECK(cut[1] == two.core().pairBuffer.chunkStart[std::size_t(tc[1])]);
+    CHECK(cut[1] == two.core().pairBuffer.plan.chunkStart[std::size_t(tc[1])]);
     CHECK(cut[2] == int64_t(two.particles().size()));
     checkSameState(one, two);
   }
@@ -247,7 +248,7 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
 
 // World::step(n) does each step's first half (half-kick, drift) at the end of the step before
 // it, inside the pair forces' region, when no effect runs between the steps
-// (WorldCore::steps): the same operations in one sweep instead of two. Stepping one call
+// (world/step_pipeline.cpp): the same operations in one sweep instead of two. Stepping one call
 // at a time never does; both must give the same bytes, on 1 and 2 threads.
 TEST_CASE("n steps in one call, each begun by the step before, equal n calls of one step, bit "
           "for bit", "[world][determinism]") {
@@ -265,8 +266,8 @@ TEST_CASE("n steps in one call, each begun by the step before, equal n calls of 
   for (int64_t s = 0; s < kCalls * kStepsPerCall; ++s) REQUIRE(single.step(1).ok());
   omp_set_num_threads(saved);
   // every step of a call but its last was begun ahead, none of the single steps
-  CHECK(fused.core().stepsBegunAhead == kCalls * (kStepsPerCall - 1));
-  CHECK(single.core().stepsBegunAhead == 0);
+  CHECK(fused.core().pipeline().stepsBegunAhead == kCalls * (kStepsPerCall - 1));
+  CHECK(single.core().pipeline().stepsBegunAhead == 0);
   CHECK(fused.core().list.builds > 3);  // rebuilds happened in between
   REQUIRE(fused.stats().contacts > 300);
   checkSameState(fused, single);
@@ -281,7 +282,7 @@ TEST_CASE("a 2-thread plan marks the chunks whose pairs reach into the other thr
   const int saved = omp_get_max_threads();
   World two = settledOn(m, 2);
   omp_set_num_threads(saved);
-  const PairForceBuffer& b = two.core().pairBuffer;
+  const PairPlan& b = two.core().pairBuffer.plan;
   const NeighborList& nl = two.core().list;
   REQUIRE(b.planThreads == 2);
   const std::size_t nc = b.chunkStart.size() - 1;
@@ -475,7 +476,7 @@ TEST_CASE("the stats' contact energy sums in id order: the same, bit for bit, in
 
 // Each chunk's owned part (its walls' forces, the closing half-kick and the next drift) runs in
 // the chunk loop once its particles are complete, or after the barrier where one of them is
-// summed there (PairForceBuffer::ownedChunk): the settling box, whose walls touch particles
+// summed there (PairPlan::ownedChunk): the settling box, whose walls touch particles
 // in both kinds of chunk, with the owned part in the loop and with all of it after the
 // barrier, on 1 and 2 threads: the same bytes, and on 2 threads both ways taken.
 TEST_CASE("the owned part in the chunk loop or after the barrier gives the same bytes",
@@ -484,10 +485,11 @@ TEST_CASE("the owned part in the chunk loop or after the barrier gives the same 
   const int saved = omp_get_max_threads();
   const int threads = GENERATE(1, 2);
   const World inLoop = settledOn(m, threads);
-  const World after = settledOn(m, threads, [](PairForceBuffer& b) { b.ownedInLoop = false; });
+  const World after =
+      settledOn(m, threads, [](WorldCore& c) { c.pipeline().ownedInLoop = false; });
   omp_set_num_threads(saved);
-  const PairForceBuffer& l = inLoop.core().pairBuffer;
-  const PairForceBuffer& a = after.core().pairBuffer;
+  const StepPipeline& l = inLoop.core().pipeline();
+  const StepPipeline& a = after.core().pipeline();
   std::printf("owned calls (%d threads): %lld in the loop, %lld after the barrier; %lld "
               "after it only\n",
               threads, (long long)l.ownedCallsInLoop, (long long)l.ownedCallsAfter,

@@ -72,9 +72,9 @@ class Effect {
   // Whether this effect's endOfStep at `end`, or its beginStep of the step after, reads or
   // changes the particles (positions, velocities, spins, forces, their number). Where no
   // kPhaseEndOfStep or kPhaseBeginStep effect does, World::step does the next step's half-kick
-  // and drift inside this step's pair forces' region, and between the two the particles are
-  // half a step ahead (WorldCore::steps; docs/performance.md#fused-steps and #chained-steps). The
-  // default is the safe answer. An effect that looks at the particles every N steps says at
+  // and drift inside this step's forces' region, and between the two the particles are half a
+  // step ahead (world/step_pipeline.cpp; docs/performance.md#fused-steps and
+  // #chained-steps). The default is the safe answer. An effect that looks at the particles every N steps says at
   // which; one that moves only its own body or reads only its own state (a tool) says never.
   // At such a step its endOfStep, and the next step's beginStep, may run on one thread inside
   // the pair forces' region while the other threads wait (chained steps): little work there,
