@@ -83,18 +83,18 @@ void run(const char* meshName, const std::string& mesh, long n, int steps, bool 
   }
   if (!w.setTimeStep(1e-6).ok()) std::exit(1);
   if (!w.step(200).ok()) std::exit(1);  // warm up: the tool reaches the particles
-  const int64_t builds0 = w.core().list.builds;
+  const int64_t builds0 = coreOf(w).list.builds;
   const auto t0 = Clock::now();
   if (!w.step(steps).ok()) std::exit(1);
   const auto t1 = Clock::now();
   const double perStep = seconds(t0, t1) / steps;
   std::printf("%-7s %lld neighbour rebuilds in %d steps\n", meshName,
-              (long long)(w.core().list.builds - builds0), steps);
+              (long long)(coreOf(w).list.builds - builds0), steps);
   if (!withTool) {
     std::printf("%-7s %7zu particles: step %.3f ms (no tool)\n", meshName, w.particleCount(), 1e3 * perStep);
     return;
   }
-  WorldCore& c = w.core();
+  WorldCore& c = coreOf(w);
   ToolEffect* e = c.findEffect<ToolEffect>();
   const auto t2 = Clock::now();
   for (int k = 0; k < 20; ++k) e->onRebuild(c);

@@ -18,6 +18,7 @@ set(DEM_ENGINE_SOURCES
   integrate/time_step.cpp
   world/world.cpp
   world/step_pipeline.cpp
+  world/step_context.cpp
   world/particle_edit.cpp
   prepare/falling_bed.cpp
   analysis/packing.cpp

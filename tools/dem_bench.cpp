@@ -146,7 +146,8 @@ class ViscousDrag : public Effect {
   explicit ViscousDrag(double gamma) : gamma_(gamma) {}
   std::string name() const override { return "drag"; }
   uint32_t phases() const override { return kPhaseForces; }
-  void addForces(WorldCore& w) override {
+  void addForces(StepContext& ctx) override {
+    WorldCore& w = coreOf(ctx);
     ParticleState& p = w.particles;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double m = gamma_ / p.invMass[i], I = gamma_ / p.invInertia(i);
@@ -270,7 +271,7 @@ Tile settledTile(const std::string& cacheDir) {
   std::fprintf(stderr, "dem_bench: tile settled in %.3f s simulated, %.1f s wall, KE/particle %.2e J\n",
                w.time(), secs, ke);
   // positions in id order, histories keyed by ids
-  const WorldCore& c = w.core();
+  const WorldCore& c = coreOf(w);
   const ParticleState& p = c.particles;
   t.spheres.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -375,7 +376,7 @@ void copySprings(const double* from, bool mx, bool my, double* to, int width) {
 // Copies the tile's springs into every copy of it: pairs inside one copy, and wall contacts
 // with the floor, and with a side wall where the copy sits at that side of the box.
 void copyTileHistory(World& world, const Bed& bed) {
-  WorldCore& c = world.core();
+  WorldCore& c = coreOf(world);
   const int hw = c.history.width;
   if (hw == 0 || !bed.tile) return;
   c.rebuild();  // the list the history belongs to; the first step keeps it
@@ -428,7 +429,7 @@ std::unique_ptr<World> makeWorld(const Bed& bed, const Variant& v) {
     std::vector<int32_t> order(bed.spheres.size());
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), std::mt19937_64(kSeed + 7));
-    w->core().particles.permute(order);
+    coreOf(*w).particles.permute(order);
   }
   const Status st = w->resolveTimeStep();
   if (!st) {
@@ -488,7 +489,7 @@ struct Memory {
 };
 
 Memory measureMemory(const World& w) {
-  const WorldCore& c = w.core();
+  const WorldCore& c = coreOf(w);
   Memory m;
   const ParticleState& p = c.particles;
   for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy,
@@ -595,7 +596,7 @@ void stepOrDie(World& w, int64_t n) {
 }
 
 double pairsPerParticle(const World& w) {
-  return double(w.core().list.pairs()) / double(w.particleCount());
+  return double(coreOf(w).list.pairs()) / double(w.particleCount());
 }
 
 // ---------------------------------------------------------------- mode: speed
@@ -630,18 +631,18 @@ int runSpeed(const Args& a) {
       World* w = worlds.back().get();
       omp_set_num_threads(t);
       stepOrDie(*w, warmup);
-      cells.push_back({&v, t, w, {}, w->core().list.builds, 0});
+      cells.push_back({&v, t, w, {}, coreOf(*w).list.builds, 0});
     }
   }
   // interleaved: every repeat times every (variant, threads) once
   for (int r = 0; r < reps; ++r)
     for (Cell& c : cells) {
       omp_set_num_threads(c.threads);
-      const int64_t b0 = c.w->core().list.builds;
+      const int64_t b0 = coreOf(*c.w).list.builds;
       const double t0 = now();
       stepOrDie(*c.w, steps);
       c.secs.push_back((now() - t0) / double(steps));
-      c.builds += c.w->core().list.builds - b0;
+      c.builds += coreOf(*c.w).list.builds - b0;
     }
   const double load = loadAverage();
   const std::string bedLabel = bedKind + (bed.unsorted ? "-unsorted" : "");
@@ -732,7 +733,7 @@ int runMemory(const Args& a) {
     resetPeak();
     const long before2 = procStatusKb("VmRSS");
     {
-      auto r = World::loadCheckpoint(w->core().modelPtr(), ck);
+      auto r = World::loadCheckpoint(coreOf(*w).modelPtr(), ck);
       if (!r) {
         std::fprintf(stderr, "dem_bench: %s\n", r.error().message.c_str());
         return 1;
@@ -773,7 +774,7 @@ int runPhases(const Args& a) {
   const Bed bed = makeBed(bedKind, n, a.get("cache", "."), a.get("order", "sorted"));
   std::unique_ptr<World> world = makeWorld(bed, v), stepped = makeWorld(bed, v);
   World& w = *world;
-  WorldCore& c = w.core();
+  WorldCore& c = coreOf(w);
   omp_set_num_threads(threads.front());
   stepOrDie(w, 20);
   stepOrDie(*stepped, 20);
@@ -847,11 +848,11 @@ int runPhases(const Args& a) {
     return 1;
   }
   // rebuilds per step, from an ordinary run
-  const int64_t b0 = stepped->core().list.builds, s0 = stepped->stepCount();
+  const int64_t b0 = coreOf(*stepped).list.builds, s0 = stepped->stepCount();
   omp_set_num_threads(threads.front());
   stepOrDie(*stepped, steps);
   const double buildsPerStep =
-      double(stepped->core().list.builds - b0) / double(stepped->stepCount() - s0);
+      double(coreOf(*stepped).list.builds - b0) / double(stepped->stepCount() - s0);
   std::vector<std::string> rows;
   for (int t : threads) {
     const double total = median(secs[{"step_total", t}]);
@@ -893,15 +894,15 @@ int runPlain(const Args& a) {
   // the share of the law's blocks of contacts that read their last history as a run of
   // slots (PairForceBuffer::historyRuns), warm-up included, and the steps whose pair forces
   // ran in the parallel region of the step before (StepPipeline::stepsChained)
-  const PairForceBuffer& pb = w->core().pairBuffer;
+  const PairForceBuffer& pb = coreOf(*w).pairBuffer;
   const int64_t blocks = pb.historyRunBlocks + pb.historyGatherBlocks;
   std::fprintf(stderr, "run: %lld steps, %.3e particle-steps/s, %.3e per CPU-second, "
                        "%lld rebuilds in all, %.1f%% of %lld history blocks read as runs, "
                        "%lld steps chained in all\n",
                (long long)steps, double(w->particleCount()) * steps / dt,
-               double(w->particleCount()) * steps / dc, (long long)w->core().list.builds,
+               double(w->particleCount()) * steps / dc, (long long)coreOf(*w).list.builds,
                blocks > 0 ? 100.0 * double(pb.historyRunBlocks) / double(blocks) : 0.0,
-               (long long)blocks, (long long)w->core().pipeline().stepsChained);
+               (long long)blocks, (long long)coreOf(*w).pipeline().stepsChained);
   return 0;
 }
 
@@ -928,7 +929,7 @@ int runHash(const Args& a) {
                                          &p.wz, &p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
       mix((*v)[i]);
   std::printf("%016llx  (%zu particles, %lld steps, %lld rebuilds)\n", (unsigned long long)h,
-              p.size(), (long long)w->stepCount(), (long long)w->core().list.builds);
+              p.size(), (long long)w->stepCount(), (long long)coreOf(*w).list.builds);
   return 0;
 }
 

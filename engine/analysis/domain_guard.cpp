@@ -14,7 +14,8 @@ namespace dem {
 DomainGuard::DomainGuard(const Aabb& box, int64_t every, int maxWarnings)
     : box_(box), every_(std::max<int64_t>(1, every)), maxWarnings_(std::max(0, maxWarnings)) {}
 
-void DomainGuard::endOfStep(WorldCore& w) {
+void DomainGuard::endOfStep(StepContext& ctx) {
+  WorldCore& w = coreOf(ctx);
   if (w.step % every_ != 0) return;
   ParticleState& p = w.particles;
   const std::size_t n = p.size();

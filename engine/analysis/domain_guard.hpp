@@ -34,8 +34,8 @@ class DomainGuard : public Effect {
 
   std::string name() const override { return "domain_guard"; }
   uint32_t phases() const override { return kPhaseEndOfStep; }
-  void endOfStep(WorldCore& w) override;
-  bool touchesParticlesAt(const WorldCore&, const StepEnd& end) const override {
+  void endOfStep(StepContext& ctx) override;
+  bool touchesParticlesAt(const StepContext&, const StepEnd& end) const override {
     return end.step % every_ == 0;
   }
   // the count survives a checkpoint (the record list does not)

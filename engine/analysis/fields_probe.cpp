@@ -73,7 +73,8 @@ void FieldProbe::fail(const std::string& what) {
 
 // --- schedule ------------------------------------------------------------------------------
 
-void FieldProbe::endOfStep(WorldCore& core) {
+void FieldProbe::endOfStep(StepContext& ctx) {
+  WorldCore& core = coreOf(ctx);
   if (dead_) return;
   if (!started_) {
     if (core.time < spec_.startTime - 0.5 * core.dt) return;
@@ -85,7 +86,8 @@ void FieldProbe::endOfStep(WorldCore& core) {
   sample(core, false);
 }
 
-bool FieldProbe::touchesParticlesAt(const WorldCore& core, const StepEnd& end) const {
+bool FieldProbe::touchesParticlesAt(const StepContext& ctx, const StepEnd& end) const {
+  const WorldCore& core = coreOf(ctx);
   if (dead_) return false;
   if (!started_) return end.time >= spec_.startTime - 0.5 * core.dt;
   return end.step >= nextStep_;

@@ -77,9 +77,9 @@ class FieldProbe : public Effect {
 
   std::string name() const override { return "fields"; }
   uint32_t phases() const override { return kPhaseEndOfStep; }
-  void endOfStep(WorldCore& core) override;
+  void endOfStep(StepContext& ctx) override;
   // only at its first sample and at its sampling steps (endOfStep's schedule)
-  bool touchesParticlesAt(const WorldCore& core, const StepEnd& end) const override;
+  bool touchesParticlesAt(const StepContext& ctx, const StepEnd& end) const override;
   std::string saveState() const override;
   bool restoreState(const std::string& bytes) override;
 

@@ -180,7 +180,8 @@ void Watchdog::noteCheckpoint(const std::string& text) {
   if (trip_) trip_->message += text;
 }
 
-void Watchdog::endOfStep(WorldCore& w) {
+void Watchdog::endOfStep(StepContext& ctx) {
+  WorldCore& w = coreOf(ctx);
   if (trip_) return;
   // the particle set changed (insertion, removal): a new energy reference
   if (w.particles.size() != count_) {
@@ -194,7 +195,8 @@ void Watchdog::endOfStep(WorldCore& w) {
   if (!trip_ && options_.energyEvery > 0 && w.step % options_.energyEvery == 0) checkEnergy(w);
 }
 
-bool Watchdog::touchesParticlesAt(const WorldCore& w, const StepEnd& end) const {
+bool Watchdog::touchesParticlesAt(const StepContext& ctx, const StepEnd& end) const {
+  const WorldCore& w = coreOf(ctx);
   if (trip_) return false;
   return w.particles.size() != count_ || end.step % options_.finiteEvery == 0 ||
          (options_.energyEvery > 0 && end.step % options_.energyEvery == 0);

@@ -63,10 +63,10 @@ class Watchdog : public Effect {
 
   std::string name() const override { return "watchdog"; }
   uint32_t phases() const override { return kPhaseEndOfStep; }
-  void endOfStep(WorldCore& w) override;
+  void endOfStep(StepContext& ctx) override;
   // at its finite and energy checks, and when the particle count changed (its tool work reads
   // only the tools)
-  bool touchesParticlesAt(const WorldCore& w, const StepEnd& end) const override;
+  bool touchesParticlesAt(const StepContext& ctx, const StepEnd& end) const override;
   // The energy reference is not saved: a loaded world starts a fresh one.
   std::string saveState() const override { return {}; }
   bool restoreState(const std::string&) override;

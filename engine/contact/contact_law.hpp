@@ -14,6 +14,14 @@
 
 namespace dem {
 
+// Flat, read-only view of a pair table (MaterialTable) for the kernels: row (a, b) is
+// rows[a * nMaterials + b].
+struct PairTableView {
+  const PairParams* rows = nullptr;
+  int nMaterials = 0;
+};
+inline PairTableView viewOf(const MaterialTable& t) { return {&t.pair(0, 0), int(t.size())}; }
+
 struct ContactGeometry {
   double nx, ny, nz;     // unit normal, from the other body to i
   double overlap;        // m, > 0

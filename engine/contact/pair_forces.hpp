@@ -23,6 +23,7 @@
 // a disabled sub-model costs no branch and no history or buffer memory.
 #include <cstdint>
 
+#include "contact/contact_law.hpp"
 #include "contact/pair_buffer.hpp"
 #include "contact/pair_history.hpp"
 #include "dem/material.hpp"
@@ -31,12 +32,6 @@
 #include "neighbor/neighbor_list.hpp"
 
 namespace dem {
-
-// Flat, read-only view of the pair table for the kernels.
-struct PairTableView {
-  const PairParams* rows = nullptr;
-  int nMaterials = 0;
-};
 
 struct PairVariant;  // one compiled kernel's parts (pair_forces.cpp)
 

@@ -9,7 +9,8 @@
 #include "contact/contact_law.hpp"
 #include "contact/one_sided.hpp"
 #include "core/parallel.hpp"
-#include "world/world_core.hpp"
+#include "dem/material.hpp"
+#include "dem/particle_state.hpp"
 
 namespace dem {
 
@@ -100,17 +101,18 @@ template <bool kFriction, bool kRolling, bool kRotation>
 // The law for the candidates of particles [i0, i1), in the calling thread: their forces and
 // torques into c.force (kForceWidth a candidate), before the pair sums (prepareOwnedForces).
 template <bool kFriction, bool kRolling, bool kRotation>
-void wallKernel(WallContacts& c, WorldCore& w, int64_t i0, int64_t i1) {
-  const ParticleState& p = w.particles;
+void wallKernel(WallContacts& c, StepContext& ctx, int64_t i0, int64_t i1) {
+  const ParticleState& p = ctx.particles();
   const WallContacts::Plane* planes = c.planes().data();
-  const PairTableView t = w.tableView();
+  const PairTableView t = viewOf(ctx.materials());
+  const double dt = ctx.dt();
   const auto [k0, k1] = candidateRun(c.slot, i0, i1);
   double blk[6][kWallBlock];
   double* __restrict out = c.force.data();
   constexpr int kOut = kRotation ? 6 : 3;
   for (std::size_t b0 = k0; b0 < k1; b0 += kWallBlock) {
     const std::size_t b1 = std::min(k1, b0 + kWallBlock);
-    wallBlockLaw<kFriction, kRolling, kRotation>(p, planes, t, w.dt, c.slot.data(),
+    wallBlockLaw<kFriction, kRolling, kRotation>(p, planes, t, dt, c.slot.data(),
                                                  c.wall.data(), c.hist.data(), b0, b1, blk);
     for (std::size_t k = b0; k < b1; ++k)
       for (int q = 0; q < kOut; ++q) out[k * WallContacts::kForceWidth + q] = blk[q][k - b0];
@@ -120,8 +122,8 @@ void wallKernel(WallContacts& c, WorldCore& w, int64_t i0, int64_t i1) {
 // The candidates of particles [i0, i1) added to their particles (addOwnedForces), each
 // particle's in candidate order (wall index), so the sums do not depend on the split.
 template <bool kRotation>
-void addWallForces(const WallContacts& c, WorldCore& w, int64_t i0, int64_t i1) {
-  ParticleState& p = w.particles;
+void addWallForces(const WallContacts& c, StepContext& ctx, int64_t i0, int64_t i1) {
+  ParticleState& p = ctx.particles();
   const auto [k0, k1] = candidateRun(c.slot, i0, i1);
   const double* f = c.force.data();
   for (std::size_t k = k0; k < k1; ++k) {
@@ -161,9 +163,9 @@ WallContacts::WallContacts(const Model& model) : walls_(model.walls) {
   add_ = e.rotation ? &addWallForces<true> : &addWallForces<false>;
 }
 
-void WallContacts::onRebuild(WorldCore& w) {
-  const ParticleState& p = w.particles;
-  const double skin = w.skin;
+void WallContacts::onRebuild(StepContext& ctx) {
+  const ParticleState& p = ctx.particles();
+  const double skin = ctx.skin();
   const int nw = int(walls_.size());
   // old history keyed by id * nw + wall, sorted for lookup
   std::vector<std::pair<int64_t, int64_t>> old;  // key, candidate index
@@ -223,33 +225,33 @@ void WallContacts::onRebuild(WorldCore& w) {
   force.assign(count * kForceWidth, 0.0);
 }
 
-void WallContacts::prepareOwnedForces(WorldCore& w, const OwnedParticles& own) {
-  kernel_(*this, w, own.begin, own.end);
+void WallContacts::prepareOwnedForces(StepContext& ctx, const OwnedParticles& own) {
+  kernel_(*this, ctx, own.begin, own.end);
 }
 
-void WallContacts::addOwnedForces(WorldCore& w, const OwnedParticles& own) {
-  add_(*this, w, own.begin, own.end);
+void WallContacts::addOwnedForces(StepContext& ctx, const OwnedParticles& own) {
+  add_(*this, ctx, own.begin, own.end);
 }
 
-void WallContacts::addForces(WorldCore& w) {
-  const int64_t n = int64_t(w.particles.size());
+void WallContacts::addForces(StepContext& ctx) {
 #pragma omp parallel if (slot.size() > std::size_t(kParallelMin))
   {
-    const auto [i0, i1] = w.pairBuffer.plan.split.range(omp_get_thread_num(), omp_get_num_threads(), n);
-    kernel_(*this, w, i0, i1);
-    add_(*this, w, i0, i1);
+    const auto [i0, i1] = ctx.threadRange(omp_get_thread_num(), omp_get_num_threads());
+    kernel_(*this, ctx, i0, i1);
+    add_(*this, ctx, i0, i1);
   }
 }
 
-std::size_t WallContacts::touching(const WorldCore& w) const {
+std::size_t WallContacts::touching(const StepContext& ctx) const {
+  const ParticleState& p = ctx.particles();
   std::size_t c = 0;
   for (std::size_t k = 0; k < slot.size(); ++k) {
     const Wall& wl = walls_[wall[k]];
     const int32_t i = slot[k];
-    const double dist = (w.particles.x[i] - wl.point.x()) * wl.normal.x() +
-                        (w.particles.y[i] - wl.point.y()) * wl.normal.y() +
-                        (w.particles.z[i] - wl.point.z()) * wl.normal.z();
-    c += dist < w.particles.radius[i];
+    const double dist = (p.x[i] - wl.point.x()) * wl.normal.x() +
+                        (p.y[i] - wl.point.y()) * wl.normal.y() +
+                        (p.z[i] - wl.point.z()) * wl.normal.z();
+    c += dist < p.radius[i];
   }
   return c;
 }

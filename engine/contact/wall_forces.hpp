@@ -15,17 +15,17 @@ class WallContacts : public Effect {
   explicit WallContacts(const Model& model);
   std::string name() const override { return "walls"; }
   uint32_t phases() const override { return kPhaseRebuild | kPhaseOwnedForces; }
-  void onRebuild(WorldCore& w) override;
+  void onRebuild(StepContext& ctx) override;
   // in the step: each thread the candidates of its own particles, the law before the pair
   // sums, the additions after them
-  void prepareOwnedForces(WorldCore& w, const OwnedParticles& own) override;
-  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override;
+  void prepareOwnedForces(StepContext& ctx, const OwnedParticles& own) override;
+  void addOwnedForces(StepContext& ctx, const OwnedParticles& own) override;
   // all of them, in a parallel region of its own (benchmarks: dem_bench phases)
-  void addForces(WorldCore& w) override;
+  void addForces(StepContext& ctx) override;
   std::string saveState() const override;
   bool restoreState(const std::string& bytes) override;
 
-  std::size_t touching(const WorldCore& w) const;  // candidates in contact now
+  std::size_t touching(const StepContext& ctx) const;  // candidates in contact now
 
   // candidate arrays (public for the kernels and diagnostics)
   std::vector<int32_t> slot;   // particle slot
@@ -44,8 +44,8 @@ class WallContacts : public Effect {
   };
   const std::vector<Plane>& planes() const { return planes_; }
 
-  using Kernel = void (*)(WallContacts&, WorldCore&, int64_t i0, int64_t i1);  // particles
-  using AddKernel = void (*)(const WallContacts&, WorldCore&, int64_t i0, int64_t i1);
+  using Kernel = void (*)(WallContacts&, StepContext&, int64_t i0, int64_t i1);  // particles
+  using AddKernel = void (*)(const WallContacts&, StepContext&, int64_t i0, int64_t i1);
 
  private:
   std::vector<Plane> planes_;  // walls_, flat, built once

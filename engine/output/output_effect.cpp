@@ -45,7 +45,7 @@ Status OutputEffect::begin(World& world, int64_t endStep) {
   snapshots_.clear();
   lastSnapshotStep_ = lastRowStep_ = -1;
   // stats() counts contacts only over a valid neighbour list (adding effects invalidates it)
-  if (!world.core().listValid) world.core().rebuild();
+  if (!coreOf(world).listValid) coreOf(world).rebuild();
   Status s = series_.create(path(kSeriesFile));
   if (!s) return error_ = s;
   // the state the run starts from: snapshot 0 and the first row
@@ -91,10 +91,11 @@ Status OutputEffect::writeRow() {
   return s;
 }
 
-void OutputEffect::endOfStep(WorldCore& core) {
+void OutputEffect::endOfStep(StepContext& ctx) {
+  WorldCore& core = coreOf(ctx);
   // after an error, write nothing more (the host stops at its next check)
   if (!error_ || !world_) return;
-  if (&world_->core() != &core) {
+  if (&coreOf(*world_) != &core) {
     error_ = Error{"output: the effect was attached to another world"};
     return;
   }
@@ -112,9 +113,10 @@ void OutputEffect::endOfStep(WorldCore& core) {
   }
 }
 
-bool OutputEffect::touchesParticlesAt(const WorldCore& core, const StepEnd& end) const {
+bool OutputEffect::touchesParticlesAt(const StepContext& ctx, const StepEnd& end) const {
+  const WorldCore& core = coreOf(ctx);
   if (!error_ || !world_) return false;
-  if (&world_->core() != &core) return true;  // endOfStep records the error
+  if (&coreOf(*world_) != &core) return true;  // endOfStep records the error
   const int64_t k = end.step - startStep_;
   auto due = [k](int64_t every) { return every > 0 && k % every == 0; };
   return due(vtuEvery_) || due(seriesEvery_) || (due(checkpointEvery_) && end.step != endStep_);

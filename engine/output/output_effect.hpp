@@ -35,9 +35,9 @@ class OutputEffect : public Effect {
 
   std::string name() const override { return "output"; }
   uint32_t phases() const override { return kPhaseEndOfStep; }
-  void endOfStep(WorldCore& core) override;
+  void endOfStep(StepContext& ctx) override;
   // at its snapshot, row and checkpoint steps (endOfStep's schedule)
-  bool touchesParticlesAt(const WorldCore& core, const StepEnd& end) const override;
+  bool touchesParticlesAt(const StepContext& ctx, const StepEnd& end) const override;
   std::string saveState() const override;
   bool restoreState(const std::string& bytes) override;
 

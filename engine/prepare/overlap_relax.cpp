@@ -43,7 +43,7 @@ Result<OverlapRelaxReport> relaxOverlaps(World& world, const OverlapRelaxOptions
     Status s = world.resolveTimeStep();
     if (!s) return s.error();
   }
-  WorldCore& c = world.core();
+  WorldCore& c = coreOf(world);
   double rMin = 1e300;
   for (double r : c.particles.radius) rMin = std::min(rMin, r);
   rep.speedCap = o.maxSpeed > 0.0 ? o.maxSpeed : 0.01 * rMin / world.dt();

@@ -173,7 +173,7 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
     if (!ts) return ts;
     // the neighbour list, which no step has built yet: Z below counts its touching pairs
     // (without it a file bed reported Z = 0)
-    w.core().rebuild();
+    coreOf(w).rebuild();
     bed.particles = int64_t(w.particleCount());
     bed.settled = true;
   } else {
@@ -396,7 +396,7 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
   rep.particles = int64_t(w.particleCount());
   rep.dt = w.dt();
   {
-    const TimeStepLimits lim = computeTimeStepLimits(m, w.core().table, w.particles());
+    const TimeStepLimits lim = computeTimeStepLimits(m, coreOf(w).table, w.particles());
     rep.contactTime = lim.contactTime;
     rep.stableStepLimit = lim.stableLimit;
   }

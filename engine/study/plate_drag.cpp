@@ -284,8 +284,9 @@ class DragRecorder : public Effect {
       : plate_(plate), st_(st), avg_(avg) {}
   std::string name() const override { return "plate_drag_series"; }
   uint32_t phases() const override { return kPhaseEndOfStep; }
-  bool touchesParticlesAt(const WorldCore&, const StepEnd&) const override { return false; }
-  void endOfStep(WorldCore& w) override {
+  bool touchesParticlesAt(const StepContext&, const StepEnd&) const override { return false; }
+  void endOfStep(StepContext& ctx) override {
+    WorldCore& w = coreOf(ctx);
     if (!(w.time > st_.tStart + 1e-12)) return;  // the rest before the drag is not recorded
     const ToolWrench f = plate_.wrench();
     const double X = plate_.pose().position.x() - st_.x0;
@@ -421,7 +422,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   // the drag series' recorder, after the plate and the probe (its state is in drag_state.json)
   auto addRecorder = [&](World& w) -> Status {
     const ToolEffect* plate = nullptr;
-    for (const auto& e : w.core().effects())
+    for (const auto& e : coreOf(w).effects())
       if (auto* t = dynamic_cast<const ToolEffect*>(e.get()); t && t->spec().name == d.tool)
         plate = t;
     if (!plate) return Error{cfg.file + ": plate_drag.tool: the tool was not added"};
@@ -521,7 +522,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 
   // 5. drag, the force on the plate every step, averaged at the configured rate
   progress.startPhase("drag", tEnd - (st.tStart - d.relaxTime));
-  const int64_t stepsStart = w.stepCount(), aheadStart = w.core().pipeline().stepsBegunAhead;
+  const int64_t stepsStart = w.stepCount(), aheadStart = coreOf(w).pipeline().stepsBegunAhead;
   const double ckEvery = d.checkpointInterval;
   double nextCk = ckEvery > 0.0 ? w.time() + ckEvery : 1e300;
   // the largest overlap, sampled: particle pairs and walls (World::stats) and the plate
@@ -572,7 +573,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   // this call's own
   const int64_t stepsThisCall = w.stepCount() - stepsStart;
   res.stepsThisCall = stepsThisCall;
-  res.stepsBegunAhead = w.core().pipeline().stepsBegunAhead - aheadStart;
+  res.stepsBegunAhead = coreOf(w).pipeline().stepsBegunAhead - aheadStart;
   res.steps = dt > 0.0 ? int64_t(std::llround((w.time() - (st.tStart - d.relaxTime)) / dt))
                        : stepsThisCall;
   res.dragWallTime = runSeconds + std::max(0.0, dragWallBefore);

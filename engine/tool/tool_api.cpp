@@ -17,7 +17,7 @@ namespace {
 // the tools of a world, in the order they were added
 std::vector<ToolEffect*> toolsOf(const World& w) {
   std::vector<ToolEffect*> out;
-  for (const auto& e : w.core().effects())
+  for (const auto& e : coreOf(w).effects())
     if (auto* t = dynamic_cast<ToolEffect*>(e.get())) out.push_back(t);
   return out;
 }
@@ -35,7 +35,7 @@ Error noTool(ToolId id) {
 }
 
 Result<ToolId> addTool(World& world, const ToolSpec& specIn, const ToolFiles& files) {
-  WorldCore& core = world.core();
+  WorldCore& core = coreOf(world);
   const MaterialTable& mt = core.table;
   ToolSpec spec = specIn;
   const int index = int(toolsOf(world).size());
@@ -141,7 +141,7 @@ Status setToolPose(World& world, ToolId id, const ToolPose& pose) {
   ToolEffect* t = toolAt(world, id);
   if (!t) return noTool(id);
   if (!(pose.orientation.norm() > 0.0)) return Error{"setToolPose: zero orientation quaternion"};
-  t->setPose(world.core(), pose);
+  t->setPose(coreOf(world), pose);
   return {};
 }
 
@@ -150,7 +150,7 @@ Status setToolTarget(World& world, ToolId id, const Vec3& x, const Quat& q, int6
   if (!t) return noTool(id);
   if (steps < 1) return Error{"setToolTarget: steps must be >= 1"};
   if (!(q.norm() > 0.0)) return Error{"setToolTarget: zero orientation quaternion"};
-  t->setTarget(world.core(), x, q, steps);
+  t->setTarget(coreOf(world), x, q, steps);
   return {};
 }
 
@@ -188,7 +188,7 @@ std::vector<TriangleLoad> toolTriangleLoads(const World& world, ToolId id) {
 
 double toolSafeSpeed(const World& world, ToolId id) {
   const ToolEffect* t = toolAt(world, id);
-  return t ? t->safeSpeed(world.core()) : 0.0;
+  return t ? t->safeSpeed(coreOf(world)) : 0.0;
 }
 
 std::vector<std::string> toolWarnings(const World& world, ToolId id) {

@@ -256,7 +256,8 @@ void ToolEffect::updateFrame() {
 
 // ---------------------------------------------------------------- motion
 
-void ToolEffect::beginStep(WorldCore& w) {
+void ToolEffect::beginStep(StepContext& ctx) {
+  WorldCore& w = coreOf(ctx);
   // the wrench the first half kick uses
   startF_ = lastF_;
   startT_ = lastT_;
@@ -351,7 +352,8 @@ void ToolEffect::checkSpeed(const WorldCore& w) {
 
 // ---------------------------------------------------------------- culling
 
-void ToolEffect::onRebuild(WorldCore& w) {
+void ToolEffect::onRebuild(StepContext& ctx) {
+  WorldCore& w = coreOf(ctx);
   const ParticleState& p = w.particles;
   const ToolMesh& m = *mesh_;
   const std::size_t np = p.size();
@@ -495,15 +497,18 @@ void ToolEffect::onRebuild(WorldCore& w) {
 
 // ---------------------------------------------------------------- forces and reporting
 
-void ToolEffect::prepareOwnedForces(WorldCore& w, const OwnedParticles& own) {
+void ToolEffect::prepareOwnedForces(StepContext& ctx, const OwnedParticles& own) {
+  WorldCore& w = coreOf(ctx);
   kernel_(*this, w, own.begin, own.end);
 }
 
-void ToolEffect::addOwnedForces(WorldCore& w, const OwnedParticles& own) {
+void ToolEffect::addOwnedForces(StepContext& ctx, const OwnedParticles& own) {
+  WorldCore& w = coreOf(ctx);
   add_(*this, w, own.begin, own.end);
 }
 
-void ToolEffect::addForces(WorldCore& w) {
+void ToolEffect::addForces(StepContext& ctx) {
+  WorldCore& w = coreOf(ctx);
   const int64_t n = int64_t(w.particles.size());
 #pragma omp parallel if (slot.size() > 512)
   {
@@ -514,7 +519,7 @@ void ToolEffect::addForces(WorldCore& w) {
   afterOwnedForces(w);
 }
 
-void ToolEffect::afterOwnedForces(WorldCore&) {
+void ToolEffect::afterOwnedForces(StepContext&) {
   // the tool's wrench, summed in ascending particle id (the candidates' order), on one thread
   Vec3 F = Vec3::Zero(), T = Vec3::Zero();
   for (std::size_t k = 0; k < slot.size(); ++k) {
@@ -527,7 +532,8 @@ void ToolEffect::afterOwnedForces(WorldCore&) {
   lastTt_ = rot.transpose() * T;
 }
 
-void ToolEffect::endOfStep(WorldCore& w) {
+void ToolEffect::endOfStep(StepContext& ctx) {
+  WorldCore& w = coreOf(ctx);
   lastTime_ = w.time;
   // velocity Verlet gives each step's impulse as dt (F_start + F_end) / 2
   const double h = 0.5 * w.dt;

@@ -46,16 +46,16 @@ class ToolEffect : public Effect {
   uint32_t phases() const override {
     return kPhaseBeginStep | kPhaseRebuild | kPhaseOwnedForces | kPhaseEndOfStep;
   }
-  void beginStep(WorldCore& w) override;
-  void onRebuild(WorldCore& w) override;
-  void prepareOwnedForces(WorldCore& w, const OwnedParticles& own) override;
-  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override;
-  void afterOwnedForces(WorldCore& w) override;
+  void beginStep(StepContext& ctx) override;
+  void onRebuild(StepContext& ctx) override;
+  void prepareOwnedForces(StepContext& ctx, const OwnedParticles& own) override;
+  void addOwnedForces(StepContext& ctx, const OwnedParticles& own) override;
+  void afterOwnedForces(StepContext& ctx) override;
   // both, in a parallel region of its own (benchmarks: bench/tool_bench.cpp)
-  void addForces(WorldCore& w) override;
-  void endOfStep(WorldCore& w) override;
+  void addForces(StepContext& ctx) override;
+  void endOfStep(StepContext& ctx) override;
   // beginStep moves the tool and endOfStep sums its wrench: neither looks at a particle
-  bool touchesParticlesAt(const WorldCore&, const StepEnd&) const override { return false; }
+  bool touchesParticlesAt(const StepContext&, const StepEnd&) const override { return false; }
   std::string saveState() const override;
   bool restoreState(const std::string& bytes) override;
 

@@ -7,7 +7,7 @@
 namespace dem {
 
 std::size_t removeParticles(World& w, const std::vector<int64_t>& ids) {
-  WorldCore& c = w.core();
+  WorldCore& c = coreOf(w);
   std::vector<int64_t> sorted(ids);
   std::sort(sorted.begin(), sorted.end());
   std::vector<char> flag(c.particles.size(), 0);

@@ -88,8 +88,8 @@ World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
 const Model& World::model() const { return core_->model(); }
-WorldCore& World::core() { return *core_; }
-const WorldCore& World::core() const { return *core_; }
+WorldCore& coreOf(World& w) { return *w.core_; }
+const WorldCore& coreOf(const World& w) { return *w.core_; }
 
 int64_t World::addParticle(const Vec3& x, double radius, int material, const Vec3& v) {
   WorldCore& c = *core_;
@@ -106,6 +106,10 @@ int64_t World::addParticle(const Vec3& x, double radius, int material, const Vec
 
 std::size_t World::particleCount() const { return core_->particles.size(); }
 const ParticleState& World::particles() const { return core_->particles; }
+ParticleState& World::editParticles() {
+  core_->invalidate();
+  return core_->particles;
+}
 
 Status World::resolveTimeStep() {
   WorldCore& c = *core_;

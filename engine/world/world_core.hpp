@@ -22,7 +22,7 @@ struct EffectPhases {
   std::vector<Effect*> begin, rebuild, owned, forces, end, between;
 };
 
-class WorldCore {
+class WorldCore : public StepContext {
  public:
   explicit WorldCore(std::shared_ptr<const Model> model);
   WorldCore(const WorldCore&) = delete;  // (its pipeline refers to it)
@@ -63,9 +63,7 @@ class WorldCore {
   // this step). Their pairs' history is carried out by ids first, as the list's slots no
   // longer name the same particles; the list is rebuilt at the next force evaluation.
   void removeParticlesIf(const std::vector<char>& flag);
-  PairTableView tableView() const {
-    return {&table.pair(0, 0), int(table.size())};
-  }
+  PairTableView tableView() const { return viewOf(table); }
   void invalidate() { forcesValid = listValid = false; }
 
   void addEffect(std::unique_ptr<Effect> e);
@@ -88,5 +86,11 @@ class WorldCore {
   EffectPhases phases_;
   StepPipeline pipeline_{*this};  // (after model_: it compiles the model's kernels)
 };
+
+// The implementation behind an effect's context, and behind a World (engine code only).
+inline WorldCore& coreOf(StepContext& c) { return static_cast<WorldCore&>(c); }
+inline const WorldCore& coreOf(const StepContext& c) { return static_cast<const WorldCore&>(c); }
+WorldCore& coreOf(World& w);
+const WorldCore& coreOf(const World& w);
 
 }  // namespace dem

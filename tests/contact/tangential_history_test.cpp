@@ -64,7 +64,7 @@ WorldCore& touchingPair(World& w, double r, double ov) {
   w.addParticle(Vec3(0, 0, r), r, 0);
   w.addParticle(Vec3(0, 0, -r), r, 0);
   REQUIRE(w.setTimeStep(1e-7).ok());
-  WorldCore& c = w.core();
+  WorldCore& c = coreOf(w);
   placePair(c, Vec3::UnitZ(), r, ov);
   c.invalidate();
   c.computeForces();
@@ -233,11 +233,11 @@ TEST_CASE("contact history survives neighbour rebuilds and spatial re-sorts bit 
   REQUIRE(b.setTimeStep(a.dt()).ok());
   bool sawHistory = false, sawPermutation = false;
   for (int s = 0; s < 5000; ++s) {
-    b.core().listValid = false;  // force a rebuild (and, with sortEvery = 1, a re-sort)
+    coreOf(b).listValid = false;  // force a rebuild (and, with sortEvery = 1, a re-sort)
     REQUIRE(a.step().ok());
     REQUIRE(b.step().ok());
     if (s % 250 == 0) {
-      sawHistory |= !b.core().historyByIds().empty();
+      sawHistory |= !coreOf(b).historyByIds().empty();
       for (std::size_t i = 0; i < b.particleCount(); ++i)
         sawPermutation |= b.particles().id[i] != a.particles().id[i];
       REQUIRE(test::bytesById(a.particles()) == test::bytesById(b.particles()));
@@ -245,7 +245,7 @@ TEST_CASE("contact history survives neighbour rebuilds and spatial re-sorts bit 
   }
   CHECK(sawHistory);
   CHECK(sawPermutation);
-  CHECK(b.core().list.builds > 10 * a.core().list.builds);
+  CHECK(coreOf(b).list.builds > 10 * coreOf(a).list.builds);
   CHECK(test::bytesById(a.particles()) == test::bytesById(b.particles()));
 }
 

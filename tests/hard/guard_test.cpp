@@ -60,7 +60,7 @@ TEST_CASE("a step three times the stability limit trips the energy watchdog, nam
   Watchdog* dog = addWatchdog(w, o);
   // setTimeStep refuses it, so the test forces it past the check
   CHECK_FALSE(w.setTimeStep(3.0 * w.stableStepLimit()).ok());
-  w.core().dt = 3.0 * w.stableStepLimit();
+  coreOf(w).dt = 3.0 * w.stableStepLimit();
   const Status s = stepWatched(w, 100000, *dog);
   REQUIRE_FALSE(s.ok());
   const std::string& msg = s.error().message;
@@ -92,7 +92,7 @@ TEST_CASE("a non-finite spin trips the finite-state watchdog at once, naming the
   REQUIRE(w.resolveTimeStep().ok());
   Watchdog* dog = addWatchdog(w, {});
   REQUIRE(stepWatched(w, 10, *dog).ok());
-  w.core().particles.wy[test::slotOf(w.particles(), 1)] = std::numeric_limits<double>::infinity();
+  w.editParticles().wy[test::slotOf(w.particles(), 1)] = std::numeric_limits<double>::infinity();
   const Status s = stepWatched(w, 10, *dog);
   REQUIRE_FALSE(s.ok());
   INFO(s.error().message);
@@ -116,7 +116,7 @@ TEST_CASE("non-finite positions stop the run with the particle named and no chec
   o.checkpointPath = trip;
   Watchdog* dog = addWatchdog(w, o);
   REQUIRE(stepWatched(w, 10, *dog).ok());
-  w.core().particles.vx[test::slotOf(w.particles(), 1)] = std::nan("");
+  w.editParticles().vx[test::slotOf(w.particles(), 1)] = std::nan("");
   const Status s = stepWatched(w, 100, *dog);
   REQUIRE_FALSE(s.ok());
   INFO(s.error().message);
@@ -185,7 +185,7 @@ TEST_CASE("the watchdog stays quiet on a settling bed, and a bad checkpoint path
   CHECK(dog->energy().checks == 100);
   CHECK(dog->energy().total < dog->energy().lowest + 1e-3 * dog->energy().scale);
   // the same bed with its step forced far too large: the trip cannot write, and says so
-  w.core().dt = 4.0 * w.stableStepLimit();
+  coreOf(w).dt = 4.0 * w.stableStepLimit();
   const Status bad = stepWatched(w, 5000, *dog);
   REQUIRE_FALSE(bad.ok());
   INFO(bad.error().message);
@@ -248,13 +248,13 @@ TEST_CASE("without a domain guard a far stray particle widens every grid cell (t
   w.addParticle(Vec3(0, 0, 1000.0), 0.5e-3, 0);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(1).ok());
-  const double wide = w.core().list.gridCell;
+  const double wide = coreOf(w).list.gridCell;
   w.addEffect(std::make_unique<DomainGuard>(Aabb{Vec3::Constant(-1), Vec3::Constant(1)}, 1));
   REQUIRE(w.step(2).ok());
-  const double normal = w.core().list.gridCell;
+  const double normal = coreOf(w).list.gridCell;
   std::printf("domain: grid cell %.3g m with a particle at 1 km, %.3g m after the guard removed it\n",
               wide, normal);
   CHECK(w.particleCount() == 1000);
   CHECK(wide > 100.0 * normal);
-  CHECK(normal < 1.5 * (2 * 0.49e-3 + w.core().skin));
+  CHECK(normal < 1.5 * (2 * 0.49e-3 + coreOf(w).skin));
 }

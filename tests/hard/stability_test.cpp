@@ -122,7 +122,7 @@ TEST_CASE("strong damping, e = 0.1: stable at 0.9 of the limit, not at the undam
       CHECK(w.stableStepLimit() < 0.45 * undamped);
       if (dtOverUndamped > 0.0) {
         CHECK_FALSE(w.setTimeStep(dtOverUndamped * undamped).ok());  // refused now
-        w.core().dt = dtOverUndamped * undamped;                      // forced past it
+        coreOf(w).dt = dtOverUndamped * undamped;                      // forced past it
       } else {
         REQUIRE(w.setTimeStep(0.9 * w.stableStepLimit()).ok());
       }
@@ -154,7 +154,7 @@ TEST_CASE("insertion with overlaps up to half a radius relaxes without explosion
     World w(m);
     fill(w);
     REQUIRE(w.resolveTimeStep().ok());
-    w.core().computeForces();  // builds the list stats() measures overlaps from
+    coreOf(w).computeForces();  // builds the list stats() measures overlaps from
     const double before = w.stats().maxOverlapRelative;
     // the sampling query (parallel) finds the same largest overlap as stats()
     CHECK(w.maxOverlap() == w.stats().maxOverlap);
@@ -230,7 +230,7 @@ TEST_CASE("a size ratio of 10 in one bed: the neighbour list is the brute-force 
   };
   World w = makeWorld(1, 11);
   REQUIRE(w.step(1).ok());
-  WorldCore& c = w.core();
+  WorldCore& c = coreOf(w);
   const ParticleState& p = c.particles;
   // every pair closer than r_i + r_j + skin is in the list once, and no other pair is
   std::vector<std::pair<int64_t, int64_t>> brute, listed;
@@ -256,7 +256,7 @@ TEST_CASE("a size ratio of 10 in one bed: the neighbour list is the brute-force 
   // it measured 405 and 525). Counted, not timed: a timing check fails
   // on a loaded machine, and speed belongs to the benchmarks (bench/).
   auto testsPerParticle = [](World& x) {
-    const WorldCore& k = x.core();
+    const WorldCore& k = coreOf(x);
     double cutoff = 0.0;
     for (double r : k.particles.radius) cutoff = std::max(cutoff, 2.0 * r);
     cutoff += k.skin;

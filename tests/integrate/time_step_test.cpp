@@ -12,7 +12,6 @@
 #include "dem/world.hpp"
 #include "integrate/time_step.hpp"
 #include "world/physics_scenes.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 
@@ -140,7 +139,7 @@ TEST_CASE("a state that is no longer finite stops the run with an error",
   w.addParticle(Vec3(0.01, 0, 0), 0.4e-3, 0);
   REQUIRE(w.setTimeStep(1e-7).ok());
   REQUIRE(w.step(10).ok());
-  w.core().particles.vx[0] = std::numeric_limits<double>::quiet_NaN();
+  w.editParticles().vx[0] = std::numeric_limits<double>::quiet_NaN();
   const Status s = w.step(10);
   REQUIRE_FALSE(s.ok());
   CHECK(s.error().message.find("finite") != std::string::npos);

@@ -153,7 +153,7 @@ TEST_CASE("the World rebuilds exactly when a particle has moved more than skin/2
   w.addParticle(Vec3(0, 0.1, 0), 0.5e-3, g);  // far away, at rest
   REQUIRE(w.setTimeStep(dt).ok());
   REQUIRE(w.step().ok());
-  const WorldCore& c = w.core();
+  const WorldCore& c = coreOf(w);
   REQUIRE(c.skin == 1e-4);
   // a rebuild at step s happens when the drift since the last build exceeds skin/2
   std::vector<int64_t> at;
@@ -206,7 +206,7 @@ TEST_CASE("between rebuilds the list never misses a contact (shaken polydisperse
   }
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.setTimeStep(0.3 * w.stableStepLimit()).ok());
-  const WorldCore& c = w.core();
+  const WorldCore& c = coreOf(w);
   int touching = 0;
   const int64_t b0 = c.list.builds;
   for (int s = 0; s < 6000; ++s) {

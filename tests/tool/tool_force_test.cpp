@@ -11,7 +11,6 @@
 #include "tool/tool_motion.hpp"
 #include "tool/tool_scenes.hpp"
 #include "world/physics_scenes.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 
@@ -76,7 +75,7 @@ Trace edgeImpact(const Mat3& R0, const Vec3& x0) {
   World w(m);
   w.addParticle(x0 + R0 * Vec3(0.0205, 0.0, 0.0018), kR, 0, R0 * Vec3(-0.2, 0.05, -0.3));
   {
-    ParticleState& p = w.core().particles;
+    ParticleState& p = w.editParticles();
     const Vec3 spin = R0 * Vec3(20, -40, 10);
     p.wx[0] = spin.x(), p.wy[0] = spin.y(), p.wz[0] = spin.z();
   }
@@ -152,7 +151,7 @@ std::pair<int, double> throwAtSheet(double speedFactor, bool fine, int n) {
   const double safe = toolSafeSpeed(w, *t);
   REQUIRE(safe > 0.0);
   {
-    ParticleState& p = w.core().particles;
+    ParticleState& p = w.editParticles();
     for (std::size_t k = 0; k < p.size(); ++k) {
       const double s = side[p.id[k]];
       Vec3 v(0.5 * u(rng), 0.5 * u(rng), -s);

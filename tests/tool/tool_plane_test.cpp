@@ -9,7 +9,6 @@
 #include "dem/tool.hpp"
 #include "tool/tool_scenes.hpp"
 #include "world/physics_scenes.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 
@@ -61,7 +60,7 @@ History run(Floor kind, int steps) {
   }
   // initial spins
   {
-    ParticleState& p = world.core().particles;
+    ParticleState& p = world.editParticles();
     const std::vector<Start> all = starts();
     for (std::size_t k = 0; k < p.size(); ++k) {
       const Start& s = all[p.id[k]];

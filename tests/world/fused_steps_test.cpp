@@ -40,10 +40,11 @@ class EveryNth : public Effect {
   explicit EveryNth(int64_t every) : every_(every) {}
   std::string name() const override { return "every_nth"; }
   uint32_t phases() const override { return kPhaseEndOfStep; }
-  bool touchesParticlesAt(const WorldCore&, const StepEnd& end) const override {
+  bool touchesParticlesAt(const StepContext&, const StepEnd& end) const override {
     return end.step % every_ == 0;
   }
-  void endOfStep(WorldCore& w) override {
+  void endOfStep(StepContext& ctx) override {
+    WorldCore& w = coreOf(ctx);
     if (w.step % every_ != 0) return;
     double s = 0.0;
     for (std::size_t i = 0; i < w.particles.size(); ++i)
@@ -62,8 +63,8 @@ class ToolLog : public Effect {
   ToolLog(const ToolEffect& tool, const Watchdog& dog) : tool_(tool), dog_(dog) {}
   std::string name() const override { return "tool_log"; }
   uint32_t phases() const override { return kPhaseEndOfStep; }
-  bool touchesParticlesAt(const WorldCore&, const StepEnd&) const override { return false; }
-  void endOfStep(WorldCore&) override {
+  bool touchesParticlesAt(const StepContext&, const StepEnd&) const override { return false; }
+  void endOfStep(StepContext&) override {
     const ToolWrench f = tool_.wrench();
     seen.push_back(f.world.force.z());
     seen.push_back(f.world.torque.x());
@@ -108,7 +109,7 @@ Scene makeScene(const fs::path& dir) {
   plate.motion.velocity = Vec3(0, 0, -3.0);
   plate.motion.accelTime = 0.2e-3;
   REQUIRE(addTool(w, plate).ok());
-  const ToolEffect* tool = w.core().findEffect<ToolEffect>();
+  const ToolEffect* tool = coreOf(w).findEffect<ToolEffect>();
   REQUIRE(tool);
   auto nth = std::make_unique<EveryNth>(7);
   s.nth = nth.get();
@@ -165,7 +166,7 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
   omp_set_num_threads(saved);
 
   // the scene did what it is here for: the plate pressed, the guard removed, the dog checked
-  const WorldCore& f = fused.world->core();
+  const WorldCore& f = coreOf(*fused.world);
   CHECK(fused.guard->removed() > 0);
   CHECK(fused.dog->energy().checks >= kSteps / 60 - 2);  // (the removal restarts its reference)
   CHECK_FALSE(fused.dog->tripped());
@@ -185,21 +186,21 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
   }
   CHECK(f.pipeline().stepsBegunAhead == expected);
   CHECK(expected > kSteps / 2);
-  CHECK(single.world->core().pipeline().stepsBegunAhead == 0);
+  CHECK(coreOf(*single.world).pipeline().stepsBegunAhead == 0);
   // and chained: a step chains when it and the step before both fuse, unless a rebuild, a
   // new plan or the other kernel variant comes between them (435 of 792 here)
   const int64_t chained = f.pipeline().stepsChained;
   INFO("chained " << chained << " of " << expected << " fused");
   CHECK(chained > expected / 4);
   CHECK(chained < expected);
-  CHECK(single.world->core().pipeline().stepsChained == 0);
+  CHECK(coreOf(*single.world).pipeline().stepsChained == 0);
 
   // the same bytes, history, records and files
   const auto a = test::bytesBySlot(fused.world->particles()),
              b = test::bytesBySlot(single.world->particles());
   REQUIRE(a.size() == b.size());
   CHECK(std::memcmp(a.data(), b.data(), a.size()) == 0);
-  CHECK(f.historyByIds() == single.world->core().historyByIds());
+  CHECK(f.historyByIds() == coreOf(*single.world).historyByIds());
   CHECK(fused.log->seen == single.log->seen);
   CHECK(fused.nth->seen == single.nth->seen);
   CHECK(fused.nth->seen.size() == std::size_t(kSteps / 7));
@@ -224,7 +225,8 @@ class PoisonAt : public Effect {
   explicit PoisonAt(int64_t at) : at_(at) {}
   std::string name() const override { return "poison"; }
   uint32_t phases() const override { return kPhaseOwnedForces; }
-  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override {
+  void addOwnedForces(StepContext& ctx, const OwnedParticles& own) override {
+    WorldCore& w = coreOf(ctx);
     if (w.step + 1 == at_ && own.begin <= 0 && 0 < own.end)
       w.particles.fz[0] = std::numeric_limits<double>::quiet_NaN();
   }
@@ -253,7 +255,7 @@ TEST_CASE("a state that stops being finite inside chained steps stops the call w
   omp_set_num_threads(saved);
   // the call ran in chains up to the poisoned step: 149 of its steps on this scene, less one
   // for each new plan the threads' paces may have asked for
-  CHECK(chained.core().pipeline().stepsChained >= 140);
+  CHECK(coreOf(chained).pipeline().stepsChained >= 140);
   REQUIRE_FALSE(a.ok());
   REQUIRE_FALSE(b.ok());
   CHECK(a.error().message == b.error().message);

@@ -41,20 +41,21 @@ class Recorder : public Effect {
  public:
   std::string name() const override { return "recorder"; }
   uint32_t phases() const override { return kPhaseOwnedForces; }
-  void prepareOwnedForces(WorldCore&, const OwnedParticles& own) override {
+  void prepareOwnedForces(StepContext&, const OwnedParticles& own) override {
     Seen& s = seen[std::size_t(own.thread)];
     ++s.prepared;
     s.preparedRange = {own.begin, own.end};
     s.preparedBeforeAdd = s.runs.empty();
   }
-  void addOwnedForces(WorldCore& w, const OwnedParticles& own) override {
+  void addOwnedForces(StepContext& ctx, const OwnedParticles& own) override {
+    WorldCore& w = coreOf(ctx);
     Seen& s = seen[std::size_t(own.thread)];
     s.threads = own.threads;
     s.runs.emplace_back(own.begin, own.end);
     for (int64_t i = own.begin; i < own.end; ++i)
       s.fz.emplace_back(i, w.particles.fz[std::size_t(i)]);
   }
-  void afterOwnedForces(WorldCore&) override { ++evaluations; }
+  void afterOwnedForces(StepContext&) override { ++evaluations; }
   struct Seen {
     int threads = 0;
     std::vector<std::pair<int64_t, int64_t>> runs;  // [begin, end) of each call
@@ -72,7 +73,7 @@ class Nothing : public Effect {
  public:
   std::string name() const override { return "nothing"; }
   uint32_t phases() const override { return kPhaseForces; }
-  void addForces(WorldCore&) override { ++calls; }
+  void addForces(StepContext&) override { ++calls; }
   int calls = 0;
 };
 
@@ -92,7 +93,7 @@ TEST_CASE("each thread gets its own particles once their forces are final", "[wo
     const int evaluations = r->evaluations;
     REQUIRE(w.step(1).ok());
     CHECK(r->evaluations == evaluations + 1);
-    const WorldCore& c = w.core();
+    const WorldCore& c = coreOf(w);
     const int64_t n = int64_t(c.particles.size());
     const int nt = r->seen[0].threads;
     REQUIRE(nt == 2);  // the region ran on two threads

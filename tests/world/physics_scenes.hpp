@@ -9,7 +9,6 @@
 
 #include "dem/model.hpp"
 #include "dem/world.hpp"
-#include "world/world_core.hpp"
 
 namespace dem::test {
 
@@ -125,7 +124,7 @@ inline void fillFallingColumn(World& w, uint64_t seed, bool spins, double spacin
         const int64_t id = w.addParticle(x, 0.5e-3 * (1 + 0.1 * u(rng)), 0,
                                          0.1 * Vec3(u(rng), u(rng), u(rng)));
         if (!spins) continue;
-        ParticleState& p = w.core().particles;
+        ParticleState& p = w.editParticles();
         p.wx[std::size_t(id)] = 200 * u(rng);
         p.wy[std::size_t(id)] = 200 * u(rng);
         p.wz[std::size_t(id)] = 200 * u(rng);

@@ -40,7 +40,7 @@ void checkSameState(const World& a, const World& b) {
   const auto x = test::bytesBySlot(a.particles()), y = test::bytesBySlot(b.particles());
   REQUIRE(x.size() == y.size());
   CHECK(std::memcmp(x.data(), y.data(), x.size()) == 0);
-  CHECK(a.core().historyByIds() == b.core().historyByIds());
+  CHECK(coreOf(a).historyByIds() == coreOf(b).historyByIds());
 }
 
 constexpr int64_t kSteps = 3000;
@@ -53,7 +53,7 @@ World settledOn(const std::shared_ptr<const Model>& m, int threads,
   omp_set_num_threads(threads);
   REQUIRE(omp_get_max_threads() == threads);
   World w(m);
-  if (setUp) setUp(w.core());
+  if (setUp) setUp(coreOf(w));
   fill(w);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(kSteps).ok());
@@ -72,10 +72,10 @@ TEST_CASE("a settling box is bit-identical with 1 and 2 OpenMP threads", "[world
   std::printf("determinism: %zu particles, %lld steps, %zu contacts, %zu wall contacts, "
               "%lld list builds\n",
               s.particles, (long long)s.step, s.contacts, s.wallContacts,
-              (long long)one.core().list.builds);
+              (long long)coreOf(one).list.builds);
   REQUIRE(s.contacts > 300);  // a real granular scene, not a dilute gas
   REQUIRE(s.wallContacts > 50);
-  REQUIRE(one.core().list.builds > 3);
+  REQUIRE(coreOf(one).list.builds > 3);
   checkSameState(one, two);
 }
 
@@ -118,8 +118,8 @@ TEST_CASE("the sparse and the dense pair kernels give the same bytes", "[world][
   const int threads = GENERATE(1, 2);
   omp_set_num_threads(threads);
   World sparse(m), dense(m), chosen(m);
-  sparse.core().pairBuffer.sparseBelow = 2.0;  // (more than every pair touching)
-  dense.core().pairBuffer.sparseBelow = 0.0;
+  coreOf(sparse).pairBuffer.sparseBelow = 2.0;  // (more than every pair touching)
+  coreOf(dense).pairBuffer.sparseBelow = 0.0;
   for (World* w : {&sparse, &dense, &chosen}) {
     fill(*w);
     REQUIRE(w->resolveTimeStep().ok());
@@ -129,12 +129,12 @@ TEST_CASE("the sparse and the dense pair kernels give the same bytes", "[world][
   // each evaluation but the first of each list in the sparse kernel, none in the dense one;
   // the engine's choice took it in most steps of the falling box (about a tenth of its pairs
   // touch at the end), never in a list's first evaluation
-  const int64_t builds = sparse.core().list.builds;
-  CHECK(sparse.core().pairBuffer.sparseEvaluations == kSteps + 1 - builds);
-  CHECK(dense.core().pairBuffer.sparseEvaluations == 0);
-  const int64_t chosenSparse = chosen.core().pairBuffer.sparseEvaluations;
+  const int64_t builds = coreOf(sparse).list.builds;
+  CHECK(coreOf(sparse).pairBuffer.sparseEvaluations == kSteps + 1 - builds);
+  CHECK(coreOf(dense).pairBuffer.sparseEvaluations == 0);
+  const int64_t chosenSparse = coreOf(chosen).pairBuffer.sparseEvaluations;
   CHECK(chosenSparse > kSteps / 2);
-  CHECK(chosenSparse <= kSteps + 1 - chosen.core().list.builds);  // (+1: the first forces)
+  CHECK(chosenSparse <= kSteps + 1 - coreOf(chosen).list.builds);  // (+1: the first forces)
   REQUIRE(sparse.stats().contacts > 300);
   checkSameState(sparse, dense);
   checkSameState(chosen, dense);
@@ -153,8 +153,8 @@ TEST_CASE("the law's history read as runs or gathered gives the same bytes",
   const World gathered =
       settledOn(m, threads, [](WorldCore& c) { c.pairBuffer.historyRuns = false; });
   omp_set_num_threads(saved);
-  const PairForceBuffer& r = runs.core().pairBuffer;
-  const PairForceBuffer& g = gathered.core().pairBuffer;
+  const PairForceBuffer& r = coreOf(runs).pairBuffer;
+  const PairForceBuffer& g = coreOf(gathered).pairBuffer;
   std::printf("history blocks (%d threads): %lld runs, %lld gathered\n", threads,
               (long long)r.historyRunBlocks, (long long)r.historyGatherBlocks);
   CHECK(r.historyRunBlocks > r.historyGatherBlocks / 4);
@@ -205,10 +205,10 @@ TEST_CASE("a bed on the large-bed (prefetching) path is bit-identical with 1 and
   const WorldStats s = one.stats();
   REQUIRE(s.particles >= std::size_t(dem::kPrefetchMinParticles));
   REQUIRE(s.contacts > s.particles);  // a dense bed, not a gas
-  REQUIRE(one.core().list.builds > 1);
+  REQUIRE(coreOf(one).list.builds > 1);
   // the far-pair lists were made, on both teams (a Morton curve over 68 chunks jumps)
-  CHECK(!one.core().pairBuffer.plan.farPair.empty());
-  CHECK(!two.core().pairBuffer.plan.farPair.empty());
+  CHECK(!coreOf(one).pairBuffer.plan.farPair.empty());
+  CHECK(!coreOf(two).pairBuffer.plan.farPair.empty());
   checkSameState(one, two);
 }
 
@@ -227,19 +227,19 @@ TEST_CASE("the pair forces' thread split changes nothing, bit for bit, however s
     fill(two);
     REQUIRE(two.resolveTimeStep().ok());
     for (int64_t s = 0; s < kSteps; ++s) {
-      two.core().pairBuffer.plan.threadPace = pace;
+      coreOf(two).pairBuffer.plan.threadPace = pace;
       REQUIRE(two.step().ok());
     }
     // the skew moved the split: the first thread's share of the chunks is far from half
-    const std::vector<int32_t>& tc = two.core().pairBuffer.plan.threadChunk;
+    const std::vector<int32_t>& tc = coreOf(two).pairBuffer.plan.threadChunk;
     REQUIRE(tc.size() == 3);
     const double first = double(tc[1]) / double(tc[2]);
     CHECK((pace[0] > 1.0 ? first > 0.7 : first < 0.3));
-    CHECK(two.core().list.builds > 3);  // plans made again, from other contacts
+    CHECK(coreOf(two).list.builds > 3);  // plans made again, from other contacts
     // the integration and the walls follow the same skewed cut (core/thread_split.hpp)
-    const std::vector<int64_t>& cut = two.core().pairBuffer.plan.split.start;
+    const std::vector<int64_t>& cut = coreOf(two).pairBuffer.plan.split.start;
     REQUIRE(cut.size() == 3);
-    CHECK(cut[1] == two.core().pairBuffer.plan.chunkStart[std::size_t(tc[1])]);
+    CHECK(cut[1] == coreOf(two).pairBuffer.plan.chunkStart[std::size_t(tc[1])]);
     CHECK(cut[2] == int64_t(two.particles().size()));
     checkSameState(one, two);
   }
@@ -266,9 +266,9 @@ TEST_CASE("n steps in one call, each begun by the step before, equal n calls of 
   for (int64_t s = 0; s < kCalls * kStepsPerCall; ++s) REQUIRE(single.step(1).ok());
   omp_set_num_threads(saved);
   // every step of a call but its last was begun ahead, none of the single steps
-  CHECK(fused.core().pipeline().stepsBegunAhead == kCalls * (kStepsPerCall - 1));
-  CHECK(single.core().pipeline().stepsBegunAhead == 0);
-  CHECK(fused.core().list.builds > 3);  // rebuilds happened in between
+  CHECK(coreOf(fused).pipeline().stepsBegunAhead == kCalls * (kStepsPerCall - 1));
+  CHECK(coreOf(single).pipeline().stepsBegunAhead == 0);
+  CHECK(coreOf(fused).list.builds > 3);  // rebuilds happened in between
   REQUIRE(fused.stats().contacts > 300);
   checkSameState(fused, single);
 }
@@ -282,8 +282,8 @@ TEST_CASE("a 2-thread plan marks the chunks whose pairs reach into the other thr
   const int saved = omp_get_max_threads();
   World two = settledOn(m, 2);
   omp_set_num_threads(saved);
-  const PairPlan& b = two.core().pairBuffer.plan;
-  const NeighborList& nl = two.core().list;
+  const PairPlan& b = coreOf(two).pairBuffer.plan;
+  const NeighborList& nl = coreOf(two).list;
   REQUIRE(b.planThreads == 2);
   const std::size_t nc = b.chunkStart.size() - 1;
   REQUIRE(nc >= 4);
@@ -338,7 +338,7 @@ TEST_CASE("2N steps equal N steps, a checkpoint save and load, and N steps, bit 
   REQUIRE(straight.saveCheckpoint(file).ok());
   // the saved state has tangential and rolling history, at pairs and at walls
   bool pairHistory = false;
-  for (double v : straight.core().historyByIds().data) pairHistory |= v != 0.0;
+  for (double v : coreOf(straight).historyByIds().data) pairHistory |= v != 0.0;
   REQUIRE(pairHistory);
   REQUIRE(straight.stats().wallContacts > 0);
   REQUIRE(straight.step(kSteps).ok());
@@ -370,7 +370,7 @@ TEST_CASE("a version 1 checkpoint (with the inverse inertia stored) loads and co
   REQUIRE(p.size() == 20);
   CHECK(w.stepCount() == 4000);
   bool pairHistory = false;  // the file carries pair history: read past the particle columns
-  for (double v : w.core().historyByIds().data) pairHistory |= v != 0.0;
+  for (double v : coreOf(w).historyByIds().data) pairHistory |= v != 0.0;
   CHECK(pairHistory);
   REQUIRE(w.step(1000).ok());
   std::ifstream in(data + "checkpoint_v1_plus1000.csv");
@@ -420,13 +420,13 @@ TEST_CASE("bed measures are sums in id order: the same, bit for bit, in any slot
   box.hi = Vec3(13e-3, 13e-3, 40e-3);
   const PackingStats a = measurePacking(w, box, 2e-3);
   const double dA = w.particles().meanDiameter();
-  ParticleState& p = w.core().particles;
+  ParticleState& p = coreOf(w).particles;
   std::vector<int32_t> order(p.size());
   std::iota(order.rbegin(), order.rend(), 0);  // reversed
   std::mt19937 rng(3);
   std::shuffle(order.begin(), order.begin() + std::ptrdiff_t(order.size() / 2), rng);
   p.permute(order);
-  w.core().invalidate();
+  coreOf(w).invalidate();
   const PackingStats b = measurePacking(w, box, 2e-3);
   CHECK(a.phi > 0.3);  // a bed formed
   CHECK(std::memcmp(&a.phi, &b.phi, sizeof(double)) == 0);
@@ -459,7 +459,7 @@ TEST_CASE("the stats' contact energy sums in id order: the same, bit for bit, in
   const WorldStats a = w.stats();
   REQUIRE(a.wallContacts == 100);
   REQUIRE(a.contacts == 0);
-  WorldCore& c = w.core();
+  WorldCore& c = coreOf(w);
   c.removeParticlesIf(std::vector<char>(c.particles.size(), 0));  // carries the history out
   std::vector<int32_t> order(c.particles.size());
   std::iota(order.rbegin(), order.rend(), 0);  // reversed
@@ -488,8 +488,8 @@ TEST_CASE("the owned part in the chunk loop or after the barrier gives the same 
   const World after =
       settledOn(m, threads, [](WorldCore& c) { c.pipeline().ownedInLoop = false; });
   omp_set_num_threads(saved);
-  const StepPipeline& l = inLoop.core().pipeline();
-  const StepPipeline& a = after.core().pipeline();
+  const StepPipeline& l = coreOf(inLoop).pipeline();
+  const StepPipeline& a = coreOf(after).pipeline();
   std::printf("owned calls (%d threads): %lld in the loop, %lld after the barrier; %lld "
               "after it only\n",
               threads, (long long)l.ownedCallsInLoop, (long long)l.ownedCallsAfter,

@@ -8,10 +8,46 @@
 //    never per contact, and an effect the scene does not list is never constructed.
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace dem {
 
-class WorldCore;
+struct Model;
+class MaterialTable;
+struct ParticleState;
+
+// What an effect sees of its World during a step: the particles, the clock and the time
+// step, the pair table in force, how this step splits the particles between threads, and the
+// two requests an effect may make. The World's implementation is a StepContext (engine code
+// reaches the rest of it through world/world_core.hpp); an effect written against this class
+// alone needs nothing else of the engine.
+class StepContext {
+ public:
+  ParticleState& particles();
+  const ParticleState& particles() const;
+  const Model& model() const;
+  double dt() const;        // s
+  double time() const;      // s: the step's start (at endOfStep, its end)
+  int64_t step() const;     // steps done (at endOfStep, including this one)
+  double skin() const;      // the neighbour list's skin, m
+  // the pair table in force (World::setFriction may have switched its friction)
+  const MaterialTable& materials() const;
+  // The particles [first, second) of thread t of a team of nt in this step: the pair plan's
+  // cut (the walls and the integration follow it, so that a particle stays in one core's
+  // cache), an even split for a team the plan is not for. An effect's loop over particles
+  // that follows it writes what the same thread's pair sums wrote.
+  std::pair<int64_t, int64_t> threadRange(int t, int nt) const;
+  // A body moved far enough that the neighbour list and every effect's candidates must be
+  // rebuilt before the next forces (half the skin).
+  void requestRebuild();
+  // The particles' forces no longer belong to the state (a body jumped): they are computed
+  // again before the next step.
+  void invalidateForces();
+
+ protected:
+  StepContext() = default;
+  ~StepContext() = default;
+};
 
 // Step phases an Effect may take part in (LAMMPS fix masks, Jolt step listeners).
 enum Phase : uint32_t {
@@ -39,7 +75,7 @@ struct OwnedParticles {
   int64_t begin, end;
 };
 
-// The end of a step as its kPhaseEndOfStep effects see it: WorldCore::step and ::time then.
+// The end of a step as its kPhaseEndOfStep effects see it: StepContext::step and ::time then.
 struct StepEnd {
   int64_t step;
   double time;
@@ -51,9 +87,9 @@ class Effect {
   virtual std::string name() const = 0;
   // Bitwise OR of Phase values this effect needs.
   virtual uint32_t phases() const = 0;
-  virtual void beginStep(WorldCore&) {}
-  virtual void onRebuild(WorldCore&) {}
-  virtual void addForces(WorldCore&) {}
+  virtual void beginStep(StepContext&) {}
+  virtual void onRebuild(StepContext&) {}
+  virtual void addForces(StepContext&) {}
   // kPhaseOwnedForces: called by every thread of the region at once, each with its own
   // particles; an effect adds only to those, and a result must not depend on the split.
   // prepareOwnedForces comes first, before the pair sums, once with the thread's particles:
@@ -65,10 +101,10 @@ class Effect {
   // chunks wait for, where the pair plan balances them between the threads (same section). An
   // effect may also do all of its work in addOwnedForces; each call's cost should follow its
   // run's particles, not all of the effect's (a call per few chunks).
-  virtual void prepareOwnedForces(WorldCore&, const OwnedParticles&) {}
-  virtual void addOwnedForces(WorldCore&, const OwnedParticles&) {}
-  virtual void afterOwnedForces(WorldCore&) {}
-  virtual void endOfStep(WorldCore&) {}
+  virtual void prepareOwnedForces(StepContext&, const OwnedParticles&) {}
+  virtual void addOwnedForces(StepContext&, const OwnedParticles&) {}
+  virtual void afterOwnedForces(StepContext&) {}
+  virtual void endOfStep(StepContext&) {}
   // Whether this effect's endOfStep at `end`, or its beginStep of the step after, reads or
   // changes the particles (positions, velocities, spins, forces, their number). Where no
   // kPhaseEndOfStep or kPhaseBeginStep effect does, World::step does the next step's half-kick
@@ -80,7 +116,7 @@ class Effect {
   // the pair forces' region while the other threads wait (chained steps): little work there,
   // and an OpenMP loop in them would run on that thread alone.
   // Called once a step, before the step's forces, never per particle.
-  virtual bool touchesParticlesAt(const WorldCore&, const StepEnd&) const { return true; }
+  virtual bool touchesParticlesAt(const StepContext&, const StepEnd&) const { return true; }
   // Checkpointing: an effect with state of its own (contact history, a tool's pose) returns
   // it as bytes and takes it back; restoreState runs before the first rebuild after a load.
   virtual std::string saveState() const { return {}; }

@@ -52,6 +52,10 @@ class World {
   // when particles are re-sorted; use id[] to follow a particle). Valid until the next call
   // that steps or adds particles.
   const ParticleState& particles() const;
+  // The particle arrays to change between steps (positions, velocities, spins; not their
+  // number: addParticle, removeParticles). The World takes them as new: the forces and the
+  // neighbour list are made again before the next step.
+  ParticleState& editParticles();
 
   // Resolves the time step from the model (seconds, or a fraction of the contact time) for
   // the particles present. Refuses a step above the stability limit, stating the limit.
@@ -94,9 +98,9 @@ class World {
   // Registers an effect for the phases it declares. Effects run in the order added.
   void addEffect(std::unique_ptr<Effect> effect);
 
-  // Engine internals for effects and tools inside the engine.
-  WorldCore& core();
-  const WorldCore& core() const;
+  // (engine code reaches the implementation through world/world_core.hpp's coreOf)
+  friend WorldCore& coreOf(World& w);
+  friend const WorldCore& coreOf(const World& w);
 
  private:
   std::unique_ptr<WorldCore> core_;
