@@ -144,8 +144,8 @@ TEST_CASE("every script in tools/ answers --help and -h with its usage, installi
   const fs::path stubs = emptyDir("cli_help_stubs");
   const fs::path calls = stubs.string() + ".calls.log";
   fs::remove(calls);
-  for (const char* tool : {"apt-get", "apt", "sudo", "dpkg-query", "cmake", "ctest", "make",
-                           "ninja", "pip", "pip3"}) {
+  for (const char* tool : {"apt-get", "apt", "sudo", "dpkg-query", "cmake", "ctest", "cpack",
+                           "make", "ninja", "pip", "pip3"}) {
     std::ofstream(stubs / tool) << "#!/bin/sh\necho \"" << tool << " $*\" >> '" << calls.string()
                                 << "'\nexit 1\n";
     fs::permissions(stubs / tool, fs::perms::owner_all, fs::perm_options::add);
@@ -176,7 +176,7 @@ TEST_CASE("every script in tools/ answers --help and -h with its usage, installi
 
   // the scripts that install or build, given an argument they do not take
   for (const char* name : {"install_deps.sh", "install_fuzz_deps.sh", "setup_and_test.sh",
-                           "keep_sweep_data.sh"}) {
+                           "keep_sweep_data.sh", "make_deb.sh"}) {
     const fs::path script = tools / name;
     const Output o = run(dir, "bash '" + script.string() + "' --no-such-option", env);
     INFO(name << "\n" << o.out << o.err);
