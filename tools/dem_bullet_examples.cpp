@@ -34,13 +34,13 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "analysis/packing.hpp"
 #include "cli_help.hpp"
 #include "cli_number.hpp"
+#include "dem/bed.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
+#include "dem/packing.hpp"
 #include "dem/world.hpp"
-#include "prepare/falling_bed.hpp"
 
 using namespace dem;
 

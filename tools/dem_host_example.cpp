@@ -22,14 +22,14 @@
 #include <memory>
 #include <string>
 
-#include "analysis/packing.hpp"
 #include "cli_help.hpp"
 #include "cli_number.hpp"
+#include "dem/bed.hpp"
 #include "dem/model.hpp"
+#include "dem/packing.hpp"
+#include "dem/particle_file.hpp"
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
-#include "io/particle_file.hpp"
-#include "prepare/falling_bed.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <system_error>
 
-#include "analysis/packing.hpp"
 #include "core/bytes.hpp"
+#include "dem/packing.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
 #include "output/vtu_writer.hpp"

@@ -1,4 +1,4 @@
-#include "analysis/packing.hpp"
+#include "dem/packing.hpp"
 
 #include <algorithm>
 #include <cmath>

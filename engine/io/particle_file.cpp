@@ -1,4 +1,4 @@
-#include "io/particle_file.hpp"
+#include "dem/particle_file.hpp"
 
 #include <algorithm>
 #include <cctype>

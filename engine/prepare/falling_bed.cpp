@@ -1,4 +1,4 @@
-#include "prepare/falling_bed.hpp"
+#include "dem/bed.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "io/particle_file.hpp"
+#include "dem/particle_file.hpp"
 
 namespace dem {
 

@@ -10,16 +10,16 @@
 
 #include <omp.h>
 
-#include "analysis/packing.hpp"
 #include "core/bytes.hpp"
 #include "core/stop_request.hpp"
+#include "dem/bed.hpp"
+#include "dem/packing.hpp"
+#include "dem/particle_file.hpp"
 #include "dem/version.hpp"
 #include "integrate/time_step.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
-#include "io/particle_file.hpp"
 #include "output/output_effect.hpp"
-#include "prepare/falling_bed.hpp"
 #include "run/progress.hpp"
 #include "world/world_core.hpp"
 

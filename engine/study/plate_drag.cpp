@@ -14,7 +14,7 @@
 #include <time.h>
 
 #include "analysis/drag_series.hpp"
-#include "analysis/packing.hpp"
+#include "dem/packing.hpp"
 #include "core/stop_request.hpp"
 #include "dem/tool.hpp"
 #include "dem/version.hpp"

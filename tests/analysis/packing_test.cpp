@@ -1,4 +1,4 @@
-// Bed packing measures (engine/analysis/packing.*) against analytic answers: the part of a
+// Bed packing measures (engine/include/dem/packing.hpp, engine/analysis/packing.cpp) against analytic answers: the part of a
 // sphere inside a box (half, quarter and eighth at a face, edge and corner; the cap at any
 // depth; the eight boxes around a point summing to the sphere), the FCC and simple cubic
 // fractions in windows of whole cells at any offset, and phi_0 of a lattice bed whose slab
@@ -9,7 +9,7 @@
 #include <numbers>
 #include <random>
 
-#include "analysis/packing.hpp"
+#include "dem/packing.hpp"
 #include "dem/world.hpp"
 #include "world/physics_scenes.hpp"
 

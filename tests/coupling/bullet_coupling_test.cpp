@@ -27,11 +27,11 @@
 #include <numbers>
 #include <vector>
 
-#include "analysis/packing.hpp"
+#include "dem/bed.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
+#include "dem/packing.hpp"
 #include "dem/world.hpp"
-#include "prepare/falling_bed.hpp"
 
 using namespace dem;
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "dem/particle_file.hpp"
 #include "dem/world.hpp"
-#include "io/particle_file.hpp"
 
 using namespace dem;
 

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "dem/bed.hpp"
 #include "dem/model.hpp"
-#include "prepare/falling_bed.hpp"
 
 using namespace dem;
 

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "analysis/packing.hpp"
+#include "dem/bed.hpp"
+#include "dem/packing.hpp"
 #include "dem/world.hpp"
-#include "prepare/falling_bed.hpp"
 #include "world/physics_scenes.hpp"
 
 using namespace dem;

@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "analysis/packing.hpp"
 #include "core/stop_request.hpp"
+#include "dem/packing.hpp"
+#include "dem/particle_file.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
-#include "io/particle_file.hpp"
 #include "output/output_effect.hpp"
 #include "run/progress.hpp"
 #include "run/scene_runner.hpp"
@@ -108,7 +108,7 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
   CHECK(ra->dt < ra->stableStepLimit);
   CHECK(ra->steps == std::llround(0.02 / ra->dt));
   // phi_0 is the packing of the bed's interior slab, two mean diameters in from the walls,
-  // floor and free surface (analysis/packing.hpp)
+  // floor and free surface (dem/packing.hpp)
   {
     auto bed = World::loadCheckpoint(model, (fs::path(a) / "bed.ckpt").string());
     REQUIRE(bed.ok());

@@ -17,7 +17,7 @@
 #include <random>
 #include <sstream>
 
-#include "analysis/packing.hpp"
+#include "dem/packing.hpp"
 #include "dem/world.hpp"
 #include "world/physics_scenes.hpp"
 #include "world/world_core.hpp"
