@@ -17,7 +17,7 @@ namespace {
 // the tools of a world, in the order they were added
 std::vector<ToolEffect*> toolsOf(const World& w) {
   std::vector<ToolEffect*> out;
-  for (const auto& e : coreOf(w).effects())
+  for (const auto& e : w.effects())
     if (auto* t = dynamic_cast<ToolEffect*>(e.get())) out.push_back(t);
   return out;
 }

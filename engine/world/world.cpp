@@ -188,4 +188,11 @@ void World::restoreFriction() {
 
 void World::addEffect(std::unique_ptr<Effect> effect) { core_->addEffect(std::move(effect)); }
 
+const std::vector<std::unique_ptr<Effect>>& World::effects() const { return core_->effects(); }
+
+World::StepCounts World::stepCounts() const {
+  const StepPipeline& p = core_->pipeline();
+  return {p.stepsBegunAhead, p.stepsChained};
+}
+
 }  // namespace dem

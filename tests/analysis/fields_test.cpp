@@ -20,7 +20,6 @@
 #include "io/json.hpp"
 #include "tool/tool_scenes.hpp"
 #include "world/physics_scenes.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 namespace fs = std::filesystem;
@@ -458,7 +457,7 @@ TEST_CASE("the field probe samples at its rate, writes its files and resumes ide
     x.addEffect(std::move(*pb));
   });
   REQUIRE(wb.ok());
-  FieldProbe* fb = coreOf(*wb).findEffect<FieldProbe>();
+  FieldProbe* fb = wb->findEffect<FieldProbe>();
   REQUIRE(fb != nullptr);
   REQUIRE(wb->step(20).ok());
   REQUIRE(fb->finish().ok());
@@ -469,12 +468,12 @@ TEST_CASE("the field probe samples at its rate, writes its files and resumes ide
 
   // run C: one step a call, which never begins a step inside the one before: the probe saw the
   // particles in step at its samples in run A too (FieldProbe::touchesParticlesAt)
-  CHECK(coreOf(w).pipeline().stepsBegunAhead == 50 - 2 - 5);  // all but the calls' last steps and samples
+  CHECK(w.stepCounts().fused == 50 - 2 - 5);  // all but the calls' last steps and samples
   World wc(m);
   FieldProbe* fc = probedDrift(wc, dir + "/c");
   for (int k = 0; k < 50; ++k) REQUIRE(wc.step(1).ok());
   REQUIRE(fc->finish().ok());
-  CHECK(coreOf(wc).pipeline().stepsBegunAhead == 0);
+  CHECK(wc.stepCounts().fused == 0);
   CHECK(slurp(dir + "/c/centreline.csv") == ca);
   CHECK(slurp(dir + "/c/xz_0002.csv") == slurp(dir + "/a/xz_0002.csv"));
 }

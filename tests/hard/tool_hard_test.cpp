@@ -15,7 +15,6 @@
 #include "dem/tool.hpp"
 #include "hard/hard_scenes.hpp"
 #include "tool/tool_scenes.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 using namespace dem::hard;

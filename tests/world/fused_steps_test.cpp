@@ -109,7 +109,7 @@ Scene makeScene(const fs::path& dir) {
   plate.motion.velocity = Vec3(0, 0, -3.0);
   plate.motion.accelTime = 0.2e-3;
   REQUIRE(addTool(w, plate).ok());
-  const ToolEffect* tool = coreOf(w).findEffect<ToolEffect>();
+  const ToolEffect* tool = w.findEffect<ToolEffect>();
   REQUIRE(tool);
   auto nth = std::make_unique<EveryNth>(7);
   s.nth = nth.get();

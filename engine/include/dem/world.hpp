@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dem/effect.hpp"
 #include "dem/error.hpp"
@@ -97,6 +98,22 @@ class World {
 
   // Registers an effect for the phases it declares. Effects run in the order added.
   void addEffect(std::unique_ptr<Effect> effect);
+  // The effects, in the order added (the model's own first), and the first of type T.
+  const std::vector<std::unique_ptr<Effect>>& effects() const;
+  template <class T>
+  T* findEffect() const {
+    for (const auto& e : effects())
+      if (auto* t = dynamic_cast<T*>(e.get())) return t;
+    return nullptr;
+  }
+  // How the steps ran so far: steps whose first half the step before did in its parallel
+  // region (fused: no effect looked at the particles between them), and steps whose forces
+  // ran in the region of the step before (chained). A question of speed only.
+  struct StepCounts {
+    int64_t fused = 0;
+    int64_t chained = 0;
+  };
+  StepCounts stepCounts() const;
 
   // (engine code reaches the implementation through world/world_core.hpp's coreOf)
   friend WorldCore& coreOf(World& w);
