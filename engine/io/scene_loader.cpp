@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "dem/model.hpp"
+#include "io/mesh/mesh_loader.hpp"
 #include "io/tool_config.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -409,6 +410,16 @@ std::shared_ptr<const Model> buildModel(const std::string& text, const std::stri
   readRun(*m, root);
   // the whole-model checks (shared with code-built models)
   if (Status s = m->validate(); !s) throw ErrorException(s.error().message);
+  // each tool's mesh, read and built once for every World made from the model
+  for (const ToolSpec& spec : m->tools) {
+    std::shared_ptr<const ToolMesh> mesh;
+    if (!spec.mesh.empty()) {
+      Result<ToolMesh> r = loadToolMesh(spec.mesh, spec.scale);
+      if (!r) throw ErrorException(m->sourceFile + ": tools: " + r.error().message);
+      mesh = std::make_shared<const ToolMesh>(std::move(*r));
+    }
+    m->toolMeshes.push_back(std::move(mesh));
+  }
   return m;
 }
 

@@ -34,7 +34,11 @@ Error noTool(ToolId id) {
   return Error{"tool id " + std::to_string(id.index) + ": no such tool in this world"};
 }
 
-Result<ToolId> addTool(World& world, const ToolSpec& specIn, const ToolFiles& files) {
+namespace {
+
+// A tool from its spec and, when the model built it already, its mesh (else read here).
+Result<ToolId> addToolWithMesh(World& world, const ToolSpec& specIn,
+                               std::shared_ptr<const ToolMesh> built, const ToolFiles& files) {
   WorldCore& core = coreOf(world);
   const MaterialTable& mt = core.table;
   ToolSpec spec = specIn;
@@ -68,19 +72,22 @@ Result<ToolId> addTool(World& world, const ToolSpec& specIn, const ToolFiles& fi
   }
   if (!(spec.report.rate >= 0.0)) return Error{who + ": report rate must be >= 0 Hz"};
   // the mesh
-  Result<ToolMesh> mesh = [&]() -> Result<ToolMesh> {
-    if (!spec.mesh.empty()) return files.readMesh(spec.mesh, spec.scale);
-    std::vector<Vec3> v = spec.meshData.vertices;
-    for (Vec3& p : v) p *= spec.scale;
-    return buildToolMesh(v, spec.meshData.triangles, who + " (mesh given in code)");
-  }();
-  if (!mesh) return mesh.error();
-  if (spec.sides == ToolSpec::Sides::Solid && !mesh->closed)
+  std::shared_ptr<const ToolMesh> shared = std::move(built);
+  if (!shared) {
+    Result<ToolMesh> mesh = [&]() -> Result<ToolMesh> {
+      if (!spec.mesh.empty()) return files.readMesh(spec.mesh, spec.scale);
+      std::vector<Vec3> v = spec.meshData.vertices;
+      for (Vec3& p : v) p *= spec.scale;
+      return buildToolMesh(v, spec.meshData.triangles, who + " (mesh given in code)");
+    }();
+    if (!mesh) return mesh.error();
+    shared = std::make_shared<const ToolMesh>(std::move(*mesh));
+  }
+  if (spec.sides == ToolSpec::Sides::Solid && !shared->closed)
     return Error{(spec.mesh.empty() ? who : spec.mesh) +
                  ": sides: solid needs a closed, consistently wound mesh; this one is open (" +
-                 std::to_string(mesh->report.boundaryEdges) + " boundary, " +
-                 std::to_string(mesh->report.nonManifoldEdges) + " non-manifold edges)"};
-  auto shared = std::make_shared<const ToolMesh>(std::move(*mesh));
+                 std::to_string(shared->report.boundaryEdges) + " boundary, " +
+                 std::to_string(shared->report.nonManifoldEdges) + " non-manifold edges)"};
   std::unique_ptr<ToolReportSink> report =
       spec.report.csv.empty() ? nullptr : files.openReport(spec.report.csv);
   core.addEffect(std::make_unique<ToolEffect>(core, spec, shared, std::move(report)));
@@ -89,15 +96,22 @@ Result<ToolId> addTool(World& world, const ToolSpec& specIn, const ToolFiles& fi
   return ToolId{index};
 }
 
+}  // namespace
+
+Result<ToolId> addTool(World& world, const ToolSpec& spec, const ToolFiles& files) {
+  return addToolWithMesh(world, spec, nullptr, files);
+}
+
 Status addModelTools(World& world, const ToolFiles& files) {
   const Model& m = world.model();
-  for (const ToolSpec& s0 : m.tools) {
-    ToolSpec s = s0;
+  for (std::size_t k = 0; k < m.tools.size(); ++k) {
+    ToolSpec s = m.tools[k];
     // a relative CSV goes to the run's output folder when there is one
     if (!s.report.csv.empty() && !m.output.directory.empty() &&
         std::filesystem::path(s.report.csv).is_relative())
       s.report.csv = (std::filesystem::path(m.output.directory) / s.report.csv).string();
-    Result<ToolId> r = addTool(world, s, files);
+    Result<ToolId> r =
+        addToolWithMesh(world, s, k < m.toolMeshes.size() ? m.toolMeshes[k] : nullptr, files);
     if (!r) return Error{(m.sourceFile.empty() ? std::string() : m.sourceFile + ": tools: ") +
                          r.error().message};
   }

@@ -1,9 +1,12 @@
 // The `tools:` list of a scene file (engine/io/tool_config.cpp), then addModelTools.
 #include <catch2/catch.hpp>
 
+#include "dem/model.hpp"
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
 #include "io/tool_config.hpp"
+#include "tool/tool_effect.hpp"
+#include "tool/tool_mesh.hpp"
 #include "tool/tool_scenes.hpp"
 
 using namespace dem;
@@ -82,4 +85,43 @@ TEST_CASE("tools: errors name the file, line and key", "[tool][config]") {
     REQUIRE_FALSE(s.ok());
     CHECK(s.error().message.find("none.stl") != std::string::npos);
   }
+}
+
+// loadModel reads, welds and indexes each tool's mesh once: every World made from the model
+// holds that mesh, not a copy read again (a tool-shape study makes many Worlds of one model).
+TEST_CASE("a loaded scene builds each tool's mesh once, shared by every World made from it",
+          "[tool][config]") {
+  auto m = loadModel(std::string(DEM_SOURCE_DIR) + "/configs/plate_drag_small.yaml");
+  REQUIRE(m.ok());
+  const Model& model = **m;
+  REQUIRE(model.tools.size() == 1);
+  REQUIRE(model.toolMeshes.size() == 1);
+  REQUIRE(model.toolMeshes[0] != nullptr);
+  CHECK(model.toolMeshes[0]->triangles() == 12);  // the plate: a box
+  World a(*m), b(*m);
+  REQUIRE(addModelTools(a).ok());
+  REQUIRE(addModelTools(b).ok());
+  CHECK(&toolEffect(a, ToolId{0})->mesh() == model.toolMeshes[0].get());
+  CHECK(&toolEffect(b, ToolId{0})->mesh() == model.toolMeshes[0].get());
+}
+
+TEST_CASE("a scene whose tool names a missing mesh does not load, and says which file",
+          "[tool][config]") {
+  const std::string yaml = R"(
+materials:
+  - {name: glass, density: 2500}
+  - {name: steel}
+interactions:
+  - {pair: [glass, glass], kn: 1.0e4, kt: 2.5e3, e: 0.5, mu_s: 0.3, mu_r: 0.0}
+  - {pair: [glass, steel], kn: 1.0e4, kt: 2.5e3, e: 0.5, mu_s: 0.3, mu_r: 0.0}
+effects: [gravity, tools]
+tools:
+  - {mesh: meshes/none.stl, material: steel}
+time_step: {dt: 1.0e-6}
+)";
+  auto m = loadModelFromString(yaml, "missing_mesh.yaml");
+  REQUIRE_FALSE(m.ok());
+  INFO(m.error().message);
+  CHECK(m.error().message.find("missing_mesh.yaml: tools: ") != std::string::npos);
+  CHECK(m.error().message.find("none.stl") != std::string::npos);
 }

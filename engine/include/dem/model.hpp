@@ -15,6 +15,8 @@
 
 namespace dem {
 
+struct ToolMesh;  // a tool's built mesh (engine internals)
+
 // The scene's optional physics. Only what is listed runs (see effect.hpp).
 struct EffectSet {
   bool gravity = false;
@@ -126,6 +128,9 @@ struct Model {
   Aabb container;          // the box the walls were made from (informational)
   std::vector<Wall> walls;
   std::vector<ToolSpec> tools;  // mesh tools (dem/tool.hpp); added to a World by addModelTools
+  // tools[k]'s mesh, read, welded and indexed once (loadModel does it) and shared by every
+  // World the model makes; null, or absent, where addModelTools reads the file itself
+  std::vector<std::shared_ptr<const ToolMesh>> toolMeshes;
   BedSpec bed;
   TimeStepSpec timeStep;
   NeighborSpec neighbor;
