@@ -1,9 +1,10 @@
 # Installs the engine library, its public headers and a CMake package so that an outside
-# project can `find_package(dem)` and link `dem::engine` (and `dem::bullet`).
+# project can `find_package(dem)` and link `dem::engine` (and `dem::studies`, `dem::bullet`).
+# The studies' headers are not installed: they include engine rooms that are not public yet.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(DEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dem)
-set(_dem_targets dem_engine)
+set(_dem_targets dem_engine dem_studies)
 if(TARGET dem_bullet)
   list(APPEND _dem_targets dem_bullet)
 endif()

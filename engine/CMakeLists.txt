@@ -35,7 +35,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tool/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/output/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/run/sources.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/study/sources.cmake)
 
 # dem::sourceVersion() (dem/version.hpp): regenerated at every build, rewritten only when the
 # commit or its dirty state changes
@@ -76,6 +75,9 @@ if(DEM_PAIR_RESULTS STREQUAL "double")
   set_source_files_properties(model/precision.cpp PROPERTIES COMPILE_DEFINITIONS
                               DEM_DEFAULT_PAIR_RESULTS_DOUBLE=1)
 endif()
+
+# the studies: a library of their own on top of the engine (dem::studies)
+add_subdirectory(study)
 
 if(DEM_WITH_BULLET AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/bullet/CMakeLists.txt)
   add_subdirectory(coupling/bullet)

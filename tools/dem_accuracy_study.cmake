@@ -1,1 +1,2 @@
 dem_add_tool(dem_accuracy_study dem_accuracy_study.cpp)
+target_link_libraries(dem_accuracy_study PRIVATE dem::studies)

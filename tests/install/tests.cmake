@@ -1,5 +1,5 @@
 # Installs the engine into a scratch prefix, then configures, builds and runs an outside
-# project that finds it with find_package(dem) and links dem::engine.
+# project that finds it with find_package(dem) and links dem::engine and dem::studies.
 add_test(NAME "install: an outside project builds against the installed engine"
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
