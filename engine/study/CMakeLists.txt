@@ -4,8 +4,17 @@
 # functions dem::engine's library holds. Sources are listed explicitly.
 add_library(dem_studies
   plate_drag.cpp
+  plate_drag_bed.cpp
+  plate_drag_insertion.cpp
+  plate_drag_stepping.cpp
+  plate_drag_measures.cpp
+  plate_drag_outputs.cpp
+  plate_drag_profile.cpp
+  plate_drag_files.cpp
+  plate_drag_sweep.cpp
   plate_drag_config.cpp
   plate_drag_estimate.cpp
+  process_usage.cpp
   accuracy_study.cpp
 )
 add_library(dem::studies ALIAS dem_studies)

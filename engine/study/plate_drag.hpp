@@ -134,7 +134,8 @@ struct PlateDragResult {
   double peakMemoryBytes = 0.0;    // peak resident memory of the process (VmHWM) at the end
 };
 
-// One drag of one packing (the model's, or `packing` when given).
+// One drag of one packing (the model's, or `packing` when given): the sequence of the phases
+// in study/plate_drag_phases.hpp.
 Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDragOptions& opt,
                                      const Packing* packing = nullptr);
 
