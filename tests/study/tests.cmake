@@ -10,3 +10,4 @@ target_compile_definitions(study_accuracy_study_test PRIVATE
 add_dependencies(study_accuracy_study_test dem_accuracy_study)
 dem_add_study_test(study_plate_drag_estimate_test study/plate_drag_estimate_test.cpp)
 dem_add_study_test(study_precision_sweep_test study/precision_sweep_test.cpp)
+dem_add_study_test(study_plate_drag_phases_test study/plate_drag_phases_test.cpp)
