@@ -15,7 +15,11 @@ add_library(dem_studies
   plate_drag_config.cpp
   plate_drag_estimate.cpp
   process_usage.cpp
-  accuracy_study.cpp
+  accuracy_settings.cpp
+  accuracy_study_load.cpp
+  accuracy_point.cpp
+  accuracy_collect.cpp
+  accuracy_placement.cpp
 )
 add_library(dem::studies ALIAS dem_studies)
 set_target_properties(dem_studies PROPERTIES EXPORT_NAME studies OUTPUT_NAME dem_studies

@@ -1,0 +1,26 @@
+#pragma once
+// The numerical settings of a scene as the accuracy study compares them (AccuracySettings,
+// study/accuracy_study.hpp), and a scene changed to other settings: what a study point is.
+#include "dem/error.hpp"
+#include "dem/model.hpp"
+#include "integrate/time_step.hpp"
+#include "run/bed_sizes.hpp"
+#include "study/accuracy_study.hpp"
+
+namespace dem {
+
+// The limits of the bed's lightest particles (contact time, stability limit).
+TimeStepLimits limitsOf(const Model& m, const BedSizes& bed);
+// The same for a study's scene (a falling bed: no file is read).
+TimeStepLimits limitsOf(const Model& m);
+
+// The settings of a scene whose bed has these particles; k_n is the pair row of the material
+// most of them have.
+AccuracySettings settingsOf(const Model& m, const BedSizes& bed);
+// The reference settings of a study's scene (a falling bed: no file is read).
+AccuracySettings settingsOf(const Model& m);
+
+// The base scene changed to the settings s (the reference is ref), validated.
+Status applySettings(Model& m, const AccuracySettings& s, const AccuracySettings& ref);
+
+}  // namespace dem
