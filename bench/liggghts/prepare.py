@@ -5,8 +5,8 @@
       the snapshot dem_run wrote of the prepared bed (appended raw VTU, our vtu_writer)
       -> our particle file (x,y,z,radius,vx,vy,vz in id order, %.17g: read back exactly)
   prepare.py drag  BED_CSV BED_DIR SCENE_YAML WORKDIR [--classes N]
-      the same particles for LIGGGHTS: the plate placed as engine/study/plate_drag.cpp places
-      it (lowest point depth below the measured free surface) and the particles its box cuts
+      the same particles for LIGGGHTS: the plate placed as engine/study/plate_drag_insertion.cpp
+      places it (lowest point depth below the measured free surface) and the particles its box cuts
       removed by the same rule; writes WORKDIR/bed.data (read_data, atom_style granular),
       params.in (the pair table as property/global), walls.in (the container's five walls),
       plate.stl (the plate in metres at its start), vars.json (dt, steps, windows, ...)
@@ -199,7 +199,7 @@ def cmd_drag(bed_csv, bed_dir, scene_yaml, wd, nclasses):
     scale = float(yaml_scalar(text, 'scale'))
     tris = read_stl_ascii(os.path.join(os.path.dirname(scene_yaml), mesh)) * scale
     surface = json_number(bed_json, 'surface_m')
-    # placement, as engine/study/plate_drag.cpp: lowest point depth below the surface
+    # placement, as engine/study/plate_drag_insertion.cpp: lowest point depth below the surface
     z0 = surface - depth - tris[:, :, 2].min()
     x0, y0 = pos[0], pos[1]
     tris = tris + np.array([x0, y0, z0])
