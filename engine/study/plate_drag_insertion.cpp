@@ -121,7 +121,8 @@ Status addPlateAndRecorders(PlateDragRun& run, World& w, const RunReport& bed) {
 Status startStepping(PlateDragRun& run) {
   World& w = *run.world;
   run.plateId = findTool(w, run.drag.tool);
-  if (!run.plateId.valid()) return Error{run.sceneFile + ": plate_drag.tool: the tool was not added"};
+  if (!run.plateId.valid())
+    return Error{run.sceneFile + ": plate_drag.tool: the tool was not added"};
   PlateDragRun::Stepping& s = run.stepping;
   s.wallBefore = run.state.wallBefore;
   s.dragWallBefore = run.state.dragWallBefore;
@@ -138,19 +139,21 @@ Status startStepping(PlateDragRun& run) {
 
 }  // namespace
 
-PlateDragRun::PlateDragRun(std::string sceneFile_, std::shared_ptr<const Model> scene_,
-                           PlateDragSpec drag_, PlateDragOptions options_, std::string outDir_,
-                           Clock::time_point callStart_)
-    : sceneFile(std::move(sceneFile_)),
-      scene(std::move(scene_)),
-      drag(std::move(drag_)),
-      options(std::move(options_)),
-      outDir(std::move(outDir_)),
-      callStart(callStart_),
+PlateDragRun::PlateDragRun(std::string sceneFileName, std::shared_ptr<const Model> packingScene,
+                           PlateDragSpec dragSpec, PlateDragOptions runOptions, std::string folder,
+                           Clock::time_point started)
+    : sceneFile(std::move(sceneFileName)),
+      scene(std::move(packingScene)),
+      drag(std::move(dragSpec)),
+      options(std::move(runOptions)),
+      outDir(std::move(folder)),
+      callStart(started),
       progress(scene->output.progressInterval, options.quiet),
       series(drag.averageRate) {}
 
-std::string PlateDragRun::file(const char* name) const { return (fs::path(outDir) / name).string(); }
+std::string PlateDragRun::file(const char* name) const {
+  return (fs::path(outDir) / name).string();
+}
 
 Aabb plateStartBounds(const PlateDragRun& run) {
   return worldBounds(run.plateLocalBounds, Vec3(run.state.x0, run.state.y0, run.state.z0),
@@ -212,7 +215,8 @@ Status resumePlateDrag(PlateDragRun& run, const RunReport& bed) {
   if (!readDragState(run.file("drag_state.json"), run.state) ||
       !readProfile(run.file("surface_before.csv"), run.before) ||
       !readDragCsv(run.file("drag.csv"), run.series.samples()))
-    return Error{run.outDir + ": drag.ckpt has no readable drag_state.json, surface_before.csv or drag.csv beside it; pass --overwrite to start again"};
+    return Error{run.outDir + ": drag.ckpt has no readable drag_state.json, surface_before.csv "
+                 "or drag.csv beside it; pass --overwrite to start again"};
   run.series.partial() = run.state.partial;
   run.plate.position = Vec3(run.state.x0, run.state.y0, run.state.z0);  // the plate as it was added
   const std::string ckpt = run.file("drag.ckpt");
@@ -220,14 +224,14 @@ Status resumePlateDrag(PlateDragRun& run, const RunReport& bed) {
   auto loaded = World::loadCheckpoint(run.scene, ckpt,
                                       [&](World& w) { added = addPlateAndRecorders(run, w, bed); });
   if (!added) return added.error();
-  // (a checkpoint of another build of the drag, e.g. one from before the drag series was
-  // an effect, holds other effects: say how to go on)
+  // a checkpoint another build of the drag wrote may hold other effects: say how to go on
   if (!loaded)
     return Error{loaded.error().message + "; if the drag was checkpointed by another build "
                  "of the engine, pass --overwrite to start it again"};
   run.world = std::make_unique<World>(std::move(*loaded));
   if (!run.options.quiet)
-    std::fprintf(stderr, "dem: resuming %s at step %lld\n", ckpt.c_str(), (long long)run.world->stepCount());
+    std::fprintf(stderr, "dem: resuming %s at step %lld\n", ckpt.c_str(),
+                 (long long)run.world->stepCount());
   return startStepping(run);
 }
 

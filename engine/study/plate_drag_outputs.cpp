@@ -90,7 +90,8 @@ std::string summaryJson(const PlateDragRun& run, const PlateDragResult& res,
 
 Status writePlateDragOutputs(const PlateDragRun& run, const PlateDragResult& result,
                              const PlateDragMeasures& measures, const std::string& bedFolder) {
-  if (Status s = io::writeFileAtomic(run.file("drag.csv"), dragCsv(run.series.samples())); !s) return s;
+  if (Status s = io::writeFileAtomic(run.file("drag.csv"), dragCsv(run.series.samples())); !s)
+    return s;
   if (Status s = io::writeFileAtomic(run.file("surface_after.csv"), profileCsv(measures.after)); !s)
     return s;
   if (Status s = io::writeFileAtomic(run.file("summary.json"),

@@ -59,9 +59,10 @@ Result<RunReport> preparePlateDragBed(const Model& scene, const PlateDragOptions
 struct PlateDragRun {
   using Clock = std::chrono::steady_clock;
 
-  // `callStart`: when this call began, for the wall time a checkpoint records
-  PlateDragRun(std::string sceneFile, std::shared_ptr<const Model> scene, PlateDragSpec drag,
-               PlateDragOptions options, std::string outDir, Clock::time_point callStart = Clock::now());
+  // `started`: when this call began, for the wall time a checkpoint records
+  PlateDragRun(std::string sceneFileName, std::shared_ptr<const Model> packingScene,
+               PlateDragSpec dragSpec, PlateDragOptions runOptions, std::string folder,
+               Clock::time_point started = Clock::now());
   PlateDragRun(const PlateDragRun&) = delete;
   PlateDragRun& operator=(const PlateDragRun&) = delete;
 
@@ -89,7 +90,7 @@ struct PlateDragRun {
 
   // the stepping of this call, from the insertion (or the resume) through the drag
   struct Stepping {
-    Clock::time_point start;
+    Clock::time_point start;                   // wall clock when the world was ready
     double cpuStart = 0.0;                     // s, processCpuSeconds at `start`
     double dt = 0.0;                           // s, the drag's time step (fixed during it)
     int64_t firstStep = 0, begunAheadAtStart = 0;

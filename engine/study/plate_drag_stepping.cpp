@@ -1,7 +1,7 @@
 // Phases 3 and 4 of the plate drag (study/plate_drag_phases.hpp): the plate's rest and the
 // drag, stepped in calls of many steps between the drag's regular stops (overlap samples,
-// checkpoints), either of them stopped by a wall-clock limit or a stop request with a
-// checkpoint that the same call takes up again.
+// checkpoints); either stops at a wall-clock limit or on a stop request with a checkpoint,
+// from which the same command resumes.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -40,7 +40,8 @@ Status writeDragCheckpoint(PlateDragRun& run) {
     st.wallBefore = s.wallBefore + std::chrono::duration<double>(now - run.callStart).count();
     st.dragWallBefore = s.dragWallBefore + std::chrono::duration<double>(now - s.start).count();
   }
-  if (Status w = io::writeFileAtomic(run.file("drag.csv"), dragCsv(run.series.samples())); !w) return w;
+  if (Status w = io::writeFileAtomic(run.file("drag.csv"), dragCsv(run.series.samples())); !w)
+    return w;
   if (Status w = io::writeFileAtomic(run.file("drag_state.json"), dragStateJson(st)); !w) return w;
   return run.world->saveCheckpoint(run.file("drag.ckpt"));
 }
@@ -125,10 +126,10 @@ Result<DragTotals> dragPlate(PlateDragRun& run) {
     if (Status f = run.probe->finish(); !f) return f.error();
   t.seconds = secondsSince(s.start);
   t.cpuSeconds = processCpuSeconds() - s.cpuStart;
-  // the whole drag's steps, resumed or not (dt is fixed during the drag); the rate the caller
-  // computes from stepsThisCall is this call's own
+  // this call's steps, for this call's rate
   t.stepsThisCall = w.stepCount() - s.firstStep;
   t.stepsBegunAhead = coreOf(w).pipeline().stepsBegunAhead - s.begunAheadAtStart;
+  // the whole drag's steps, resumed or not (dt is fixed during the drag)
   const double restStart = run.state.tStart - run.drag.relaxTime;
   t.steps = s.dt > 0.0 ? int64_t(std::llround((w.time() - restStart) / s.dt)) : t.stepsThisCall;
   t.dragWallTime = t.seconds + std::max(0.0, s.dragWallBefore);

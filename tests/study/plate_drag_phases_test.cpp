@@ -136,7 +136,8 @@ TEST_CASE("the measures of a drag series and surfaces made by hand are the hand-
   d.phiRanges = {{0.0, 0.004}, {0.004, 0.008}};
   // a rise to 0.5 N at X = 4 mm, a fall to 0.4 N at 6 mm, then 0.30 and 0.34 N alternating
   // over the steady window, and a spike past it that must not count
-  const std::vector<double> X = {0, .002, .004, .006, .008, .010, .012, .014, .016, .018, .020, .022};
+  const std::vector<double> X = {0,    .002, .004, .006, .008, .010,
+                                 .012, .014, .016, .018, .020, .022};
   const std::vector<double> F = {0.1, 0.3, 0.5, 0.4, 0.35, 0.30, 0.34, 0.30, 0.34, 0.30, 0.34, 0.9};
   std::vector<dem::DragSample> series;
   for (std::size_t k = 0; k < X.size(); ++k) series.push_back({double(k) * 0.01, X[k], F[k], 0, 0});
@@ -161,7 +162,8 @@ TEST_CASE("the measures of a drag series and surfaces made by hand are the hand-
   section.containerWidth = 0.02;
   const double phi0 = 0.6, bin = 0.002;
 
-  const dem::PlateDragMeasures m = dem::measurePlateDrag(d, phi0, series, before, after, bin, section);
+  const dem::PlateDragMeasures m =
+      dem::measurePlateDrag(d, phi0, series, before, after, bin, section);
   // the steady window holds X = 10 to 20 mm: three of 0.30 and three of 0.34 N
   CHECK(m.drag.steadySamples == 6);
   CHECK(m.drag.meanDrag == Approx(0.32).epsilon(1e-12));
