@@ -10,7 +10,6 @@
 #include "tool/tool_effect.hpp"
 #include "tool/tool_mesh.hpp"
 #include "world/particle_edit.hpp"
-#include "world/world_core.hpp"
 
 namespace dem {
 
@@ -71,12 +70,12 @@ class DragRecorder : public Effect {
   uint32_t phases() const override { return kPhaseEndOfStep; }
   bool touchesParticlesAt(const StepContext&, const StepEnd&) const override { return false; }
   void endOfStep(StepContext& ctx) override {
-    WorldCore& w = coreOf(ctx);
-    if (!(w.time > st_.tStart + 1e-12)) return;  // the rest before the drag is not recorded
+    const double t = ctx.time();
+    if (!(t > st_.tStart + 1e-12)) return;  // the rest before the drag is not recorded
     const ToolWrench f = plate_.wrench();
     const double X = plate_.pose().position.x() - st_.x0;
     // drag = the force resisting the motion: minus the x force the particles put on the plate
-    avg_.add(w.time - st_.tStart, w.dt, X, -f.world.force.x(), -f.world.force.y(),
+    avg_.add(t - st_.tStart, ctx.dt(), X, -f.world.force.x(), -f.world.force.y(),
              -f.world.force.z());
   }
 
@@ -108,7 +107,7 @@ Status addPlateAndRecorders(PlateDragRun& run, World& w, const RunReport& bed) {
     w.addEffect(std::move(*p));
   }
   const ToolEffect* plate = nullptr;
-  for (const auto& e : coreOf(w).effects())
+  for (const auto& e : w.effects())
     if (auto* t = dynamic_cast<const ToolEffect*>(e.get()); t && t->spec().name == d.tool)
       plate = t;
   if (!plate) return Error{run.sceneFile + ": plate_drag.tool: the tool was not added"};
@@ -130,7 +129,7 @@ Status startStepping(PlateDragRun& run) {
   s.cpuStart = processCpuSeconds();
   s.dt = w.dt() > 0.0 ? w.dt() : 0.0;
   s.firstStep = w.stepCount();
-  s.begunAheadAtStart = coreOf(w).pipeline().stepsBegunAhead;
+  s.begunAheadAtStart = w.stepCounts().fused;
   const double ckEvery = run.drag.checkpointInterval;
   s.nextCheckpoint = ckEvery > 0.0 ? w.time() + ckEvery : 1e300;
   s.maxOverlap = 0.0;

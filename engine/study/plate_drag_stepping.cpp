@@ -11,7 +11,6 @@
 #include "io/binary_io.hpp"
 #include "study/plate_drag_phases.hpp"
 #include "study/process_usage.hpp"
-#include "world/world_core.hpp"
 
 namespace dem {
 
@@ -128,7 +127,7 @@ Result<DragTotals> dragPlate(PlateDragRun& run) {
   t.cpuSeconds = processCpuSeconds() - s.cpuStart;
   // this call's steps, for this call's rate
   t.stepsThisCall = w.stepCount() - s.firstStep;
-  t.stepsBegunAhead = coreOf(w).pipeline().stepsBegunAhead - s.begunAheadAtStart;
+  t.stepsBegunAhead = w.stepCounts().fused - s.begunAheadAtStart;
   // the whole drag's steps, resumed or not (dt is fixed during the drag)
   const double restStart = run.state.tStart - run.drag.relaxTime;
   t.steps = s.dt > 0.0 ? int64_t(std::llround((w.time() - restStart) / s.dt)) : t.stepsThisCall;
