@@ -238,8 +238,8 @@ void StepPipeline::forcesRegion(bool owned, bool chain) {
       // the owned effects' contacts, before the pair sums: work before the barrier, which the
       // plan balances, not after it
       if (prepare) prepareOwned(t, nt, i0, i1);
-      OwnedRuns runs{[&](int64_t a, int64_t b) { ownedPart(t, nt, a, b); },
-                     plan.chunkStart.data()};
+      const auto part = [&](int64_t a, int64_t b) { ownedPart(t, nt, a, b); };
+      OwnedRuns<decltype(part)> runs{part, plan.chunkStart.data()};
       const bool inLoop = owned && tp.planned && ownedInLoop;
       for (int64_t c = tp.firstChunk; c < tp.endChunk; ++c) {
         pairChunk(e, t, c);
