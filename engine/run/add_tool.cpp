@@ -17,6 +17,10 @@ Result<ToolId> addTool(World& world, const ToolSpec& spec) {
   return addTool(world, spec, kToolFiles);
 }
 
+Result<ToolId> addTool(World& world, const ToolSpec& spec, std::shared_ptr<const ToolMesh> mesh) {
+  return addTool(world, spec, std::move(mesh), kToolFiles);
+}
+
 Status addModelTools(World& world) { return addModelTools(world, kToolFiles); }
 
 }  // namespace dem

@@ -17,10 +17,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const ToolSpec& plateSpec(const Model& m, const std::string& name) {
-  for (const ToolSpec& t : m.tools)
-    if (t.name == name) return t;
-  return m.tools.front();  // loadPlateDragConfig checked the name
+// the plate's index among the model's tools
+std::size_t plateIndex(const Model& m, const std::string& name) {
+  for (std::size_t k = 0; k < m.tools.size(); ++k)
+    if (m.tools[k].name == name) return k;
+  return 0;  // loadPlateDragConfig checked the name
 }
 
 // The tool's axis-aligned bounds in the world at a pose.
@@ -43,14 +44,21 @@ Aabb worldBounds(const Aabb& local, const Vec3& x, const Quat& q) {
 // clock starts when the tool is added).
 Status preparePlate(PlateDragRun& run) {
   const PlateDragSpec& d = run.drag;
-  const ToolSpec& spec = plateSpec(*run.scene, d.tool);
-  std::vector<Vec3> codeVerts;
-  for (const Vec3& v : spec.meshData.vertices) codeVerts.push_back(v * spec.scale);
-  Result<ToolMesh> mesh = spec.mesh.empty()
-                              ? buildToolMesh(codeVerts, spec.meshData.triangles, "<code>")
-                              : loadToolMesh(spec.mesh, spec.scale);
-  if (!mesh) return mesh.error();
-  run.plateLocalBounds = mesh->bounds;
+  const Model& scene = *run.scene;
+  const std::size_t k = plateIndex(scene, d.tool);
+  const ToolSpec& spec = scene.tools[k];
+  // the mesh the model built (a scene from a file), else built here (a scene made in code)
+  run.plateMesh = k < scene.toolMeshes.size() ? scene.toolMeshes[k] : nullptr;
+  if (!run.plateMesh) {
+    std::vector<Vec3> codeVerts;
+    for (const Vec3& v : spec.meshData.vertices) codeVerts.push_back(v * spec.scale);
+    Result<ToolMesh> mesh = spec.mesh.empty()
+                                ? buildToolMesh(codeVerts, spec.meshData.triangles, "<code>")
+                                : loadToolMesh(spec.mesh, spec.scale);
+    if (!mesh) return mesh.error();
+    run.plateMesh = std::make_shared<const ToolMesh>(std::move(*mesh));
+  }
+  run.plateLocalBounds = run.plateMesh->bounds;
   run.plate = spec;
   run.plate.motion.kind = ToolMotionSpec::Kind::Ramp;
   run.plate.motion.velocity = Vec3(d.speed, 0, 0);
@@ -90,7 +98,7 @@ class DragRecorder : public Effect {
 // effects a drag's checkpoint holds, in this order.
 Status addPlateAndRecorders(PlateDragRun& run, World& w, const RunReport& bed) {
   const PlateDragSpec& d = run.drag;
-  if (auto id = addTool(w, run.plate); !id) return id.error();
+  if (auto id = addTool(w, run.plate, run.plateMesh); !id) return id.error();
   if (d.fields) {
     FieldSpec f = *d.fields;
     f.tool = d.tool;

@@ -81,6 +81,7 @@ struct PlateDragRun {
   // what the insertion (or the resume) sets up
   ToolSpec plate;        // the plate as added: its position at the insertion, its rest and ramp
   Aabb plateLocalBounds; // the plate mesh's bounds in its own frame
+  std::shared_ptr<const ToolMesh> plateMesh;  // the plate's mesh, built once (the model's)
   std::unique_ptr<World> world;
   ToolId plateId;
   DragState state;

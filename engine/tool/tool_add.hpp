@@ -25,6 +25,9 @@ struct ToolFiles {
 
 // dem::addTool and dem::addModelTools (dem/tool.hpp), with the tool's files through `files`.
 Result<ToolId> addTool(World& world, const ToolSpec& spec, const ToolFiles& files);
+// ... with the mesh the model built for the spec (null: read through `files`)
+Result<ToolId> addTool(World& world, const ToolSpec& spec, std::shared_ptr<const ToolMesh> mesh,
+                       const ToolFiles& files);
 Status addModelTools(World& world, const ToolFiles& files);
 
 }  // namespace dem

@@ -102,6 +102,11 @@ Result<ToolId> addTool(World& world, const ToolSpec& spec, const ToolFiles& file
   return addToolWithMesh(world, spec, nullptr, files);
 }
 
+Result<ToolId> addTool(World& world, const ToolSpec& spec, std::shared_ptr<const ToolMesh> mesh,
+                       const ToolFiles& files) {
+  return addToolWithMesh(world, spec, std::move(mesh), files);
+}
+
 Status addModelTools(World& world, const ToolFiles& files) {
   const Model& m = world.model();
   for (std::size_t k = 0; k < m.tools.size(); ++k) {

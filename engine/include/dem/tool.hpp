@@ -34,6 +34,8 @@
 
 namespace dem {
 
+struct ToolMesh;  // a tool's built mesh (engine internals; Model::toolMeshes)
+
 class World;
 
 // A rigid pose and its twist (world frame): the tool frame's origin, its orientation, and
@@ -144,6 +146,9 @@ struct TriangleLoad {
 // registers the tool's effect. The World must have a pair row (particle material, tool
 // material) for every particle material. What the mesh checks repaired is in toolMeshReport.
 Result<ToolId> addTool(World& world, const ToolSpec& spec);
+// The same with the mesh the model built for this spec's file and scale
+// (Model::toolMeshes): nothing is read again. A null mesh reads the file.
+Result<ToolId> addTool(World& world, const ToolSpec& spec, std::shared_ptr<const ToolMesh> mesh);
 // Adds every tool of world.model().tools, in order. Call it once, before stepping.
 Status addModelTools(World& world);
 
