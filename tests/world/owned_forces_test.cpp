@@ -41,19 +41,19 @@ class Recorder : public Effect {
  public:
   std::string name() const override { return "recorder"; }
   uint32_t phases() const override { return kPhaseOwnedForces; }
-  void prepareOwnedForces(StepContext&, const OwnedParticles& own) override {
+  void prepareOwnedForces(StepContext& ctx, const OwnedParticles& own) override {
     Seen& s = seen[std::size_t(own.thread)];
     ++s.prepared;
     s.preparedRange = {own.begin, own.end};
+    s.contextRange = ctx.threadRange(own.thread, own.threads);
     s.preparedBeforeAdd = s.runs.empty();
   }
   void addOwnedForces(StepContext& ctx, const OwnedParticles& own) override {
-    WorldCore& w = coreOf(ctx);
     Seen& s = seen[std::size_t(own.thread)];
     s.threads = own.threads;
     s.runs.emplace_back(own.begin, own.end);
-    for (int64_t i = own.begin; i < own.end; ++i)
-      s.fz.emplace_back(i, w.particles.fz[std::size_t(i)]);
+    const ParticleState& p = ctx.particles();
+    for (int64_t i = own.begin; i < own.end; ++i) s.fz.emplace_back(i, p.fz[std::size_t(i)]);
   }
   void afterOwnedForces(StepContext&) override { ++evaluations; }
   struct Seen {
@@ -62,6 +62,7 @@ class Recorder : public Effect {
     std::vector<std::pair<int64_t, double>> fz;      // (slot, fz) as each call saw them
     int prepared = 0;
     std::pair<int64_t, int64_t> preparedRange{-1, -1};
+    std::pair<int64_t, int64_t> contextRange{-1, -1};  // StepContext::threadRange there
     bool preparedBeforeAdd = false;
   };
   std::vector<Seen> seen = std::vector<Seen>(8);
@@ -113,6 +114,7 @@ TEST_CASE("each thread gets its own particles once their forces are final", "[wo
       // prepared once, that range, before its particles were added to
       CHECK(s.prepared == 1);
       CHECK(s.preparedRange == range);
+      CHECK(s.contextRange == range);  // what an effect's own loop over the split would take
       CHECK(s.preparedBeforeAdd);
       // the runs added cover the range once, without a gap or an overlap
       std::vector<std::pair<int64_t, int64_t>> runs = s.runs;

@@ -19,8 +19,8 @@ struct ParticleState;
 // What an effect sees of its World during a step: the particles, the clock and the time
 // step, the pair table in force, how this step splits the particles between threads, and the
 // two requests an effect may make. The World's implementation is a StepContext (engine code
-// reaches the rest of it through world/world_core.hpp); an effect written against this class
-// alone needs nothing else of the engine.
+// reaches the rest of it through coreOf, an engine internal); an effect written against this
+// class alone needs nothing else of the engine.
 class StepContext {
  public:
   ParticleState& particles();

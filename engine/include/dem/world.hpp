@@ -115,7 +115,7 @@ class World {
   };
   StepCounts stepCounts() const;
 
-  // (engine code reaches the implementation through world/world_core.hpp's coreOf)
+  // (engine code reaches the implementation through coreOf, an engine internal)
   friend WorldCore& coreOf(World& w);
   friend const WorldCore& coreOf(const World& w);
 
