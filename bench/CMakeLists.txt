@@ -1,9 +1,9 @@
 # Benchmark programs: not tests, nothing here runs under ctest. They print times and rates for
-# a quiet machine (run them with nothing else busy); they use the test suite's scene helpers
-# (tests/), so they build with it.
+# a quiet machine (run them with nothing else busy); they use the shared scenes (scenes/) and
+# the test suite's helpers (tests/), so they build with it.
 function(dem_add_bench name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE dem::engine)
+  target_link_libraries(${name} PRIVATE dem::engine dem::scenes)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${name} PRIVATE -ffp-contract=off)
   target_compile_definitions(${name} PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

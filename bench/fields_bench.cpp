@@ -12,7 +12,8 @@
 #include "analysis/fields.hpp"
 #include "analysis/fields_probe.hpp"
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/box_walls.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 using Clock = std::chrono::steady_clock;
@@ -20,7 +21,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr double kD = 1e-3;  // particle diameter, m
-constexpr double kRho = 2610.0;
 
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -50,16 +50,14 @@ int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 400;
   const int nx = 60, ny = 25, nz = 20;
   const double L[3] = {nx * kD, ny * kD, nz * kD};
-  auto m = std::make_shared<Model>();
-  const int g = m->materials.add({"glass", kRho});
-  const int wm = m->materials.add({"wall", 0.0});
-  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 0.9, 0.3, 0.03));
-  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 0.9, 0.3, 0.03));
+  auto m = scenes::beadsAndWallModel({"glass", scenes::kGlassDensity}, "wall",
+                                     scenes::pairParams(1e4, 2.5e3, 0.9, 0.3, 0.03));
+  const int g = scenes::kBeadMaterial;
   EffectSet& e = m->effects;
   e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
   Aabb box;
   box.hi = Vec3(L[0], L[1], 2 * L[2]);
-  test::addBoxWalls(*m, box, wm);
+  scenes::addBoxWalls(*m, box, scenes::kWallMaterial);
   m->timeStep.fractionOfContactTime = 0.16;
   if (Status s = m->validate(); !s) return fail(s.error().message);
   auto run = [&](bool withProbe) -> int {

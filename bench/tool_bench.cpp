@@ -14,10 +14,10 @@
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
 #include "io/mesh/mesh_loader.hpp"
+#include "scenes/tool_scenes.hpp"
 #include "tool/mesh_contact.hpp"
 #include "tool/tool_effect.hpp"
 #include "tool/tool_mesh.hpp"
-#include "tool/tool_scenes.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -63,7 +63,7 @@ World bed(std::shared_ptr<Model> m, long n, const ToolMesh* tool, const Vec3& X)
 
 void run(const char* meshName, const std::string& mesh, long n, int steps, bool withTool,
          double toolX, double toolZ) {
-  auto m = test::toolModel(true, true, false);
+  auto m = scenes::toolModel(true, true, false);
   const Vec3 X(toolX, 0.0, toolZ);
   Result<ToolMesh> tm0 = withTool ? loadToolMesh(mesh, 1e-3) : Result<ToolMesh>(Error{""});
   World w = bed(m, n, withTool ? &*tm0 : nullptr, X);

@@ -4,7 +4,7 @@ include(Catch)
 
 function(dem_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE dem::engine Catch2::Catch2WithMain)
+  target_link_libraries(${name} PRIVATE dem::engine dem::scenes Catch2::Catch2WithMain)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${name} PRIVATE -ffp-contract=off)
   target_compile_definitions(${name} PRIVATE DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -14,12 +14,13 @@
 
 #include "analysis/fields.hpp"
 #include "analysis/fields_probe.hpp"
-#include "dem/world.hpp"
 #include "dem/tool.hpp"
+#include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
-#include "tool/tool_scenes.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/materials.hpp"
+#include "scenes/tool_meshes.hpp"
+#include "scenes/tool_scenes.hpp"
 
 using namespace dem;
 namespace fs = std::filesystem;
@@ -357,7 +358,7 @@ namespace {
 std::shared_ptr<Model> driftModel(double L) {
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", kRho});
-  m->materials.setPair(g, g, test::pairParams(1e3, 250, 0.9));
+  m->materials.setPair(g, g, scenes::pairParams(1e3, 250, 0.9));
   m->effects.gravity = false;
   m->gravity = Vec3::Zero();
   m->container.lo = Vec3::Zero();
@@ -483,7 +484,7 @@ TEST_CASE("the probe follows a moving plate: X, the plate frame, mid depth, the 
   // a 5 x 4 x 6 mm plate moving at V along x beside a lattice it never touches
   const int n = 12;
   const double a = 1.2 * kD, L = n * a, V = 0.1;
-  auto m = test::toolModel(false, false, false, 1e3);
+  auto m = scenes::toolModel(false, false, false, 1e3);
   m->container.lo = Vec3(-6e-3, 0, 0);
   m->container.hi = Vec3::Constant(L);
   m->timeStep.dt = 1e-5;
@@ -491,7 +492,7 @@ TEST_CASE("the probe follows a moving plate: X, the plate frame, mid depth, the 
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) w.addParticle(Vec3((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a), 0.5 * kD, 0);
-  ToolSpec ts = test::toolSpecFrom(test::boxMesh(Vec3(0, -2e-3, 0), Vec3(1e-3, 2e-3, 6e-3)));
+  ToolSpec ts = scenes::toolSpecFrom(scenes::boxMesh(Vec3(0, -2e-3, 0), Vec3(1e-3, 2e-3, 6e-3)));
   ts.name = "plate";
   ts.position = Vec3(-5e-3, 0.5 * L, 5e-3);
   ts.motion.kind = ToolMotionSpec::Kind::Ramp;

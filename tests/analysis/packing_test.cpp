@@ -11,7 +11,7 @@
 
 #include "dem/packing.hpp"
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 
@@ -123,7 +123,7 @@ TEST_CASE("phi_0 of a simple cubic bed counts the exact part of the beads its sl
   const double d = 1e-3;
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", 2500});
-  m->materials.setPair(g, g, test::pairParams(1e3, 2.5e2, 0.5));
+  m->materials.setPair(g, g, scenes::pairParams(1e3, 2.5e2, 0.5));
   m->timeStep.fractionOfContactTime = 0.1;
   REQUIRE(m->validate().ok());
   World w(m);

@@ -13,10 +13,11 @@
 #include <numbers>
 
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/materials.hpp"
+#include "world/state_bytes.hpp"
 
 using namespace dem;
-using dem::test::pairParams;
+using dem::scenes::pairParams;
 using dem::test::slotOf;
 
 namespace {

@@ -19,7 +19,7 @@
 #include <numbers>
 
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 
@@ -31,8 +31,8 @@ TEST_CASE("oblique sphere-wall impact in the sliding regime matches the rigid-bo
   auto m = std::make_shared<Model>();
   const int al = m->materials.add({"alumina", rho});
   const int wm = m->materials.add({"plate", 0.0});
-  m->materials.setPair(al, al, test::pairParams(kn, kt, e, mu));
-  m->materials.setPair(al, wm, test::pairParams(kn, kt, e, mu));
+  m->materials.setPair(al, al, scenes::pairParams(kn, kt, e, mu));
+  m->materials.setPair(al, wm, scenes::pairParams(kn, kt, e, mu));
   m->effects.walls = m->effects.friction = m->effects.rotation = true;
   Wall floor;
   floor.name = "floor";
@@ -82,8 +82,8 @@ TEST_CASE("below the sliding threshold the contact sticks and the rebound spin f
   auto m = std::make_shared<Model>();
   const int al = m->materials.add({"alumina", rho});
   const int wm = m->materials.add({"plate", 0.0});
-  m->materials.setPair(al, al, test::pairParams(kn, kt, e, mu));
-  m->materials.setPair(al, wm, test::pairParams(kn, kt, e, mu));
+  m->materials.setPair(al, al, scenes::pairParams(kn, kt, e, mu));
+  m->materials.setPair(al, wm, scenes::pairParams(kn, kt, e, mu));
   m->effects.walls = m->effects.friction = m->effects.rotation = true;
   Wall floor;
   floor.material = wm;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 
@@ -30,8 +30,8 @@ std::vector<Sample> launch(bool rolling, double muR, double duration) {
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", kRho});
   const int f = m->materials.add({"floor", 0.0});
-  m->materials.setPair(g, g, test::pairParams(kKn, 0.25 * kKn, 0.5, kMu, muR));
-  m->materials.setPair(g, f, test::pairParams(kKn, 0.25 * kKn, 0.5, kMu, muR));
+  m->materials.setPair(g, g, scenes::pairParams(kKn, 0.25 * kKn, 0.5, kMu, muR));
+  m->materials.setPair(g, f, scenes::pairParams(kKn, 0.25 * kKn, 0.5, kMu, muR));
   m->effects.walls = m->effects.friction = m->effects.rotation = m->effects.gravity = true;
   m->effects.rolling = rolling;
   m->gravity = Vec3(0, 0, -kG);

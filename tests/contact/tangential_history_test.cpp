@@ -16,7 +16,9 @@
 #include <random>
 
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/box_walls.hpp"
+#include "scenes/materials.hpp"
+#include "world/state_bytes.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -31,7 +33,7 @@ std::shared_ptr<Model> pairModel(int sortEvery = 20,
   auto m = std::make_shared<Model>();
   m->precision.pairResults = precision;
   const int g = m->materials.add({"glass", 2610});
-  m->materials.setPair(g, g, test::pairParams(1e5, 2.5e4, 0.9, 0.5, 0.1));
+  m->materials.setPair(g, g, scenes::pairParams(1e5, 2.5e4, 0.9, 0.5, 0.1));
   m->effects.friction = m->effects.rotation = m->effects.rolling = true;
   m->neighbor.sortEvery = sortEvery;
   return m;
@@ -197,11 +199,11 @@ TEST_CASE("contact history survives neighbour rebuilds and spatial re-sorts bit 
     m->effects.gravity = true;
     m->effects.walls = true;
     const int wm = m->materials.add({"wall", 0.0});
-    m->materials.setPair(0, wm, test::pairParams(1e5, 2.5e4, 0.9, 0.5, 0.1));
+    m->materials.setPair(0, wm, scenes::pairParams(1e5, 2.5e4, 0.9, 0.5, 0.1));
     Aabb box;
     box.lo = Vec3(0, 0, 0);
     box.hi = Vec3(6e-3, 6e-3, 20e-3);
-    test::addBoxWalls(*m, box, wm);
+    scenes::addBoxWalls(*m, box, wm);
     m->timeStep.fractionOfContactTime = 0.02;
     return m;
   };

@@ -14,11 +14,13 @@
 
 #include "dem/model.hpp"
 #include "dem/tool.hpp"
-#include "hard/hard_scenes.hpp"
+#include "hard/hard_runs.hpp"
 #include "io/binary_io.hpp"
 #include "io/mesh/mesh_loader.hpp"
+#include "scenes/bead_box.hpp"
+#include "scenes/tool_meshes.hpp"
+#include "tool/mesh_files.hpp"
 #include "tool/tool_mesh.hpp"
-#include "tool/tool_scenes.hpp"
 
 using namespace dem;
 using namespace dem::hard;
@@ -173,7 +175,7 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
   {
     // header says 1000 triangles, the file holds 10
     const std::string p = dir + "/truncated.stl";
-    test::writeBinaryStl(p, test::planeMesh(0, 1, 0, 1, 5, 1));
+    test::writeBinaryStl(p, scenes::planeMesh(0, 1, 0, 1, 5, 1));
     std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(80);
     const uint32_t n = 1000;
@@ -205,7 +207,7 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
   }
   {
     const std::string p = dir + "/ok.obj";
-    test::writeObj(p, test::planeMesh(0, 1, 0, 1, 1, 1));
+    test::writeObj(p, scenes::planeMesh(0, 1, 0, 1, 1, 1));
     for (double s : {0.0, -1.0, std::nan("")}) {
       const std::string e = errorOfMesh(p, s);
       INFO(e);
@@ -369,7 +371,7 @@ TEST_CASE("a binary STL of 1e6 triangles loads whole, welded, in memory linear i
   // a 500 x 1000 grid of quads (2 triangles each): welded to 501 x 1001 vertices
   const int nx = 500, ny = 1000;
   const std::string p = scratch("bad_mesh") + "/large.stl";
-  test::writeBinaryStl(p, test::planeMesh(0, 0.5, 0, 1.0, nx, ny));
+  test::writeBinaryStl(p, scenes::planeMesh(0, 0.5, 0, 1.0, nx, ny));
   Result<ToolMesh> m = loadToolMesh(p, 1.0);
   REQUIRE(m.ok());
   INFO(m->report.text());
@@ -414,9 +416,9 @@ TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, 
           "[hard][input][checkpoint]") {
   const std::string dir = scratch("bad_ckpt");
   const Aabb box{Vec3::Zero(), Vec3(5e-3, 5e-3, 10e-3)};
-  auto m = beadModel(1e5, 0.5, box);
+  auto m = scenes::beadModel(1e5, 0.5, box);
   World w(m);
-  latticeBed(w, 4, 4, 4, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.1, 3);
+  scenes::latticeBed(w, 4, 4, 4, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.1, 3);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(300).ok());
   const std::string good = dir + "/good.ckpt";
@@ -473,7 +475,7 @@ TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, 
   }
   // another scene
   {
-    auto other = beadModel(1e5, 0.5, Aabb{});
+    auto other = scenes::beadModel(1e5, 0.5, Aabb{});
     Result<World> r = World::loadCheckpoint(other, good);
     REQUIRE_FALSE(r.ok());
     CHECK(has(r.error().message, "written for a scene with other effects, materials or walls"));

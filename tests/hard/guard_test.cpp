@@ -10,9 +10,11 @@
 #include "analysis/domain_guard.hpp"
 #include "analysis/watchdog.hpp"
 #include "dem/tool.hpp"
-#include "hard/hard_scenes.hpp"
+#include "hard/hard_runs.hpp"
 #include "io/binary_io.hpp"
-#include "tool/tool_scenes.hpp"
+#include "scenes/bead_box.hpp"
+#include "scenes/tool_meshes.hpp"
+#include "scenes/tool_scenes.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -31,7 +33,7 @@ Watchdog* addWatchdog(World& w, const WatchdogOptions& o) {
 
 // two beads of radius 0.5 mm touching with a 2% overlap, no gravity, no walls
 std::shared_ptr<Model> pairModel() {
-  auto m = beadModel(1e5, 0.9, Aabb{});
+  auto m = scenes::beadModel(1e5, 0.9, Aabb{});
   m->effects.gravity = false;
   m->gravity = Vec3::Zero();
   return m;
@@ -47,9 +49,9 @@ TEST_CASE("a step three times the stability limit trips the energy watchdog, nam
   std::filesystem::remove(trip);
   // a small bed in a box: contacts keep forming, so an unstable step keeps pumping energy in
   const Aabb box{Vec3::Zero(), Vec3(4.2e-3, 4.2e-3, 10e-3)};
-  auto m = beadModel(1e5, 0.9, box);
+  auto m = scenes::beadModel(1e5, 0.9, box);
   World w(m);
-  latticeBed(w, 4, 4, 2, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.1, 17);
+  scenes::latticeBed(w, 4, 4, 2, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.1, 17);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.saveCheckpoint(earlier).ok());
   const auto before = io::readFile(earlier);
@@ -152,7 +154,8 @@ TEST_CASE("a tool far above its safe speed trips the speed watchdog with 'a tool
   World w(m);
   w.addParticle(Vec3(0, 0, 0), 0.5e-3, 0);
   REQUIRE(w.resolveTimeStep().ok());
-  ToolSpec s = test::toolSpecFrom(test::boxMesh(Vec3(-1e-3, -2e-3, -2e-3), Vec3(0, 2e-3, 2e-3)));
+  ToolSpec s =
+      scenes::toolSpecFrom(scenes::boxMesh(Vec3(-1e-3, -2e-3, -2e-3), Vec3(0, 2e-3, 2e-3)));
   s.name = "bucket";
   s.position = Vec3(-0.6e-3, 0, 0);
   s.motion.kind = ToolMotionSpec::Kind::Ramp;
@@ -171,9 +174,9 @@ TEST_CASE("a tool far above its safe speed trips the speed watchdog with 'a tool
 TEST_CASE("the watchdog stays quiet on a settling bed, and a bad checkpoint path is reported",
           "[hard][watchdog]") {
   const Aabb box{Vec3::Zero(), Vec3(8.4e-3, 8.4e-3, 20e-3)};
-  auto m = beadModel(1e5, 0.5, box);
+  auto m = scenes::beadModel(1e5, 0.5, box);
   World w(m);
-  latticeBed(w, 8, 8, 6, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.3, 21);
+  scenes::latticeBed(w, 8, 8, 6, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.3, 21);
   REQUIRE(w.resolveTimeStep().ok());
   WatchdogOptions o;
   o.energyEvery = 50;
@@ -196,10 +199,10 @@ TEST_CASE("a bead that leaves the domain is removed, counted and reported, and t
           "for bit as if it had never been there",
           "[hard][domain]") {
   const Aabb box{Vec3::Zero(), Vec3(6.3e-3, 6.3e-3, 10e-3)};
-  auto m = beadModel(1e5, 0.5, box, 0.3, 0.03, true);  // open top
+  auto m = scenes::beadModel(1e5, 0.5, box, 0.3, 0.03, true);  // open top
   auto build = [&](bool shooter) {
     World w(m);
-    latticeBed(w, 6, 6, 3, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.05, 31);
+    scenes::latticeBed(w, 6, 6, 3, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.01e-3, 0.05, 31);
     // the shooter: above the bed, straight up at 3 m/s; it never touches anyone
     if (shooter) w.addParticle(Vec3(3e-3, 3e-3, 8e-3), 0.4e-3, 0, Vec3(0, 0, 3.0));
     REQUIRE(w.resolveTimeStep().ok());
@@ -244,7 +247,7 @@ TEST_CASE("without a domain guard a far stray particle widens every grid cell (t
           "[hard][domain]") {
   auto m = pairModel();
   World w(m);
-  latticeBed(w, 10, 10, 10, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.0, 0.0, 1);
+  scenes::latticeBed(w, 10, 10, 10, 0.49e-3, 1.05e-3, Vec3::Zero(), 0.0, 0.0, 1);
   w.addParticle(Vec3(0, 0, 1000.0), 0.5e-3, 0);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(1).ok());

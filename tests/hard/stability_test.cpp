@@ -20,10 +20,12 @@
 #include <numbers>
 
 #include "dem/world.hpp"
-#include "hard/hard_scenes.hpp"
-#include "prepare/overlap_relax.hpp"
+#include "hard/hard_runs.hpp"
 #include "neighbor/cell_grid.hpp"
 #include "neighbor/neighbor_list.hpp"
+#include "prepare/overlap_relax.hpp"
+#include "scenes/bead_box.hpp"
+#include "scenes/materials.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -39,7 +41,8 @@ constexpr double kV0 = 0.5;
 
 World denseBed(const std::shared_ptr<const Model>& m) {
   World w(m);
-  latticeBed(w, 10, 10, 12, 0.49e-3, 1.0e-3, Vec3(0.2e-3, 0.2e-3, 0.0), 0.004e-3, kV0, 7, 0.0);
+  scenes::latticeBed(w, 10, 10, 12, 0.49e-3, 1.0e-3, Vec3(0.2e-3, 0.2e-3, 0.0), 0.004e-3, kV0, 7,
+                     0.0);
   return w;
 }
 
@@ -61,7 +64,7 @@ void requireStable(const Trace& t, double speedMultiple) {
 TEST_CASE("stiff contacts (k_n 1e7, automatic step): finite, speed <= 1.5 v_ref, energy never "
           "rises, 1 and 2 threads identical",
           "[hard][stiff]") {
-  auto m = beadModel(1e7, 0.5, kBox);
+  auto m = scenes::beadModel(1e7, 0.5, kBox);
   auto run = [&](int threads) {
     return atThreads(threads, [&] {
       World w = denseBed(m);
@@ -81,7 +84,7 @@ TEST_CASE("stiff contacts (k_n 1e7, automatic step): finite, speed <= 1.5 v_ref,
 TEST_CASE("the step at 0.9 of the stability limit: finite, speed <= 1.5 v_ref, energy never "
           "rises, 1 and 2 threads identical",
           "[hard][step]") {
-  auto m = beadModel(1e5, 0.5, kBox);
+  auto m = scenes::beadModel(1e5, 0.5, kBox);
   auto run = [&](int threads) {
     return atThreads(threads, [&] {
       World w = denseBed(m);
@@ -112,8 +115,8 @@ TEST_CASE("strong damping, e = 0.1: stable at 0.9 of the limit, not at the undam
   // 1e83 J per grain in 0.04 s. Pass: at 0.9 of the limit (below 0.45/omega_n) the bed with
   // that friction is finite, no grain exceeds 1.5 v_ref, energy never rises, and 1 and 2
   // threads agree; at 0.9/omega_n (what the old limit allowed) it is not stable.
-  auto m = beadModel(1e5, 0.1, kBox, 2.0, 1.0);
-  const double mMin = 4.0 / 3.0 * std::numbers::pi * std::pow(0.49e-3, 3) * kRho;
+  auto m = scenes::beadModel(1e5, 0.1, kBox, 2.0, 1.0);
+  const double mMin = 4.0 / 3.0 * std::numbers::pi * std::pow(0.49e-3, 3) * scenes::kGlassDensity;
   const double undamped = 1.0 / std::sqrt(1e5 / (0.5 * mMin));  // 1/omega_n, lightest pair
   auto run = [&](int threads, double dtOverUndamped) {
     return atThreads(threads, [&] {
@@ -146,9 +149,10 @@ TEST_CASE("insertion with overlaps up to half a radius relaxes without explosion
   // 8 x 8 x 8 beads of radius 0.5 mm on a 0.8 mm lattice: overlaps 0.2 mm = 0.4 r, up to
   // 0.5 r with the jitter
   const Aabb box{Vec3::Zero(), Vec3(12e-3, 12e-3, 30e-3)};
-  auto m = beadModel(1e5, 0.5, box);
+  auto m = scenes::beadModel(1e5, 0.5, box);
   auto fill = [](World& w) {
-    latticeBed(w, 8, 8, 8, 0.5e-3, 0.8e-3, Vec3(2.8e-3, 2.8e-3, 0.1e-3), 0.025e-3, 0.0, 3, 0.0);
+    scenes::latticeBed(w, 8, 8, 8, 0.5e-3, 0.8e-3, Vec3(2.8e-3, 2.8e-3, 0.1e-3), 0.025e-3, 0.0, 3,
+                       0.0);
   };
   SECTION("without relaxation the stored energy explodes the bed") {
     World w(m);
@@ -205,7 +209,7 @@ TEST_CASE("a size ratio of 10 in one bed: the neighbour list is the brute-force 
   auto makeWorld = [](int scale, uint64_t seed) {
     const double L = 6e-3 * std::cbrt(double(scale));
     const Aabb box{Vec3::Zero(), Vec3(L, L, 2 * L)};
-    auto m = beadModel(1e5, 0.5, box);
+    auto m = scenes::beadModel(1e5, 0.5, box);
     World w(m);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -290,7 +294,7 @@ TEST_CASE("a small bed at rest for 1e6 steps: no drift (< 1e-3 r), no creep (kin
   // a stable stack with every bead held by the walls or the layer below
   const double r = 0.5e-3, d = 2 * r;
   const Aabb box{Vec3::Zero(), Vec3(4 * d, 4 * d, 10 * d)};
-  auto m = beadModel(1e5, 0.5, box);
+  auto m = scenes::beadModel(1e5, 0.5, box);
   World w(m);
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) w.addParticle(Vec3((i + 0.5) * d, (j + 0.5) * d, r), r, 0);

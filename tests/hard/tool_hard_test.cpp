@@ -13,8 +13,10 @@
 
 #include "analysis/watchdog.hpp"
 #include "dem/tool.hpp"
-#include "hard/hard_scenes.hpp"
-#include "tool/tool_scenes.hpp"
+#include "hard/hard_runs.hpp"
+#include "scenes/bead_box.hpp"
+#include "scenes/tool_meshes.hpp"
+#include "scenes/tool_scenes.hpp"
 
 using namespace dem;
 using namespace dem::hard;
@@ -62,7 +64,7 @@ ToolRun runWithWatchdog(World& w, int64_t steps, const std::function<void(World&
 }
 
 std::shared_ptr<Model> toolBedModel(const Aabb& box, double kn = 1e5) {
-  auto m = beadModel(kn, 0.5, box);
+  auto m = scenes::beadModel(kn, 0.5, box);
   m->effects.tools = true;
   return m;
 }
@@ -80,9 +82,10 @@ TEST_CASE("a plate at 1 m/s through a bed: finite, speed <= 3 x 1 m/s, energy mi
   auto run = [&](int threads) {
     return atThreads(threads, [&] {
       World w(m);
-      latticeBed(w, 20, 8, 7, 0.49e-3, 1.05e-3, Vec3(1.3e-3, 0, 0), 0.01e-3, 0.0, 5);
+      scenes::latticeBed(w, 20, 8, 7, 0.49e-3, 1.05e-3, Vec3(1.3e-3, 0, 0), 0.01e-3, 0.0, 5);
       REQUIRE(w.resolveTimeStep().ok());
-      ToolSpec s = test::toolSpecFrom(test::boxMesh(Vec3(0, 0.1e-3, 2e-3), Vec3(1e-3, 8.3e-3, 14e-3)));
+      ToolSpec s = scenes::toolSpecFrom(
+          scenes::boxMesh(Vec3(0, 0.1e-3, 2e-3), Vec3(1e-3, 8.3e-3, 14e-3)));
       s.name = "plate";
       s.position = Vec3(0.1e-3, 0, 0);
       s.motion.kind = ToolMotionSpec::Kind::Ramp;
@@ -113,11 +116,11 @@ TEST_CASE("a zero-thickness shell dragged through a bed at 0.5 m/s: no bead cros
   const Aabb box{Vec3::Zero(), Vec3(24e-3, 6.3e-3, 20e-3)};
   auto m = toolBedModel(box);
   World w(m);
-  latticeBed(w, 14, 6, 6, 0.49e-3, 1.05e-3, Vec3(1.3e-3, 0, 0), 0.01e-3, 0.0, 9);
+  scenes::latticeBed(w, 14, 6, 6, 0.49e-3, 1.05e-3, Vec3(1.3e-3, 0, 0), 0.01e-3, 0.0, 9);
   REQUIRE(w.resolveTimeStep().ok());
   // the sheet z = 0 of x in [-14, -0.2] mm turned about y by 90 degrees: the plane x = 0 for
   // z in [0.2, 14] mm, across the whole width (no way around it, 0.2 mm under it)
-  ToolSpec s = test::toolSpecFrom(test::planeMesh(-14e-3, -0.2e-3, 0.0, 6.3e-3, 4, 3));
+  ToolSpec s = scenes::toolSpecFrom(scenes::planeMesh(-14e-3, -0.2e-3, 0.0, 6.3e-3, 4, 3));
   s.name = "shell";
   s.orientation = yRot90();
   s.position = Vec3(0.6e-3, 0, 0);
@@ -154,12 +157,13 @@ TEST_CASE("beads pinched between the plate and the end wall (gap 0.8 d): finite,
   const Aabb box{Vec3::Zero(), Vec3(12e-3, 4.2e-3, 60e-3)};
   auto m = toolBedModel(box, kn);
   World w(m);
-  latticeBed(w, 9, 4, 4, 0.49e-3, 1.05e-3, Vec3(1.6e-3, 0, 0), 0.01e-3, 0.0, 13);
+  scenes::latticeBed(w, 9, 4, 4, 0.49e-3, 1.05e-3, Vec3(1.6e-3, 0, 0), 0.01e-3, 0.0, 13);
   REQUIRE(w.resolveTimeStep().ok());
   // plate 1 mm thick, across the channel (0.1 mm from the side walls), 0.1 to 15 mm high;
   // at V = 1 m/s from x = 0.2 mm to a face 0.8 d from the end wall, then held there
   const double V = 1.0;
-  ToolSpec s = test::toolSpecFrom(test::boxMesh(Vec3(0, 0.1e-3, 0.1e-3), Vec3(1e-3, 4.1e-3, 15e-3)));
+  ToolSpec s =
+      scenes::toolSpecFrom(scenes::boxMesh(Vec3(0, 0.1e-3, 0.1e-3), Vec3(1e-3, 4.1e-3, 15e-3)));
   s.name = "plate";
   s.position = Vec3(0.2e-3, 0, 0);
   const double xEnd = box.hi.x() - 0.8 * d - 1e-3;
@@ -252,7 +256,7 @@ TEST_CASE("a floor of slivers and near-duplicate vertices welds to one sheet, an
     for (int i = 1; i < 10; i += 2) w.addParticle(Vec3(i * h, j * h, r + 0.02e-3), r, 0);
   for (int j = 2; j < 10; j += 2)
     for (int i = 0; i < 10; i += 2) w.addParticle(Vec3((i + 0.5) * h, j * h, r + 0.02e-3), r, 0);
-  ToolSpec s = test::toolSpecFrom(d);
+  ToolSpec s = scenes::toolSpecFrom(d);
   s.name = "slivers";
   Result<ToolId> t = addTool(w, s);
   REQUIRE(t.ok());

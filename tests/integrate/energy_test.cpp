@@ -10,7 +10,8 @@
 #include <random>
 
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/box_walls.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 
@@ -23,13 +24,13 @@ World elasticGas(double stepsPerContact, PairResultPrecision precision) {
   m->precision.pairResults = precision;
   const int g = m->materials.add({"glass", 2610});
   const int wm = m->materials.add({"wall", 0.0});
-  m->materials.setPair(g, g, test::pairParams(1e4, 2.5e3, 1.0));
-  m->materials.setPair(g, wm, test::pairParams(1e4, 2.5e3, 1.0));
+  m->materials.setPair(g, g, scenes::pairParams(1e4, 2.5e3, 1.0));
+  m->materials.setPair(g, wm, scenes::pairParams(1e4, 2.5e3, 1.0));
   m->effects.walls = true;
   Aabb box;
   box.lo = Vec3::Zero();
   box.hi = Vec3(17.4e-3, 17.4e-3, 17.4e-3);
-  test::addBoxWalls(*m, box, wm);
+  scenes::addBoxWalls(*m, box, wm);
   m->timeStep.fractionOfContactTime = 1.0 / stepsPerContact;
   World w(m);
   std::mt19937_64 rng(11);

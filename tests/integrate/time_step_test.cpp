@@ -11,7 +11,7 @@
 
 #include "dem/world.hpp"
 #include "integrate/time_step.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 
@@ -20,7 +20,7 @@ namespace {
 std::shared_ptr<Model> model(bool friction, double e = 0.9) {
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", 2610});
-  m->materials.setPair(g, g, test::pairParams(1e5, 2.5e4, e, 0.3));
+  m->materials.setPair(g, g, scenes::pairParams(1e5, 2.5e4, e, 0.3));
   m->effects.friction = m->effects.rotation = friction;
   m->sourceFile = "scene.yaml";
   return m;

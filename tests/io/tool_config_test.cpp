@@ -4,7 +4,7 @@
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
 #include "io/tool_config.hpp"
-#include "tool/tool_scenes.hpp"
+#include "scenes/tool_scenes.hpp"
 
 using namespace dem;
 
@@ -17,7 +17,7 @@ Status parse(const std::string& yaml, Model& m) {
 }  // namespace
 
 TEST_CASE("a tools: list becomes ToolSpecs, and the World gets the tools", "[tool][config]") {
-  auto m = test::toolModel(true, true, true);
+  auto m = scenes::toolModel(true, true, true);
   const Status s = parse(R"(
 - name: plate
   mesh: meshes/plate.stl
@@ -57,7 +57,7 @@ TEST_CASE("a tools: list becomes ToolSpecs, and the World gets the tools", "[too
 }
 
 TEST_CASE("tools: errors name the file, line and key", "[tool][config]") {
-  auto m = test::toolModel(false, false, false);
+  auto m = scenes::toolModel(false, false, false);
   SECTION("a particle material") {
     const Status s = parse("- {mesh: meshes/plate.stl, material: glass}\n", *m);
     REQUIRE_FALSE(s.ok());

@@ -15,7 +15,8 @@
 #include "dem/world.hpp"
 #include "neighbor/cell_grid.hpp"
 #include "neighbor/neighbor_list.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/box_walls.hpp"
+#include "scenes/materials.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -145,7 +146,7 @@ TEST_CASE("the World rebuilds exactly when a particle has moved more than skin/2
           "[neighbor]") {
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", 2610});
-  m->materials.setPair(g, g, test::pairParams(1e5, 2.5e4, 0.9));
+  m->materials.setPair(g, g, scenes::pairParams(1e5, 2.5e4, 0.9));
   m->neighbor.skin = 1e-4;
   World w(m);
   const double v = 0.37, dt = 1e-6;
@@ -176,13 +177,13 @@ TEST_CASE("between rebuilds the list never misses a contact (shaken polydisperse
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", 2610});
   const int wm = m->materials.add({"wall", 0.0});
-  m->materials.setPair(g, g, test::pairParams(2e3, 5e2, 0.5, 0.3));
-  m->materials.setPair(g, wm, test::pairParams(2e3, 5e2, 0.5, 0.3));
+  m->materials.setPair(g, g, scenes::pairParams(2e3, 5e2, 0.5, 0.3));
+  m->materials.setPair(g, wm, scenes::pairParams(2e3, 5e2, 0.5, 0.3));
   m->effects.gravity = m->effects.walls = m->effects.friction = m->effects.rotation = true;
   Aabb box;
   box.lo = Vec3(0, 0, 0);
   box.hi = Vec3(8e-3, 8e-3, 8e-3);
-  test::addBoxWalls(*m, box, wm);
+  scenes::addBoxWalls(*m, box, wm);
   m->neighbor.sortEvery = 2;
   m->timeStep.fractionOfContactTime = 0.02;
   World w(m);

@@ -17,7 +17,8 @@
 #include "dem/bed.hpp"
 #include "dem/packing.hpp"
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/box_walls.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 
@@ -45,11 +46,11 @@ Setup setup(double muS0, int layers, int64_t count = 3000, double top = 77e-3) {
   const int g = m->materials.add({"glass", 2610});
   const int wm = m->materials.add({"wall", 0.0});
   // run friction (the paper's mu_s = 0.3, mu_r = 0.03): the bed relaxes with it after packing
-  m->materials.setPair(g, g, test::pairParams(2e3, 5e2, 0.5, 0.3, 0.03));
-  m->materials.setPair(g, wm, test::pairParams(2e3, 5e2, 0.5, 0.3, 0.03));
+  m->materials.setPair(g, g, scenes::pairParams(2e3, 5e2, 0.5, 0.3, 0.03));
+  m->materials.setPair(g, wm, scenes::pairParams(2e3, 5e2, 0.5, 0.3, 0.03));
   EffectSet& e = m->effects;
   e.gravity = e.rotation = e.friction = e.rolling = e.walls = true;
-  test::addBoxWalls(*m, kBox, wm);
+  scenes::addBoxWalls(*m, kBox, wm);
   m->timeStep.fractionOfContactTime = 0.1;
   FallingBedSpec spec;
   spec.count = count;

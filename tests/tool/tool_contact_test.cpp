@@ -3,9 +3,9 @@
 
 #include <random>
 
+#include "scenes/tool_meshes.hpp"
 #include "tool/mesh_contact.hpp"
 #include "tool/tool_mesh.hpp"
-#include "tool/tool_scenes.hpp"
 
 using namespace dem;
 
@@ -32,7 +32,7 @@ int contacts(const ToolMesh& m, bool solid, const Vec3& c, double r, MeshContact
 
 TEST_CASE("a convex box: edge and vertex give one contact along the closest-point direction",
           "[tool][contact]") {
-  const ToolMesh box = build(test::boxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1)));
+  const ToolMesh box = build(scenes::boxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1)));
   MeshContact c[8];
   SECTION("edge") {
     const Vec3 p(1.15, 0.5, 1.15);
@@ -79,7 +79,7 @@ TEST_CASE("a convex box: edge and vertex give one contact along the closest-poin
 }
 
 TEST_CASE("a concave 90-degree corner gives two contacts, one per face", "[tool][contact]") {
-  const ToolMesh corner = build(test::cornerMesh(1.0));
+  const ToolMesh corner = build(scenes::cornerMesh(1.0));
   MeshContact c[8];
   REQUIRE(contacts(corner, false, Vec3(0.1, 0.2, 0.15), 0.2, c) == 2);
   std::sort(c, c + 2, [](const MeshContact& a, const MeshContact& b) { return a.sd < b.sd; });
@@ -93,7 +93,7 @@ TEST_CASE("a concave 90-degree corner gives two contacts, one per face", "[tool]
 
 TEST_CASE("a tessellated plane gives the one contact of the plane, on faces, edges, vertices",
           "[tool][contact]") {
-  const ToolMesh plane = build(test::planeMesh(-1, 1, -1, 1, 10, 10));
+  const ToolMesh plane = build(scenes::planeMesh(-1, 1, -1, 1, 10, 10));
   MeshContact c[8];
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-0.8, 0.8);
@@ -111,7 +111,7 @@ TEST_CASE("a tessellated plane gives the one contact of the plane, on faces, edg
 TEST_CASE("solids: a back face seen through a thin wall is ignored; inside pushes out",
           "[tool][contact]") {
   // a plate 0.1 thick, sphere radius 0.3 above it: the bottom face is within reach
-  const ToolMesh plate = build(test::boxMesh(Vec3(-1, -1, 0), Vec3(1, 1, 0.1)));
+  const ToolMesh plate = build(scenes::boxMesh(Vec3(-1, -1, 0), Vec3(1, 1, 0.1)));
   MeshContact c[8];
   REQUIRE(contacts(plate, true, Vec3(0, 0, 0.25), 0.3, c) == 1);
   CHECK((c[0].u - Vec3(0, 0, 1)).norm() < 1e-15);
@@ -119,7 +119,7 @@ TEST_CASE("solids: a back face seen through a thin wall is ignored; inside pushe
   const int n = contacts(plate, true, Vec3(0, 0, 0.07), 0.3, c);
   REQUIRE(n == 2);
   // wholly inside a big box: the deep path pushes out through the nearest face
-  const ToolMesh big = build(test::boxMesh(Vec3(0, 0, 0), Vec3(4, 4, 4)));
+  const ToolMesh big = build(scenes::boxMesh(Vec3(0, 0, 0), Vec3(4, 4, 4)));
   const auto t = all(big);
   REQUIRE(findMeshContacts(big, true, Vec3(2, 2, 3.2), 0.3, t.data(), int(t.size()), true, c, 8) == 1);
   CHECK((c[0].u - Vec3(0, 0, 1)).norm() < 1e-15);

@@ -16,7 +16,6 @@
 
 #include "tool/mesh_contact.hpp"
 #include "tool/tool_mesh.hpp"
-#include "tool/tool_scenes.hpp"
 
 using namespace dem;
 

@@ -8,9 +8,12 @@
 #include <random>
 
 #include "dem/tool.hpp"
+#include "dem/world.hpp"
+#include "scenes/tool_meshes.hpp"
+#include "scenes/tool_scenes.hpp"
+#include "tool/mesh_files.hpp"
 #include "tool/tool_motion.hpp"
-#include "tool/tool_scenes.hpp"
-#include "world/physics_scenes.hpp"
+#include "world/state_bytes.hpp"
 
 using namespace dem;
 
@@ -19,25 +22,27 @@ namespace {
 constexpr double kR = 1e-3;
 
 // A 40 x 140 x 5 mm plate lying flat, top face at z = 0 (tool frame = world at identity).
-ToolMeshData flatPlate() { return test::boxMesh(Vec3(-0.02, -0.07, -0.005), Vec3(0.02, 0.07, 0.0)); }
+ToolMeshData flatPlate() {
+  return scenes::boxMesh(Vec3(-0.02, -0.07, -0.005), Vec3(0.02, 0.07, 0.0));
+}
 
-double restHeight(double r) { return r - test::sphereMass(r) * 9.81 / 1e5; }
+double restHeight(double r) { return r - scenes::glassSphereMass(r) * 9.81 / 1e5; }
 
 }  // namespace
 
 TEST_CASE("a particle resting on a tool face puts m g on the tool, with the analytic torque",
           "[tool][force]") {
-  auto m = test::toolModel(true, true, true);
+  auto m = scenes::toolModel(true, true, true);
   World w(m);
   const double dx = 0.011, dy = -0.031;
   w.addParticle(Vec3(dx, dy, restHeight(kR)), kR, 0);
-  ToolSpec s = test::toolSpecFrom(flatPlate());
+  ToolSpec s = scenes::toolSpecFrom(flatPlate());
   s.report.point = Vec3(0, 0, -0.0025);  // the plate's centre
   Result<ToolId> t = addTool(w, s);
   REQUIRE(t.ok());
   REQUIRE(w.setTimeStep(2e-6).ok());
   REQUIRE(w.step(2000).ok());
-  const double mg = test::sphereMass(kR) * 9.81;
+  const double mg = scenes::glassSphereMass(kR) * 9.81;
   const ToolWrench f = toolWrench(w, *t);
   CHECK(f.world.force.z() == Approx(-mg).epsilon(1e-9));
   CHECK(std::fabs(f.world.force.x()) < 1e-12 * mg);
@@ -70,7 +75,7 @@ struct Trace {
 };
 
 Trace edgeImpact(const Mat3& R0, const Vec3& x0) {
-  auto m = test::toolModel(true, true, true);
+  auto m = scenes::toolModel(true, true, true);
   m->gravity = R0 * Vec3(0, 0, -9.81);
   World w(m);
   w.addParticle(x0 + R0 * Vec3(0.0205, 0.0, 0.0018), kR, 0, R0 * Vec3(-0.2, 0.05, -0.3));
@@ -79,7 +84,7 @@ Trace edgeImpact(const Mat3& R0, const Vec3& x0) {
     const Vec3 spin = R0 * Vec3(20, -40, 10);
     p.wx[0] = spin.x(), p.wy[0] = spin.y(), p.wz[0] = spin.z();
   }
-  ToolSpec s = test::toolSpecFrom(flatPlate());
+  ToolSpec s = scenes::toolSpecFrom(flatPlate());
   s.position = x0;
   s.orientation = Quat(R0);
   s.report.point = Vec3(0.01, 0.0, 0.0);
@@ -131,7 +136,7 @@ namespace {
 // Particles thrown at a zero-thickness sheet at z = 0 from both sides at `speed`; returns
 // how many end on the wrong side, and the deepest overlap seen (in radii).
 std::pair<int, double> throwAtSheet(double speedFactor, bool fine, int n) {
-  auto m = test::toolModel(true, true, false);
+  auto m = scenes::toolModel(true, true, false);
   World w(m);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -142,8 +147,8 @@ std::pair<int, double> throwAtSheet(double speedFactor, bool fine, int n) {
     w.addParticle(Vec3(0.004 * (k % 8) - 0.014, 0.004 * (k / 8) - 0.014, s * (r + 2e-5)), r, 0);
     side.push_back(s);
   }
-  ToolSpec spec = test::toolSpecFrom(fine ? test::planeMesh(-0.02, 0.02, -0.02, 0.02, 10, 10)
-                                          : test::planeMesh(-0.02, 0.02, -0.02, 0.02, 1, 1));
+  ToolSpec spec = scenes::toolSpecFrom(fine ? scenes::planeMesh(-0.02, 0.02, -0.02, 0.02, 10, 10)
+                                          : scenes::planeMesh(-0.02, 0.02, -0.02, 0.02, 1, 1));
   Result<ToolId> t = addTool(w, spec);
   REQUIRE(t.ok());
   REQUIRE(w.setTimeStep(1e-6).ok());
@@ -193,10 +198,11 @@ TEST_CASE("side memory: pushed past the mid-plane, a particle is pushed back to 
 }
 
 TEST_CASE("a sphere wholly inside a closed tool is pushed out", "[tool][solid]") {
-  auto m = test::toolModel(false, false, false);
+  auto m = scenes::toolModel(false, false, false);
   World w(m);
   w.addParticle(Vec3(0.0, 0.0, 0.016), kR, 0);  // 4 mm below the top of a 20 mm cube
-  ToolSpec s = test::toolSpecFrom(test::boxMesh(Vec3(-0.01, -0.01, 0.0), Vec3(0.01, 0.01, 0.02)));
+  ToolSpec s =
+      scenes::toolSpecFrom(scenes::boxMesh(Vec3(-0.01, -0.01, 0.0), Vec3(0.01, 0.01, 0.02)));
   Result<ToolId> t = addTool(w, s);
   REQUIRE(t.ok());
   REQUIRE(w.setTimeStep(2e-6).ok());
@@ -240,10 +246,10 @@ TEST_CASE("motion: the paper's ramp, waypoint strokes on SO(3), host targets",
     CHECK(evaluateMotion(mo, start, 2.0).position.x() == Approx(0.2));
   }
   SECTION("host target: reached exactly after k steps; the mean over the call") {
-    auto m = test::toolModel(true, true, true);
+    auto m = scenes::toolModel(true, true, true);
     World w(m);
     w.addParticle(Vec3(0.0, 0.0, restHeight(kR)), kR, 0);
-    ToolSpec s = test::toolSpecFrom(flatPlate());
+    ToolSpec s = scenes::toolSpecFrom(flatPlate());
     s.motion.kind = ToolMotionSpec::Kind::Host;
     Result<ToolId> t = addTool(w, s);
     REQUIRE(t.ok());
@@ -254,7 +260,7 @@ TEST_CASE("motion: the paper's ramp, waypoint strokes on SO(3), host targets",
     REQUIRE(stepToolTo(w, *t, target, qt, 50, &mean).ok());
     CHECK((toolPose(w, *t).position - target).norm() == 0.0);
     CHECK(toolPose(w, *t).orientation.angularDistance(qt) < 1e-15);
-    CHECK(mean.world.force.z() == Approx(-test::sphereMass(kR) * 9.81).epsilon(1e-3));
+    CHECK(mean.world.force.z() == Approx(-scenes::glassSphereMass(kR) * 9.81).epsilon(1e-3));
     // host twist: constant velocity from the pose set
     ToolPose p = toolPose(w, *t);
     p.velocity = Vec3(0.01, 0, 0);
@@ -265,10 +271,10 @@ TEST_CASE("motion: the paper's ramp, waypoint strokes on SO(3), host targets",
 }
 
 TEST_CASE("a tool too fast for the step is warned about, with a safe step", "[tool][motion]") {
-  auto m = test::toolModel(false, false, false);
+  auto m = scenes::toolModel(false, false, false);
   World w(m);
   w.addParticle(Vec3(0, 0, 0.05), 4e-4, 0);
-  ToolSpec s = test::toolSpecFrom(flatPlate());
+  ToolSpec s = scenes::toolSpecFrom(flatPlate());
   s.motion.kind = ToolMotionSpec::Kind::Ramp;
   s.motion.velocity = Vec3(0, 0, 100.0);  // 100 m/s: 0.25 radii per 1 us step
   Result<ToolId> t = addTool(w, s);
@@ -286,10 +292,11 @@ namespace {
 std::vector<unsigned char> smallScene(int threads, int steps, const std::string& ckpt = {},
                                       bool resume = false) {
   omp_set_num_threads(threads);
-  auto m = test::toolModel(true, true, true);
+  auto m = scenes::toolModel(true, true, true);
   auto build = [&](World& w) {
-    REQUIRE(addTool(w, test::rampingSheet()).ok());
-    ToolSpec b = test::toolSpecFrom(test::boxMesh(Vec3(-0.005, -0.005, 0.004), Vec3(0.005, 0.005, 0.008)));
+    REQUIRE(addTool(w, scenes::rampingSheet()).ok());
+    ToolSpec b = scenes::toolSpecFrom(
+        scenes::boxMesh(Vec3(-0.005, -0.005, 0.004), Vec3(0.005, 0.005, 0.008)));
     b.name = "block";
     REQUIRE(addTool(w, b).ok());
   };

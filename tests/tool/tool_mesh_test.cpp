@@ -4,14 +4,15 @@
 #include <fstream>
 
 #include "io/mesh/mesh_loader.hpp"
+#include "scenes/tool_meshes.hpp"
+#include "tool/mesh_files.hpp"
 #include "tool/tool_mesh.hpp"
-#include "tool/tool_scenes.hpp"
 
 using namespace dem;
 
 TEST_CASE("a box in STL (ascii, binary), OBJ and PLY welds to 8 vertices, closed", "[tool][mesh]") {
   const std::string dir = test::scratchDir("mesh");
-  const ToolMeshData box = test::boxMesh(Vec3(0, 0, 0), Vec3(40, 5, 140));
+  const ToolMeshData box = scenes::boxMesh(Vec3(0, 0, 0), Vec3(40, 5, 140));
   const std::vector<std::pair<std::string, void (*)(const std::string&, const ToolMeshData&)>> fmts = {
       {"box_ascii.stl", test::writeAsciiStl},
       {"box_binary.stl", test::writeBinaryStl},
@@ -39,7 +40,7 @@ TEST_CASE("a box in STL (ascii, binary), OBJ and PLY welds to 8 vertices, closed
 
 TEST_CASE("repairs: degenerate and duplicate triangles dropped, winding fixed and turned outward",
           "[tool][mesh]") {
-  ToolMeshData d = test::boxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  ToolMeshData d = scenes::boxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   // flip two triangles, wind the whole box inward first, add a duplicate and a degenerate
   for (auto& t : d.triangles) std::swap(t[1], t[2]);
   std::swap(d.triangles[3][1], d.triangles[3][2]);
@@ -63,14 +64,15 @@ TEST_CASE("repairs: degenerate and duplicate triangles dropped, winding fixed an
 }
 
 TEST_CASE("an open sheet reports its boundary; a corner's edge is concave", "[tool][mesh]") {
-  Result<ToolMesh> m = buildToolMesh(test::cornerMesh(1.0).vertices, test::cornerMesh(1.0).triangles, "corner");
+  Result<ToolMesh> m =
+      buildToolMesh(scenes::cornerMesh(1.0).vertices, scenes::cornerMesh(1.0).triangles, "corner");
   REQUIRE(m.ok());
   CHECK_FALSE(m->closed);
   CHECK(m->report.boundaryEdges == 6);
   CHECK(m->report.concaveEdges == 1);
   CHECK(m->report.flatEdges == 2);
   // a T-junction (three sheets on one edge) is non-manifold
-  ToolMeshData t = test::cornerMesh(1.0);
+  ToolMeshData t = scenes::cornerMesh(1.0);
   t.vertices.push_back({-1, 0, 0});
   t.triangles.push_back({0, 3, 6});
   Result<ToolMesh> n = buildToolMesh(t.vertices, t.triangles, "tee");

@@ -7,8 +7,9 @@
 #include <cmath>
 
 #include "dem/tool.hpp"
-#include "tool/tool_scenes.hpp"
-#include "world/physics_scenes.hpp"
+#include "dem/world.hpp"
+#include "scenes/tool_meshes.hpp"
+#include "scenes/tool_scenes.hpp"
 
 using namespace dem;
 
@@ -27,7 +28,7 @@ double gridY(int j) { return -kL + (2 * kL) * j / 40; }
 
 std::vector<Start> starts() {
   const double drop = kR + 3e-4;
-  const double rest = kR - test::sphereMass(kR) * 9.81 / 1e5;
+  const double rest = kR - scenes::glassSphereMass(kR) * 9.81 / 1e5;
   return {
       {{gridX(3) + 0.3e-3, gridY(5) + 0.7e-3, drop}, {0, 0, -0.3}, {0, 0, 0}},  // a face
       {{gridX(8), gridY(12) + 0.4e-3, drop}, {0, 0, -0.3}, {0, 0, 0}},           // an edge
@@ -46,7 +47,7 @@ struct History {
 };
 
 History run(Floor kind, int steps) {
-  auto m = test::toolModel(true, true, true);
+  auto m = scenes::toolModel(true, true, true);
   if (kind == Floor::Wall) {
     m->effects.walls = true;
     Wall w;
@@ -71,8 +72,9 @@ History run(Floor kind, int steps) {
   }
   ToolId tool;
   if (kind != Floor::Wall) {
-    ToolSpec spec = test::toolSpecFrom(kind == Floor::TwoTriangles ? test::planeMesh(-kL, kL, -kL, kL, 1, 1)
-                                                                     : test::planeMesh(-kL, kL, -kL, kL, 25, 40));
+    ToolSpec spec = scenes::toolSpecFrom(kind == Floor::TwoTriangles
+                                             ? scenes::planeMesh(-kL, kL, -kL, kL, 1, 1)
+                                             : scenes::planeMesh(-kL, kL, -kL, kL, 25, 40));
     Result<ToolId> t = addTool(world, spec);
     REQUIRE(t.ok());
     tool = *t;
@@ -102,7 +104,7 @@ TEST_CASE("a mesh plane gives the analytic plane's forces, every step", "[tool][
   const History wall = run(Floor::Wall, steps);
   const History two = run(Floor::TwoTriangles, steps);
   const History fine = run(Floor::Fine, steps);
-  const double mg = test::sphereMass(kR) * 9.81;
+  const double mg = scenes::glassSphereMass(kR) * 9.81;
   double fmax = 0.0, errTwo = 0.0, errFine = 0.0, errTool = 0.0;
   int touching = 0;
   for (int s = 0; s < steps; ++s) {

@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "dem/tool.hpp"
-#include "tool/tool_scenes.hpp"
+#include "dem/world.hpp"
+#include "scenes/tool_scenes.hpp"
+#include "tool/mesh_files.hpp"
 
 using namespace dem;
 
@@ -37,7 +39,7 @@ void spit(const std::string& path, const std::string& text) {
 
 // The ramping sheet through a few hundred particles poured on it, reporting to `csv`.
 ToolSpec sheet(const std::string& csv) {
-  ToolSpec a = test::rampingSheet();
+  ToolSpec a = scenes::rampingSheet();
   a.report.csv = csv;
   a.report.rate = kRate;
   return a;
@@ -72,7 +74,7 @@ TEST_CASE("a tool's CSV holds a row every 1/rate s, the mean wrench over its win
           "[tool][report]") {
   const std::string csv = test::scratchDir("report") + "/means.csv";
   std::filesystem::remove(csv);
-  auto m = test::toolModel(true, true, true);
+  auto m = scenes::toolModel(true, true, true);
   World w(m);
   pour(w);
   Result<ToolId> t = addTool(w, sheet(csv));
@@ -110,7 +112,7 @@ TEST_CASE("a tool's CSV continues from a checkpoint to the bytes of an uninterru
   const std::string dir = test::scratchDir("report");
   const std::string straight = dir + "/straight.csv", cut = dir + "/cut.csv";
   const std::string ckpt = dir + "/report.ckpt";
-  auto m = test::toolModel(true, true, true);
+  auto m = scenes::toolModel(true, true, true);
   {
     std::filesystem::remove(straight);
     World w(m);

@@ -24,9 +24,10 @@
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "output/output_effect.hpp"
+#include "scenes/falling_column.hpp"
+#include "scenes/tool_meshes.hpp"
 #include "tool/tool_effect.hpp"
-#include "tool/tool_scenes.hpp"
-#include "world/physics_scenes.hpp"
+#include "world/state_bytes.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -91,18 +92,18 @@ constexpr int64_t kSteps = 1200;
 // 2000 spheres falling in a 13 x 13 mm box onto each other, a plate pressing down on the
 // column's top, and every effect between steps.
 Scene makeScene(const fs::path& dir) {
-  auto base = test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
+  auto base = scenes::fallingColumnModel();
   base->effects.tools = true;
   std::shared_ptr<const Model> m = base;
   Scene s;
   s.world = std::make_unique<World>(m);
   World& w = *s.world;
-  test::fillFallingColumn(w, 7, false);
+  scenes::fillFallingColumn(w, 7, false);
   REQUIRE(w.resolveTimeStep().ok());
   // the plate: 1 mm thick, just above the column, moving down faster than the column falls
   ToolSpec plate;
   plate.name = "plate";
-  plate.meshData = test::boxMesh(Vec3(1e-3, 1e-3, 0), Vec3(12e-3, 12e-3, 1e-3));
+  plate.meshData = scenes::boxMesh(Vec3(1e-3, 1e-3, 0), Vec3(12e-3, 12e-3, 1e-3));
   plate.position = Vec3(0, 0, 23.3e-3);
   plate.material = 1;
   plate.motion.kind = ToolMotionSpec::Kind::Ramp;
@@ -242,10 +243,10 @@ TEST_CASE("a state that stops being finite inside chained steps stops the call w
   const int saved = omp_get_max_threads();
   const int threads = GENERATE(1, 2);
   omp_set_num_threads(threads);
-  const auto model = test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
+  const auto model = scenes::fallingColumnModel();
   World chained(model), single(model);
   for (World* w : {&chained, &single}) {
-    test::fillFallingColumn(*w, 7, false);
+    scenes::fillFallingColumn(*w, 7, false);
     REQUIRE(w->resolveTimeStep().ok());
     w->addEffect(std::make_unique<PoisonAt>(150));
   }

@@ -19,22 +19,23 @@
 
 #include "dem/effect.hpp"
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/falling_column.hpp"
+#include "world/state_bytes.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
 
 namespace {
 
-// 2000 spheres in a 13 x 13 mm box with walls, every effect on (test::glassBoxModel), packed
-// on a lattice closer than their mean diameter, so that about a third of the neighbours touch
-// from the start: enough contacts for the pair forces to run on 2 threads, with pairs across
-// their split.
+// 2000 spheres in a 13 x 13 mm box with walls, every effect on (scenes::fallingColumnModel),
+// packed on a lattice closer than their mean diameter, so that about a third of the neighbours
+// touch from the start: enough contacts for the pair forces to run on 2 threads, with pairs
+// across their split.
 std::shared_ptr<const Model> boxModel() {
-  return test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
+  return scenes::fallingColumnModel();
 }
 
-void fill(World& w) { test::fillFallingColumn(w, 7, false, 1.02e-3, 0.6); }
+void fill(World& w) { scenes::fillFallingColumn(w, 7, false, 1.02e-3, 0.6); }
 
 // Records each thread's range and a copy of its particles' forces as the thread sees them.
 class Recorder : public Effect {

@@ -19,7 +19,9 @@
 
 #include "dem/packing.hpp"
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "scenes/falling_column.hpp"
+#include "scenes/glass_box.hpp"
+#include "world/state_bytes.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -29,10 +31,10 @@ namespace {
 // 2000 spheres (d = 0.9-1.1 mm) on a jittered lattice (spacing 1.12 mm) with random velocities and spins,
 // falling onto the floor of a 13 x 13 mm box and onto each other.
 std::shared_ptr<const Model> settlingModel() {
-  return test::glassBoxModel(Vec3(13e-3, 13e-3, 40e-3), -500.0, 3);
+  return scenes::fallingColumnModel();
 }
 
-void fill(World& w) { test::fillFallingColumn(w, 2024, true); }
+void fill(World& w) { scenes::fillFallingColumn(w, 2024, true); }
 
 // The two worlds' particle arrays (memcmp, slot order included) and contact history (by
 // ids) are the same, bit for bit.
@@ -178,7 +180,7 @@ namespace {
 World pressedLattice(int threads) {
   constexpr int nx = 48, ny = 36, nz = 20;
   constexpr double a = 1.0e-3;
-  const auto m = test::glassBoxModel(Vec3(nx * a, ny * a, 2 * nz * a), -2000.0, 2);
+  const auto m = scenes::glassBoxModel(Vec3(nx * a, ny * a, 2 * nz * a), -2000.0, 2);
   omp_set_num_threads(threads);
   REQUIRE(omp_get_max_threads() == threads);
   World w(m);

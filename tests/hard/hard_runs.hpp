@@ -1,6 +1,6 @@
 #pragma once
-// Helpers for the hard-case tests: code-built boxes of glass beads, lattice beds, the
-// pass criteria (finite state, maximum speed, energy never rising), runs at 1 and 2 OpenMP
+// How the hard-case tests run their scenes (scenes/bead_box.hpp) and judge them: the pass
+// criteria (finite state, maximum speed, energy never rising), runs at 1 and 2 OpenMP
 // threads, and a scratch folder.
 #include <omp.h>
 
@@ -9,59 +9,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
-#include "dem/model.hpp"
 #include "dem/world.hpp"
-#include "world/physics_scenes.hpp"
+#include "world/state_bytes.hpp"
 
 namespace dem::hard {
-
-constexpr double kRho = 2610.0;  // glass, kg/m^3
-
-// Materials 0 glass (particles), 1 steel (walls and tools); every effect on except tools,
-// which the tool tests switch on. A box of six walls when `box` is non-empty.
-inline std::shared_ptr<Model> beadModel(double kn, double e, const Aabb& box, double muS = 0.3,
-                                        double muR = 0.03, bool openTop = false) {
-  auto m = std::make_shared<Model>();
-  const int g = m->materials.add({"glass", kRho});
-  const int s = m->materials.add({"steel", 0.0});
-  m->materials.setPair(g, g, test::pairParams(kn, 0.25 * kn, e, muS, muR));
-  m->materials.setPair(g, s, test::pairParams(kn, 0.25 * kn, e, muS, muR));
-  EffectSet& fx = m->effects;
-  fx.gravity = fx.rotation = fx.friction = fx.rolling = true;
-  m->gravity = Vec3(0, 0, -9.81);
-  if (box.size().norm() > 0.0) {
-    fx.walls = true;
-    test::addBoxWalls(*m, box, s);
-    if (openTop) m->walls.pop_back();  // no z+ wall
-  }
-  m->timeStep.fractionOfContactTime = 0.05;
-  m->sourceFile = "<hard test>";
-  return m;
-}
-
-// nx * ny * nz beads of radius r (times 1 +- sizeJitter) on a cubic lattice of `spacing`
-// starting at lo + spacing/2, each displaced by up to `jitter` and given a random velocity
-// of up to v0 per component. Returns the number added.
-inline int latticeBed(World& w, int nx, int ny, int nz, double r, double spacing, const Vec3& lo,
-                      double jitter, double v0, uint64_t seed, double sizeJitter = 0.05) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int n = 0;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const Vec3 x = lo + (Vec3(i, j, k) + Vec3::Constant(0.5)) * spacing +
-                       jitter * Vec3(u(rng), u(rng), u(rng));
-        w.addParticle(x, r * (1.0 + sizeJitter * u(rng)), 0, v0 * Vec3(u(rng), u(rng), u(rng)));
-        ++n;
-      }
-  return n;
-}
 
 inline bool allFinite(const ParticleState& p) {
   for (const auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx,
@@ -134,7 +88,5 @@ inline std::string scratch(const std::string& name) {
   std::filesystem::create_directories(p);
   return p.string();
 }
-
-inline double beadMass(double r) { return 4.0 / 3.0 * M_PI * r * r * r * kRho; }
 
 }  // namespace dem::hard
