@@ -55,6 +55,7 @@
 #include "dem/world.hpp"
 #include "integrate/verlet.hpp"
 #include "neighbor/spatial_sort.hpp"
+#include "scenes/materials.hpp"
 #include "world/world_core.hpp"
 
 using namespace dem;
@@ -99,19 +100,11 @@ const Variant& variantByName(const std::string& n) {
 // ---------------------------------------------------------------- model in code
 
 std::shared_ptr<Model> makeModel(const Variant& v, const Aabb& box, double e, double dt) {
-  auto m = std::make_shared<Model>();
+  auto m = scenes::beadsAndWallModel({"glass", kDensity}, "wall",
+                                     scenes::pairParams(kKn, kKt, e, kMuS, kMuR));
+  const int wall = scenes::kWallMaterial;
   m->name = "bench";
   m->sourceFile = "<dem_bench>";
-  const int glass = m->materials.add({"glass", kDensity});
-  const int steel = m->materials.add({"wall", 0.0});
-  PairParams pp;
-  pp.kn = kKn;
-  pp.kt = kKt;
-  pp.e = e;
-  pp.muS = kMuS;
-  pp.muR = kMuR;
-  m->materials.setPair(glass, glass, pp);
-  m->materials.setPair(glass, steel, pp);
   m->effects.gravity = true;
   m->effects.walls = true;
   m->effects.friction = v.friction;
@@ -120,11 +113,11 @@ std::shared_ptr<Model> makeModel(const Variant& v, const Aabb& box, double e, do
   m->precision.pairResults = v.results;
   m->container = box;
   // open-top box: floor and four sides, normals into the domain
-  m->walls = {{"floor", box.lo, Vec3::UnitZ(), steel},
-              {"x-", box.lo, Vec3::UnitX(), steel},
-              {"x+", box.hi, -Vec3::UnitX(), steel},
-              {"y-", box.lo, Vec3::UnitY(), steel},
-              {"y+", box.hi, -Vec3::UnitY(), steel}};
+  m->walls = {{"floor", box.lo, Vec3::UnitZ(), wall},
+              {"x-", box.lo, Vec3::UnitX(), wall},
+              {"x+", box.hi, -Vec3::UnitX(), wall},
+              {"y-", box.lo, Vec3::UnitY(), wall},
+              {"y+", box.hi, -Vec3::UnitY(), wall}};
   m->timeStep.dt = dt;
   const Status s = m->validate();
   if (!s) {

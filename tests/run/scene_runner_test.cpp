@@ -17,6 +17,7 @@
 #include "output/output_effect.hpp"
 #include "run/progress.hpp"
 #include "run/scene_runner.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 namespace fs = std::filesystem;
@@ -25,19 +26,11 @@ namespace {
 
 // 200 glass beads of 1 mm poured into a 6 x 6 mm box; soft springs keep the step large
 std::shared_ptr<Model> tinyBox(double duration) {
-  auto m = std::make_shared<Model>();
+  auto m = scenes::beadsAndWallModel({"glass", 2500}, "steel",
+                                     scenes::pairParams(100, 80, 0.5, 0.4, 0.1));
+  const int g = scenes::kBeadMaterial, s = scenes::kWallMaterial;
   m->name = "tiny_box";
   m->sourceFile = "<tiny_box>";
-  const int g = m->materials.add({"glass", 2500});
-  const int s = m->materials.add({"steel", 0});
-  PairParams pp;
-  pp.kn = 100;
-  pp.kt = 80;
-  pp.e = 0.5;
-  pp.muS = 0.4;
-  pp.muR = 0.1;
-  m->materials.setPair(g, g, pp);
-  m->materials.setPair(g, s, pp);
   m->effects.gravity = m->effects.rotation = m->effects.friction = m->effects.rolling = true;
   m->effects.walls = true;
   const double L = 6e-3;
