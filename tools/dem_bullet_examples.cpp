@@ -39,8 +39,9 @@
 #include "dem/bed.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
-#include "dem/packing.hpp"
 #include "dem/world.hpp"
+#include "scenes/bullet/box_drop.hpp"
+#include "scenes/bullet/bullet_world.hpp"
 
 using namespace dem;
 
@@ -50,35 +51,6 @@ int fail(const std::string& msg) {
   std::fprintf(stderr, "dem_bullet_examples: %s\n", msg.c_str());
   return 1;
 }
-
-// A Bullet world with its parts, owned together.
-struct Dynamics {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btDefaultMotionState>> states;
-  std::vector<std::unique_ptr<btRigidBody>> bodies;
-  std::vector<std::unique_ptr<btTypedConstraint>> constraints;
-
-  explicit Dynamics(const Vec3& g) { world.setGravity(toBullet(g)); }
-  ~Dynamics() {
-    for (auto& c : constraints) world.removeConstraint(c.get());
-    for (auto& b : bodies) world.removeRigidBody(b.get());
-  }
-  btRigidBody* add(std::unique_ptr<btCollisionShape> shape, double mass, const Vec3& inertia,
-                   const btTransform& pose) {
-    shapes.push_back(std::move(shape));
-    states.push_back(std::make_unique<btDefaultMotionState>(pose));
-    btRigidBody::btRigidBodyConstructionInfo info(btScalar(mass), states.back().get(),
-                                                  shapes.back().get(), toBullet(inertia));
-    bodies.push_back(std::make_unique<btRigidBody>(info));
-    world.addRigidBody(bodies.back().get());
-    return bodies.back().get();
-  }
-};
 
 struct Options {
   double seconds = -1.0;
@@ -99,16 +71,6 @@ Result<std::shared_ptr<const Model>> loadWithBed(const std::string& path, World*
   return m;
 }
 
-double bedSurface(const World& w, const Aabb& container, double cx, double cy, double hx,
-                  double hy) {
-  Aabb foot = container;
-  foot.lo.x() = cx - hx;
-  foot.hi.x() = cx + hx;
-  foot.lo.y() = cy - hy;
-  foot.hi.y() = cy + hy;
-  return measureSurface(w.particles(), foot, 4, 4).mean();
-}
-
 // ---------------------------------------------------------------- box
 
 int runBox(const Options& o) {
@@ -117,23 +79,16 @@ int runBox(const Options& o) {
   Result<std::shared_ptr<const Model>> m = loadWithBed("configs/bullet_box_drop.yaml", w, holder);
   if (!m) return fail(m.error().message);
   const Model& model = **m;
-  const Vec3 half(12e-3, 12e-3, 6e-3);
-  const double mass = 0.030, weight = mass * 9.81;
+  const Vec3& half = scenes::kDropBoxHalf;
+  const double mass = scenes::kDropBoxMass, weight = mass * 9.81;
   const Vec3 c = 0.5 * (model.container.lo + model.container.hi);
-  const double surface = bedSurface(*w, model.container, c.x(), c.y(), half.x(), half.y());
-  Dynamics dyn(model.gravity);
-  btVector3 inertia;
-  auto shape = std::make_unique<btBoxShape>(toBullet(half));
-  shape->calculateLocalInertia(btScalar(mass), inertia);
-  btRigidBody* box = dyn.add(std::move(shape), mass, fromBullet(inertia),
-                             transformToBullet(Vec3(c.x(), c.y(), surface + 5e-3 + half.z()),
-                                               Quat::Identity()));
-  BulletCoupling coupling(*w, dyn.world);
-  ToolSpec spec;
-  spec.name = "box";
-  spec.meshData = boxToolMesh(half);
-  spec.material = model.materials.find("steel");
-  if (Result<ToolId> id = coupling.addTool(spec, box); !id) return fail(id.error().message);
+  const double surface =
+      scenes::bedSurfaceUnder(*w, model.container, c.x(), c.y(), half.x(), half.y());
+  scenes::BulletWorld bullet(model.gravity);
+  btRigidBody* box = scenes::addDropBox(bullet, model, surface);
+  BulletCoupling coupling(*w, bullet.world);
+  if (Result<ToolId> id = coupling.addTool(scenes::dropBoxTool(model), box); !id)
+    return fail(id.error().message);
   const double H = coupling.hostStep(o.substeps);
   const double seconds = o.seconds > 0 ? o.seconds : 0.25;
   std::printf("# box drop: %zu particles, dt %.4g s, %lld DEM substeps per Bullet step (%.4g s); "
@@ -242,7 +197,8 @@ int runBucket(const Options& o) {
   const double phi0 = -40.0 * std::numbers::pi / 180.0, phi1 = 60.0 * std::numbers::pi / 180.0;
   const Vec3 axisWorld = -Vec3::UnitY();
   const Vec3 c = 0.5 * (model.container.lo + model.container.hi);
-  const double surface = bedSurface(*w, model.container, c.x(), c.y(), L + R, halfWidth);
+  const double surface =
+      scenes::bedSurfaceUnder(*w, model.container, c.x(), c.y(), L + R, halfWidth);
   const Vec3 pivot(c.x(), c.y(), surface - dig + L + R);
   const Quat qBottom(Eigen::AngleAxisd(70.0 * std::numbers::pi / 180.0, Vec3::UnitY()));
   auto arm = [&](double phi) { return Quat(Eigen::AngleAxisd(phi, axisWorld)); };
@@ -253,13 +209,13 @@ int runBucket(const Options& o) {
   if (Status s = setToolPose(*w, tool, start); !s) return fail(s.error().message);
   const Vec3 bodyX = start.position + q0 * com;
   const Quat bodyQ = q0 * axesQ;
-  Dynamics dyn(model.gravity);
+  scenes::BulletWorld bullet(model.gravity);
   // the body only meets the world through the hinge and the DEM: a small sphere, no response
   auto shape = std::make_unique<btSphereShape>(btScalar(0.005));
-  btRigidBody* body = dyn.add(std::move(shape), mass, eig.eigenvalues(),
-                              transformToBullet(bodyX, bodyQ));
+  btRigidBody* body = bullet.addBody(std::move(shape), mass, toBullet(eig.eigenvalues()),
+                                     transformToBullet(bodyX, bodyQ));
   body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
-  BulletCoupling coupling(*w, dyn.world);
+  BulletCoupling coupling(*w, bullet.world);
   if (Status s = coupling.bind(tool, body, toolInBody); !s) return fail(s.error().message);
   const Vec3 pivotInBody = bodyQ.conjugate() * (pivot - bodyX);
   const Vec3 axisInBody = bodyQ.conjugate() * axisWorld;
@@ -267,8 +223,7 @@ int runBucket(const Options& o) {
   const double omega = 4.0, maxTorque = 0.2;
   const double H = coupling.hostStep(o.substeps);
   hinge->enableAngularMotor(true, btScalar(omega), btScalar(maxTorque * H));
-  dyn.world.addConstraint(hinge.get(), true);
-  dyn.constraints.push_back(std::move(hinge));
+  bullet.addConstraint(std::move(hinge), true);
 
   // particles inside the bucket: between the side plates, inside the wrap's circle, on the
   // wrap's side of the chord from the lip (-20 degrees) to the rim (+120 degrees); those above

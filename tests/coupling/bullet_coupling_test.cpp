@@ -30,40 +30,14 @@
 #include "dem/bed.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
-#include "dem/packing.hpp"
 #include "dem/world.hpp"
+#include "scenes/bullet/box_drop.hpp"
+#include "scenes/bullet/bullet_world.hpp"
+#include "scenes/materials.hpp"
 
 using namespace dem;
 
 namespace {
-
-// A Bullet world with its parts, owned together (Bullet's objects are not self-owning).
-struct Dynamics {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btDefaultMotionState>> states;
-  std::vector<std::unique_ptr<btRigidBody>> bodies;
-
-  explicit Dynamics(const Vec3& g) { world.setGravity(toBullet(g)); }
-  ~Dynamics() {
-    for (auto& b : bodies) world.removeRigidBody(b.get());
-  }
-  btRigidBody* addBox(const Vec3& half, double mass, const btTransform& pose) {
-    shapes.push_back(std::make_unique<btBoxShape>(toBullet(half)));
-    btVector3 inertia(0, 0, 0);
-    shapes.back()->calculateLocalInertia(btScalar(mass), inertia);
-    states.push_back(std::make_unique<btDefaultMotionState>(pose));
-    btRigidBody::btRigidBodyConstructionInfo info(btScalar(mass), states.back().get(),
-                                                  shapes.back().get(), inertia);
-    bodies.push_back(std::make_unique<btRigidBody>(info));
-    world.addRigidBody(bodies.back().get());
-    return bodies.back().get();
-  }
-};
 
 std::string scratch(const std::string& name) {
   const std::filesystem::path p = std::filesystem::path(DEM_BINARY_DIR) / "coupling_test_files";
@@ -74,17 +48,8 @@ std::string scratch(const std::string& name) {
 // ---------------------------------------------------------------- frames
 
 std::shared_ptr<Model> sphereModel() {
-  auto m = std::make_shared<Model>();
-  const int g = m->materials.add({"glass", 2610});
-  const int s = m->materials.add({"steel", 0.0});
-  PairParams p;
-  p.kn = 1e4;
-  p.kt = 2.5e3;
-  p.e = 0.3;
-  p.muS = 0.3;
-  p.muR = 0.0;
-  m->materials.setPair(g, g, p);
-  m->materials.setPair(g, s, p);
+  auto m = scenes::beadsAndWallModel({"glass", 2610}, "steel",
+                                     scenes::pairParams(1e4, 2.5e3, 0.3, 0.3));
   m->effects.gravity = m->effects.friction = m->effects.rotation = m->effects.tools = true;
   m->timeStep.fractionOfContactTime = 0.1;
   REQUIRE(m->validate().ok());
@@ -93,8 +58,6 @@ std::shared_ptr<Model> sphereModel() {
 
 // ---------------------------------------------------------------- box drop
 
-constexpr double kBoxMass = 0.030;                 // kg
-const Vec3 kBoxHalf(12e-3, 12e-3, 6e-3);           // m
 constexpr double kDMin = 3.5e-3, kDMax = 4.5e-3;   // the scene's diameters
 constexpr int kSubsteps = 10;                      // DEM steps per Bullet step
 
@@ -114,11 +77,9 @@ const Bed& bed() {
     World w(r.model);
     Result<BedReport> rep = prepareFallingBed(w, r.model->bed.falling);
     REQUIRE(rep.ok());
-    Aabb foot;  // the box's footprint, centred in the container
     const Vec3 c = 0.5 * (r.model->container.lo + r.model->container.hi);
-    foot.lo = Vec3(c.x() - kBoxHalf.x(), c.y() - kBoxHalf.y(), 0);
-    foot.hi = Vec3(c.x() + kBoxHalf.x(), c.y() + kBoxHalf.y(), 0);
-    r.surface = measureSurface(w.particles(), foot, 4, 4).mean();
+    r.surface = scenes::bedSurfaceUnder(w, r.model->container, c.x(), c.y(),
+                                        scenes::kDropBoxHalf.x(), scenes::kDropBoxHalf.y());
     r.checkpoint = scratch("box_drop_bed.ckpt");
     REQUIRE(w.saveCheckpoint(r.checkpoint).ok());
     std::printf("box-drop bed: %zu particles, settled %d (settle %.3f s, relax %.3f s), dt %.3g s, "
@@ -146,15 +107,10 @@ DropResult dropBox(double duration, int threads) {
   Result<World> loaded = World::loadCheckpoint(b.model, b.checkpoint);
   REQUIRE(loaded.ok());
   World& w = *loaded;
-  Dynamics dyn(b.model->gravity);
-  const Vec3 c = 0.5 * (b.model->container.lo + b.model->container.hi);
-  const Vec3 start(c.x(), c.y(), b.surface + 5e-3 + kBoxHalf.z());
-  btRigidBody* box = dyn.addBox(kBoxHalf, kBoxMass, transformToBullet(start, Quat::Identity()));
-  BulletCoupling coupling(w, dyn.world);
-  ToolSpec spec;
-  spec.name = "box";
-  spec.meshData = boxToolMesh(kBoxHalf);
-  spec.material = b.model->materials.find("steel");
+  scenes::BulletWorld bullet(b.model->gravity);
+  btRigidBody* box = scenes::addDropBox(bullet, *b.model, b.surface);
+  BulletCoupling coupling(w, bullet.world);
+  const ToolSpec spec = scenes::dropBoxTool(*b.model);
   REQUIRE(spec.material >= 0);
   REQUIRE(coupling.addTool(spec, box).ok());
   DropResult r;
@@ -218,9 +174,10 @@ TEST_CASE("coupled tool follows its body's frame and its force and torque about 
     INFO((variant == 0 ? "addTool (report point at the COM)" : "bind (report point at the mesh origin)"));
     World w(model);
     w.addParticle(top + lever + Vec3(0, 0, r - overlap0), r, 0);
-    Dynamics dyn(Vec3::Zero());  // the plate floats: no gravity on it, 1 t so it barely moves
-    btRigidBody* plate = dyn.addBox(half, 1000.0, transformToBullet(bodyX, bodyQ));
-    BulletCoupling coupling(w, dyn.world);
+    // the plate floats: no gravity on it, 1 t so it barely moves
+    scenes::BulletWorld bullet(Vec3::Zero());
+    btRigidBody* plate = bullet.addBox(half, 1000.0, transformToBullet(bodyX, bodyQ));
+    BulletCoupling coupling(w, bullet.world);
     ToolSpec spec;
     spec.meshData = mesh;
     spec.material = 1;
@@ -253,7 +210,7 @@ TEST_CASE("coupled tool follows its body's frame and its force and torque about 
     // Bullet holds exactly what was applied, and clears it in its step
     CHECK((fromBullet(plate->getTotalForce()) - f.force).norm() < 1e-6 * f.force.norm());
     CHECK((fromBullet(plate->getTotalTorque()) - f.torque).norm() < 1e-6 * f.torque.norm());
-    dyn.world.stepSimulation(btScalar(coupling.hostStep(5)), 0);
+    bullet.world.stepSimulation(btScalar(coupling.hostStep(5)), 0);
     CHECK(plate->getTotalForce().length() == 0);
     // the tool is where the body is (the plate moved a little under the load: float rounding
     // and one host step of prediction apart)
@@ -270,10 +227,10 @@ TEST_CASE("a heavy box dropped on a settled bed comes to rest on it, its weight 
           "[coupling][bullet][box]") {
   const Bed& b = bed();
   const DropResult r = dropBox(0.25, 2);
-  const double weight = kBoxMass * 9.81;
-  const double bottom = r.pose.getOrigin().z() - kBoxHalf.z();
+  const double weight = scenes::kDropBoxMass * 9.81;
+  const double bottom = r.pose.getOrigin().z() - scenes::kDropBoxHalf.z();
   const double zMax = *std::max_element(r.z.begin(), r.z.end());
-  const double release = b.surface + 5e-3 + kBoxHalf.z();
+  const double release = b.surface + scenes::kDropBoxGap + scenes::kDropBoxHalf.z();
   // first contact: the box's velocity turns from falling to decelerating
   std::size_t land = 0;
   while (land + 1 < r.vz.size() && r.vz[land + 1] <= r.vz[land]) ++land;
@@ -295,7 +252,7 @@ TEST_CASE("a heavy box dropped on a settled bed comes to rest on it, its weight 
   CHECK(r.v.length() < 2e-3);                         // at rest
   CHECK(std::abs(r.mean.force.z() - weight) < 0.05 * weight);
   CHECK(std::hypot(r.mean.force.x(), r.mean.force.y()) < 0.05 * weight);
-  CHECK(r.mean.torque.norm() < 0.05 * weight * kBoxHalf.x());
+  CHECK(r.mean.torque.norm() < 0.05 * weight * scenes::kDropBoxHalf.x());
 }
 
 TEST_CASE("the coupled box drop is bit-identical with 1 and 2 OpenMP threads",
