@@ -1,7 +1,7 @@
 # The scenes shared by the tests, the benchmarks and the example programs (docs/architecture.md,
 # "Scenes"): models and particle fillers built in code on the public API (dem/) alone, tool
-# meshes, and the Bullet rigid bodies of the coupling scenes. Built for this repository's
-# programs and tests, not installed.
+# meshes, YAML scenes as text (yaml_scenes.hpp), and the Bullet rigid bodies of the coupling
+# scenes. Built for this repository's programs and tests, not installed.
 add_library(dem_scenes STATIC
   materials.cpp
   box_walls.cpp

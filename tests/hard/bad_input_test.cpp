@@ -17,8 +17,10 @@
 #include "hard/hard_runs.hpp"
 #include "io/binary_io.hpp"
 #include "io/mesh/mesh_loader.hpp"
+#include "io/scene_errors.hpp"
 #include "scenes/bead_box.hpp"
 #include "scenes/tool_meshes.hpp"
+#include "scenes/yaml_scenes.hpp"
 #include "tool/mesh_files.hpp"
 #include "tool/tool_mesh.hpp"
 
@@ -27,22 +29,13 @@ using namespace dem::hard;
 
 namespace {
 
-const std::string kBase = R"(name: t
-materials:
-  - {name: glass, density: 2610}
-  - {name: wall}
-interactions:
-  - {pair: [glass, glass], kn: 1.0e5, kt: 2.5e4, e: 0.9, mu_s: 0.3, mu_r: 0.03}
-  - {pair: [glass, wall], kn: 1.0e5, kt: 2.5e4, e: 0.9, mu_s: 0.3, mu_r: 0.03}
-effects: [gravity, rotation, friction, rolling, walls]
-container:
-  lo: [0, 0, 0]
-  hi: [0.05, 0.03, 0.04]
-  faces: [x-, x+, y-, y+, z-]
-  material: wall
-time_step: {dt: 1.0e-6}
-)";
+// the scene the YAML cases edit; the line numbers in their messages are its lines
+const std::string& kBase = scenes::kSmallBoxYaml;
+using test::contains;
+using test::edit;
+using test::errorOf;
 
+// a falling bed for kBase: 100 beads of 1-1.2 mm in its whole box
 const std::string kFalling = R"(bed:
   falling:
     count: 100
@@ -58,29 +51,7 @@ const std::string kFalling = R"(bed:
     max_relax_time: 0.1
 )";
 
-std::string edit(std::string s, const std::string& from, const std::string& to) {
-  const auto at = s.find(from);
-  REQUIRE(at != std::string::npos);
-  s.replace(at, from.size(), to);
-  return s;
-}
-
-std::string errorOf(const std::string& yaml) {
-  auto m = loadModelFromString(yaml, "scene.yaml");
-  REQUIRE_FALSE(m.ok());
-  return m.error().message;
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
 }  // namespace
-
-#define CHECK_ERROR(yaml, part)                   \
-  do {                                            \
-    const std::string message_ = errorOf(yaml);   \
-    INFO(message_);                               \
-    CHECK(has(message_, part));                   \
-  } while (0)
 
 TEST_CASE("YAML syntax errors of other kinds name the file and line", "[hard][input][yaml]") {
   CHECK(loadModelFromString(kBase + kFalling, "scene.yaml").ok());
@@ -165,12 +136,12 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
     std::ofstream(p).close();
     const std::string e = errorOfMesh(p);
     INFO(e);
-    CHECK(has(e, "zero.stl"));
+    CHECK(contains(e, "zero.stl"));
   }
   {
     const std::string e = errorOfMesh(dir);
     INFO(e);
-    CHECK(has(e, "not a file"));
+    CHECK(contains(e, "not a file"));
   }
   {
     // header says 1000 triangles, the file holds 10
@@ -183,8 +154,8 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
     f.close();
     const std::string e = errorOfMesh(p);
     INFO(e);
-    CHECK(has(e, "truncated.stl"));
-    CHECK(has(e, "cannot read the mesh"));
+    CHECK(contains(e, "truncated.stl"));
+    CHECK(contains(e, "cannot read the mesh"));
   }
   {
     const std::string p = dir + "/nan.obj";
@@ -195,7 +166,7 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
       for (const Vec3& v : m->v) CHECK(v.allFinite());
     } else {
       INFO(m.error().message);
-      CHECK(has(m.error().message, "nan.obj"));
+      CHECK(contains(m.error().message, "nan.obj"));
     }
   }
   {
@@ -203,7 +174,7 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
     std::ofstream(p) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n";
     const std::string e = errorOfMesh(p);
     INFO(e);
-    CHECK(has(e, "index.obj"));
+    CHECK(contains(e, "index.obj"));
   }
   {
     const std::string p = dir + "/ok.obj";
@@ -211,7 +182,7 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
     for (double s : {0.0, -1.0, std::nan("")}) {
       const std::string e = errorOfMesh(p, s);
       INFO(e);
-      CHECK(has(e, "scale must be > 0"));
+      CHECK(contains(e, "scale must be > 0"));
     }
   }
   {
@@ -219,7 +190,7 @@ TEST_CASE("meshes: zero bytes, a folder, truncated binary STL, NaN and out-of-ra
     std::ofstream(p) << "solid x\n facet normal a b c\n  outer loop\n   vertex 1 2\n";
     const std::string e = errorOfMesh(p);
     INFO(e);
-    CHECK(has(e, "garbage.stl"));
+    CHECK(contains(e, "garbage.stl"));
   }
 }
 
@@ -306,9 +277,9 @@ TEST_CASE("PLY and OFF files load through our readers, and the corrupt ones that
     REQUIRE_FALSE(m.ok());
     const std::string& e = m.error().message;
     INFO(e);
-    CHECK(has(e, c.name));
-    CHECK(has(e, c.count));
-    CHECK(has(e, "bytes"));
+    CHECK(contains(e, c.name));
+    CHECK(contains(e, c.count));
+    CHECK(contains(e, "bytes"));
   }
   // malformed files: each a message naming the file and what is wrong
   std::string endless = plyHeader;  // assimp 5.2 reads a PLY header without end forever
@@ -341,8 +312,8 @@ TEST_CASE("PLY and OFF files load through our readers, and the corrupt ones that
     Result<ToolMesh> m = load(malformed[k].first, malformed[k].second);
     REQUIRE_FALSE(m.ok());
     INFO(m.error().message);
-    CHECK(has(m.error().message, malformed[k].first));
-    CHECK(has(m.error().message, why[k]));
+    CHECK(contains(m.error().message, malformed[k].first));
+    CHECK(contains(m.error().message, why[k]));
   }
   // a header with Windows line ends still loads
   std::string crlf;
@@ -363,7 +334,7 @@ TEST_CASE("a non-manifold mesh file loads as a shell and says so",
   INFO(m->report.text());
   CHECK(m->report.nonManifoldEdges == 1);
   CHECK_FALSE(m->closed);
-  CHECK(has(m->report.text(), "warning: 1 non-manifold edges"));
+  CHECK(contains(m->report.text(), "warning: 1 non-manifold edges"));
 }
 
 TEST_CASE("a binary STL of 1e6 triangles loads whole, welded, in memory linear in its size",
@@ -441,19 +412,20 @@ TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, 
   {
     Result<World> r = World::loadCheckpoint(m, dir + "/none.ckpt");
     REQUIRE_FALSE(r.ok());
-    CHECK(has(r.error().message, "none.ckpt: cannot open"));
+    CHECK(contains(r.error().message, "none.ckpt: cannot open"));
     Result<World> d = World::loadCheckpoint(m, dir);
     REQUIRE_FALSE(d.ok());
-    CHECK(has(d.error().message, "is a folder, not a file"));
+    CHECK(contains(d.error().message, "is a folder, not a file"));
   }
-  CHECK(has(errorOfBytes(""), "no checkpoint header"));
-  CHECK(has(errorOfBytes("DEMCKPT1"), "no checkpoint header"));
-  CHECK(has(errorOfBytes("solid plate\nfacet normal 0 0 1\n"), "no checkpoint header (wrong file type)"));
+  CHECK(contains(errorOfBytes(""), "no checkpoint header"));
+  CHECK(contains(errorOfBytes("DEMCKPT1"), "no checkpoint header"));
+  CHECK(contains(errorOfBytes("solid plate\nfacet normal 0 0 1\n"),
+                 "no checkpoint header (wrong file type)"));
   // truncated at 200 points through the file
   for (int k = 1; k < 200; ++k) {
     const std::string e = errorOfBytes(bytes.substr(0, bytes.size() * k / 200));
     INFO(k << ": " << e);
-    CHECK(has(e, "bad.ckpt: not a usable checkpoint"));
+    CHECK(contains(e, "bad.ckpt: not a usable checkpoint"));
   }
   // a flipped bit at 200 points through the file
   for (int k = 0; k < 200; ++k) {
@@ -461,24 +433,25 @@ TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, 
     b[b.size() * k / 200] ^= 0x10;
     const std::string e = errorOfBytes(b);
     INFO(k << ": " << e);
-    CHECK(has(e, "not a usable checkpoint"));
+    CHECK(contains(e, "not a usable checkpoint"));
   }
   // another format or version
   {
     std::string b = bytes;
     b[7] = '2';
-    CHECK(has(errorOfBytes(b), "written by another checkpoint format"));
+    CHECK(contains(errorOfBytes(b), "written by another checkpoint format"));
     b = bytes;
     const uint32_t v = 7;
     std::memcpy(b.data() + 8, &v, 4);
-    CHECK(has(errorOfBytes(resum(b)), "format version 7, this engine reads 1 to 2"));
+    CHECK(contains(errorOfBytes(resum(b)), "format version 7, this engine reads 1 to 2"));
   }
   // another scene
   {
     auto other = scenes::beadModel(1e5, 0.5, Aabb{});
     Result<World> r = World::loadCheckpoint(other, good);
     REQUIRE_FALSE(r.ok());
-    CHECK(has(r.error().message, "written for a scene with other effects, materials or walls"));
+    CHECK(contains(r.error().message,
+                   "written for a scene with other effects, materials or walls"));
   }
   // inconsistent inside, checksum valid: counters and particle values a bug or an editor could
   // write; offsets follow the layout in checkpoint.cpp
@@ -488,16 +461,16 @@ TEST_CASE("checkpoints: missing, empty, truncated anywhere, corrupted anywhere, 
     std::string b = bytes;
     const int64_t huge = int64_t(1) << 50;
     std::memcpy(b.data() + nextIdAt, &huge, 8);
-    CHECK(has(errorOfBytes(resum(b)), "particle id counter"));
+    CHECK(contains(errorOfBytes(resum(b)), "particle id counter"));
     b = bytes;
     const double nan = std::nan("");
     std::memcpy(b.data() + counters + 2 * 8, &nan, 8);  // dt
-    CHECK(has(errorOfBytes(resum(b)), "step, time, dt or skin out of range"));
+    CHECK(contains(errorOfBytes(resum(b)), "step, time, dt or skin out of range"));
     // the first x: after the counters, builds (8) and forcesValid (1), and the array's size
     const std::size_t x0 = nextIdAt + 8 + 8 + 1 + 8;
     b = bytes;
     std::memcpy(b.data() + x0, &nan, 8);
-    CHECK(has(errorOfBytes(resum(b)), "has a non-finite position"));
+    CHECK(contains(errorOfBytes(resum(b)), "has a non-finite position"));
   }
 }
 
@@ -520,9 +493,10 @@ TEST_CASE("the CLI exits non-zero with the message for a bad scene and a missing
   INFO(text);
   CHECK(rc != 0);
   CHECK(WEXITSTATUS(rc) == 1);
-  CHECK(has(text, "bad.yaml:6: interactions[0].kn: expected a number > 0 (N/m), got 'stiff'"));
+  CHECK(contains(text,
+                 "bad.yaml:6: interactions[0].kn: expected a number > 0 (N/m), got 'stiff'"));
   const auto [rc2, text2] = run(dir + "/missing.yaml");
   INFO(text2);
   CHECK(WEXITSTATUS(rc2) == 1);
-  CHECK(has(text2, "missing.yaml"));
+  CHECK(contains(text2, "missing.yaml"));
 }

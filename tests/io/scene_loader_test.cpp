@@ -9,57 +9,24 @@
 
 #include "dem/bed.hpp"
 #include "dem/model.hpp"
+#include "io/scene_errors.hpp"
+#include "scenes/yaml_scenes.hpp"
 
 using namespace dem;
 
 namespace {
 
-// A minimal valid scene; the line numbers below are fixed by this text.
-const std::string kBase = R"(name: t
-materials:
-  - {name: glass, density: 2610}
-  - {name: wall}
-interactions:
-  - {pair: [glass, glass], kn: 1.0e5, kt: 2.5e4, e: 0.9, mu_s: 0.3, mu_r: 0.03}
-  - {pair: [glass, wall], kn: 1.0e5, kt: 2.5e4, e: 0.9, mu_s: 0.3, mu_r: 0.03}
-effects: [gravity, rotation, friction, rolling, walls]
-container:
-  lo: [0, 0, 0]
-  hi: [0.05, 0.03, 0.04]
-  faces: [x-, x+, y-, y+, z-]
-  material: wall
-time_step: {dt: 1.0e-6}
-)";
+// the scene the cases edit; the line numbers in their messages are its lines
+const std::string& kBase = scenes::kSmallBoxYaml;
+using test::contains;
+using test::errorOf;
 
 // kBase with the first occurrence of `from` replaced by `to`
 std::string edit(const std::string& from, const std::string& to) {
-  std::string s = kBase;
-  const auto at = s.find(from);
-  REQUIRE(at != std::string::npos);
-  s.replace(at, from.size(), to);
-  return s;
-}
-
-// the error message of a scene that must fail
-std::string errorOf(const std::string& yaml) {
-  auto m = loadModelFromString(yaml, "scene.yaml");
-  REQUIRE_FALSE(m.ok());
-  return m.error().message;
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
+  return test::edit(kBase, from, to);
 }
 
 }  // namespace
-
-// the scene fails with a message containing `part` (the message is shown when it does not)
-#define CHECK_ERROR(yaml, part)               \
-  do {                                        \
-    const std::string message_ = errorOf(yaml); \
-    INFO(message_);                           \
-    CHECK(contains(message_, part));          \
-  } while (0)
 
 TEST_CASE("the base scene loads", "[io]") {
   auto m = loadModelFromString(kBase, "scene.yaml");
