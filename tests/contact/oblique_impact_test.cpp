@@ -23,25 +23,31 @@
 
 using namespace dem;
 
+namespace {
+
+// Chung & Ooi's test 4: alumina spheres (density rho) over a plate of alumina, the floor wall
+// at z = 0, with sliding friction and spin (both tests below).
+std::shared_ptr<Model> sphereOnPlate(double rho, double kn, double kt, double e, double mu) {
+  auto m = scenes::beadsAndWallModel({"alumina", rho}, "plate", scenes::pairParams(kn, kt, e, mu));
+  m->effects.walls = m->effects.friction = m->effects.rotation = true;
+  Wall floor;
+  floor.name = "floor";
+  floor.material = scenes::kWallMaterial;
+  m->walls.push_back(floor);
+  return m;
+}
+
+}  // namespace
+
 TEST_CASE("oblique sphere-wall impact in the sliding regime matches the rigid-body impulse "
           "solution (Chung & Ooi test 4)", "[contact][oblique][wall]") {
   const double thetaDeg = GENERATE(40.0, 50.0, 60.0, 70.0, 80.0);
   const double R = 2.5e-3, rho = 3900, speed = 3.9, mu = 0.092, e = 0.98;
   const double nu = 0.23, kn = 4e7, kt = kn * 2 * (1 - nu) / (2 - nu);
-  auto m = std::make_shared<Model>();
-  const int al = m->materials.add({"alumina", rho});
-  const int wm = m->materials.add({"plate", 0.0});
-  m->materials.setPair(al, al, scenes::pairParams(kn, kt, e, mu));
-  m->materials.setPair(al, wm, scenes::pairParams(kn, kt, e, mu));
-  m->effects.walls = m->effects.friction = m->effects.rotation = true;
-  Wall floor;
-  floor.name = "floor";
-  floor.material = wm;
-  m->walls.push_back(floor);
-  World w(m);
+  World w(sphereOnPlate(rho, kn, kt, e, mu));
   const double th = thetaDeg * std::numbers::pi / 180.0;
   const double vt = speed * std::sin(th), vn = -speed * std::cos(th);
-  w.addParticle(Vec3(0, 0, R * 1.0001), R, al, Vec3(vt, 0, vn));
+  w.addParticle(Vec3(0, 0, R * 1.0001), R, scenes::kBeadMaterial, Vec3(vt, 0, vn));
   const double mass = 4.0 / 3.0 * std::numbers::pi * R * R * R * rho;
   const double l = std::log(e);
   const double tc = std::sqrt(std::numbers::pi * std::numbers::pi + l * l) / std::sqrt(kn / mass);
@@ -79,19 +85,11 @@ TEST_CASE("below the sliding threshold the contact sticks and the rebound spin f
   // tangential impulse is below mu (1 + e) m |v_n| (guards against a slider that always slips)
   const double R = 2.5e-3, rho = 3900, speed = 3.9, mu = 0.092, e = 0.98;
   const double kn = 4e7, kt = kn * 2 * (1 - 0.23) / (2 - 0.23);
-  auto m = std::make_shared<Model>();
-  const int al = m->materials.add({"alumina", rho});
-  const int wm = m->materials.add({"plate", 0.0});
-  m->materials.setPair(al, al, scenes::pairParams(kn, kt, e, mu));
-  m->materials.setPair(al, wm, scenes::pairParams(kn, kt, e, mu));
-  m->effects.walls = m->effects.friction = m->effects.rotation = true;
-  Wall floor;
-  floor.material = wm;
-  m->walls.push_back(floor);
-  World w(m);
+  World w(sphereOnPlate(rho, kn, kt, e, mu));
   const double th = 15.0 * std::numbers::pi / 180.0;
   const double vn = -speed * std::cos(th);
-  w.addParticle(Vec3(0, 0, R * 1.0001), R, al, Vec3(speed * std::sin(th), 0, vn));
+  w.addParticle(Vec3(0, 0, R * 1.0001), R, scenes::kBeadMaterial,
+                Vec3(speed * std::sin(th), 0, vn));
   const double mass = 4.0 / 3.0 * std::numbers::pi * R * R * R * rho;
   REQUIRE(w.setTimeStep(std::numbers::pi / std::sqrt(kn / mass) / 1000).ok());
   REQUIRE(w.step(4000).ok());
