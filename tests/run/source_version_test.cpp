@@ -7,6 +7,8 @@
 // repository, and on that repository with a changed file.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
@@ -24,7 +26,9 @@ const std::string kSource = DEM_SOURCE_DIR;
 
 // runs a shell command, returns its exit status and (trimmed) standard output
 int run(const std::string& cmd, std::string* out = nullptr) {
-  const fs::path tmp = fs::temp_directory_path() / "dem_source_version_test.out";
+  // (this process's own: ctest runs the file's test cases side by side, as do other builds)
+  const std::string name = "dem_source_version_test_" + std::to_string(::getpid()) + ".out";
+  const fs::path tmp = fs::temp_directory_path() / name;
   const int rc = std::system((cmd + " > " + tmp.string() + " 2>/dev/null").c_str());
   if (out) {
     std::ifstream in(tmp);
@@ -90,7 +94,8 @@ TEST_CASE("the engine knows the source it was built from: a commit of it, or unk
 
 TEST_CASE("the version generator: unknown outside a checkout, the commit in a repository, "
           "+dirty once a tracked file changes", "[run][version]") {
-  const fs::path root = fs::temp_directory_path() / "dem_source_version_test";
+  const fs::path root =
+      fs::temp_directory_path() / ("dem_source_version_test_" + std::to_string(::getpid()));
   fs::remove_all(root);
   const fs::path plain = root / "plain" / "src";
   fs::create_directories(plain);

@@ -8,6 +8,8 @@
 // wall time depends on what runs beside it.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -343,7 +345,8 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
 
 TEST_CASE("a scene is placed on the study of its own scene, else on the nearest bed size",
           "[study]") {
-  const fs::path dir = fs::temp_directory_path() / "dem_choose_study_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("dem_choose_study_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // a study.csv with its reference row (and a non-reference row before it)

@@ -10,6 +10,8 @@
 // it did not declare would see them half a step ahead.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <omp.h>
 
 #include <cstring>
@@ -158,7 +160,10 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
   const int saved = omp_get_max_threads();
   const int threads = GENERATE(1, 2);
   omp_set_num_threads(threads);
-  const fs::path root = fs::temp_directory_path() / ("dem_fused_steps_" + std::to_string(threads));
+  // (this process's own: other builds' tests run beside it)
+  const std::string name =
+      "dem_fused_steps_" + std::to_string(::getpid()) + "_" + std::to_string(threads);
+  const fs::path root = fs::temp_directory_path() / name;
   Scene fused = makeScene(root / "fused"), single = makeScene(root / "single");
   for (int64_t done = 0; done < kSteps; done += 300) REQUIRE(fused.world->step(300).ok());
   for (int64_t k = 0; k < kSteps; ++k) REQUIRE(single.world->step(1).ok());
