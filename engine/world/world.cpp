@@ -1,8 +1,5 @@
 #include <algorithm>
 #include <cmath>
-#include <exception>
-#include <iterator>
-#include <limits>
 #include <sstream>
 #include <utility>
 
