@@ -2,7 +2,7 @@
 // Effects on demand. A scene lists its effects; only those run. Two mechanisms, both resolved
 // when the World is built, so a hot loop never tests a disabled flag:
 //  - the contact law's optional sub-models (tangential friction, rolling resistance,
-//    rotation) select one compiled kernel from a table (contact/pair_kernels.hpp);
+//    rotation) select one compiled kernel from a table (contact/pair_forces.cpp);
 //  - everything else (gravity, walls, tools, analysis, output) is an Effect object that
 //    registers for the step phases it needs. Its virtual functions are called once per step,
 //    never per contact, and an effect the scene does not list is never constructed.
@@ -43,6 +43,10 @@ class StepContext {
   // The particles' forces no longer belong to the state (a body jumped): they are computed
   // again before the next step.
   void invalidateForces();
+
+  // (only the World's implementation is one: never copied, never made alone)
+  StepContext(const StepContext&) = delete;
+  StepContext& operator=(const StepContext&) = delete;
 
  protected:
   StepContext() = default;
