@@ -362,4 +362,13 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+std::array<double, 2> YamlValue::asLengthRange(double divisor) const {
+  const std::vector<YamlValue> l = asList(2, "a list [from, to]");
+  if (l.size() != 2) failExpected("a list [from, to] of two lengths");
+  std::array<double, 2> out{l[0].asScaled(divisor, Range::nonNegative("m")),
+                            l[1].asScaled(divisor, Range::nonNegative("m"))};
+  if (!(out[1] > out[0])) fail("expected from < to");
+  return out;
+}
+
 }  // namespace dem::io

@@ -9,6 +9,7 @@
 // millimetres (converted by shifting the written decimal exponent by -3 and rounding once, so
 // `d_mm: 1.8` gives exactly the double of `d: 1.8e-3`); giving both is an "inconsistent units"
 // error.
+#include <array>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -85,6 +86,8 @@ class YamlValue {
   bool asBool() const;
   std::string asString() const;
   Vec3 asVec3(double divisor = 1.0, const std::string& unit = {}) const;
+  // A list [from, to] of two lengths >= 0 with from < to, divided by `divisor` (asScaled).
+  std::array<double, 2> asLengthRange(double divisor) const;
   // Elements of a list, each with path "key[i]"; an error unless the value is a list with
   // at least minSize elements.
   std::vector<YamlValue> asList(std::size_t minSize = 0, const std::string& what = "a list") const;

@@ -36,15 +36,6 @@ std::string fmtSci(double v) {
   return fmt(std::round(v / std::pow(10.0, e) * 1e4) / 1e4) + "e" + std::to_string(e);
 }
 
-std::array<double, 2> lengthPair(const YamlValue& v, double divisor) {
-  const std::vector<YamlValue> l = v.asList(2, "a list [from, to]");
-  if (l.size() != 2) v.failExpected("a list [from, to] of two lengths");
-  std::array<double, 2> out{l[0].asScaled(divisor, Range::nonNegative("m")),
-                            l[1].asScaled(divisor, Range::nonNegative("m"))};
-  if (!(out[1] > out[0])) v.fail("expected from < to");
-  return out;
-}
-
 // drag: overrides of the scene's plate_drag: windows, the same for every point
 void parseDragOverride(const YamlMap& d, PlateDragSpec& s) {
   d.allowKeys({"distance", "distance_mm", "steady_window", "steady_window_mm", "yield_distance",
@@ -52,7 +43,7 @@ void parseDragOverride(const YamlMap& d, PlateDragSpec& s) {
   if (auto v = d.optLength("distance", Range::positive("m"))) s.distance = *v;
   double div = 1.0;
   if (auto w = d.findLength("steady_window", div)) {
-    const auto win = lengthPair(*w, div);
+    const auto win = w->asLengthRange(div);
     s.steadyFrom = win[0];
     s.steadyTo = win[1];
   }
@@ -60,7 +51,7 @@ void parseDragOverride(const YamlMap& d, PlateDragSpec& s) {
   if (auto r = d.findLength("phi_f_ranges", div)) {
     s.phiRanges.clear();
     for (const YamlValue& e : r->asList(1, "a list of [from, to] x ranges"))
-      s.phiRanges.push_back(lengthPair(e, div));
+      s.phiRanges.push_back(e.asLengthRange(div));
   }
   if (s.steadyTo > s.distance * (1 + 1e-12))
     d.fail("the steady window ends beyond the drag distance " + std::to_string(s.distance) + " m");

@@ -16,16 +16,6 @@ using io::Range;
 using io::YamlMap;
 using io::YamlValue;
 
-// A pair [a, b] of lengths under `key` or `key_mm`.
-std::array<double, 2> lengthPair(const YamlValue& v, double divisor) {
-  const std::vector<YamlValue> l = v.asList(2, "a list [from, to]");
-  if (l.size() != 2) v.failExpected("a list [from, to] of two lengths");
-  std::array<double, 2> out{l[0].asScaled(divisor, Range::nonNegative("m")),
-                            l[1].asScaled(divisor, Range::nonNegative("m"))};
-  if (!(out[1] > out[0])) v.fail("expected from < to");
-  return out;
-}
-
 // plate_drag.fields: the field probe (docs/fields.md). Lengths in D50 unless the key says mm.
 FieldSpec parseFields(const YamlMap& f) {
   f.allowKeys({"rate", "section_every", "spacing_d50", "kernel", "width_d50", "phi_radius_d50",
@@ -46,7 +36,7 @@ FieldSpec parseFields(const YamlMap& f) {
   s.flowThreshold = f.number("flow_threshold", s.flowThreshold, Range::between(0.0, 1.0, true, true));
   double div = 1.0;
   if (auto w = f.findLength("window", div)) {
-    const auto win = lengthPair(*w, div);
+    const auto win = w->asLengthRange(div);
     s.windowFrom = win[0];
     s.windowTo = win[1];
   }
@@ -68,7 +58,7 @@ void parseDrag(const YamlMap& d, PlateDragSpec& s) {
   double div = 1.0;
   auto w = d.findLength("steady_window", div);
   if (!w) d.fail("missing required key 'steady_window' (expected [from, to] in m, or steady_window_mm)");
-  const auto win = lengthPair(*w, div);
+  const auto win = w->asLengthRange(div);
   if (win[1] > s.distance * (1 + 1e-12))
     w->fail("the steady window ends beyond the drag distance " + std::to_string(s.distance) + " m");
   s.steadyFrom = win[0];
@@ -79,7 +69,7 @@ void parseDrag(const YamlMap& d, PlateDragSpec& s) {
   auto r = d.findLength("phi_f_ranges", div);
   if (!r) d.fail("missing required key 'phi_f_ranges' (expected a list of [from, to] in m, or phi_f_ranges_mm)");
   for (const YamlValue& e : r->asList(1, "a list of [from, to] x ranges"))
-    s.phiRanges.push_back(lengthPair(e, div));
+    s.phiRanges.push_back(e.asLengthRange(div));
   if (auto b = d.optLength("profile_bin", Range::positive("m"))) s.profileBin = *b;
   s.checkpointInterval = d.number("checkpoint_interval", 0.0, Range::nonNegative("s"));
   if (auto f = d.find("fields")) s.fields = parseFields(f->asMap());
