@@ -5,7 +5,7 @@
 #    interleaved in one run (medians of REPS repeats of STEPS steps), 1 and 2 threads, and the
 #    pair buffer's bytes per particle (dem_bench memory);
 #  - energy: the elastic gas of tests/integrate/energy_test.cpp, 1e5 steps, in each precision;
-#  - history: the rotating static spring of tests/contact/tangential_history_test.cpp, the
+#  - history: the rotating static spring of tests/world/tangential_history_test.cpp, the
 #    force's error against -k_t h in each precision;
 #  - the plate drag: the study configs/accuracy_precision.yaml (run it first; STUDY= its
 #    output folder): <F_D>, sigma_F and F_max/F_D(yield) of the double point, dragged through
@@ -29,7 +29,7 @@ STUDY=${STUDY:-out/accuracy-precision}
 DOC=${DOC:-docs/precision.md}
 MACHINE=${MACHINE:-amd-epyc-2cpu}
 BENCH="$BUILD/tools/dem_bench"
-for f in "$BENCH" "$BUILD/tests/integrate_energy_test" "$BUILD/tests/contact_tangential_history_test"; do
+for f in "$BENCH" "$BUILD/tests/integrate_energy_test" "$BUILD/tests/world_tangential_history_test"; do
   [ -x "$f" ] || { echo "pair_precision: $f is not built (cmake --build $BUILD)" >&2; exit 2; }
 done
 [ -f "$STUDY/study.csv" ] || {
@@ -57,7 +57,7 @@ for n in $SIZES; do
 done
 echo "pair_precision: energy and history tests" >&2
 "$BUILD/tests/integrate_energy_test" -s | grep 'elastic gas, pair results' > "$tmp/energy.txt"
-"$BUILD/tests/contact_tangential_history_test" -s | grep 'rotating spring, pair results' > "$tmp/history.txt"
+"$BUILD/tests/world_tangential_history_test" -s | grep 'rotating spring, pair results' > "$tmp/history.txt"
 
 mkdir -p "bench/results/$MACHINE" docs/precision_data
 cp "$STUDY/study.csv" "$STUDY/study.json" docs/precision_data/

@@ -156,7 +156,7 @@ def main():
     L += two_column_table(("max abs(E/E0 - 1)", "E/E0 - 1 at the end"), energy)
     L.append("")
     L.append("A static tangential spring on a pair turned by 60 degrees "
-             "(`tests/contact/tangential_history_test.cpp`): the force that reaches the particle "
+             "(`tests/world/tangential_history_test.cpp`): the force that reaches the particle "
              "against the law's -k_t h, and its normal part against k_n overlap, relative to the "
              "force. The test requires 1e-7 (single: a float rounds within 6.0e-8 of itself) "
              "and 1e-12 (double):")

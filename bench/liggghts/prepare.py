@@ -11,7 +11,7 @@
       params.in (the pair table as property/global), walls.in (the container's five walls),
       plate.stl (the plate in metres at its start), vars.json (dt, steps, windows, ...)
   prepare.py rest  TILE_TXT WORKDIR [N]
-      the N-particle (default 15,000) rest bed of tools/dem_bench.cpp (the cached settled
+      the N-particle (default 15,000) rest bed of bench/dem_bench.cpp (the cached settled
       tile of 2500 copied as dem_bench lays it out, 3 x 2 for 15,000, odd copies mirrored)
       for LIGGGHTS, with its parameters
 """
@@ -243,7 +243,7 @@ def cmd_drag(bed_csv, bed_dir, scene_yaml, wd, nclasses):
 
 
 def tile_layout(n, per_tile=2500):
-    # tools/dem_bench.cpp tileLayout: tiles per side for n particles, as square as possible
+    # bench/dem_bench.cpp tileLayout: tiles per side for n particles, as square as possible
     if n % per_tile:
         sys.exit('prepare: a rest bed needs a multiple of %d particles, not %d' % (per_tile, n))
     t = n // per_tile
@@ -254,7 +254,7 @@ def tile_layout(n, per_tile=2500):
 
 
 def cmd_rest(tile_txt, wd, n=15000, nclasses=8):
-    # tools/dem_bench.cpp: kTile 0.06 m, 2500 particles per tile, N = 15000 -> 3 x 2 tiles
+    # bench/dem_bench.cpp: kTile 0.06 m, 2500 particles per tile, N = 15000 -> 3 x 2 tiles
     kTile = 0.06
     nx, ny = tile_layout(n)
     sph = [tuple(map(float, l.split()[1:5])) for l in open(tile_txt) if l.startswith('p ')]

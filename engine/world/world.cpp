@@ -120,12 +120,32 @@ Status World::resolveTimeStep() {
   return setTimeStep(dt);
 }
 
+namespace {
+
+Status badStep(const WorldCore& c) {
+  return Error{c.model().sourceFile + ": time_step: the step must be a positive number of "
+                                      "seconds"};
+}
+
+// Takes dt (checked by the caller) and sizes the skin the first time: in metres, or a
+// fraction of the smallest diameter.
+void takeTimeStep(WorldCore& c, double dt) {
+  c.dt = dt;
+  if (c.skin == 0.0) {
+    double dMin = 1e300;
+    for (double r : c.particles.radius) dMin = std::min(dMin, 2.0 * r);
+    const NeighborSpec& n = c.model().neighbor;
+    c.skin = n.skin > 0.0 ? n.skin : n.skinFraction * (dMin < 1e300 ? dMin : 0.0);
+  }
+  c.forcesValid = false;  // dashpots and history increments depend on dt
+}
+
+}  // namespace
+
 Status World::setTimeStep(double dt) {
   WorldCore& c = *core_;
   if (!c.limits.valid) c.limits = computeTimeStepLimits(c.model(), c.table, c.particles);
-  if (!(dt > 0.0) || !std::isfinite(dt))
-    return Error{c.model().sourceFile + ": time_step: the step must be a positive number of "
-                                        "seconds"};
+  if (!(dt > 0.0) || !std::isfinite(dt)) return badStep(c);
   if (c.limits.valid && dt > c.limits.stableLimit) {
     std::ostringstream s;
     s << c.model().sourceFile << ": time_step: dt = " << dt
@@ -136,14 +156,15 @@ Status World::setTimeStep(double dt) {
       << " of the contact time)";
     return Error{s.str()};
   }
-  c.dt = dt;
-  if (c.skin == 0.0) {  // the skin: in metres, or a fraction of the smallest diameter
-    double dMin = 1e300;
-    for (double r : c.particles.radius) dMin = std::min(dMin, 2.0 * r);
-    const NeighborSpec& n = c.model().neighbor;
-    c.skin = n.skin > 0.0 ? n.skin : n.skinFraction * (dMin < 1e300 ? dMin : 0.0);
-  }
-  c.forcesValid = false;  // dashpots and history increments depend on dt
+  takeTimeStep(c, dt);
+  return {};
+}
+
+Status World::setTimeStepUnchecked(double dt) {
+  WorldCore& c = *core_;
+  if (!c.limits.valid) c.limits = computeTimeStepLimits(c.model(), c.table, c.particles);
+  if (!(dt > 0.0) || !std::isfinite(dt)) return badStep(c);
+  takeTimeStep(c, dt);
   return {};
 }
 
@@ -160,6 +181,21 @@ Status World::step(int64_t n) {
     if (!s) return s;
   }
   return c.steps(n);  // (its last step leaves the particles in step)
+}
+
+Status World::evaluateForces() {
+  WorldCore& c = *core_;
+  if (c.dt == 0.0) {
+    Status s = resolveTimeStep();
+    if (!s) return s;
+  }
+  c.computeForces();
+  return {};
+}
+
+World::NeighborStats World::neighborStats() const {
+  const WorldCore& c = *core_;
+  return {c.list.builds, c.list.pairs(), c.list.gridCell, c.skin};
 }
 
 void World::setFriction(double muS, double muR) {

@@ -15,7 +15,6 @@
 #include "scenes/bead_box.hpp"
 #include "scenes/tool_meshes.hpp"
 #include "scenes/tool_scenes.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 using namespace dem::hard;
@@ -62,7 +61,7 @@ TEST_CASE("a step three times the stability limit trips the energy watchdog, nam
   Watchdog* dog = addWatchdog(w, o);
   // setTimeStep refuses it, so the test forces it past the check
   CHECK_FALSE(w.setTimeStep(3.0 * w.stableStepLimit()).ok());
-  coreOf(w).dt = 3.0 * w.stableStepLimit();
+  REQUIRE(w.setTimeStepUnchecked(3.0 * w.stableStepLimit()).ok());
   const Status s = stepWatched(w, 100000, *dog);
   REQUIRE_FALSE(s.ok());
   const std::string& msg = s.error().message;
@@ -188,7 +187,7 @@ TEST_CASE("the watchdog stays quiet on a settling bed, and a bad checkpoint path
   CHECK(dog->energy().checks == 100);
   CHECK(dog->energy().total < dog->energy().lowest + 1e-3 * dog->energy().scale);
   // the same bed with its step forced far too large: the trip cannot write, and says so
-  coreOf(w).dt = 4.0 * w.stableStepLimit();
+  REQUIRE(w.setTimeStepUnchecked(4.0 * w.stableStepLimit()).ok());
   const Status bad = stepWatched(w, 5000, *dog);
   REQUIRE_FALSE(bad.ok());
   INFO(bad.error().message);
@@ -251,13 +250,13 @@ TEST_CASE("without a domain guard a far stray particle widens every grid cell (t
   w.addParticle(Vec3(0, 0, 1000.0), 0.5e-3, 0);
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.step(1).ok());
-  const double wide = coreOf(w).list.gridCell;
+  const double wide = w.neighborStats().cell;
   w.addEffect(std::make_unique<DomainGuard>(Aabb{Vec3::Constant(-1), Vec3::Constant(1)}, 1));
   REQUIRE(w.step(2).ok());
-  const double normal = coreOf(w).list.gridCell;
+  const double normal = w.neighborStats().cell;
   std::printf("domain: grid cell %.3g m with a particle at 1 km, %.3g m after the guard removed it\n",
               wide, normal);
   CHECK(w.particleCount() == 1000);
   CHECK(wide > 100.0 * normal);
-  CHECK(normal < 1.5 * (2 * 0.49e-3 + coreOf(w).skin));
+  CHECK(normal < 1.5 * (2 * 0.49e-3 + w.neighborStats().skin));
 }

@@ -26,7 +26,6 @@
 #include "prepare/overlap_relax.hpp"
 #include "scenes/bead_box.hpp"
 #include "scenes/materials.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 using namespace dem::hard;
@@ -125,7 +124,7 @@ TEST_CASE("strong damping, e = 0.1: stable at 0.9 of the limit, not at the undam
       CHECK(w.stableStepLimit() < 0.45 * undamped);
       if (dtOverUndamped > 0.0) {
         CHECK_FALSE(w.setTimeStep(dtOverUndamped * undamped).ok());  // refused now
-        coreOf(w).dt = dtOverUndamped * undamped;                      // forced past it
+        REQUIRE(w.setTimeStepUnchecked(dtOverUndamped * undamped).ok());  // forced past it
       } else {
         REQUIRE(w.setTimeStep(0.9 * w.stableStepLimit()).ok());
       }
@@ -158,7 +157,7 @@ TEST_CASE("insertion with overlaps up to half a radius relaxes without explosion
     World w(m);
     fill(w);
     REQUIRE(w.resolveTimeStep().ok());
-    coreOf(w).computeForces();  // builds the list stats() measures overlaps from
+    REQUIRE(w.evaluateForces().ok());  // builds the list stats() measures overlaps from
     const double before = w.stats().maxOverlapRelative;
     // the sampling query (parallel) finds the same largest overlap as stats()
     CHECK(w.maxOverlap() == w.stats().maxOverlap);
@@ -234,19 +233,30 @@ TEST_CASE("a size ratio of 10 in one bed: the neighbour list is the brute-force 
   };
   World w = makeWorld(1, 11);
   REQUIRE(w.step(1).ok());
-  WorldCore& c = coreOf(w);
-  const ParticleState& p = c.particles;
-  // every pair closer than r_i + r_j + skin is in the list once, and no other pair is
+  const ParticleState& p = w.particles();
+  const double skin = w.neighborStats().skin;
+  // every pair closer than r_i + r_j + skin is in the list once, and no other pair is: the
+  // neighbour room's list built on this bed holds exactly the brute-force set, and the
+  // World's own list (built the same way at its last rebuild, one step ago) as many pairs
   std::vector<std::pair<int64_t, int64_t>> brute, listed;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = i + 1; j < p.size(); ++j) {
       const double d = std::sqrt((p.x[i] - p.x[j]) * (p.x[i] - p.x[j]) +
                                  (p.y[i] - p.y[j]) * (p.y[i] - p.y[j]) +
                                  (p.z[i] - p.z[j]) * (p.z[i] - p.z[j]));
-      if (d < p.radius[i] + p.radius[j] + c.skin)
+      if (d < p.radius[i] + p.radius[j] + skin)
         brute.emplace_back(std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]));
     }
-  c.list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
+  auto buildList = [](const ParticleState& q, double sk, NeighborList& l) {
+    double cutoff = 0.0;
+    for (double r : q.radius) cutoff = std::max(cutoff, 2.0 * r);
+    CellGrid g;
+    g.build(q, cutoff + sk);
+    l.build(q, g, sk);
+  };
+  NeighborList list;
+  buildList(p, skin, list);
+  list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
     listed.emplace_back(std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]));
   });
   std::sort(brute.begin(), brute.end());
@@ -254,21 +264,16 @@ TEST_CASE("a size ratio of 10 in one bed: the neighbour list is the brute-force 
   std::printf("size ratio 10: %zu particles, %zu pairs within the cutoff\n", p.size(), brute.size());
   REQUIRE(brute.size() > 100);
   CHECK(listed == brute);
+  CHECK(w.neighborStats().pairs == brute.size());
 
   // the search's work for N and 4N at the same density: distance tests per particle within
   // a factor 2 (a quadratic search is 4x; the small bed's walls cut more of its cells, so
   // it measured 405 and 525). Counted, not timed: a timing check fails
   // on a loaded machine, and speed belongs to the benchmarks (bench/).
-  auto testsPerParticle = [](World& x) {
-    const WorldCore& k = coreOf(x);
-    double cutoff = 0.0;
-    for (double r : k.particles.radius) cutoff = std::max(cutoff, 2.0 * r);
-    cutoff += k.skin;
-    CellGrid g;
-    g.build(k.particles, cutoff);
+  auto testsPerParticle = [&](const World& x) {
     NeighborList l;
-    l.build(k.particles, g, k.skin);
-    return double(l.candidates) / double(k.particles.size());
+    buildList(x.particles(), x.neighborStats().skin, l);
+    return double(l.candidates) / double(x.particleCount());
   };
   World big = makeWorld(4, 12);
   REQUIRE(big.step(1).ok());

@@ -17,7 +17,6 @@
 #include "neighbor/neighbor_list.hpp"
 #include "scenes/box_walls.hpp"
 #include "scenes/materials.hpp"
-#include "world/world_core.hpp"
 
 using namespace dem;
 
@@ -154,15 +153,14 @@ TEST_CASE("the World rebuilds exactly when a particle has moved more than skin/2
   w.addParticle(Vec3(0, 0.1, 0), 0.5e-3, g);  // far away, at rest
   REQUIRE(w.setTimeStep(dt).ok());
   REQUIRE(w.step().ok());
-  const WorldCore& c = coreOf(w);
-  REQUIRE(c.skin == 1e-4);
+  REQUIRE(w.neighborStats().skin == 1e-4);
   // a rebuild at step s happens when the drift since the last build exceeds skin/2
   std::vector<int64_t> at;
-  int64_t builds = c.list.builds;
+  int64_t builds = w.neighborStats().rebuilds;
   for (int s = 0; s < 2000; ++s) {
     REQUIRE(w.step().ok());
-    if (c.list.builds != builds) at.push_back(w.stepCount());
-    builds = c.list.builds;
+    if (w.neighborStats().rebuilds != builds) at.push_back(w.stepCount());
+    builds = w.neighborStats().rebuilds;
   }
   const int64_t every = int64_t(std::floor(0.5 * 1e-4 / (v * dt))) + 1;  // 136 steps
   REQUIRE(at.size() >= 10);
@@ -207,22 +205,18 @@ TEST_CASE("between rebuilds the list never misses a contact (shaken polydisperse
   }
   REQUIRE(w.resolveTimeStep().ok());
   REQUIRE(w.setTimeStep(0.3 * w.stableStepLimit()).ok());
-  const WorldCore& c = coreOf(w);
+  // stats() counts the touching pairs it finds in the World's list (each pair once: the
+  // list's own tests): a contact the list missed makes the count fall short of the brute
+  // force's
   int touching = 0;
-  const int64_t b0 = c.list.builds;
+  const int64_t b0 = w.neighborStats().rebuilds;
   for (int s = 0; s < 6000; ++s) {
     REQUIRE(w.step().ok());
     if (s % 20 != 0) continue;
-    PairSet list;
-    c.list.forEachPair([&](std::size_t, int32_t i, int32_t j) {
-      list.emplace(c.particles.id[i], c.particles.id[j]);
-    });
-    const PairSet contacts = bruteForce(c.particles, 0.0);
+    const PairSet contacts = bruteForce(w.particles(), 0.0);
     touching += int(contacts.size());
-    for (const auto& pr : contacts) {
-      CHECK(list.count(pr) == 1);
-    }
+    CHECK(w.stats().contacts == contacts.size());
   }
-  CHECK(c.list.builds - b0 > 5);  // it did rebuild (and re-sort) along the way
+  CHECK(w.neighborStats().rebuilds - b0 > 5);  // it did rebuild (and re-sort) along the way
   CHECK(touching > 100);
 }

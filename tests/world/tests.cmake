@@ -7,3 +7,6 @@ dem_add_test(world_thread_split_test world/thread_split_test.cpp)
 dem_add_test(world_owned_forces_test world/owned_forces_test.cpp)
 # A call's steps begun inside the step before: every effect between steps still served in step.
 dem_add_test(world_fused_steps_test world/fused_steps_test.cpp)
+# The tangential and rolling history the World keeps per pair: turned with the pair, carried
+# through rebuilds and sorts into the blocks it has, dropped when the contact opens.
+dem_add_test(world_tangential_history_test world/tangential_history_test.cpp)

@@ -63,6 +63,10 @@ class World {
   Status resolveTimeStep();
   // Sets the step in seconds, with the same check.
   Status setTimeStep(double dt);
+  // Sets the step without the stability check, refusing only a step that is not a positive
+  // number: for stability studies and hard-case tests that drive a bed past the limit on
+  // purpose (a watchdog is then what stops the blow-up).
+  Status setTimeStepUnchecked(double dt);
   double dt() const;
   double contactTime() const;      // shortest binary contact duration, s
   double stableStepLimit() const;  // largest step accepted, s
@@ -79,7 +83,22 @@ class World {
   // Restores the model's friction.
   void restoreFriction();
 
+  // Evaluates the forces of the current state without stepping (the neighbour list is built
+  // if it is not valid; the time step is resolved first if it is not set): particles()'
+  // forces and torques, and stats(), then describe this configuration.
+  Status evaluateForces();
+
   WorldStats stats() const;
+  // The neighbour search as it stands: rebuilds of the list so far, pairs in it (within
+  // r_i + r_j + skin), the edge of the cells it was built from and the skin, m. A question of
+  // speed only: a larger cell or more rebuilds cost time, never change a result.
+  struct NeighborStats {
+    int64_t rebuilds = 0;
+    std::size_t pairs = 0;
+    double cell = 0.0;
+    double skin = 0.0;
+  };
+  NeighborStats neighborStats() const;
   // The largest particle-particle or particle-wall overlap now, m (stats().maxOverlap without
   // the energies: a parallel max, for sampling during a run).
   double maxOverlap() const;
