@@ -55,7 +55,7 @@ WorldStats World::stats() const {
   // particle pairs in id order too: owners by id, each row's partners by id (the list's order)
   if (c.listValid) {
     const NeighborList& nl = c.list;
-    const int nm = int(c.table.size());
+    const int nm = int(c.model().materials.size());
     for (const int32_t i : byId) {
       if (i < 0) continue;
       for (int32_t k = nl.rowStart[i]; k < nl.rowStart[i + 1]; ++k) {

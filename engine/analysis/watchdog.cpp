@@ -103,8 +103,8 @@ EnergyParts energyOf(const WorldCore& c) {
       e.gravity -= mass * (m.gravity.x() * p.x[i] + m.gravity.y() * p.y[i] + m.gravity.z() * p.z[i]);
     e.liftScale += mass * g * p.radius[i];
   }
-  const int nm = int(c.table.size());
-  auto kn = [&](int a, int b) { return c.table.pair(a, b).kn; };
+  const int nm = int(c.model().materials.size());
+  auto kn = [&](int a, int b) { return c.model().materials.pair(a, b).kn; };
   // candidates' slots are those of the last rebuild: stale while the list is invalid
   if (!c.listValid) return e;
   // in id order, as the particle terms: owners by id, each row's partners by id

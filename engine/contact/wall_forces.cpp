@@ -104,7 +104,7 @@ template <bool kFriction, bool kRolling, bool kRotation>
 void wallKernel(WallContacts& c, StepContext& ctx, int64_t i0, int64_t i1) {
   const ParticleState& p = ctx.particles();
   const WallContacts::Plane* planes = c.planes().data();
-  const PairTableView t = viewOf(ctx.materials());
+  const PairTableView t{ctx.pairRows(), int(ctx.model().materials.size())};
   const double dt = ctx.dt();
   const auto [k0, k1] = candidateRun(c.slot, i0, i1);
   double blk[6][kWallBlock];

@@ -75,14 +75,13 @@ Status World::saveCheckpoint(const std::string& path) const {
     w.put(c.list.builds);
     w.put<uint8_t>(c.forcesValid);
     forEachParticleArray(const_cast<ParticleState&>(c.particles), [&](auto& a) { w.putVector(a); });
-    // active friction per pair row
-    const std::size_t nm = c.table.size();
+    // the friction in force per pair row
+    const std::size_t nm = c.model().materials.size();
     w.put<uint64_t>(nm);
-    for (std::size_t a = 0; a < nm; ++a)
-      for (std::size_t b = 0; b < nm; ++b) {
-        w.put(c.table.pair(int(a), int(b)).muS);
-        w.put(c.table.pair(int(a), int(b)).muR);
-      }
+    for (std::size_t k = 0; k < nm * nm; ++k) {
+      w.put(c.muS[k]);
+      w.put(c.muR[k]);
+    }
     w.put<int32_t>(c.history.width);
     w.putVector(carried.ownerId);
     w.putVector(carried.partnerId);
@@ -157,7 +156,7 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
   if (!sizes) return bad("particle arrays of different lengths");
   for (std::size_t i = 0; i < n; ++i)
     if (c.particles.id[i] < 0 || c.particles.id[i] >= c.nextId ||
-        c.particles.material[i] < 0 || c.particles.material[i] >= int(c.table.size()))
+        c.particles.material[i] < 0 || c.particles.material[i] >= int(c.model().materials.size()))
       return bad("particle " + std::to_string(i) + " has an invalid id or material");
   for (std::size_t i = 0; i < n; ++i) {
     const ParticleState& p = c.particles;
@@ -185,12 +184,10 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
       return bad("two particles share an id");
   }
   uint64_t nm;
-  if (!r.get(nm) || nm != c.table.size()) return bad("pair table of another size");
-  for (std::size_t a = 0; a < nm; ++a)
-    for (std::size_t bb = 0; bb < nm; ++bb) {
-      PairParams& p = c.table.pairMutable(int(a), int(bb));
-      if (!r.get(p.muS) || !r.get(p.muR)) return bad("truncated pair table");
-    }
+  if (!r.get(nm) || nm != c.model().materials.size()) return bad("pair table of another size");
+  for (std::size_t k = 0; k < nm * nm; ++k)
+    if (!r.get(c.muS[k]) || !r.get(c.muR[k])) return bad("truncated pair table");
+  c.applyFriction();
   int32_t hw;
   std::vector<int64_t> own, par;
   std::vector<double> h;
@@ -225,7 +222,7 @@ Result<World> World::loadCheckpoint(std::shared_ptr<const Model> model, const st
     if (!c.effects()[k]->restoreState(state)) return bad("effect '" + name + "' state unreadable");
   }
   if (r.remaining() != 0) return bad("trailing bytes");
-  c.limits = computeTimeStepLimits(c.model(), c.table, c.particles);
+  c.limits = computeTimeStepLimits(c.model(), c.model().materials, c.particles);
   c.rebuild();
   c.forcesValid = forcesValid != 0;
   return world;

@@ -396,7 +396,7 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
   rep.particles = int64_t(w.particleCount());
   rep.dt = w.dt();
   {
-    const TimeStepLimits lim = computeTimeStepLimits(m, coreOf(w).table, w.particles());
+    const TimeStepLimits lim = computeTimeStepLimits(m, m.materials, w.particles());
     rep.contactTime = lim.contactTime;
     rep.stableStepLimit = lim.stableLimit;
   }

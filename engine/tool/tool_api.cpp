@@ -40,7 +40,7 @@ namespace {
 Result<ToolId> addToolWithMesh(World& world, const ToolSpec& specIn,
                                std::shared_ptr<const ToolMesh> built, const ToolFiles& files) {
   WorldCore& core = coreOf(world);
-  const MaterialTable& mt = core.table;
+  const MaterialTable& mt = core.model().materials;
   ToolSpec spec = specIn;
   const int index = int(toolsOf(world).size());
   if (spec.name.empty()) spec.name = "tool" + std::to_string(index);

@@ -367,9 +367,10 @@ void ToolEffect::onRebuild(StepContext& ctx) {
   }
   if (np == 0) rMin_ = mMin_ = 0.0;
   knMax_ = 0.0;
-  for (int a = 0; a < int(w.table.size()); ++a)
-    if (w.table.material(a).density > 0.0 && w.table.pair(a, spec_.material).defined)
-      knMax_ = std::max(knMax_, w.table.pair(a, spec_.material).kn);
+  const MaterialTable& mt = w.model().materials;
+  for (int a = 0; a < int(mt.size()); ++a)
+    if (mt.material(a).density > 0.0 && mt.pair(a, spec_.material).defined)
+      knMax_ = std::max(knMax_, mt.pair(a, spec_.material).kn);
   const double skin = w.skin;
   cullReach_ = rMax + skin;
   if (!grid_.built() && np > 0) {

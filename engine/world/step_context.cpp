@@ -10,7 +10,7 @@ double StepContext::dt() const { return coreOf(*this).dt; }
 double StepContext::time() const { return coreOf(*this).time; }
 int64_t StepContext::step() const { return coreOf(*this).step; }
 double StepContext::skin() const { return coreOf(*this).skin; }
-const MaterialTable& StepContext::materials() const { return coreOf(*this).table; }
+const PairParams* StepContext::pairRows() const { return coreOf(*this).tableView().rows; }
 
 std::pair<int64_t, int64_t> StepContext::threadRange(int t, int nt) const {
   const WorldCore& c = coreOf(*this);

@@ -13,11 +13,29 @@ namespace dem {
 // ---------------------------------------------------------------- WorldCore
 
 WorldCore::WorldCore(std::shared_ptr<const Model> model)
-    : table(model->materials), model_(std::move(model)) {
+    : model_(std::move(model)) {
+  const MaterialTable& mt = model_->materials;
+  const int n = int(mt.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      muS.push_back(mt.pair(a, b).muS);
+      muR.push_back(mt.pair(a, b).muR);
+    }
+  applyFriction();
   history.width = pipeline_.historyWidth();
   // effects the model lists, in a fixed order; unlisted ones are never constructed
   const EffectSet& e = model_->effects;
   if (e.walls && !model_->walls.empty()) addEffect(std::make_unique<WallContacts>(*model_));
+}
+
+void WorldCore::applyFriction() {
+  const MaterialTable& mt = model_->materials;
+  const int n = int(mt.size());
+  rows_.assign(&mt.pair(0, 0), &mt.pair(0, 0) + std::size_t(n) * std::size_t(n));
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    rows_[k].muS = muS[k];
+    rows_[k].muR = muR[k];
+  }
 }
 
 void WorldCore::addEffect(std::unique_ptr<Effect> e) {
@@ -92,7 +110,7 @@ int64_t World::addParticle(const Vec3& x, double radius, int material, const Vec
   WorldCore& c = *core_;
   const int64_t pid = c.nextId++;
   const std::size_t k = c.particles.add(pid, x.x(), x.y(), x.z(), radius,
-                                        c.table.material(material).density, material);
+                                        c.model().materials.material(material).density, material);
   c.particles.vx[k] = v.x();
   c.particles.vy[k] = v.y();
   c.particles.vz[k] = v.z();
@@ -111,7 +129,7 @@ ParticleState& World::editParticles() {
 Status World::resolveTimeStep() {
   WorldCore& c = *core_;
   const Model& m = c.model();
-  c.limits = computeTimeStepLimits(m, c.table, c.particles);
+  c.limits = computeTimeStepLimits(m, m.materials, c.particles);
   if (!c.limits.valid)
     return Error{m.sourceFile + ": time_step: no particle contact to size the step by (add "
                                 "particles and pair rows first)"};
@@ -144,7 +162,7 @@ void takeTimeStep(WorldCore& c, double dt) {
 
 Status World::setTimeStep(double dt) {
   WorldCore& c = *core_;
-  if (!c.limits.valid) c.limits = computeTimeStepLimits(c.model(), c.table, c.particles);
+  if (!c.limits.valid) c.limits = computeTimeStepLimits(c.model(), c.model().materials, c.particles);
   if (!(dt > 0.0) || !std::isfinite(dt)) return badStep(c);
   if (c.limits.valid && dt > c.limits.stableLimit) {
     std::ostringstream s;
@@ -162,7 +180,7 @@ Status World::setTimeStep(double dt) {
 
 Status World::setTimeStepUnchecked(double dt) {
   WorldCore& c = *core_;
-  if (!c.limits.valid) c.limits = computeTimeStepLimits(c.model(), c.table, c.particles);
+  if (!c.limits.valid) c.limits = computeTimeStepLimits(c.model(), c.model().materials, c.particles);
   if (!(dt > 0.0) || !std::isfinite(dt)) return badStep(c);
   takeTimeStep(c, dt);
   return {};
@@ -200,23 +218,21 @@ World::NeighborStats World::neighborStats() const {
 
 void World::setFriction(double muS, double muR) {
   WorldCore& c = *core_;
-  const int n = int(c.table.size());
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) {
-      PairParams& p = c.table.pairMutable(a, b);
-      p.muS = muS;
-      p.muR = muR;
-    }
+  std::fill(c.muS.begin(), c.muS.end(), muS);
+  std::fill(c.muR.begin(), c.muR.end(), muR);
+  c.applyFriction();
 }
 
 void World::restoreFriction() {
   WorldCore& c = *core_;
-  const int n = int(c.table.size());
+  const MaterialTable& mt = c.model().materials;
+  const int n = int(mt.size());
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
-      c.table.pairMutable(a, b).muS = c.model().materials.pair(a, b).muS;
-      c.table.pairMutable(a, b).muR = c.model().materials.pair(a, b).muR;
+      c.muS[std::size_t(a * n + b)] = mt.pair(a, b).muS;
+      c.muR[std::size_t(a * n + b)] = mt.pair(a, b).muR;
     }
+  c.applyFriction();
 }
 
 void World::addEffect(std::unique_ptr<Effect> effect) { core_->addEffect(std::move(effect)); }

@@ -33,7 +33,10 @@ class WorldCore : public StepContext {
 
   // state
   ParticleState particles;
-  MaterialTable table;  // the model's table; friction may be switched during preparation
+  // The friction in force, one (mu_s, mu_r) per pair row of the model's table (n x n): the
+  // model's own unless World::setFriction switched it (bed preparation packs with mu_s0,
+  // mu_r0, then runs with mu_s, mu_r). State: checkpoints carry it.
+  std::vector<double> muS, muR;
   NeighborList list;
   PairHistory history;
   // history by ids that the next rebuild attaches to its list (a checkpoint's); empty else
@@ -63,7 +66,11 @@ class WorldCore : public StepContext {
   // this step). Their pairs' history is carried out by ids first, as the list's slots no
   // longer name the same particles; the list is rebuilt at the next force evaluation.
   void removeParticlesIf(const std::vector<char>& flag);
-  PairTableView tableView() const { return viewOf(table); }
+  // The rows every contact kernel reads: the model's pair rows with the friction in force
+  // (derived: applyFriction makes them again from the model and muS, muR; nothing else
+  // writes them)
+  PairTableView tableView() const { return {rows_.data(), int(model_->materials.size())}; }
+  void applyFriction();
   void invalidate() { forcesValid = listValid = false; }
 
   void addEffect(std::unique_ptr<Effect> e);
@@ -81,6 +88,7 @@ class WorldCore : public StepContext {
   std::vector<int32_t> slotOfId;
 
  private:
+  std::vector<PairParams> rows_;  // tableView's
   std::shared_ptr<const Model> model_;
   std::vector<std::unique_ptr<Effect>> effects_;
   EffectPhases phases_;

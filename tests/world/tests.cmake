@@ -10,3 +10,5 @@ dem_add_test(world_fused_steps_test world/fused_steps_test.cpp)
 # The tangential and rolling history the World keeps per pair: turned with the pair, carried
 # through rebuilds and sorts into the blocks it has, dropped when the contact opens.
 dem_add_test(world_tangential_history_test world/tangential_history_test.cpp)
+# A friction switch is the World's state, not the model's; checkpoints carry it.
+dem_add_test(world_friction_switch_test world/friction_switch_test.cpp)

@@ -13,7 +13,7 @@
 namespace dem {
 
 struct Model;
-class MaterialTable;
+struct PairParams;
 struct ParticleState;
 
 // What an effect sees of its World during a step: the particles, the clock and the time
@@ -30,8 +30,10 @@ class StepContext {
   double time() const;      // s: the step's start (at endOfStep, its end)
   int64_t step() const;     // steps done (at endOfStep, including this one)
   double skin() const;      // the neighbour list's skin, m
-  // the pair table in force (World::setFriction may have switched its friction)
-  const MaterialTable& materials() const;
+  // The pair rows in force, n x n for the model's n materials (row a * n + b for materials
+  // a and b): model().materials' parameters with the friction World::setFriction may have
+  // switched to.
+  const PairParams* pairRows() const;
   // The particles [first, second) of thread t of a team of nt in this step: the pair plan's
   // cut (the walls and the integration follow it, so that a particle stays in one core's
   // cache), an even split for a team the plan is not for. An effect's loop over particles

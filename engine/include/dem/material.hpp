@@ -41,7 +41,6 @@ class MaterialTable {
   // Sets the symmetric pair row (a, b) and derives cDamp.
   void setPair(int a, int b, PairParams p);
   const PairParams& pair(int a, int b) const { return pairs_[a * materials_.size() + b]; }
-  PairParams& pairMutable(int a, int b) { return pairs_[a * materials_.size() + b]; }
 
  private:
   std::vector<Material> materials_;
