@@ -39,6 +39,7 @@
 #include "dem/bed.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/world.hpp"
 #include "scenes/bullet/box_drop.hpp"
 #include "scenes/bullet/bullet_world.hpp"
@@ -60,15 +61,15 @@ struct Options {
 
 Result<std::shared_ptr<const Model>> loadWithBed(const std::string& path, World*& out,
                                                  std::unique_ptr<World>& holder) {
-  Result<std::shared_ptr<const Model>> m = loadModel(path);
-  if (!m) return m.error();
-  holder = std::make_unique<World>(*m);
+  Result<Scene> sc = loadScene(path);
+  if (!sc) return sc.error();
+  holder = std::make_unique<World>(sc->model);
   std::fprintf(stderr, "%s: preparing the bed (%lld particles falling)...\n", path.c_str(),
-               (long long)(*m)->bed.falling.count);
-  Result<BedReport> bed = prepareFallingBed(*holder, (*m)->bed.falling);
+               (long long)sc->bed.falling.count);
+  Result<BedReport> bed = prepareFallingBed(*holder, sc->bed.falling);
   if (!bed) return bed.error();
   out = holder.get();
-  return m;
+  return sc->model;
 }
 
 // ---------------------------------------------------------------- box

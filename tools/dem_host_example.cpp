@@ -26,6 +26,7 @@
 #include "cli_number.hpp"
 #include "dem/bed.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/packing.hpp"
 #include "dem/particle_file.hpp"
 #include "dem/tool.hpp"
@@ -91,18 +92,19 @@ int main(int argc, char** argv) {
   }
   if (scene.empty()) scene = "configs/host_example.yaml";
 
-  // 1. the World, from a YAML scene (dem::Model could equally be filled in code)
-  dem::Result<std::shared_ptr<const dem::Model>> model = dem::loadModel(scene);
-  if (!model) return fail(model.error().message);
-  const dem::Model& m = **model;
-  dem::World world(*model);
-  if (m.bed.source == dem::BedSpec::Source::Falling) {
+  // 1. the World, from a YAML scene: its model (dem::Model could equally be filled in code)
+  // and its bed
+  dem::Result<dem::Scene> loaded = dem::loadScene(scene);
+  if (!loaded) return fail(loaded.error().message);
+  const dem::Scene& sc = *loaded;
+  dem::World world(sc.model);
+  if (sc.bed.source == dem::BedSpec::Source::Falling) {
     std::fprintf(stderr, "preparing the bed: %lld particles falling...\n",
-                 (long long)m.bed.falling.count);
-    dem::Result<dem::BedReport> bed = dem::prepareFallingBed(world, m.bed.falling);
+                 (long long)sc.bed.falling.count);
+    dem::Result<dem::BedReport> bed = dem::prepareFallingBed(world, sc.bed.falling);
     if (!bed) return fail(bed.error().message);
-  } else if (m.bed.source == dem::BedSpec::Source::File) {
-    dem::Result<int64_t> added = dem::io::addParticlesFromFile(world, m.bed.file);
+  } else if (sc.bed.source == dem::BedSpec::Source::File) {
+    dem::Result<int64_t> added = dem::io::addParticlesFromFile(world, sc.bed.file);
     if (!added) return fail(added.error().message);
   } else {
     return fail(scene + ": the scene has no bed");
@@ -118,8 +120,8 @@ int main(int argc, char** argv) {
   // at the drag speed (a faster plunge would blast the grains away: the tool warns above its
   // safe speed, dem::toolSafeSpeed). The scene's plate has its origin at its lower edge.
   dem::Aabb foot;
-  foot.lo = m.container.lo;
-  foot.hi = m.container.hi;
+  foot.lo = sc.model->container.lo;
+  foot.hi = sc.model->container.hi;
   const double surface = dem::measureSurface(world.particles(), foot, 8, 4).mean();
   dem::ToolPose start = dem::toolPose(world, tool);
   start.position.z() = surface + 2e-3;

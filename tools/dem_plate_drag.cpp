@@ -104,7 +104,7 @@ std::vector<std::string> studyFiles(const std::string& given) {
 // Where the scene's settings sit on the study: one line each; never silent.
 void placeOnStudy(const dem::PlateDragConfig& cfg, const dem::BedSizes& bed,
                   const std::vector<std::string>& studies) {
-  auto choice = dem::chooseAccuracyStudy(cfg.model->name, bed.count, studies);
+  auto choice = dem::chooseAccuracyStudy(cfg.scene.model->name, bed.count, studies);
   if (!choice) {
     std::printf("accuracy     not placed: %s (tools/dem_accuracy_study makes the study)\n",
                 choice.error().message.c_str());
@@ -231,9 +231,9 @@ int main(int argc, char** argv) {
     if (!opt.bedDir.empty())
       std::printf("steps        %lld to drag; the bed is the one prepared in %s\n",
                   (long long)e.dragSteps, opt.bedDir.c_str());
-    else if (cfg->model->bed.source == dem::BedSpec::Source::File)
+    else if (cfg->scene.bed.source == dem::BedSpec::Source::File)
       std::printf("steps        %lld to drag%s; the bed is read from %s (D50 %.4g mm)\n",
-                  (long long)e.dragSteps, perPacking, cfg->model->bed.file.path.c_str(),
+                  (long long)e.dragSteps, perPacking, cfg->scene.bed.file.path.c_str(),
                   e.bed.dMedian * 1e3);
     else
       std::printf("steps        at most %lld to prepare the bed, %lld to drag%s\n",
@@ -269,7 +269,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "dem_plate_drag: %s\n", r.error().message.c_str());
       return 1;
     }
-    const std::string dir = out.empty() ? cfg->model->output.directory : out;
+    const std::string dir = out.empty() ? cfg->scene.output.directory : out;
     if (r->interrupted) {
       std::printf("stopped with a checkpoint in %s; run the same command to resume\n",
                   r->runs.back().outDir.c_str());

@@ -13,6 +13,7 @@
 #include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "core/stop_request.hpp"
 #include "run/scene_runner.hpp"
 
@@ -74,18 +75,18 @@ int main(int argc, char** argv) {
   }
   if (scene.empty()) return dem::cli::badUsage(kProgram);
 
-  auto model = dem::loadModel(scene);
-  if (!model) {
-    std::fprintf(stderr, "dem_run: %s\n", model.error().message.c_str());
+  auto loaded = dem::loadScene(scene);
+  if (!loaded) {
+    std::fprintf(stderr, "dem_run: %s\n", loaded.error().message.c_str());
     return 1;
   }
-  const dem::Model& m = **model;
+  const dem::Scene& sc = *loaded;
   if (!opt.quiet) {
     // what this scene changes, and what it will cost, before any time is spent
     std::fprintf(stderr, "dem_run: scene %s\n", scene.c_str());
-    for (const std::string& line : dem::nonDefaultSettings(m))
+    for (const std::string& line : dem::nonDefaultSettings(sc))
       std::fprintf(stderr, "  %s\n", line.c_str());
-    auto cost = dem::estimateCost(m);
+    auto cost = dem::estimateCost(sc);
     if (!cost) {
       std::fprintf(stderr, "dem_run: %s\n", cost.error().message.c_str());
       return 1;
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "estimate: particles and step follow from the bed file\n");
   }
 
-  auto report = dem::runScene(*model, opt);
+  auto report = dem::runScene(sc, opt);
   if (!report) {
     std::fprintf(stderr, "dem_run: %s\n", report.error().message.c_str());
     return 1;

@@ -1,4 +1,5 @@
-// The YAML scene loader: loadModel / loadModelFromString (dem/model.hpp). The schema, its
+// The YAML scene loader: loadScene / loadModel and their FromString forms (dem/scene.hpp,
+// dem/model.hpp). The schema, its
 // units and its defaults are documented key by key in docs/config.md; this file is the only
 // place that reads it. Every key is checked (unknown keys, types, ranges, units) with the
 // file, line and key path in the message, then Model::validate() checks the whole.
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "io/mesh/mesh_loader.hpp"
 #include "io/tool_config.hpp"
 #include "io/yaml_reader.hpp"
@@ -238,8 +240,8 @@ SizeDistribution readSizes(const YamlMap& falling) {
   return d;
 }
 
-void readFallingBed(Model& m, const YamlValue& at, const YamlValue& effectsAt,
-                    bool haveContainer) {
+void readFallingBed(const Model& m, FallingBedSpec& s, const YamlValue& at,
+                    const YamlValue& effectsAt, bool haveContainer) {
   const YamlMap f = at.asMap();
   f.allowKeys({"count", "region", "sizes", "material", "seed", "initial_speed", "mu_s0", "mu_r0",
                "settle_time", "relax_kinetic", "max_relax_time", "checkpoint_interval",
@@ -247,7 +249,6 @@ void readFallingBed(Model& m, const YamlValue& at, const YamlValue& effectsAt,
   if (!m.effects.gravity)
     effectsAt.fail("bed.falling needs 'gravity' in effects (the falling method settles the bed "
                    "under gravity)");
-  FallingBedSpec& s = m.bed.falling;
   s.count = f.integer("count", Range::atLeast(1));
   const YamlValue regionAt = f.require("region", "a map {lo, hi} (m, or lo_mm, hi_mm)");
   const YamlMap region = regionAt.asMap();
@@ -283,25 +284,25 @@ void readFallingBed(Model& m, const YamlValue& at, const YamlValue& effectsAt,
   s.layers = int(f.integer("layers", 1, Range::between(1, 1000)));
 }
 
-void readBed(Model& m, const YamlMap& root, const YamlValue& effectsAt, bool haveContainer,
-             const std::filesystem::path& baseDir) {
+void readBed(const Model& m, BedSpec& out, const YamlMap& root, const YamlValue& effectsAt,
+             bool haveContainer, const std::filesystem::path& baseDir) {
   auto b = root.find("bed");
   if (!b) return;
   const YamlMap bed = b->asMap();
   bed.allowKeys({"falling", "file"});
   const std::string kind = bed.exactlyOne({"falling", "file"});
   if (kind == "falling") {
-    m.bed.source = BedSpec::Source::Falling;
-    readFallingBed(m, *bed.find("falling"), effectsAt, haveContainer);
+    out.source = BedSpec::Source::Falling;
+    readFallingBed(m, out.falling, *bed.find("falling"), effectsAt, haveContainer);
     return;
   }
-  m.bed.source = BedSpec::Source::File;
+  out.source = BedSpec::Source::File;
   const YamlMap f = bed.find("file")->asMap();
   f.allowKeys({"path", "material"});
   // relative paths are relative to the YAML file's folder, so a scene and its bed travel together
   const std::filesystem::path p = f.string("path");
-  m.bed.file.path = (p.is_absolute() ? p : baseDir / p).lexically_normal().string();
-  if (auto mat = f.find("material")) m.bed.file.material = particleMaterial(m, *mat);
+  out.file.path = (p.is_absolute() ? p : baseDir / p).lexically_normal().string();
+  if (auto mat = f.find("material")) out.file.material = particleMaterial(m, *mat);
 }
 
 void readTimeStep(Model& m, const YamlMap& root) {
@@ -341,13 +342,12 @@ void readPrecision(Model& m, const YamlMap& root) {
   }
 }
 
-void readOutput(Model& m, const YamlMap& root) {
+void readOutput(OutputSpec& s, const YamlMap& root) {
   auto o = root.find("output");
   if (!o) return;
   const YamlMap out = o->asMap();
   out.allowKeys({"directory", "vtu_interval", "series_interval", "checkpoint_interval",
                  "progress_interval"});
-  OutputSpec& s = m.output;
   s.directory = out.optString("directory").value_or("");
   s.vtuInterval = out.number("vtu_interval", s.vtuInterval, Range::nonNegative("s"));
   s.seriesInterval = out.number("series_interval", s.seriesInterval, Range::nonNegative("s"));
@@ -363,16 +363,16 @@ void readOutput(Model& m, const YamlMap& root) {
                           "directory: <folder> as well");
 }
 
-void readRun(Model& m, const YamlMap& root) {
+void readRun(RunSpec& s, const YamlMap& root) {
   auto r = root.find("run");
   if (!r) return;
   const YamlMap run = r->asMap();
   run.allowKeys({"duration"});
-  m.run.duration = run.number("duration", Range::nonNegative("s"));
+  s.duration = run.number("duration", Range::nonNegative("s"));
 }
 
-std::shared_ptr<const Model> buildModel(const std::string& text, const std::string& file,
-                                        const std::filesystem::path& baseDir) {
+Scene buildScene(const std::string& text, const std::string& file,
+                 const std::filesystem::path& baseDir) {
   const YamlValue doc = io::parseYaml(text, file);
   if (doc.node().IsNull()) doc.failExpected("a scene (a map with materials, interactions, ...)");
   const YamlMap root = doc.asMap();
@@ -396,7 +396,8 @@ std::shared_ptr<const Model> buildModel(const std::string& text, const std::stri
   }
   bool haveContainer = false;
   readContainer(*m, root, effectsAt, haveContainer);
-  readBed(*m, root, effectsAt, haveContainer, baseDir);
+  Scene scene;
+  readBed(*m, scene.bed, root, effectsAt, haveContainer, baseDir);
   if (auto t = root.find("tools")) {
     if (!m->effects.tools)
       t->fail("tools are given but 'tools' is not in effects, so they would be ignored; "
@@ -406,8 +407,13 @@ std::shared_ptr<const Model> buildModel(const std::string& text, const std::stri
   readTimeStep(*m, root);
   readNeighbor(*m, root);
   readPrecision(*m, root);
-  readOutput(*m, root);
-  readRun(*m, root);
+  readOutput(scene.output, root);
+  readRun(scene.run, root);
+  // a tool's relative report CSV goes to the scene's output folder when it has one
+  for (ToolSpec& t : m->tools)
+    if (!t.report.csv.empty() && !scene.output.directory.empty() &&
+        std::filesystem::path(t.report.csv).is_relative())
+      t.report.csv = (std::filesystem::path(scene.output.directory) / t.report.csv).string();
   // the whole-model checks (shared with code-built models)
   if (Status s = m->validate(); !s) throw ErrorException(s.error().message);
   // each tool's mesh, read and built once for every World made from the model
@@ -420,18 +426,19 @@ std::shared_ptr<const Model> buildModel(const std::string& text, const std::stri
     }
     m->toolMeshes.push_back(std::move(mesh));
   }
-  return m;
+  scene.model = std::move(m);
+  return scene;
 }
 
 }  // namespace
 
-Result<std::shared_ptr<const Model>> loadModel(const std::string& path) {
+Result<Scene> loadScene(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path + ": cannot open the scene file (missing or unreadable)"};
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    return buildModel(text.str(), path, std::filesystem::path(path).parent_path());
+    return buildScene(text.str(), path, std::filesystem::path(path).parent_path());
   } catch (const ErrorException& e) {
     return Error{e.what()};
   } catch (const YAML::Exception& e) {
@@ -439,16 +446,28 @@ Result<std::shared_ptr<const Model>> loadModel(const std::string& path) {
   }
 }
 
-Result<std::shared_ptr<const Model>> loadModelFromString(const std::string& yaml,
-                                                         const std::string& name) {
+Result<Scene> loadSceneFromString(const std::string& yaml, const std::string& name) {
   try {
     // no file, so relative bed paths are relative to the current directory
-    return buildModel(yaml, name, std::filesystem::path());
+    return buildScene(yaml, name, std::filesystem::path());
   } catch (const ErrorException& e) {
     return Error{e.what()};
   } catch (const YAML::Exception& e) {
     return Error{name + ": " + e.what()};
   }
+}
+
+Result<std::shared_ptr<const Model>> loadModel(const std::string& path) {
+  Result<Scene> s = loadScene(path);
+  if (!s) return s.error();
+  return s->model;
+}
+
+Result<std::shared_ptr<const Model>> loadModelFromString(const std::string& yaml,
+                                                         const std::string& name) {
+  Result<Scene> s = loadSceneFromString(yaml, name);
+  if (!s) return s.error();
+  return s->model;
 }
 
 }  // namespace dem

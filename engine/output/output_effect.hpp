@@ -12,6 +12,7 @@
 
 #include "dem/effect.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/world.hpp"
 #include "output/series_writer.hpp"
 #include "output/vtu_writer.hpp"

@@ -6,8 +6,7 @@
 
 namespace dem {
 
-BedSizes fallingBedSizes(const Model& m) {
-  const FallingBedSpec& f = m.bed.falling;
+BedSizes fallingBedSizes(const Model& m, const FallingBedSpec& f) {
   BedSizes s;
   s.count = f.count;
   s.dMin = f.sizes.minDiameter();
@@ -19,19 +18,20 @@ BedSizes fallingBedSizes(const Model& m) {
   return s;
 }
 
-Result<BedSizes> bedSizes(const Model& m) {
-  if (m.bed.source == BedSpec::Source::Falling) {
-    const int mat = m.bed.falling.material;
+Result<BedSizes> bedSizes(const Scene& sc) {
+  const Model& m = *sc.model;
+  if (sc.bed.source == BedSpec::Source::Falling) {
+    const int mat = sc.bed.falling.material;
     if (mat < 0 || mat >= int(m.materials.size()))
       return Error{m.sourceFile + ": bed.material: not a material of the scene"};
-    return fallingBedSizes(m);
+    return fallingBedSizes(m, sc.bed.falling);
   }
-  if (m.bed.source != BedSpec::Source::File)
+  if (sc.bed.source != BedSpec::Source::File)
     return Error{m.sourceFile + ": bed: the scene gives no bed (method 'falling' or a file)"};
-  auto recs = io::readBedFile(m, m.bed.file);
+  auto recs = io::readBedFile(m, sc.bed.file);
   if (!recs) return recs.error();
   if (recs->empty())
-    return Error{m.bed.file.path + ": expected at least one particle, the file has none"};
+    return Error{sc.bed.file.path + ": expected at least one particle, the file has none"};
   BedSizes s;
   s.count = int64_t(recs->size());
   s.rMinOf.assign(m.materials.size(), 0.0);

@@ -8,6 +8,7 @@
 
 #include "dem/error.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/particle_state.hpp"
 
 namespace dem {
@@ -23,11 +24,11 @@ struct BedSizes {
 };
 
 // The falling bed's, from its size distribution: no file is read.
-BedSizes fallingBedSizes(const Model& m);
+BedSizes fallingBedSizes(const Model& m, const FallingBedSpec& f);
 
 // The scene's bed: the falling bed's, or its bed file's (read; errors name the file and the
 // line, as the run's would). An error when the scene gives no bed.
-Result<BedSizes> bedSizes(const Model& m);
+Result<BedSizes> bedSizes(const Scene& scene);
 
 // One particle per material of the bed, its lightest: what computeTimeStepLimits needs to
 // size the step as the run will (the run takes the lightest particle of each material).

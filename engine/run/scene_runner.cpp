@@ -32,10 +32,11 @@ namespace fs = std::filesystem;
 // A fingerprint of everything that shapes the prepared bed: bed spec, materials and pairs,
 // walls, gravity, effects, time step and neighbour settings. A bed.ckpt is reused only for
 // the same fingerprint.
-std::string bedFingerprint(const Model& m) {
+std::string bedFingerprint(const Scene& sc) {
+  const Model& m = *sc.model;
   ByteWriter w;
   auto vec = [&](const Vec3& v) { w.put(v.x()); w.put(v.y()); w.put(v.z()); };
-  const BedSpec& b = m.bed;
+  const BedSpec& b = sc.bed;
   w.put<int32_t>(int32_t(b.source));
   const FallingBedSpec& f = b.falling;
   w.put(f.count);
@@ -130,21 +131,22 @@ struct Notes {
 // and saves bed.ckpt and bed.json. A falling bed with bed.falling.checkpoint_interval saves
 // its progress to bed.partial.ckpt and continues from there in the next call; at
 // opt.bedWallLimit it stops at such a checkpoint (rep.bedInterrupted, no bed.ckpt yet).
-Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& bedPath,
+Status prepareBed(const Scene& sc, const std::string& bedPath,
                   const std::string& bedJson, const RunOptions& opt, Progress& progress,
                   RunReport& rep) {
-  World w(model);
+  const std::shared_ptr<const Model>& model = sc.model;
   const Model& m = *model;
+  World w(model);
   BedReport bed;
   // a long preparation checkpoints itself beside the bed (bed.partial.ckpt) and resumes
   BedCheckpoints ck;
   ck.path = fs::path(bedPath).replace_extension(".partial.ckpt").string();
-  ck.fingerprint = bedFingerprint(m);
+  ck.fingerprint = bedFingerprint(sc);
   ck.model = model;
   const Clock::time_point t0 = Clock::now();
   if (opt.bedWallLimit >= 0.0)
     ck.stop = [&] { return secondsSince(t0) >= opt.bedWallLimit; };
-  if (m.bed.source == BedSpec::Source::Falling) {
+  if (sc.bed.source == BedSpec::Source::Falling) {
     std::string phase;
     auto onProgress = [&](const char* ph, double t, double tMax, double ke) {
       if (phase != ph) {
@@ -153,7 +155,7 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
       }
       progress.update(w.stepCount(), t, ke, "KE/particle J");
     };
-    auto r = prepareFallingBed(w, m.bed.falling, onProgress, &ck);
+    auto r = prepareFallingBed(w, sc.bed.falling, onProgress, &ck);
     progress.finishPhase();
     if (!r) return r.error();
     bed = *r;
@@ -166,8 +168,8 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
       rep.bedInterrupted = true;
       return {};
     }
-  } else if (m.bed.source == BedSpec::Source::File) {
-    auto added = io::addParticlesFromFile(w, m.bed.file);
+  } else if (sc.bed.source == BedSpec::Source::File) {
+    auto added = io::addParticlesFromFile(w, sc.bed.file);
     if (!added) return added.error();
     Status ts = w.resolveTimeStep();
     if (!ts) return ts;
@@ -193,10 +195,10 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
   Status s = w.saveCheckpoint(bedPath);
   if (!s) return s;
   JsonWriter j;
-  j.string("bed_fingerprint", bedFingerprint(m));
+  j.string("bed_fingerprint", bedFingerprint(sc));
   j.string("engine_version", sourceVersion());
   rep.bedEngineVersion = sourceVersion();
-  j.string("source", m.bed.source == BedSpec::Source::Falling ? "falling" : "file");
+  j.string("source", sc.bed.source == BedSpec::Source::Falling ? "falling" : "file");
   j.integer("particles", int64_t(w.particleCount()));
   j.number("settle_time_s", bed.settleTime);
   j.number("relax_time_s", bed.relaxTime);
@@ -216,11 +218,11 @@ Status prepareBed(const std::shared_ptr<const Model>& model, const std::string& 
 }
 
 // Reads bed.json into the report; false when it is missing or belongs to another bed.
-bool readBedJson(const std::string& path, const Model& m, RunReport& rep) {
+bool readBedJson(const std::string& path, const Scene& sc, RunReport& rep) {
   auto text = io::readFile(path);
   if (!text) return false;
   std::string fp, settled;
-  if (!jsonValue(*text, "bed_fingerprint", fp) || fp != bedFingerprint(m)) return false;
+  if (!jsonValue(*text, "bed_fingerprint", fp) || fp != bedFingerprint(sc)) return false;
   rep.phi0 = jsonNumber(*text, "phi0");
   rep.coordination = jsonNumber(*text, "Z");
   rep.surface = jsonNumber(*text, "surface_m");
@@ -231,7 +233,8 @@ bool readBedJson(const std::string& path, const Model& m, RunReport& rep) {
   return true;
 }
 
-Status writeSummary(const std::string& path, const Model& m, const RunReport& r, int threads) {
+Status writeSummary(const std::string& path, const Scene& sc, const RunReport& r, int threads) {
+  const Model& m = *sc.model;
   JsonWriter j;
   j.string("scene", m.name);
   j.string("source_file", m.sourceFile);
@@ -240,7 +243,7 @@ Status writeSummary(const std::string& path, const Model& m, const RunReport& r,
   j.integer("particles", r.particles);
   j.number("dt_s", r.dt);
   j.integer("steps", r.steps);
-  j.number("duration_s", m.run.duration);
+  j.number("duration_s", sc.run.duration);
   j.number("end_time_s", r.endTime);
   j.number("phi0", r.phi0);
   j.number("Z", r.coordination);
@@ -263,9 +266,9 @@ Status writeSummary(const std::string& path, const Model& m, const RunReport& r,
 
 }  // namespace
 
-Result<World> loadRunCheckpoint(std::shared_ptr<const Model> model, const std::string& path) {
-  const OutputSpec spec = model->output;
-  return World::loadCheckpoint(model, path, [&](World& w) {
+Result<World> loadRunCheckpoint(const Scene& sc, const std::string& path) {
+  const OutputSpec spec = sc.output;
+  return World::loadCheckpoint(sc.model, path, [&](World& w) {
     w.addEffect(std::make_unique<output::OutputEffect>(std::string(), spec));
   });
 }
@@ -273,11 +276,11 @@ Result<World> loadRunCheckpoint(std::shared_ptr<const Model> model, const std::s
 namespace {
 
 // The prepared bed at bedPath: reused when bed.json says it fits the scene, else prepared.
-Status prepareOrReuseBed(const std::shared_ptr<const Model>& model, const std::string& bedPath,
+Status prepareOrReuseBed(const Scene& sc, const std::string& bedPath,
                          const std::string& bedJson, const RunOptions& opt, Progress& progress,
                          RunReport& rep) {
   const Notes note{opt.quiet};
-  const bool reuse = opt.reuseBed && fs::exists(bedPath) && readBedJson(bedJson, *model, rep);
+  const bool reuse = opt.reuseBed && fs::exists(bedPath) && readBedJson(bedJson, sc, rep);
   rep.bedReused = reuse;
   if (reuse) {
     note("reusing the bed " + bedPath);
@@ -285,18 +288,19 @@ Status prepareOrReuseBed(const std::shared_ptr<const Model>& model, const std::s
   }
   if (fs::exists(bedPath)) note(bedPath + " is for another bed; preparing a new one");
   const Clock::time_point p0 = Clock::now();
-  Status s = prepareBed(model, bedPath, bedJson, opt, progress, rep);
+  Status s = prepareBed(sc, bedPath, bedJson, opt, progress, rep);
   rep.prepareWallTime = secondsSince(p0);
   return s;
 }
 
 }  // namespace
 
-Result<RunReport> ensureBed(std::shared_ptr<const Model> model, const RunOptions& opt) {
+Result<RunReport> ensureBed(const Scene& sc, const RunOptions& opt) {
+  if (!sc.model) return Error{"run: no model"};
   RunReport rep;
-  rep.outDir = !opt.outDir.empty() ? opt.outDir : model->output.directory;
+  rep.outDir = !opt.outDir.empty() ? opt.outDir : sc.output.directory;
   if (rep.outDir.empty())
-    return Error{model->sourceFile + ": output.directory: no folder for the bed"};
+    return Error{sc.model->sourceFile + ": output.directory: no folder for the bed"};
   std::error_code ec;
   fs::create_directories(rep.outDir, ec);
   if (ec) return Error{rep.outDir + ": cannot create the folder (" + ec.message() + ")"};
@@ -305,24 +309,25 @@ Result<RunReport> ensureBed(std::shared_ptr<const Model> model, const RunOptions
                                   ? opt.bedCheckpoint
                                   : (fs::path(rep.outDir) / "bed.ckpt").string();
   const std::string bedJson = fs::path(bedPath).replace_extension(".json").string();
-  Progress progress(model->output.progressInterval, opt.quiet);
-  if (Status s = prepareOrReuseBed(model, bedPath, bedJson, opt, progress, rep); !s)
+  Progress progress(sc.output.progressInterval, opt.quiet);
+  if (Status s = prepareOrReuseBed(sc, bedPath, bedJson, opt, progress, rep); !s)
     return s.error();
   return rep;
 }
 
-Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions& opt) {
+Result<RunReport> runScene(const Scene& sc, const RunOptions& opt) {
   const Clock::time_point t0 = Clock::now();
+  const std::shared_ptr<const Model>& model = sc.model;
   if (!model) return Error{"run: no model"};
   const Model& m = *model;
   if (Status v = m.validate(); !v) return v.error();
   const Notes note{opt.quiet};
   RunReport rep;
-  rep.outDir = !opt.outDir.empty() ? opt.outDir : m.output.directory;
+  rep.outDir = !opt.outDir.empty() ? opt.outDir : sc.output.directory;
   if (rep.outDir.empty())
     return Error{m.sourceFile + ": output.directory: no output folder (give one in the scene "
                                 "or with --out)"};
-  if (!(m.run.duration >= 0.0))
+  if (!(sc.run.duration >= 0.0))
     return Error{m.sourceFile + ": run.duration: must be >= 0 s (0: prepare the bed only)"};
   std::error_code ec;
   fs::create_directories(rep.outDir, ec);
@@ -347,18 +352,18 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
   }
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-  Progress progress(m.output.progressInterval, opt.quiet);
+  Progress progress(sc.output.progressInterval, opt.quiet);
 
   // the run world: continued from run.ckpt, or started from the (prepared or reused) bed
   std::unique_ptr<World> world;
   output::OutputEffect* out = nullptr;
   const bool resume = opt.resume && !opt.overwrite && fs::exists(runCkpt);
   if (resume) {
-    if (!readBedJson(bedJson, m, rep))
+    if (!readBedJson(bedJson, sc, rep))
       return Error{bedJson + ": missing or written for another bed; the scene changed since "
                              "the run started (pass --overwrite to start again)"};
     auto loaded = World::loadCheckpoint(model, runCkpt, [&](World& w) {
-      auto e = std::make_unique<output::OutputEffect>(rep.outDir, m.output);
+      auto e = std::make_unique<output::OutputEffect>(rep.outDir, sc.output);
       out = e.get();
       w.addEffect(std::move(e));
     });
@@ -378,14 +383,14 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
       if (n.size() == 20 && n.rfind("particles_", 0) == 0 && n.substr(16) == ".vtu")
         fs::remove(f.path(), ec);
     }
-    if (Status s = prepareOrReuseBed(model, bedPath, bedJson, opt, progress, rep); !s)
+    if (Status s = prepareOrReuseBed(sc, bedPath, bedJson, opt, progress, rep); !s)
       return s.error();
     if (rep.bedInterrupted) return rep;  // not finished: the next call resumes the bed
     // both paths start from the saved bed, so a reused bed runs exactly as a fresh one
     auto loaded = World::loadCheckpoint(model, bedPath);
     if (!loaded) return loaded.error();
     world = std::make_unique<World>(std::move(*loaded));
-    auto e = std::make_unique<output::OutputEffect>(rep.outDir, m.output);
+    auto e = std::make_unique<output::OutputEffect>(rep.outDir, sc.output);
     out = e.get();
     world->addEffect(std::move(e));
   }
@@ -402,7 +407,7 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
   }
 
   // the run phase: a whole number of steps from the run's first step
-  rep.steps = std::llround(m.run.duration / rep.dt);
+  rep.steps = std::llround(sc.run.duration / rep.dt);
   int64_t start = resume ? out->startStep() : w.stepCount();
   const int64_t endStep = start + rep.steps;
   if (resume) {
@@ -450,32 +455,34 @@ Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions&
   if (Status s = w.saveCheckpoint(in(kFinalCheckpoint)); !s) return s.error();
   rep.wallTime = secondsSince(t0);
   rep.finished = true;
-  if (Status s = writeSummary(summaryPath, m, rep, threads); !s) return s.error();
+  if (Status s = writeSummary(summaryPath, sc, rep, threads); !s) return s.error();
   return rep;
 }
 
 // ------------------------------------------------------------------ before a run
 
-Result<CostEstimate> estimateCost(const Model& m) {
+Result<CostEstimate> estimateCost(const Scene& sc) {
+  if (!sc.model) return Error{"run: no model"};
+  const Model& m = *sc.model;
   CostEstimate c;
-  auto sizes = bedSizes(m);  // a bed file is read here, and its errors stop the run here
+  auto sizes = bedSizes(sc);  // a bed file is read here, and its errors stop the run here
   if (!sizes) return sizes.error();
   c.sizes = *sizes;
   c.particles = sizes->count;
   // the lightest particle of each material sets the shortest contact, as in the run
   const ParticleState probe = lightestParticles(m, *sizes);
-  const FallingBedSpec& f = m.bed.falling;
+  const FallingBedSpec& f = sc.bed.falling;
   const TimeStepLimits lim = computeTimeStepLimits(m, m.materials, probe);
   if (!lim.valid) return Error{m.sourceFile + ": time_step: cannot size the step (no pair row?)"};
   c.contactTime = lim.contactTime;
   c.stableStepLimit = lim.stableLimit;
   c.dt = m.timeStep.dt > 0.0 ? m.timeStep.dt : m.timeStep.fractionOfContactTime * lim.contactTime;
   if (!(c.dt > 0.0)) return Error{m.sourceFile + ": time_step: no step"};
-  c.runSteps = std::llround(m.run.duration / c.dt);
+  c.runSteps = std::llround(sc.run.duration / c.dt);
   // the layers' holds too (an upper bound: the early batches hold fewer particles); a bed
   // read from a file is used as it is
   const double g = m.effects.gravity ? m.gravity.norm() : 0.0;
-  if (m.bed.source == BedSpec::Source::Falling)
+  if (sc.bed.source == BedSpec::Source::Falling)
     c.prepareStepsMax =
         std::llround((std::max(f.settleTime, f.maxRelaxTime) + f.maxRelaxTime +
                       double(f.layers - 1) * layerHoldTime(f, g)) / c.dt);
@@ -494,9 +501,11 @@ Result<CostEstimate> estimateCost(const Model& m) {
   return c;
 }
 
-std::vector<std::string> nonDefaultSettings(const Model& m) {
+std::vector<std::string> nonDefaultSettings(const Scene& sc) {
+  const Model& m = *sc.model;
   std::vector<std::string> out;
   const Model d;
+  const Scene dScene;
   auto num = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.6g", v);
@@ -527,8 +536,8 @@ std::vector<std::string> nonDefaultSettings(const Model& m) {
   if (m.container.size() != d.container.size())
     add("container", vec(m.container.lo) + " - " + vec(m.container.hi) + " m");
   for (const Wall& w : m.walls) add("wall " + w.name, "point " + vec(w.point) + ", normal " + vec(w.normal));
-  if (m.bed.source == BedSpec::Source::Falling) {
-    const FallingBedSpec& f = m.bed.falling;
+  if (sc.bed.source == BedSpec::Source::Falling) {
+    const FallingBedSpec& f = sc.bed.falling;
     add("bed", "falling, " + std::to_string(f.count) + " particles, d " +
                    num(f.sizes.minDiameter()) + "-" + num(f.sizes.maxDiameter()) + " m, seed " +
                    std::to_string(f.seed));
@@ -537,8 +546,8 @@ std::vector<std::string> nonDefaultSettings(const Model& m) {
     add("bed.packing_friction", "mu_s0 " + num(f.muS0) + ", mu_r0 " + num(f.muR0));
     add("bed.settle", num(f.settleTime) + " s, relax until " + num(f.relaxKinetic) +
                           " J/particle or " + num(f.maxRelaxTime) + " s");
-  } else if (m.bed.source == BedSpec::Source::File) {
-    add("bed", "file " + m.bed.file.path);
+  } else if (sc.bed.source == BedSpec::Source::File) {
+    add("bed", "file " + sc.bed.file.path);
   }
   if (m.timeStep.dt > 0.0) add("time_step.dt", num(m.timeStep.dt) + " s");
   if (m.timeStep.fractionOfContactTime > 0.0)
@@ -548,16 +557,16 @@ std::vector<std::string> nonDefaultSettings(const Model& m) {
     add("neighbor.skin_fraction", num(m.neighbor.skinFraction));
   if (m.neighbor.sortEvery != d.neighbor.sortEvery)
     add("neighbor.sort_every", std::to_string(m.neighbor.sortEvery));
-  const OutputSpec& o = m.output;
+  const OutputSpec& o = sc.output;
   if (!o.directory.empty()) add("output.directory", o.directory);
-  if (o.vtuInterval != d.output.vtuInterval) add("output.vtu_interval", num(o.vtuInterval) + " s");
-  if (o.seriesInterval != d.output.seriesInterval)
+  if (o.vtuInterval != dScene.output.vtuInterval) add("output.vtu_interval", num(o.vtuInterval) + " s");
+  if (o.seriesInterval != dScene.output.seriesInterval)
     add("output.series_interval", num(o.seriesInterval) + " s");
-  if (o.checkpointInterval != d.output.checkpointInterval)
+  if (o.checkpointInterval != dScene.output.checkpointInterval)
     add("output.checkpoint_interval", num(o.checkpointInterval) + " s");
-  if (o.progressInterval != d.output.progressInterval)
+  if (o.progressInterval != dScene.output.progressInterval)
     add("output.progress_interval", num(o.progressInterval) + " s");
-  add("run.duration", num(m.run.duration) + " s");
+  add("run.duration", num(sc.run.duration) + " s");
   return out;
 }
 

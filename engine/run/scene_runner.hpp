@@ -19,13 +19,14 @@
 
 #include "dem/error.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/world.hpp"
 #include "run/bed_sizes.hpp"
 
 namespace dem {
 
 struct RunOptions {
-  std::string outDir;      // output folder; empty: the model's output.directory
+  std::string outDir;      // output folder; empty: the scene's output.directory
   bool resume = false;     // continue from run.ckpt when the folder has one
   bool overwrite = false;  // replace a finished run (summary.json)
   int threads = 0;         // OpenMP threads (sets the process-wide count); 0: the default
@@ -75,21 +76,21 @@ struct RunReport {
 
 // Runs the scene in opt.outDir (created if missing). Errors name the file and what went
 // wrong; an Error never leaves a summary.json behind.
-Result<RunReport> runScene(std::shared_ptr<const Model> model, const RunOptions& opt);
+Result<RunReport> runScene(const Scene& scene, const RunOptions& opt);
 
 // Prepares the scene's bed into <opt.outDir>/bed.ckpt (and bed.json with phi_0, Z and the
 // free surface), or reuses the one there when it fits the scene. The report's packing fields
 // (phi0, coordination, surface) and bed times are filled; nothing runs past the bed.
-Result<RunReport> ensureBed(std::shared_ptr<const Model> model, const RunOptions& opt);
+Result<RunReport> ensureBed(const Scene& scene, const RunOptions& opt);
 
 // Loads a checkpoint the runner wrote during or at the end of a run (run.ckpt, final.ckpt):
 // they carry the output effect's state, so it is added, inert, before loading.
-Result<World> loadRunCheckpoint(std::shared_ptr<const Model> model, const std::string& path);
+Result<World> loadRunCheckpoint(const Scene& scene, const std::string& path);
 
 // A fingerprint of everything that shapes a prepared bed (bed.json "bed_fingerprint"): the
 // bed spec, materials and pairs, walls, gravity, effects, time step and neighbour settings;
 // not the tools, the run or the outputs. A bed.ckpt is reused only for the same fingerprint.
-std::string bedFingerprint(const Model& model);
+std::string bedFingerprint(const Scene& scene);
 
 // What a run will cost, before it starts.
 struct CostEstimate {
@@ -102,10 +103,10 @@ struct CostEstimate {
   int64_t prepareStepsMax = 0;  // the falling bed's settle + relax limits / dt (a file's: 0)
   double memoryBytes = 0.0;  // particles and a typical neighbour list, rough
 };
-Result<CostEstimate> estimateCost(const Model& model);
+Result<CostEstimate> estimateCost(const Scene& scene);
 
 // The scene's settings that differ from the defaults, one "key = value" line each
 // (materials and pair rows always), for the run log.
-std::vector<std::string> nonDefaultSettings(const Model& model);
+std::vector<std::string> nonDefaultSettings(const Scene& scene);
 
 }  // namespace dem

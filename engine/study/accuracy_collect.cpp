@@ -249,7 +249,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
         return io::jsonValue(text, key, v) ? v : std::string();
       };
       const double est = io::jsonNumber(j, "estimated_wall_s"), wall = io::jsonNumber(s, "wall_time_s");
-      csv << r.p->name << ',' << study.base.model->name << ',' << r.p->setting << ',' << r.p->value
+      csv << r.p->name << ',' << study.base.scene.model->name << ',' << r.p->setting << ',' << r.p->value
           << ',' << r.p->seed << ',' << (r.p == &referencePoint(study) ? 1 : 0) << ','
           << (r.p->reuseBed ? 1 : 0) << ',' << num(r.p->s.dtFraction) << ','
           << num(io::jsonNumber(s, "dt_s")) << ',' << num(r.p->s.kn) << ',' << num(r.p->s.sizeScale)
@@ -304,7 +304,7 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
   io::JsonWriter j;
   j.string("study_file", study.file);
   j.string("scene_file", study.scenePath);
-  j.string("scene", study.base.model->name);
+  j.string("scene", study.base.scene.model->name);
   j.string("reference_point", referencePoint(study).name);
   j.integer("noise_repeats", out.noiseRepeats);
   std::vector<double> seeds;
@@ -314,13 +314,13 @@ Result<AccuracySummary> collectAccuracyStudy(const AccuracyStudy& study, const s
   j.boolean("reuse_bed", study.reuseBed);
   j.number("reference_dt_fraction", study.reference.dtFraction);
   j.number("reference_kn_N_per_m", study.reference.kn);
-  j.number("reference_d50_m", study.base.model->bed.falling.sizes.median());
+  j.number("reference_d50_m", study.base.scene.bed.falling.sizes.median());
   j.number("reference_skin_fraction", study.reference.skinFraction);
   j.boolean("reference_rolling", study.reference.rolling);
   j.boolean("reference_rotation", study.reference.rotation);
   j.string("reference_pair_results", pairResultPrecisionName(study.reference.pairResults));
   j.number("largest_stable_dt_fraction", [&] {
-    const TimeStepLimits lim = limitsOf(*study.base.model);
+    const TimeStepLimits lim = limitsOf(study.base.scene);
     return lim.valid ? lim.stableLimit / lim.contactTime : std::nan("");
   }());
   j.number("drag_distance_m", study.base.drag.distance);

@@ -120,7 +120,7 @@ Result<std::vector<AccuracyNote>> placeOnAccuracyStudy(const PlateDragConfig& sc
     }
     return s;
   };
-  const Model& m = *scene.model;
+  const Model& m = *scene.scene.model;
   const AccuracySettings here = settingsOf(m, bed);
   struct Numeric {
     const char* setting;

@@ -17,11 +17,11 @@ namespace fs = std::filesystem;
 
 Result<PlateDragConfig> pointConfig(const AccuracyStudy& study, const AccuracyPoint& p) {
   PlateDragConfig c = study.base;
-  auto m = std::make_shared<Model>(*study.base.model);
-  m->bed.falling.seed = p.seed;
-  if (Status s = applySettings(*m, p.s, settingsOf(*study.base.model)); !s) return s.error();
-  m->output.progressInterval = study.base.model->output.progressInterval;
-  c.model = m;
+  auto m = std::make_shared<Model>(*study.base.scene.model);
+  c.scene.bed.falling.seed = p.seed;
+  if (Status s = applySettings(*m, c.scene.bed.falling, p.s, settingsOf(study.base.scene)); !s)
+    return s.error();
+  c.scene.model = m;
   c.sweep.clear();
   return c;
 }
@@ -35,7 +35,7 @@ const AccuracyPoint& referencePoint(const AccuracyStudy& study) { return study.p
 double pointCost(const AccuracyStudy& study, const AccuracyPoint& p) {
   auto c = pointConfig(study, p);
   if (!c) return 0.0;
-  auto e = estimateCost(*c->model);
+  auto e = estimateCost(c->scene);
   if (!e) return 0.0;
   const PlateDragSpec& d = c->drag;
   const double dragTime = d.relaxTime + d.rampTime +
@@ -80,12 +80,12 @@ Result<PlateDragResult> runAccuracyPoint(const AccuracyStudy& study, const Accur
     j.number("dt_fraction", p.s.dtFraction);
     j.number("kn_N_per_m", p.s.kn);
     j.number("size_scale", p.s.sizeScale);
-    j.number("d50_m", cfg->model->bed.falling.sizes.median());
+    j.number("d50_m", cfg->scene.bed.falling.sizes.median());
     j.number("skin_fraction", p.s.skinFraction);
-    j.boolean("rolling", cfg->model->effects.rolling);
-    j.boolean("rotation", cfg->model->effects.rotation);
+    j.boolean("rolling", cfg->scene.model->effects.rolling);
+    j.boolean("rotation", cfg->scene.model->effects.rotation);
     j.string("pair_results",
-             pairResultPrecisionName(cfg->model->precision.resolvedPairResults()));
+             pairResultPrecisionName(cfg->scene.model->precision.resolvedPairResults()));
     j.integer("estimated_particles", est->particles);
     j.number("estimated_dt_s", est->dt);
     j.integer("estimated_prepare_steps", p.reuseBed ? 0 : est->prepareSteps);

@@ -26,10 +26,15 @@ AccuracySettings settingsOf(const Model& m, const BedSizes& bed) {
   return s;
 }
 
-AccuracySettings settingsOf(const Model& m) { return settingsOf(m, fallingBedSizes(m)); }
-TimeStepLimits limitsOf(const Model& m) { return limitsOf(m, fallingBedSizes(m)); }
+AccuracySettings settingsOf(const Scene& sc) {
+  return settingsOf(*sc.model, fallingBedSizes(*sc.model, sc.bed.falling));
+}
+TimeStepLimits limitsOf(const Scene& sc) {
+  return limitsOf(*sc.model, fallingBedSizes(*sc.model, sc.bed.falling));
+}
 
-Status applySettings(Model& m, const AccuracySettings& s, const AccuracySettings& ref) {
+Status applySettings(Model& m, FallingBedSpec& bed, const AccuracySettings& s,
+                     const AccuracySettings& ref) {
   m.timeStep.dt = 0.0;
   m.timeStep.fractionOfContactTime = s.dtFraction;
   if (s.kn != ref.kn && ref.kn > 0.0) {  // every row scaled: k_t/k_n and the rows' ratios kept
@@ -45,12 +50,11 @@ Status applySettings(Model& m, const AccuracySettings& s, const AccuracySettings
       }
   }
   if (s.sizeScale != 1.0) {  // same container and bed depth: count / scale^3
-    SizeDistribution& z = m.bed.falling.sizes;
+    SizeDistribution& z = bed.sizes;
     z.dMin *= s.sizeScale;
     z.dMax *= s.sizeScale;
     for (double& d : z.tableD) d *= s.sizeScale;
-    m.bed.falling.count = std::max<int64_t>(
-        1, std::llround(double(m.bed.falling.count) / std::pow(s.sizeScale, 3)));
+    bed.count = std::max<int64_t>(1, std::llround(double(bed.count) / std::pow(s.sizeScale, 3)));
   }
   m.neighbor.skin = 0.0;
   m.neighbor.skinFraction = s.skinFraction;

@@ -93,11 +93,11 @@ Result<AccuracyStudy> loadAccuracyStudy(const std::string& path) {
     st.errorThreshold = root.number("error_threshold", 2.0, Range::positive("noise spreads"));
     if (auto d = root.find("drag")) parseDragOverride(d->asMap(), st.base.drag);
     if (!st.fields) st.base.drag.fields.reset();
-    if (st.base.model->bed.source != BedSpec::Source::Falling)
+    if (st.base.scene.bed.source != BedSpec::Source::Falling)
       sceneKey.fail("the study needs a scene with a falling bed (bed seeds, size scaling)");
-    st.reference = settingsOf(*st.base.model);
+    st.reference = settingsOf(st.base.scene);
     const double stable = [&] {
-      const TimeStepLimits lim = limitsOf(*st.base.model);
+      const TimeStepLimits lim = limitsOf(st.base.scene);
       return lim.valid ? lim.stableLimit / lim.contactTime : 0.0;
     }();
     if (auto r = root.find("reference")) {

@@ -18,9 +18,9 @@ namespace fs = std::filesystem;
 Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDragOptions& opt,
                                      const Packing* packing) {
   const auto t0 = PlateDragRun::Clock::now();
-  auto scene = plateDragScene(*cfg.model, packing);
+  const Scene scene = plateDragScene(cfg.scene, packing);
   PlateDragResult res;
-  res.outDir = opt.outDir.empty() ? scene->output.directory : opt.outDir;
+  res.outDir = opt.outDir.empty() ? scene.output.directory : opt.outDir;
   if (res.outDir.empty()) return Error{cfg.file + ": output.directory: no output folder (give one or --out)"};
   std::error_code ec;
   fs::create_directories(res.outDir, ec);
@@ -38,7 +38,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 
   // 1. the bed, prepared once without the plate and reused
-  auto bed = preparePlateDragBed(*scene, opt, res.outDir);
+  auto bed = preparePlateDragBed(scene, opt, res.outDir);
   if (!bed) return bed.error();
   if (bed->bedInterrupted) {  // stopped at the wall limit with a checkpoint: run again
     res.interrupted = true;

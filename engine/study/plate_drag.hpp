@@ -23,6 +23,7 @@
 #include "dem/error.hpp"
 #include "analysis/fields_probe.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "run/bed_sizes.hpp"
 
 namespace dem {
@@ -54,7 +55,7 @@ struct Packing {
 
 struct PlateDragConfig {
   std::string file;
-  std::shared_ptr<const Model> model;
+  Scene scene;                  // the scene file's model, bed, run and outputs
   PlateDragSpec drag;
   std::vector<Packing> sweep;   // empty: the model's own packing only
 };

@@ -38,27 +38,31 @@ Result<RunReport> readBed(const std::string& dir, const std::string* fingerprint
 
 }  // namespace
 
-std::shared_ptr<const Model> plateDragScene(const Model& m, const Packing* k) {
-  auto out = std::make_shared<Model>(m);
+Scene plateDragScene(const Scene& scene, const Packing* k) {
+  Scene out = scene;
   if (k) {
-    out->bed.falling.muS0 = k->muS0;
-    out->bed.falling.muR0 = k->muR0;
-    out->bed.falling.seed = k->seed;
-    if (k->layers > 0) out->bed.falling.layers = k->layers;
-    if (k->region) out->bed.falling.region = *k->region;
+    FallingBedSpec& f = out.bed.falling;
+    f.muS0 = k->muS0;
+    f.muR0 = k->muR0;
+    f.seed = k->seed;
+    if (k->layers > 0) f.layers = k->layers;
+    if (k->region) f.region = *k->region;
   }
   return out;
 }
 
-std::shared_ptr<const Model> plateDragBedScene(const Model& m) {
-  auto out = std::make_shared<Model>(m);
-  out->tools.clear();
-  out->output.vtuInterval = 0.0;
-  out->output.seriesInterval = 0.0;
+Scene plateDragBedScene(const Scene& scene) {
+  Scene out = scene;
+  auto m = std::make_shared<Model>(*scene.model);
+  m->tools.clear();
+  m->toolMeshes.clear();
+  out.model = std::move(m);
+  out.output.vtuInterval = 0.0;
+  out.output.seriesInterval = 0.0;
   return out;
 }
 
-Result<RunReport> preparePlateDragBed(const Model& scene, const PlateDragOptions& opt,
+Result<RunReport> preparePlateDragBed(const Scene& scene, const PlateDragOptions& opt,
                                       const std::string& outDir) {
   RunOptions bo;
   bo.outDir = (fs::path(outDir) / "bed").string();
@@ -68,7 +72,7 @@ Result<RunReport> preparePlateDragBed(const Model& scene, const PlateDragOptions
   if (opt.bedDir.empty()) return ensureBed(plateDragBedScene(scene), bo);
   // another run's bed; with bedDirSameScene it must be the one this scene would prepare
   const std::string sceneBed =
-      opt.bedDirSameScene ? bedFingerprint(*plateDragBedScene(scene)) : std::string();
+      opt.bedDirSameScene ? bedFingerprint(plateDragBedScene(scene)) : std::string();
   return readBed(opt.bedDir, opt.bedDirSameScene ? &sceneBed : nullptr);
 }
 

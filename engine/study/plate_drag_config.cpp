@@ -91,7 +91,7 @@ Aabb parseRegion(const YamlValue& at, const Aabb& sceneRegion) {
   return a;
 }
 
-void parseSweep(const YamlMap& sw, const Model& m, std::vector<Packing>& out) {
+void parseSweep(const YamlMap& sw, const Scene& scene, std::vector<Packing>& out) {
   sw.allowKeys({"packings"});
   for (const YamlValue& e : sw.require("packings", "a list of {mu_s0, mu_r0, seed}").asList(1)) {
     const YamlMap p = e.asMap();
@@ -101,7 +101,7 @@ void parseSweep(const YamlMap& sw, const Model& m, std::vector<Packing>& out) {
     k.muR0 = p.number("mu_r0", Range::nonNegative());
     k.seed = uint64_t(p.integer("seed", 1, Range::atLeast(0)));
     k.layers = int(p.integer("layers", 0, Range::between(1, 1000)));
-    if (auto r = p.find("region")) k.region = parseRegion(*r, m.bed.falling.region);
+    if (auto r = p.find("region")) k.region = parseRegion(*r, scene.bed.falling.region);
     out.push_back(k);
   }
 }
@@ -111,21 +111,21 @@ void parseSweep(const YamlMap& sw, const Model& m, std::vector<Packing>& out) {
 Result<PlateDragConfig> loadPlateDragConfig(const std::string& path) {
   PlateDragConfig cfg;
   cfg.file = path;
-  auto model = loadModel(path);
-  if (!model) return model.error();
-  cfg.model = *model;
+  auto scene = loadScene(path);
+  if (!scene) return scene.error();
+  cfg.scene = std::move(*scene);
   auto text = io::readFile(path);
   if (!text) return text.error();
   try {
     const YamlMap root = io::parseYaml(*text, path).asMap();
     parseDrag(root.require("plate_drag", "the plate-drag section").asMap(), cfg.drag);
-    if (auto sw = root.find("sweep")) parseSweep(sw->asMap(), *cfg.model, cfg.sweep);
+    if (auto sw = root.find("sweep")) parseSweep(sw->asMap(), cfg.scene, cfg.sweep);
     bool found = false;
-    for (const ToolSpec& t : cfg.model->tools) found |= t.name == cfg.drag.tool;
+    for (const ToolSpec& t : cfg.scene.model->tools) found |= t.name == cfg.drag.tool;
     if (!found)
       root.require("plate_drag", "").asMap().require("tool", "").fail(
           "no tool named '" + cfg.drag.tool + "' in the scene's tools: list");
-    if (!cfg.model->effects.tools)
+    if (!cfg.scene.model->effects.tools)
       root.value().fail("plate_drag: the scene's effects must list 'tools'");
   } catch (const ErrorException& e) {
     return Error{e.what()};

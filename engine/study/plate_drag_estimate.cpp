@@ -40,9 +40,9 @@ namespace {
 void calibrate(const Model& scene, const BedSizes& bed, double dt, PlateDragEstimate& e) {
   auto m = std::make_shared<Model>(scene);
   m->tools.clear();
+  m->toolMeshes.clear();
   m->effects.tools = false;
   m->effects.gravity = false;
-  m->output = OutputSpec{};
   const double d = bed.dMedian;
   const double pitch = d * (1.0 - 1e-3);  // in-layer spacing: overlap 1e-3 d
   const double layerGap = d * 1.01;       // across layers: in the list, not touching
@@ -84,7 +84,7 @@ void calibrate(const Model& scene, const BedSizes& bed, double dt, PlateDragEsti
 Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int threads,
                                             const std::string& bedDir) {
   if (threads > 0) omp_set_num_threads(threads);
-  auto c = estimateCost(*cfg.model);
+  auto c = estimateCost(cfg.scene);
   if (!c) return c.error();
   PlateDragEstimate e;
   const PlateDragSpec& d = cfg.drag;
@@ -109,7 +109,7 @@ Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int thre
   e.dragSteps = std::llround(dragTime / c->dt);
   e.particleSteps = double(e.particles) * double(e.prepareSteps + e.dragSteps) * runs;
   e.memoryBytes = c->memoryBytes;
-  calibrate(*cfg.model, c->sizes, c->dt, e);
+  calibrate(*cfg.scene.model, c->sizes, c->dt, e);
   e.projectedSeconds = e.measuredParticleStepsPerSecond > 0.0
                            ? e.particleSteps / e.measuredParticleStepsPerSecond
                            : 0.0;

@@ -44,7 +44,7 @@ Aabb worldBounds(const Aabb& local, const Vec3& x, const Quat& q) {
 // clock starts when the tool is added).
 Status preparePlate(PlateDragRun& run) {
   const PlateDragSpec& d = run.drag;
-  const Model& scene = *run.scene;
+  const Model& scene = *run.scene.model;
   const std::size_t k = plateIndex(scene, d.tool);
   const ToolSpec& spec = scene.tools[k];
   // the mesh the model built (a scene from a file), else built here (a scene made in code)
@@ -146,7 +146,7 @@ Status startStepping(PlateDragRun& run) {
 
 }  // namespace
 
-PlateDragRun::PlateDragRun(std::string sceneFileName, std::shared_ptr<const Model> packingScene,
+PlateDragRun::PlateDragRun(std::string sceneFileName, Scene packingScene,
                            PlateDragSpec dragSpec, PlateDragOptions runOptions, std::string folder,
                            Clock::time_point started)
     : sceneFile(std::move(sceneFileName)),
@@ -155,7 +155,7 @@ PlateDragRun::PlateDragRun(std::string sceneFileName, std::shared_ptr<const Mode
       options(std::move(runOptions)),
       outDir(std::move(folder)),
       callStart(started),
-      progress(scene->output.progressInterval, options.quiet),
+      progress(scene.output.progressInterval, options.quiet),
       series(drag.averageRate) {}
 
 std::string PlateDragRun::file(const char* name) const {
@@ -170,10 +170,10 @@ Aabb plateStartBounds(const PlateDragRun& run) {
 Status insertPlate(PlateDragRun& run, const RunReport& bed, bool atOtherSettings) {
   if (Status s = preparePlate(run); !s) return s;
   const PlateDragSpec& d = run.drag;
-  const Model& m = *run.scene;
+  const Model& m = *run.scene.model;
   std::error_code ec;
   fs::remove(run.file("drag.ckpt"), ec);
-  auto loaded = World::loadCheckpoint(run.scene, bed.outDir + "/bed.ckpt");
+  auto loaded = World::loadCheckpoint(run.scene.model, bed.outDir + "/bed.ckpt");
   if (!loaded) return loaded.error();
   run.world = std::make_unique<World>(std::move(*loaded));
   World& w = *run.world;
@@ -228,7 +228,7 @@ Status resumePlateDrag(PlateDragRun& run, const RunReport& bed) {
   run.plate.position = Vec3(run.state.x0, run.state.y0, run.state.z0);  // the plate as it was added
   const std::string ckpt = run.file("drag.ckpt");
   Status added;
-  auto loaded = World::loadCheckpoint(run.scene, ckpt,
+  auto loaded = World::loadCheckpoint(run.scene.model, ckpt,
                                       [&](World& w) { added = addPlateAndRecorders(run, w, bed); });
   if (!added) return added.error();
   // a checkpoint another build of the drag wrote may hold other effects: say how to go on

@@ -41,7 +41,7 @@ PlateDragMeasures measurePlateDrag(const PlateDragSpec& d, double phi0,
 
 PlateDragMeasures measurePlateDrag(const PlateDragRun& run, double phi0) {
   const ParticleState& p = run.world->particles();
-  const Aabb& container = run.scene->container;
+  const Aabb& container = run.scene.model->container;
   const SurfaceProfile& before = run.before;
   // the surface after on the bins of the one before, in the band the plate started in
   const Aabb wb0 = plateStartBounds(run);

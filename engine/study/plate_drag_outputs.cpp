@@ -18,7 +18,8 @@ namespace {
 std::string summaryJson(const PlateDragRun& run, const PlateDragResult& res,
                         const PlateDragMeasures& measures, const std::string& bedFolder) {
   const PlateDragSpec& d = run.drag;
-  const Model& m = *run.scene;
+  const Model& m = *run.scene.model;
+  const FallingBedSpec& bed = run.scene.bed.falling;
   io::JsonWriter j;
   // the builds that ran the drag and prepared its bed (dem/version.hpp)
   j.string("engine_version", sourceVersion());
@@ -53,11 +54,11 @@ std::string summaryJson(const PlateDragRun& run, const PlateDragResult& res,
   j.number("yield_distance_m", d.yieldDistance);
   j.number("tip_depth_m", d.depth);
   j.number("speed_m_per_s", d.speed);
-  j.number("mu_s0", m.bed.falling.muS0);
-  j.number("mu_r0", m.bed.falling.muR0);
-  j.integer("layers", m.bed.falling.layers);
+  j.number("mu_s0", bed.muS0);
+  j.number("mu_r0", bed.muR0);
+  j.integer("layers", bed.layers);
   {
-    const Aabb& r = m.bed.falling.region;
+    const Aabb& r = bed.region;
     j.numbers("bed_region_m", {r.lo.x(), r.lo.y(), r.lo.z(), r.hi.x(), r.hi.y(), r.hi.z()});
   }
   j.integer("removed_for_insertion", res.removedForInsertion);

@@ -31,14 +31,14 @@ namespace dem {
 
 // ---------------------------------------------------------------- the scenes
 
-// The scene of one packing: the model with the packing's friction, seed, layers and region
-// (the model itself when `packing` is null).
-std::shared_ptr<const Model> plateDragScene(const Model& m, const Packing* packing);
+// The scene of one packing: the scene's bed with the packing's friction, seed, layers and
+// region (the scene itself when `packing` is null).
+Scene plateDragScene(const Scene& scene, const Packing* packing);
 
 // The bed's scene: the same model without its tools (the bed is prepared without the plate
 // and saved once, so every tool variant is dragged through the same packing), and no
 // snapshots or series during preparation.
-std::shared_ptr<const Model> plateDragBedScene(const Model& m);
+Scene plateDragBedScene(const Scene& scene);
 
 // ---------------------------------------------------------------- 1. the bed
 
@@ -47,7 +47,7 @@ std::shared_ptr<const Model> plateDragBedScene(const Model& m);
 // folder, checked against this scene's own with opt.bedDirSameScene. The report's packing
 // (phi0, coordination, surface) is the bed's; bedInterrupted: the preparation stopped at
 // opt.wallLimit with its checkpoint, and nothing else may run.
-Result<RunReport> preparePlateDragBed(const Model& scene, const PlateDragOptions& opt,
+Result<RunReport> preparePlateDragBed(const Scene& scene, const PlateDragOptions& opt,
                                       const std::string& outDir);
 
 // ---------------------------------------------------------------- the run
@@ -60,7 +60,7 @@ struct PlateDragRun {
   using Clock = std::chrono::steady_clock;
 
   // `started`: when this call began, for the wall time a checkpoint records
-  PlateDragRun(std::string sceneFileName, std::shared_ptr<const Model> packingScene,
+  PlateDragRun(std::string sceneFileName, Scene packingScene,
                PlateDragSpec dragSpec, PlateDragOptions runOptions, std::string folder,
                Clock::time_point started = Clock::now());
   PlateDragRun(const PlateDragRun&) = delete;
@@ -71,7 +71,7 @@ struct PlateDragRun {
 
   // what the run is
   std::string sceneFile;                // the scene YAML, for errors
-  std::shared_ptr<const Model> scene;   // the packing's scene (plateDragScene), with the plate
+  Scene scene;                          // the packing's scene (plateDragScene), with the plate
   PlateDragSpec drag;
   PlateDragOptions options;             // quiet and wallLimit are read while stepping
   std::string outDir;

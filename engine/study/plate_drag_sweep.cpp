@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDragOptions& opt) {
   SweepResult out;
   if (cfg.sweep.empty()) return Error{cfg.file + ": sweep.packings: the scene lists no packings to sweep"};
-  const std::string dir = opt.outDir.empty() ? cfg.model->output.directory : opt.outDir;
+  const std::string dir = opt.outDir.empty() ? cfg.scene.output.directory : opt.outDir;
   std::vector<std::size_t> order;
   for (int k : opt.packings) {
     if (k < 0 || std::size_t(k) >= cfg.sweep.size())

@@ -110,13 +110,8 @@ Result<ToolId> addTool(World& world, const ToolSpec& spec, std::shared_ptr<const
 Status addModelTools(World& world, const ToolFiles& files) {
   const Model& m = world.model();
   for (std::size_t k = 0; k < m.tools.size(); ++k) {
-    ToolSpec s = m.tools[k];
-    // a relative CSV goes to the run's output folder when there is one
-    if (!s.report.csv.empty() && !m.output.directory.empty() &&
-        std::filesystem::path(s.report.csv).is_relative())
-      s.report.csv = (std::filesystem::path(m.output.directory) / s.report.csv).string();
-    Result<ToolId> r =
-        addToolWithMesh(world, s, k < m.toolMeshes.size() ? m.toolMeshes[k] : nullptr, files);
+    Result<ToolId> r = addToolWithMesh(world, m.tools[k],
+                                       k < m.toolMeshes.size() ? m.toolMeshes[k] : nullptr, files);
     if (!r) return Error{(m.sourceFile.empty() ? std::string() : m.sourceFile + ": tools: ") +
                          r.error().message};
   }

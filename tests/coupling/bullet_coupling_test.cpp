@@ -30,6 +30,7 @@
 #include "dem/bed.hpp"
 #include "dem/bullet_coupling.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/world.hpp"
 #include "scenes/bullet/box_drop.hpp"
 #include "scenes/bullet/bullet_world.hpp"
@@ -70,12 +71,11 @@ struct Bed {
 const Bed& bed() {
   static const Bed b = [] {
     Bed r;
-    Result<std::shared_ptr<const Model>> m =
-        loadModel(std::string(DEM_SOURCE_DIR) + "/configs/bullet_box_drop.yaml");
-    REQUIRE(m.ok());
-    r.model = *m;
+    Result<Scene> sc = loadScene(std::string(DEM_SOURCE_DIR) + "/configs/bullet_box_drop.yaml");
+    REQUIRE(sc.ok());
+    r.model = sc->model;
     World w(r.model);
-    Result<BedReport> rep = prepareFallingBed(w, r.model->bed.falling);
+    Result<BedReport> rep = prepareFallingBed(w, sc->bed.falling);
     REQUIRE(rep.ok());
     const Vec3 c = 0.5 * (r.model->container.lo + r.model->container.hi);
     r.surface = scenes::bedSurfaceUnder(w, r.model->container, c.x(), c.y(),

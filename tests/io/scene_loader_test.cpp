@@ -9,6 +9,7 @@
 
 #include "dem/bed.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "io/scene_errors.hpp"
 #include "scenes/yaml_scenes.hpp"
 
@@ -144,10 +145,11 @@ neighbor: {skin_mm: 0.07, skin_fraction: 0.3, sort_every: 10}
 output: {directory: out/full, vtu_interval: 0.05, series_interval: 0.005, checkpoint_interval: 0.1, progress_interval: 0}
 run: {duration: 0.25}
 )";
-  auto r = loadModelFromString(yaml, "full.yaml");
+  auto r = loadSceneFromString(yaml, "full.yaml");
   INFO((r.ok() ? std::string() : r.error().message));
   REQUIRE(r.ok());
-  const Model& m = **r;
+  const Scene& sc = *r;
+  const Model& m = *sc.model;
   CHECK(m.sourceFile == "full.yaml");
   CHECK(m.name == "full");
   REQUIRE(m.materials.size() == 3);
@@ -187,8 +189,8 @@ run: {duration: 0.25}
   CHECK(m.walls[4].name == "z-");
   CHECK(m.walls[4].normal == Vec3(0, 0, 1));
   CHECK(m.walls[4].material == wall);
-  REQUIRE(m.bed.source == BedSpec::Source::Falling);
-  const FallingBedSpec& f = m.bed.falling;
+  REQUIRE(sc.bed.source == BedSpec::Source::Falling);
+  const FallingBedSpec& f = sc.bed.falling;
   CHECK(f.count == 300);
   CHECK(f.region.lo == Vec3(0, 0, 0.01));
   CHECK(f.region.hi == Vec3(0.05, 0.03, 0.04));
@@ -212,27 +214,33 @@ run: {duration: 0.25}
   CHECK(m.neighbor.skin == 0.07e-3);  // 0.07 / 1000 would be one ulp off
   CHECK(m.neighbor.skinFraction == 0.3);
   CHECK(m.neighbor.sortEvery == 10);
-  CHECK(m.output.directory == "out/full");
-  CHECK(m.output.vtuInterval == 0.05);
-  CHECK(m.output.seriesInterval == 0.005);
-  CHECK(m.output.checkpointInterval == 0.1);
-  CHECK(m.output.progressInterval == 0.0);
-  CHECK(m.run.duration == 0.25);
+  CHECK(sc.output.directory == "out/full");
+  CHECK(sc.output.vtuInterval == 0.05);
+  CHECK(sc.output.seriesInterval == 0.005);
+  CHECK(sc.output.checkpointInterval == 0.1);
+  CHECK(sc.output.progressInterval == 0.0);
+  CHECK(sc.run.duration == 0.25);
+  // loadModel reads the same file's physics: the same model
+  auto physics = loadModelFromString(yaml, "full.yaml");
+  REQUIRE(physics.ok());
+  CHECK((*physics)->materials.pair(steel, glass).kn == gs.kn);
+  CHECK((*physics)->walls.size() == m.walls.size());
 }
 
 TEST_CASE("optional sections take the documented defaults", "[io]") {
-  auto r = loadModelFromString(kBase, "scene.yaml");
+  auto r = loadSceneFromString(kBase, "scene.yaml");
   REQUIRE(r.ok());
-  const Model& m = **r;
+  const Scene& sc = *r;
+  const Model& m = *sc.model;
   CHECK(m.name == "t");
   CHECK(m.gravity == Vec3(0, 0, -9.81));
-  CHECK(m.bed.source == BedSpec::Source::None);
+  CHECK(sc.bed.source == BedSpec::Source::None);
   CHECK(m.neighbor.skin == 0.0);
   CHECK(m.neighbor.skinFraction == 0.2);
   CHECK(m.neighbor.sortEvery == 20);
-  CHECK(m.output.directory.empty());
-  CHECK(m.output.progressInterval == 2.0);
-  CHECK(m.run.duration == 0.0);
+  CHECK(sc.output.directory.empty());
+  CHECK(sc.output.progressInterval == 2.0);
+  CHECK(sc.run.duration == 0.0);
 }
 
 TEST_CASE("precision.pair_results picks single or double, unset follows the build's default",
@@ -275,11 +283,11 @@ TEST_CASE("a falling bed is checked against the container and its sizes", "[io]"
   CHECK_ERROR(kBase + bed, "scene.yaml:18: bed.falling.region: expected a region "
                                        "inside the container's footprint");
   const std::string inside = edit("  hi: [0.05, 0.03, 0.04]", "  hi: [0.06, 0.03, 0.04]") + bed;
-  auto ok = loadModelFromString(inside, "scene.yaml");
+  auto ok = loadSceneFromString(inside, "scene.yaml");
   INFO((ok.ok() ? std::string() : ok.error().message));
   REQUIRE(ok.ok());
-  CHECK((*ok)->bed.falling.sizes.dMin == 1.8e-3);
-  CHECK((*ok)->bed.falling.layers == 1);  // optional: one cloud
+  CHECK(ok->bed.falling.sizes.dMin == 1.8e-3);
+  CHECK(ok->bed.falling.layers == 1);  // optional: one cloud
   std::string noLayers = inside;
   noLayers.replace(noLayers.find("    max_relax_time: 1.0\n"), 24,
                    "    max_relax_time: 1.0\n    layers: 0\n");
@@ -308,30 +316,31 @@ TEST_CASE("a file bed's path is relative to the YAML file's folder", "[io]") {
   std::filesystem::create_directories(dir);
   const std::filesystem::path yaml = dir / "scene.yaml";
   std::ofstream(yaml) << kBase << "bed: {file: {path: beds/bed.csv, material: glass}}\n";
-  auto m = loadModel(yaml.string());
+  auto m = loadScene(yaml.string());
   INFO((m.ok() ? std::string() : m.error().message));
   REQUIRE(m.ok());
-  CHECK((*m)->bed.source == BedSpec::Source::File);
-  CHECK((*m)->bed.file.path == (dir / "beds" / "bed.csv").lexically_normal().string());
-  CHECK((*m)->bed.file.material == (*m)->materials.find("glass"));
-  // a missing scene file is an error naming it
+  CHECK(m->bed.source == BedSpec::Source::File);
+  CHECK(m->bed.file.path == (dir / "beds" / "bed.csv").lexically_normal().string());
+  CHECK(m->bed.file.material == m->model->materials.find("glass"));
+  // a missing scene file is an error naming it (either loader)
+  REQUIRE_FALSE(loadScene((dir / "nope.yaml").string()).ok());
   auto missing = loadModel((dir / "nope.yaml").string());
   REQUIRE_FALSE(missing.ok());
   CHECK(contains(missing.error().message, "nope.yaml: cannot open"));
 }
 
 TEST_CASE("configs/settle_small.yaml loads and its bed fits its insertion region", "[io]") {
-  auto m = loadModel(std::string(DEM_SOURCE_DIR) + "/configs/settle_small.yaml");
+  auto m = loadScene(std::string(DEM_SOURCE_DIR) + "/configs/settle_small.yaml");
   INFO((m.ok() ? std::string() : m.error().message));
   REQUIRE(m.ok());
-  const Model& model = **m;
-  CHECK(model.bed.source == BedSpec::Source::Falling);
-  CHECK(model.bed.falling.count >= 3000);
-  CHECK(model.bed.falling.count <= 4000);
-  CHECK(model.bed.falling.sizes.median() == Approx(2e-3));
-  CHECK(model.walls.size() == 5);  // open top
+  const FallingBedSpec& bed = m->bed.falling;
+  CHECK(m->bed.source == BedSpec::Source::Falling);
+  CHECK(bed.count >= 3000);
+  CHECK(bed.count <= 4000);
+  CHECK(bed.sizes.median() == Approx(2e-3));
+  CHECK(m->model->walls.size() == 5);  // open top
   // the random insertion places every particle (fast: no stepping)
-  World w(*m);
-  REQUIRE(insertRandomParticles(w, model.bed.falling).ok());
-  CHECK(int64_t(w.particleCount()) == model.bed.falling.count);
+  World w(m->model);
+  REQUIRE(insertRandomParticles(w, bed).ok());
+  CHECK(int64_t(w.particleCount()) == bed.count);
 }

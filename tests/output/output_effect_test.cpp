@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // particles in free flight (no gravity, far apart): the kinetic energy is known exactly
-std::shared_ptr<Model> freeFlightModel(const OutputSpec& out) {
+std::shared_ptr<Model> freeFlightModel() {
   auto m = std::make_shared<Model>();
   const int g = m->materials.add({"glass", 2500});
   PairParams pp;
@@ -28,7 +28,6 @@ std::shared_ptr<Model> freeFlightModel(const OutputSpec& out) {
   pp.e = 0.9;
   m->materials.setPair(g, g, pp);
   m->timeStep.dt = 1e-6;
-  m->output = out;
   return m;
 }
 
@@ -70,7 +69,7 @@ TEST_CASE("the output effect writes at its step intervals", "[output]") {
   spec.vtuInterval = 10e-6;        // 10 steps
   spec.seriesInterval = 5e-6;      // 5 steps
   spec.checkpointInterval = 20e-6;  // 20 steps
-  auto model = freeFlightModel(spec);
+  auto model = freeFlightModel();
   const std::string dir = freshDir("output_effect_intervals");
   World w(model);
   const double r = 0.5e-3;

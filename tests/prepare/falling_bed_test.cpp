@@ -68,8 +68,6 @@ Setup setup(double muS0, int layers, int64_t count = 3000, double top = 77e-3) {
   spec.relaxKinetic = 1e-10;  // J per particle: |v| about 4 mm/s
   spec.maxRelaxTime = 0.4;
   spec.layers = layers;
-  m->bed.source = BedSpec::Source::Falling;
-  m->bed.falling = spec;
   REQUIRE(m->validate().ok());
   return {m, spec};
 }

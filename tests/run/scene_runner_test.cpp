@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // 200 glass beads of 1 mm poured into a 6 x 6 mm box; soft springs keep the step large
-std::shared_ptr<Model> tinyBox(double duration) {
+Scene tinyBox(double duration) {
   auto m = scenes::beadsAndWallModel({"glass", 2500}, "steel",
                                      scenes::pairParams(100, 80, 0.5, 0.4, 0.1));
   const int g = scenes::kBeadMaterial, s = scenes::kWallMaterial;
@@ -39,8 +39,9 @@ std::shared_ptr<Model> tinyBox(double duration) {
   m->walls = {{"floor", Vec3(0, 0, 0), Vec3(0, 0, 1), s},  {"x0", Vec3(0, 0, 0), Vec3(1, 0, 0), s},
               {"x1", Vec3(L, 0, 0), Vec3(-1, 0, 0), s},    {"y0", Vec3(0, 0, 0), Vec3(0, 1, 0), s},
               {"y1", Vec3(0, L, 0), Vec3(0, -1, 0), s}};
-  m->bed.source = BedSpec::Source::Falling;
-  FallingBedSpec& f = m->bed.falling;
+  Scene sc;
+  sc.bed.source = BedSpec::Source::Falling;
+  FallingBedSpec& f = sc.bed.falling;
   f.count = 200;
   f.region.lo = Vec3(0, 0, 0);
   f.region.hi = Vec3(L, L, 14e-3);
@@ -56,13 +57,14 @@ std::shared_ptr<Model> tinyBox(double duration) {
   f.relaxKinetic = 1e-12;
   f.maxRelaxTime = 0.02;
   m->timeStep.fractionOfContactTime = 0.1;
-  m->output.vtuInterval = 5e-3;
-  m->output.seriesInterval = 1e-3;
-  m->output.checkpointInterval = 5e-3;
-  m->output.progressInterval = 0.0;
-  m->run.duration = duration;
+  sc.output.vtuInterval = 5e-3;
+  sc.output.seriesInterval = 1e-3;
+  sc.output.checkpointInterval = 5e-3;
+  sc.output.progressInterval = 0.0;
+  sc.run.duration = duration;
   REQUIRE(m->validate().ok());
-  return m;
+  sc.model = m;
+  return sc;
 }
 
 std::string freshDir(const std::string& name) {
@@ -88,10 +90,11 @@ RunOptions quietRunInto(const std::string& dir) {
 }  // namespace
 
 TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bit", "[run]") {
-  const auto model = tinyBox(0.02);
+  const Scene scene = tinyBox(0.02);
+  const auto& model = scene.model;
   const std::string a = freshDir("runner_a"), b = freshDir("runner_b");
   RunOptions opt = quietRunInto(a);
-  auto ra = runScene(model, opt);
+  auto ra = runScene(scene, opt);
   REQUIRE(ra.ok());
   CHECK(ra->finished);
   CHECK_FALSE(ra->bedReused);
@@ -148,10 +151,10 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
     CHECK(summary.find(k) != std::string::npos);
 
   // a finished run is kept: an error without --overwrite, nothing to do with --resume
-  CHECK_FALSE(runScene(model, opt).ok());
+  CHECK_FALSE(runScene(scene, opt).ok());
   RunOptions again = opt;
   again.resume = true;
-  auto rr = runScene(model, again);
+  auto rr = runScene(scene, again);
   REQUIRE(rr.ok());
   CHECK(rr->alreadyFinished);
 
@@ -162,14 +165,14 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
   ob.bedCheckpoint = (fs::path(a) / "bed.ckpt").string();
   ob.stopAfter = 0.012;
   ob.threads = 2;  // results do not depend on the thread count either
-  auto rb = runScene(model, ob);
+  auto rb = runScene(scene, ob);
   REQUIRE(rb.ok());
   CHECK_FALSE(rb->finished);
   CHECK(rb->bedReused);
   CHECK_FALSE(fs::exists(fs::path(b) / "summary.json"));
   ob.stopAfter = -1.0;
   ob.resume = true;
-  auto rc = runScene(model, ob);
+  auto rc = runScene(scene, ob);
   REQUIRE(rc.ok());
   CHECK(rc->finished);
   CHECK(rc->resumed);
@@ -177,8 +180,8 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
   const int64_t every = output::stepsPerInterval(5e-3, ra->dt);
   CHECK(rc->resumedFromStep == ra->runStartStep + 2 * every);
 
-  auto fa = loadRunCheckpoint(model, (fs::path(a) / "final.ckpt").string());
-  auto fb = loadRunCheckpoint(model, (fs::path(b) / "final.ckpt").string());
+  auto fa = loadRunCheckpoint(scene, (fs::path(a) / "final.ckpt").string());
+  auto fb = loadRunCheckpoint(scene, (fs::path(b) / "final.ckpt").string());
   REQUIRE(fa.ok());
   REQUIRE(fb.ok());
   CHECK(fa->stepCount() == fb->stepCount());
@@ -206,7 +209,7 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
   const std::string finalA = file(a, "final.ckpt");
   RunOptions ow = opt;
   ow.overwrite = true;
-  auto ro = runScene(model, ow);
+  auto ro = runScene(scene, ow);
   REQUIRE(ro.ok());
   CHECK(ro->finished);
   CHECK(ro->bedReused);
@@ -215,31 +218,31 @@ TEST_CASE("a poured box runs end to end, and a resumed run matches it bit for bi
 }
 
 TEST_CASE("a scene without an output folder or bed is refused with a message", "[run]") {
-  auto m = std::make_shared<Model>(*tinyBox(0.01));
+  Scene sc = tinyBox(0.01);
   RunOptions opt;
   opt.quiet = true;
-  auto r = runScene(m, opt);
+  auto r = runScene(sc, opt);
   REQUIRE_FALSE(r.ok());
   CHECK(r.error().message.find("output") != std::string::npos);
-  m->bed.source = BedSpec::Source::None;
+  sc.bed.source = BedSpec::Source::None;
   opt.outDir = freshDir("runner_nobed");
-  r = runScene(m, opt);
+  r = runScene(sc, opt);
   REQUIRE_FALSE(r.ok());
   CHECK(r.error().message.find("bed") != std::string::npos);
 }
 
 TEST_CASE("the cost estimate sizes the step like the world does", "[run]") {
-  const auto m = tinyBox(0.02);
-  auto c = estimateCost(*m);
+  const Scene sc = tinyBox(0.02);
+  auto c = estimateCost(sc);
   REQUIRE(c.ok());
   CHECK(c->particles == 200);
-  World w(m);
+  World w(sc.model);
   w.addParticle(Vec3(1e-3, 1e-3, 1e-3), 0.45e-3, 0);  // the smallest bead
   REQUIRE(w.resolveTimeStep().ok());
   CHECK(c->dt == Approx(w.dt()).epsilon(1e-12));
   CHECK(c->runSteps == std::llround(0.02 / w.dt()));
   CHECK(c->memoryBytes > 200 * 150.0);
-  const auto lines = nonDefaultSettings(*m);
+  const auto lines = nonDefaultSettings(sc);
   bool duration = false, bed = false;
   for (const auto& l : lines) {
     duration |= l.rfind("run.duration = 0.02 s", 0) == 0;
@@ -270,10 +273,10 @@ TEST_CASE("the ETA of a resumed phase counts only this run's progress", "[run]")
 
 TEST_CASE("a stop request ends a run with a checkpoint at the step in hand, and the same call "
           "resumes it bit for bit", "[run]") {
-  const auto model = tinyBox(0.01);
+  const Scene scene = tinyBox(0.01);
   const std::string a = freshDir("stop_a"), b = freshDir("stop_b");
   RunOptions opt = quietRunInto(a);
-  auto ra = runScene(model, opt);  // uninterrupted
+  auto ra = runScene(scene, opt);  // uninterrupted
   REQUIRE(ra.ok());
   REQUIRE(ra->finished);
 
@@ -283,7 +286,7 @@ TEST_CASE("a stop request ends a run with a checkpoint at the step in hand, and 
   ob.outDir = b;
   ob.resume = true;
   requestStop();
-  auto r1 = runScene(model, ob);
+  auto r1 = runScene(scene, ob);
   REQUIRE(r1.ok());
   CHECK(r1->bedInterrupted);
   CHECK_FALSE(r1->finished);
@@ -295,30 +298,30 @@ TEST_CASE("a stop request ends a run with a checkpoint at the step in hand, and 
   {
     RunOptions stopSoon = ob;
     stopSoon.stopAfter = 0.0;  // prepare only: the bed.ckpt of the resumed preparation
-    auto r2 = runScene(model, stopSoon);
+    auto r2 = runScene(scene, stopSoon);
     REQUIRE(r2.ok());
     CHECK(r2->bedResumed);
     CHECK(fs::exists(fs::path(b) / "bed.ckpt"));
     requestStop();
-    auto r3 = runScene(model, ob);
+    auto r3 = runScene(scene, ob);
     clearStopRequest();
     REQUIRE(r3.ok());
     CHECK(r3->stoppedOnRequest);
     CHECK_FALSE(r3->finished);
     CHECK(fs::exists(fs::path(b) / "run.ckpt"));
     CHECK_FALSE(fs::exists(fs::path(b) / "summary.json"));
-    auto at = loadRunCheckpoint(model, (fs::path(b) / "run.ckpt").string());
+    auto at = loadRunCheckpoint(scene, (fs::path(b) / "run.ckpt").string());
     REQUIRE(at.ok());
     stopAt = at->stepCount();
     CHECK(stopAt > r3->runStartStep);  // the checkpoint is the step it stopped at, not the start
   }
-  auto r4 = runScene(model, ob);
+  auto r4 = runScene(scene, ob);
   REQUIRE(r4.ok());
   CHECK(r4->finished);
   CHECK(r4->resumed);
   CHECK(r4->resumedFromStep == stopAt);
-  auto fa = loadRunCheckpoint(model, (fs::path(a) / "final.ckpt").string());
-  auto fb = loadRunCheckpoint(model, (fs::path(b) / "final.ckpt").string());
+  auto fa = loadRunCheckpoint(scene, (fs::path(a) / "final.ckpt").string());
+  auto fb = loadRunCheckpoint(scene, (fs::path(b) / "final.ckpt").string());
   REQUIRE(fa.ok());
   REQUIRE(fb.ok());
   CHECK(fa->stepCount() == fb->stepCount());
@@ -353,22 +356,21 @@ TEST_CASE("a bed read from a particle file reports its packing and coordination"
   // the poured bed of tinyBox, written to a file and read back as a file bed: the same
   // positions, so the same phi_0 and the same contacts (a file bed once reported Z = 0: no
   // step had built its neighbour list)
-  const auto poured = tinyBox(0.0);
+  const Scene poured = tinyBox(0.0);
   const std::string a = freshDir("file_bed_a"), b = freshDir("file_bed_b");
   RunOptions opt = quietRunInto(a);
   auto ra = runScene(poured, opt);
   REQUIRE(ra.ok());
   REQUIRE(ra->coordination > 2.5);
-  auto bed = World::loadCheckpoint(poured, (fs::path(a) / "bed.ckpt").string());
+  auto bed = World::loadCheckpoint(poured.model, (fs::path(a) / "bed.ckpt").string());
   REQUIRE(bed.ok());
   const std::string csv = (fs::path(b) / "bed.csv").string();
   fs::create_directories(b);
   REQUIRE(io::writeParticleFile(csv, *bed).ok());
-  auto m = std::make_shared<Model>(*poured);
-  m->bed.source = BedSpec::Source::File;
-  m->bed.file.path = csv;
-  m->bed.file.material = m->bed.falling.material;
-  REQUIRE(m->validate().ok());
+  Scene m = poured;
+  m.bed.source = BedSpec::Source::File;
+  m.bed.file.path = csv;
+  m.bed.file.material = m.bed.falling.material;
   opt.outDir = b;
   auto rb = runScene(m, opt);
   REQUIRE(rb.ok());
@@ -377,7 +379,7 @@ TEST_CASE("a bed read from a particle file reports its packing and coordination"
   CHECK(rb->coordination == Approx(ra->coordination).epsilon(1e-9));
   // the cost estimate reads the file before the run: its particles, and the step the run
   // took, to the bit (the lightest particle of each material sets both)
-  auto c = estimateCost(*m);
+  auto c = estimateCost(m);
   REQUIRE(c.ok());
   CHECK(c->particles == rb->particles);
   CHECK(c->dt == rb->dt);
@@ -393,21 +395,23 @@ TEST_CASE("a bed read from a particle file reports its packing and coordination"
   CHECK(c->sizes.dMax == dMax);
   CHECK(c->sizes.dMedian > dMin);
   CHECK(c->sizes.dMedian < dMax);
-  CHECK(c->sizes.material == m->bed.file.material);
+  CHECK(c->sizes.material == m.bed.file.material);
 }
 
 TEST_CASE("the cost estimate reads a bed file: its sizes, the step of each material's lightest "
           "particle, and its errors by file and line", "[run]") {
   const std::string d = freshDir("file_bed_errors");
   fs::create_directories(d);
-  auto m = std::make_shared<Model>(*tinyBox(0.0));
-  m->bed.source = BedSpec::Source::File;
-  m->bed.file.material = m->bed.falling.material;
+  Scene sc = tinyBox(0.0);
+  auto m = std::make_shared<Model>(*sc.model);  // (a material is added below)
+  sc.model = m;
+  sc.bed.source = BedSpec::Source::File;
+  sc.bed.file.material = sc.bed.falling.material;
   const auto estimateOf = [&](const std::string& name, const std::string& text) {
     const std::string path = (fs::path(d) / name).string();
     std::ofstream(path) << text;
-    m->bed.file.path = path;
-    return estimateCost(*m);
+    sc.bed.file.path = path;
+    return estimateCost(sc);
   };
   // three beads, the median one of 1 mm
   auto ok = estimateOf("three.csv", "x,y,z,radius\n1e-3,1e-3,1e-3,0.4e-3\n"
@@ -419,7 +423,7 @@ TEST_CASE("the cost estimate reads a bed file: its sizes, the step of each mater
   CHECK(ok->sizes.dMax == 1.2e-3);
   // the smallest bead's contact, as the world sizes it
   World w(m);
-  w.addParticle(Vec3(1e-3, 1e-3, 1e-3), 0.4e-3, m->bed.file.material);
+  w.addParticle(Vec3(1e-3, 1e-3, 1e-3), 0.4e-3, sc.bed.file.material);
   REQUIRE(w.resolveTimeStep().ok());
   CHECK(ok->dt == w.dt());
   // two materials: the step is set by the lightest particle of each, here a larger bead of a

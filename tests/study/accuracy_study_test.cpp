@@ -183,7 +183,7 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   // placing scenes on the study: the reference is at the reference, a stiffer k_n is outside
   auto st = dem::loadAccuracyStudy(kStudy);
   REQUIRE(st.ok());
-  auto at = dem::placeOnAccuracyStudy(st->base, dem::fallingBedSizes(*st->base.model),
+  auto at = dem::placeOnAccuracyStudy(st->base, dem::fallingBedSizes(*st->base.scene.model, st->base.scene.bed.falling),
                                       (out / "study.csv").string());
   REQUIRE(at.ok());
   REQUIRE(at->size() == 7);  // header, dt, k_n, size, skin, effects, pair results
@@ -203,7 +203,7 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
                             : dem::PairResultPrecision::Single;
   auto otherCfg = dem::pointConfig(*st, other);
   REQUIRE(otherCfg.ok());
-  auto otherAt = dem::placeOnAccuracyStudy(*otherCfg, dem::fallingBedSizes(*otherCfg->model),
+  auto otherAt = dem::placeOnAccuracyStudy(*otherCfg, dem::fallingBedSizes(*otherCfg->scene.model, otherCfg->scene.bed.falling),
                                            (out / "study.csv").string());
   REQUIRE(otherAt.ok());
   REQUIRE(otherAt->size() == 7);
@@ -213,7 +213,7 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   stiff.s.kn *= 100.0;
   auto cfg = dem::pointConfig(*st, stiff);
   REQUIRE(cfg.ok());
-  auto far = dem::placeOnAccuracyStudy(*cfg, dem::fallingBedSizes(*cfg->model),
+  auto far = dem::placeOnAccuracyStudy(*cfg, dem::fallingBedSizes(*cfg->scene.model, cfg->scene.bed.falling),
                                        (out / "study.csv").string());
   REQUIRE(far.ok());
   CHECK((*far)[2].warning);
@@ -222,18 +222,17 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   // sizes sits at the reference (D50 3 mm, from the uniform 2.8-3.2 mm), one of larger
   // particles outside the studied sizes, with a warning
   dem::PlateDragConfig fileScene = st->base;
-  auto fileModel = std::make_shared<dem::Model>(*fileScene.model);
-  fileModel->bed.source = dem::BedSpec::Source::File;
-  fileModel->bed.file.material = fileModel->bed.falling.material;
-  fileModel->bed.falling = dem::FallingBedSpec{};
-  fileScene.model = fileModel;
+  dem::BedSpec& fileBed = fileScene.scene.bed;
+  fileBed.source = dem::BedSpec::Source::File;
+  fileBed.file.material = fileBed.falling.material;
+  fileBed.falling = dem::FallingBedSpec{};
   const auto placeFile = [&](const std::string& name, double dMm) {
     const fs::path path = out / name;
     std::ofstream(path) << "x y z radius\n0.01 0.01 0.005 " << 0.5e-3 * (dMm - 0.2) << "\n"
                         << "0.02 0.01 0.005 " << 0.5e-3 * dMm << "\n"
                         << "0.03 0.01 0.005 " << 0.5e-3 * (dMm + 0.2) << "\n";
-    fileModel->bed.file.path = path.string();
-    auto sizes = dem::bedSizes(*fileModel);
+    fileBed.file.path = path.string();
+    auto sizes = dem::bedSizes(fileScene.scene);
     REQUIRE(sizes.ok());
     auto notes = dem::placeOnAccuracyStudy(fileScene, *sizes, (out / "study.csv").string());
     REQUIRE(notes.ok());
@@ -250,7 +249,7 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
   CHECK(larger[3].text.find("4.5 mm: not studied") != std::string::npos);
   CHECK(larger[3].warning);
   // a missing study file is an error the CLI reports in one line
-  CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, dem::fallingBedSizes(*st->base.model),
+  CHECK_FALSE(dem::placeOnAccuracyStudy(st->base, dem::fallingBedSizes(*st->base.scene.model, st->base.scene.bed.falling),
                                         (out / "none.csv").string())
                    .ok());
 

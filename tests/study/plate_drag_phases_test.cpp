@@ -43,10 +43,10 @@ TEST_CASE("the bed, the insertion, the relax and the drag each leave the run as 
   opt.quiet = true;
   opt.threads = 1;
   const dem::PlateDragSpec& d = cfg->drag;
-  auto scene = dem::plateDragScene(*cfg->model, nullptr);
+  const dem::Scene scene = dem::plateDragScene(cfg->scene, nullptr);
 
   // 1. the bed: prepared without the plate in <out>/bed, with its free surface measured
-  auto bed = dem::preparePlateDragBed(*scene, opt, out);
+  auto bed = dem::preparePlateDragBed(scene, opt, out);
   REQUIRE(bed.ok());
   CHECK_FALSE(bed->bedInterrupted);
   CHECK(bed->outDir == (fs::path(out) / "bed").string());
@@ -56,7 +56,7 @@ TEST_CASE("the bed, the insertion, the relax and the drag each leave the run as 
   CHECK(bed->surface < 0.02);
   CHECK(bed->phi0 > 0.5);
   CHECK(bed->phi0 < 0.65);
-  auto untouched = dem::World::loadCheckpoint(scene, bed->outDir + "/bed.ckpt");
+  auto untouched = dem::World::loadCheckpoint(scene.model, bed->outDir + "/bed.ckpt");
   REQUIRE(untouched.ok());
   const std::size_t bedParticles = untouched->particleCount();
 

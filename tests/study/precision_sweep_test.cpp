@@ -51,10 +51,10 @@ TEST_CASE("the pair_results sweep runs the other precision through the reference
   CHECK(p.s.dtFraction == st->reference.dtFraction);
   auto cfg = dem::pointConfig(*st, p);
   REQUIRE(cfg.ok());
-  CHECK(cfg->model->precision.resolvedPairResults() == dem::PairResultPrecision::Double);
+  CHECK(cfg->scene.model->precision.resolvedPairResults() == dem::PairResultPrecision::Double);
   auto ref = dem::pointConfig(*st, st->points.front());
   REQUIRE(ref.ok());
-  CHECK(ref->model->precision.resolvedPairResults() == dem::PairResultPrecision::Single);
+  CHECK(ref->scene.model->precision.resolvedPairResults() == dem::PairResultPrecision::Single);
 }
 
 TEST_CASE("the pair_results sweep as a map runs each precision at each step listed",

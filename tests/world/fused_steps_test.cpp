@@ -80,7 +80,7 @@ class ToolLog : public Effect {
   const Watchdog& dog_;
 };
 
-struct Scene {
+struct RecordedRun {
   std::unique_ptr<World> world;
   EveryNth* nth = nullptr;
   ToolLog* log = nullptr;
@@ -93,11 +93,11 @@ constexpr int64_t kSteps = 1200;
 
 // 2000 spheres falling in a 13 x 13 mm box onto each other, a plate pressing down on the
 // column's top, and every effect between steps.
-Scene makeScene(const fs::path& dir) {
+RecordedRun makeRecordedRun(const fs::path& dir) {
   auto base = scenes::fallingColumnModel();
   base->effects.tools = true;
   std::shared_ptr<const Model> m = base;
-  Scene s;
+  RecordedRun s;
   s.world = std::make_unique<World>(m);
   World& w = *s.world;
   scenes::fillFallingColumn(w, 7, false);
@@ -164,7 +164,7 @@ TEST_CASE("a call's fused steps show every effect between steps the particles in
   const std::string name =
       "dem_fused_steps_" + std::to_string(::getpid()) + "_" + std::to_string(threads);
   const fs::path root = fs::temp_directory_path() / name;
-  Scene fused = makeScene(root / "fused"), single = makeScene(root / "single");
+  RecordedRun fused = makeRecordedRun(root / "fused"), single = makeRecordedRun(root / "single");
   for (int64_t done = 0; done < kSteps; done += 300) REQUIRE(fused.world->step(300).ok());
   for (int64_t k = 0; k < kSteps; ++k) REQUIRE(single.world->step(1).ok());
   REQUIRE(fused.out->finish().ok());

@@ -10,6 +10,7 @@
 
 #include "dem/error.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/world.hpp"
 
 namespace dem {

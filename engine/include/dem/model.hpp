@@ -1,6 +1,8 @@
 #pragma once
-// The compiled scene: everything that does not change while a World runs. Built once (from
-// YAML by loadModel, or in code) and shared by any number of Worlds (MuJoCo's mjModel).
+// The compiled physics of a scene: everything that does not change while a World runs.
+// Built once (from YAML by loadModel or loadScene, or in code) and shared by any number of
+// Worlds (MuJoCo's mjModel). How a scene is run (its bed, its length, its files) is the
+// scene description's (dem/scene.hpp).
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -33,45 +35,6 @@ struct Wall {
   Vec3 point = Vec3::Zero();
   Vec3 normal = Vec3::UnitZ();  // unit, into the domain
   int material = -1;
-};
-
-// The falling method (paper §3): random non-overlapping positions, random velocities, fall
-// and settle under gravity with packing friction, then switch to the run friction and relax.
-struct FallingBedSpec {
-  int64_t count = 0;
-  Aabb region;                    // where particles are inserted
-  SizeDistribution sizes;
-  int material = -1;
-  uint64_t seed = 1;
-  double initialSpeed = 0.0;      // m/s, random direction, uniform magnitude in [0, this]
-  double muS0 = 0.0, muR0 = 0.0;  // friction during packing (sets phi_0)
-  double settleTime = 0.0;        // s of falling with packing friction before the switch
-  double relaxKinetic = 0.0;      // J per particle: relaxation ends below this
-  double maxRelaxTime = 0.0;      // s, relaxation gives up (and says so) after this
-  // The count is poured in this many equal batches, each inserted in a slab 1/layers of the
-  // region's height just above the particles already there, once the batch before it has
-  // had time to land. Each slab is filled as densely as the whole region would be, so layers
-  // let a region too low to hold the count in one cloud pour it as dense clouds; with high
-  // packing friction a denser cloud packs looser (docs/results_notes.md). 1 is the classic
-  // falling method (one cloud filling the region).
-  int layers = 1;
-  // s simulated between checkpoints of the preparation (0: none); an interrupted preparation
-  // resumes from the last one. Does not shape the bed (not in its fingerprint).
-  double checkpointInterval = 0.0;
-};
-
-// A bed read from a plain particle file: columns x y z radius [vx vy vz] [material].
-struct FileBedSpec {
-  std::string path;
-  int material = -1;  // used when the file has no material column
-  double density = 0.0;
-};
-
-struct BedSpec {
-  enum class Source { None, Falling, File };
-  Source source = Source::None;
-  FallingBedSpec falling;
-  FileBedSpec file;
 };
 
 struct TimeStepSpec {
@@ -107,18 +70,6 @@ struct PrecisionSpec {
   }
 };
 
-struct OutputSpec {
-  std::string directory;         // empty: no files
-  double vtuInterval = 0.0;      // s between .vtu snapshots; 0: none
-  double seriesInterval = 0.0;   // s between rows of series.csv; 0: none
-  double checkpointInterval = 0.0;  // s between checkpoints; 0: only at the end
-  double progressInterval = 2.0;    // wall-clock s between progress lines; 0: silent
-};
-
-struct RunSpec {
-  double duration = 0.0;  // s of simulated time after bed preparation
-};
-
 struct Model {
   std::string sourceFile;  // for messages
   std::string name;
@@ -131,19 +82,17 @@ struct Model {
   // tools[k]'s mesh, read, welded and indexed once (loadModel does it) and shared by every
   // World the model makes; null, or absent, where addModelTools reads the file itself
   std::vector<std::shared_ptr<const ToolMesh>> toolMeshes;
-  BedSpec bed;
   TimeStepSpec timeStep;
   NeighborSpec neighbor;
   PrecisionSpec precision;
-  OutputSpec output;
-  RunSpec run;
 
   // Checks consistency (pair rows for every material pair that can touch, rolling needs
   // rotation, positive stiffness, ...). Loaders call it; code-built models should too.
   Status validate() const;
 };
 
-// Reads a scene from YAML. Errors name the file, line, key and what was expected.
+// Reads a scene file's physics from YAML (loadScene, dem/scene.hpp, reads the rest too).
+// Errors name the file, line, key and what was expected.
 Result<std::shared_ptr<const Model>> loadModel(const std::string& path);
 Result<std::shared_ptr<const Model>> loadModelFromString(const std::string& yaml,
                                                          const std::string& name = "<string>");

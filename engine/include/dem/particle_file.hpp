@@ -15,6 +15,7 @@
 #include "dem/material.hpp"
 #include "dem/math.hpp"
 #include "dem/model.hpp"
+#include "dem/scene.hpp"
 #include "dem/world.hpp"
 
 namespace dem::io {
