@@ -1,6 +1,6 @@
 # Installs the engine library, its public headers and a CMake package so that an outside
-# project can `find_package(dem)` and link `dem::engine` (and `dem::studies`, `dem::bullet`).
-# The studies' headers are not installed: they include engine rooms that are not public yet.
+# project can `find_package(dem)` and link `dem::engine` (and `dem::studies`, `dem::bullet`),
+# each with its public headers (dem/*, dem/studies/*, dem/bullet_coupling.hpp).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(DEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dem)
@@ -13,6 +13,7 @@ install(TARGETS ${_dem_targets} EXPORT demTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/include/dem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/study/include/dem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(TARGET dem_bullet)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/coupling/bullet/include/dem
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

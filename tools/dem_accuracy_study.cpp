@@ -33,8 +33,8 @@
 #include "cli_help.hpp"
 #include "data_dir.hpp"
 #include "cli_number.hpp"
-#include "core/stop_request.hpp"
-#include "study/accuracy_study.hpp"
+#include "dem/stop_request.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 namespace fs = std::filesystem;
 

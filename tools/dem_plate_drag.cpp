@@ -33,9 +33,9 @@
 #include "cli_help.hpp"
 #include "cli_number.hpp"
 #include "data_dir.hpp"
-#include "core/stop_request.hpp"
-#include "study/accuracy_study.hpp"
-#include "study/plate_drag.hpp"
+#include "dem/stop_request.hpp"
+#include "dem/studies/accuracy_study.hpp"
+#include "dem/studies/plate_drag.hpp"
 
 namespace {
 

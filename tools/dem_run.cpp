@@ -14,8 +14,8 @@
 #include "cli_number.hpp"
 #include "dem/model.hpp"
 #include "dem/scene.hpp"
-#include "core/stop_request.hpp"
-#include "run/scene_runner.hpp"
+#include "dem/stop_request.hpp"
+#include "dem/run.hpp"
 
 namespace {
 

@@ -27,17 +27,11 @@
 #include <vector>
 
 #include "dem/error.hpp"
+#include "dem/fields.hpp"
 #include "dem/math.hpp"
 #include "dem/particle_state.hpp"
 
 namespace dem {
-
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-enum class CgKernel {
-  Gaussian,  // exp(-r^2 / 2w^2), cut at 3w, shifted to 0 there and renormalised: w = std dev
-  Lucy,      // (1 + 3s)(1 - s)^3, s = r/w: compact, C2, w = support radius (Weinhart: w = 2 std)
-};
 
 struct CgParams {
   CgKernel kernel = CgKernel::Gaussian;

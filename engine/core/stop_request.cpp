@@ -1,4 +1,4 @@
-#include "core/stop_request.hpp"
+#include "dem/stop_request.hpp"
 
 #include <unistd.h>
 

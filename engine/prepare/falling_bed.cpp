@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "core/stop_request.hpp"
+#include "dem/stop_request.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
 

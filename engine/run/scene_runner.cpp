@@ -1,4 +1,4 @@
-#include "run/scene_runner.hpp"
+#include "dem/run.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include <omp.h>
 
 #include "core/bytes.hpp"
-#include "core/stop_request.hpp"
+#include "dem/stop_request.hpp"
 #include "dem/bed.hpp"
 #include "dem/packing.hpp"
 #include "dem/particle_file.hpp"
@@ -20,6 +20,7 @@
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
 #include "output/output_effect.hpp"
+#include "run/bed_sizes.hpp"
 #include "run/progress.hpp"
 #include "world/world_core.hpp"
 
@@ -428,7 +429,7 @@ Result<RunReport> runScene(const Scene& sc, const RunOptions& opt) {
     if (Status s = w.step(n); !s) return s.error();
     if (!out->status()) return out->status().error();
     progress.update(w.stepCount(), double(w.stepCount() - start) * rep.dt);
-    if (stopRequested() && w.stepCount() < endStep) {  // core/stop_request.hpp
+    if (stopRequested() && w.stepCount() < endStep) {  // dem/stop_request.hpp
       if (Status s = out->checkpointNow(); !s) return s.error();
       rep.stoppedOnRequest = true;
       break;

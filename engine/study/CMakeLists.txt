@@ -1,7 +1,8 @@
 # The studies (dem::studies): complete experiments built on the engine, the plate drag and the
-# accuracy study, a library of their own so that the engine ships none. They link dem::engine
-# and, where it has no public API yet, include its rooms (engine/run, engine/io, ...), whose
-# functions dem::engine's library holds. Sources are listed explicitly.
+# accuracy study, a library of their own so that the engine ships none. Their public headers
+# (include/dem/studies/) name only the engine's public API (dem/*); their sources may also use
+# the engine's rooms (engine/run, engine/io, ...), whose functions dem::engine's library holds.
+# Sources are listed explicitly.
 add_library(dem_studies
   plate_drag.cpp
   plate_drag_bed.cpp
@@ -24,9 +25,10 @@ add_library(dem_studies
 add_library(dem::studies ALIAS dem_studies)
 set_target_properties(dem_studies PROPERTIES EXPORT_NAME studies OUTPUT_NAME dem_studies
                       POSITION_INDEPENDENT_CODE ON)
-# the study headers name the engine's rooms (study/plate_drag.hpp includes run/ and analysis/),
-# so a program that includes them in this build sees the same folder
-target_include_directories(dem_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
+target_include_directories(dem_studies
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dem_studies PUBLIC dem::engine PRIVATE yaml-cpp)
 # the engine's arithmetic flags (engine/CMakeLists.txt), so that a study's measures are the
 # same bytes as the engine computes them with

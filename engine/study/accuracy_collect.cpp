@@ -1,7 +1,7 @@
-// Collecting an accuracy study (study/accuracy_study.hpp): every finished point, and the
+// Collecting an accuracy study (dem/studies/accuracy_study.hpp): every finished point, and the
 // kept rows of points whose folders are gone, into study.csv and study.json, with the noise
 // floor of the reference repeats and each point's deviations against it.
-#include "study/accuracy_study.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 #include <cmath>
 #include <cstdio>

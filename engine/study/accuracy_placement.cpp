@@ -1,6 +1,6 @@
-// Placing a scene on an accuracy study (study/accuracy_study.hpp): which study speaks for
+// Placing a scene on an accuracy study (dem/studies/accuracy_study.hpp): which study speaks for
 // it, and where its settings sit on that study's results.
-#include "study/accuracy_study.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-// Running the points of an accuracy study (study/accuracy_study.hpp): each point's scene and
+// Running the points of an accuracy study (dem/studies/accuracy_study.hpp): each point's scene and
 // folder, its rough cost, and one plate drag per point with its estimate in point.json.
-#include "study/accuracy_study.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -8,7 +8,7 @@
 
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
-#include "run/scene_runner.hpp"
+#include "dem/run.hpp"
 #include "study/accuracy_settings.hpp"
 
 namespace dem {

@@ -1,11 +1,11 @@
 #pragma once
 // The numerical settings of a scene as the accuracy study compares them (AccuracySettings,
-// study/accuracy_study.hpp), and a scene changed to other settings: what a study point is.
+// dem/studies/accuracy_study.hpp), and a scene changed to other settings: what a study point is.
 #include "dem/error.hpp"
 #include "dem/model.hpp"
 #include "integrate/time_step.hpp"
 #include "run/bed_sizes.hpp"
-#include "study/accuracy_study.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 namespace dem {
 

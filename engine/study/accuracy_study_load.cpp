@@ -1,6 +1,6 @@
-// Reading an accuracy study (study/accuracy_study.hpp): the study file, its reference and
+// Reading an accuracy study (dem/studies/accuracy_study.hpp): the study file, its reference and
 // the points it sweeps, each point's scene checked before anything runs.
-#include "study/accuracy_study.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 #include <algorithm>
 #include <array>

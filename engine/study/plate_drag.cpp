@@ -1,6 +1,6 @@
-// The plate drag of one packing (study/plate_drag.hpp), as the sequence of its phases
+// The plate drag of one packing (dem/studies/plate_drag.hpp), as the sequence of its phases
 // (study/plate_drag_phases.hpp).
-#include "study/plate_drag.hpp"
+#include "dem/studies/plate_drag.hpp"
 
 #include <omp.h>
 

@@ -6,7 +6,7 @@
 #include "dem/tool.hpp"
 #include "io/binary_io.hpp"
 #include "io/yaml_reader.hpp"
-#include "study/plate_drag.hpp"
+#include "dem/studies/plate_drag.hpp"
 
 namespace dem {
 

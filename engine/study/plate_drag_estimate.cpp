@@ -11,8 +11,8 @@
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
-#include "run/scene_runner.hpp"
-#include "study/plate_drag.hpp"
+#include "dem/run.hpp"
+#include "dem/studies/plate_drag.hpp"
 
 namespace dem {
 

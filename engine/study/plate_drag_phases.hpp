@@ -1,5 +1,5 @@
 #pragma once
-// The plate drag (study/plate_drag.hpp) phase by phase, each a function a test can call on
+// The plate drag (dem/studies/plate_drag.hpp) phase by phase, each a function a test can call on
 // its own. runPlateDrag calls them in this order:
 //   1. the bed          preparePlateDragBed: prepared once without the plate, or reused
 //   2. the insertion    insertPlate: the plate at its depth, the particles in its way removed;
@@ -22,8 +22,8 @@
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
 #include "run/progress.hpp"
-#include "run/scene_runner.hpp"
-#include "study/plate_drag.hpp"
+#include "dem/run.hpp"
+#include "dem/studies/plate_drag.hpp"
 #include "study/plate_drag_files.hpp"
 #include "study/plate_drag_profile.hpp"
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/stop_request.hpp"
+#include "dem/stop_request.hpp"
 #include "io/binary_io.hpp"
 #include "study/plate_drag_phases.hpp"
 #include "study/process_usage.hpp"
@@ -76,7 +76,7 @@ Result<PhaseEnd> stepUntil(PlateDragRun& run, double until, double origin) {
       s.nextCheckpoint += ckEvery;
     }
     run.progress.update(w.stepCount(), w.time() - origin);
-    const bool signalled = stopRequested();  // core/stop_request.hpp
+    const bool signalled = stopRequested();  // dem/stop_request.hpp
     const double wallLimit = run.options.wallLimit;
     if (signalled || (wallLimit >= 0.0 && secondsSince(s.start) >= wallLimit)) {
       run.progress.finishPhase();

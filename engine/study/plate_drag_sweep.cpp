@@ -1,4 +1,4 @@
-// The sweep of a plate drag (study/plate_drag.hpp): every packing in its own folder, then the
+// The sweep of a plate drag (dem/studies/plate_drag.hpp): every packing in its own folder, then the
 // fits of the paper's Figs. 3, 5 and 6 and phi_c.
 #include <algorithm>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include "analysis/drag_series.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
-#include "study/plate_drag.hpp"
+#include "dem/studies/plate_drag.hpp"
 
 namespace dem {
 

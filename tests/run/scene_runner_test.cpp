@@ -9,14 +9,14 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/stop_request.hpp"
+#include "dem/stop_request.hpp"
 #include "dem/packing.hpp"
 #include "dem/particle_file.hpp"
 #include "dem/world.hpp"
 #include "io/binary_io.hpp"
 #include "output/output_effect.hpp"
 #include "run/progress.hpp"
-#include "run/scene_runner.hpp"
+#include "dem/run.hpp"
 #include "scenes/materials.hpp"
 
 using namespace dem;

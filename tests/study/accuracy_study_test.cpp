@@ -23,7 +23,7 @@
 #include "dem/version.hpp"
 #include "io/binary_io.hpp"
 #include "io/json.hpp"
-#include "study/accuracy_study.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 namespace fs = std::filesystem;
 using dem::io::jsonNumber;

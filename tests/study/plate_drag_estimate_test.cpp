@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "study/plate_drag.hpp"
+#include "dem/studies/plate_drag.hpp"
 
 namespace {
 const std::string kScene = std::string(DEM_SOURCE_DIR) + "/tests/study/tiny_scene.yaml";

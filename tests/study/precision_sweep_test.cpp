@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "study/accuracy_study.hpp"
+#include "dem/studies/accuracy_study.hpp"
 
 namespace fs = std::filesystem;
 

@@ -21,7 +21,6 @@
 #include "dem/model.hpp"
 #include "dem/scene.hpp"
 #include "dem/world.hpp"
-#include "run/bed_sizes.hpp"
 
 namespace dem {
 
@@ -48,7 +47,7 @@ struct RunReport {
   bool alreadyFinished = false;  // summary.json existed (resume without overwrite): nothing ran
   bool bedReused = false;        // bed.ckpt was loaded instead of prepared
   bool resumed = false;          // continued from run.ckpt
-  bool stoppedOnRequest = false; // a stop request (core/stop_request.hpp) ended it at run.ckpt
+  bool stoppedOnRequest = false; // a stop request (dem/stop_request.hpp) ended it at run.ckpt
   int64_t resumedFromStep = -1;
   int64_t particles = 0;
   double dt = 0.0;               // s

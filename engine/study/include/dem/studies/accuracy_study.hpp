@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "dem/error.hpp"
-#include "study/plate_drag.hpp"
+#include "dem/studies/plate_drag.hpp"
 
 namespace dem {
 

@@ -7,7 +7,7 @@
 // list of packings and fits phi_c (Figs. 3, 5, 6).
 //
 // Output folder of one run:
-//   bed/            the prepared bed (bed.ckpt, bed.json), see run/scene_runner.hpp
+//   bed/            the prepared bed (bed.ckpt, bed.json), see dem/run.hpp
 //   drag.csv        t_s, X_m, Fx_N, Fy_N, Fz_N at the averaging rate
 //   surface_before.csv, surface_after.csv   free surface along x in the plate's band (h_m)
 //                   and over the container's width, and the particle volume per x bin
@@ -21,10 +21,9 @@
 #include <vector>
 
 #include "dem/error.hpp"
-#include "analysis/fields_probe.hpp"
+#include "dem/fields.hpp"
 #include "dem/model.hpp"
 #include "dem/scene.hpp"
-#include "run/bed_sizes.hpp"
 
 namespace dem {
 
@@ -91,7 +90,7 @@ struct PlateDragOptions {
   // Wall-clock seconds this call may spend dragging (< 0: no limit). Past it the run writes
   // its checkpoint and returns with `interrupted` set; the same call again resumes it (a
   // batch queue's time limit, or a test of the resume). A stop request (SIGINT or SIGTERM in
-  // the tools: core/stop_request.hpp) does the same at the next step.
+  // the tools: dem/stop_request.hpp) does the same at the next step.
   double wallLimit = -1.0;
   // Sweep only: run nothing; fit the packings that have finished (summary.json) and list the
   // others as missing in sweep_fit.json (a sweep still running elsewhere, or cut short).
