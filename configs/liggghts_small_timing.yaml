@@ -34,7 +34,7 @@ plate_drag:
   ramp_time: 0.1
   distance_mm: 10
   relax_time: 0.02
-  steady_window_mm: [6, 10]
+  steady_window_mm: [5, 10]          # the 10 samples at speed: the least a window may hold (study/plate_drag_checks.hpp)
   yield_distance_mm: 5
   average_rate: 200
   phi_f_ranges_mm: [[2, 10]]

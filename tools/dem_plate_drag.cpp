@@ -3,6 +3,13 @@
 //   dem_plate_drag SCENE.yaml [--out DIR] [--sweep] [--estimate] [--threads N]
 //                  [--overwrite] [--no-resume] [--no-plots] [--quiet] [--accuracy STUDY.csv]
 //                  [--packings K,L,...] [--wall-limit SECONDS] [--collect] [--bed DIR]
+//                  [--warnings-as-errors]
+//
+// A scene whose drag cannot give its measures (a tip below the floor, a window without
+// samples: study/plate_drag_checks.hpp) is refused before anything runs, naming the key;
+// one that is merely unusual (a fast drag) is run with a warning, which
+// --warnings-as-errors refuses instead. A measure that could not be computed is printed
+// "n/a (reason)", as summary.json has it null with its reason.
 //
 // Prints the scene's cost estimate and where its settings sit on the accuracy study's
 // results (docs/accuracy.md; of the studies shipped in docs/accuracy_data/*/, the one made on
@@ -23,6 +30,7 @@
 // preparing one: the scene must be the bed's own but for its tools and drag (bed.json's
 // fingerprint), so the variants of a tool-shape study all meet the same packing.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -57,6 +65,8 @@ const dem::cli::Program kProgram{
     "  --accuracy STUDY.csv  place the scene on this study (default: the studies in\n"
     "                        docs/accuracy_data/*/ of the source tree, or of share/dem once\n"
     "                        installed; DEM_DATA_DIR=FOLDER names another)\n"
+    "  --warnings-as-errors  refuse a scene the checks only warn of (a drag faster than\n"
+    "                        quasi-static, a steady window inside the ramp)\n"
     "  --threads N           OpenMP threads\n"
     "  --overwrite           redo a finished run\n"
     "  --no-resume           start again rather than continue from a checkpoint\n"
@@ -125,6 +135,17 @@ void placeOnStudy(const dem::PlateDragConfig& cfg, const dem::BedSizes& bed,
   }
 }
 
+// A measure as printed: the number, or "n/a (reason)" where it could not be computed.
+std::string measure(const dem::PlateDragResult& r, const char* key, double v, const char* fmt) {
+  if (std::isfinite(v)) {
+    char b[64];
+    std::snprintf(b, sizeof b, fmt, v);
+    return b;
+  }
+  auto it = r.invalid.find(key);
+  return "n/a (" + (it != r.invalid.end() ? it->second : std::string("not computed")) + ")";
+}
+
 // "0,2,3" -> {0, 2, 3}; false for anything else (empty items, signs, letters).
 bool parsePackings(const std::string& text, std::vector<int>& out) {
   out.clear();
@@ -165,6 +186,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-resume") opt.resume = false;
     else if (a == "--no-plots") plots = false;
     else if (a == "--quiet") opt.quiet = true;
+    else if (a == "--warnings-as-errors") opt.warningsAreErrors = true;
     else if (a == "--accuracy" && i + 1 < argc) accuracy = argv[++i];
     else if (a == "--bed" && i + 1 < argc) opt.bedDir = argv[++i];
     else if (a == "--collect") {
@@ -213,6 +235,14 @@ int main(int argc, char** argv) {
   auto cfg = dem::loadPlateDragConfig(scene);
   if (!cfg) {
     std::fprintf(stderr, "dem_plate_drag: %s\n", cfg.error().message.c_str());
+    return 1;
+  }
+  // what the checks warn of (the errors refused the scene above), or refuse with the flag
+  for (const std::string& w : cfg->warnings)
+    std::fprintf(stderr, "dem_plate_drag: warning: %s\n", w.c_str());
+  if (opt.warningsAreErrors && !cfg->warnings.empty()) {
+    std::fprintf(stderr, "dem_plate_drag: refused: %zu warning(s), and --warnings-as-errors\n",
+                 cfg->warnings.size());
     return 1;
   }
   opt.outDir = out;
@@ -275,9 +305,14 @@ int main(int argc, char** argv) {
                   r->runs.back().outDir.c_str());
       return 3;
     }
-    if (opt.packings.empty())
-      std::printf("phi_c        %.4f +- %.4f (%zu packings%s)\n", r->phiC, r->phiCErr,
-                  r->runs.size(), r->missing.empty() ? "" : "; some not finished: see sweep_fit.json");
+    if (opt.packings.empty() && std::isfinite(r->phiC)) {
+      char err[32];
+      std::snprintf(err, sizeof err, "%.4f", r->phiCErr);
+      const std::string e = std::isfinite(r->phiCErr) ? err : "n/a (" + r->phiCInvalid + ")";
+      std::printf("phi_c        %.4f +- %s (%zu packings%s)\n", r->phiC, e.c_str(), r->runs.size(),
+                  r->missing.empty() ? "" : "; some not finished: see sweep_fit.json");
+    } else if (opt.packings.empty())
+      std::printf("phi_c        n/a (%s)\n", r->phiCInvalid.c_str());
     else
       std::printf("partial sweep: %zu packings done; run --sweep without --packings to fit phi_c\n",
                   r->runs.size());
@@ -297,10 +332,16 @@ int main(int argc, char** argv) {
                 r->outDir.c_str());
     return 3;
   }
-  std::printf("phi_0 %.4f  Z %.2f  <F_D> %.4g N  sigma/<F_D> %.3f  F_max/F_D(yield) %.3f\n",
-              r->phi0, r->Z, r->meanDrag, r->sigmaOverMean, r->fmaxOverF10);
-  std::printf("output       %s (%.1f s, %.3g particle-steps/s)\n", r->outDir.c_str(), r->wallTime,
-              r->particleStepsPerSecond);
+  std::printf("phi_0 %s  Z %s  <F_D> %s  sigma/<F_D> %s  F_max/F_D(yield) %s\n",
+              measure(*r, "phi0", r->phi0, "%.4f").c_str(), measure(*r, "Z", r->Z, "%.2f").c_str(),
+              measure(*r, "mean_drag_N", r->meanDrag, "%.4g N").c_str(),
+              measure(*r, "sigma_over_mean", r->sigmaOverMean, "%.3f").c_str(),
+              measure(*r, "fmax_over_f10", r->fmaxOverF10, "%.3f").c_str());
+  for (std::size_t k = 0; k < r->phiF.size(); ++k)
+    std::printf("phi_f[%zu]     %s\n", k,
+                measure(*r, ("phi_f_" + std::to_string(k)).c_str(), r->phiF[k], "%.4f").c_str());
+  std::printf("output       %s (%.1f s, %s particle-steps/s)\n", r->outDir.c_str(), r->wallTime,
+              measure(*r, "particle_steps_per_s", r->particleStepsPerSecond, "%.3g").c_str());
   if (plots) plot("run", r->outDir);
   return 0;
 }

@@ -17,9 +17,27 @@ plt = None  # matplotlib.pyplot, imported by main
 def read_csv(path):
     with open(path, newline="") as f:
         rows = list(csv.DictReader(row for row in f if not row.startswith("#")))
-    # an empty cell (a column some rows lack, e.g. phi_f_counted_fit of older runs) is NaN
-    num = lambda v: float(v) if v not in ("", None) else float("nan")
+    # an empty cell (a column some rows lack, e.g. phi_f_counted_fit of older runs, or a
+    # measure that is n/a) is NaN; a column of text (sweep.csv's invalid) stays text
+    def num(v):
+        if v in ("", None):
+            return float("nan")
+        try:
+            return float(v)
+        except ValueError:
+            return v
     return {k: [num(r[k]) for r in rows] for k in rows[0]} if rows else {}
+
+
+def fmt(v, f):
+    """A summary's measure as printed: the number, or n/a where it is null (its reason is
+    beside it in summary.json)."""
+    return f % v if v is not None else "n/a"
+
+
+def val(v):
+    """A summary's measure for a plot: NaN where it is null (matplotlib leaves it out)."""
+    return v if v is not None else float("nan")
 
 
 def plot_run(d):
@@ -31,17 +49,18 @@ def plot_run(d):
     ax.plot(X, F, lw=0.8, color="k")
     a, b = summ["steady_window_m"]
     ax.axvspan(a * 1e3, b * 1e3, color="tab:blue", alpha=0.12, label="steady window")
-    ax.axhline(summ["mean_drag_N"], color="tab:blue", lw=1, label="<F_D> = %.3g N" % summ["mean_drag_N"])
+    ax.axhline(val(summ["mean_drag_N"]), color="tab:blue", lw=1,
+               label="<F_D> = %s N" % fmt(summ["mean_drag_N"], "%.3g"))
     ax.set_xlabel("X (mm)")
     ax.set_ylabel("F_D (N)")
-    ax.set_title("phi_0 = %.3f, Z = %.2f" % (summ["phi0"], summ["Z"]))
+    ax.set_title("phi_0 = %s, Z = %s" % (fmt(summ["phi0"], "%.3f"), fmt(summ["Z"], "%.2f")))
     ax.legend(loc="lower right", fontsize=8)
     y = summ.get("yield_distance_m", 0.010) * 1e3
     ins = ax.inset_axes([0.08, 0.55, 0.35, 0.38])
     k = [i for i, x in enumerate(X) if x <= y * 1.05]
     ins.plot([X[i] for i in k], [F[i] for i in k], color="k", lw=0.8, marker=".", ms=3)
-    ins.axhline(summ["fmax_N"], color="tab:red", lw=0.8)
-    ins.set_title("first %.3g mm: F_max/F_D = %.2f" % (y, summ["fmax_over_f10"]), fontsize=7)
+    ins.axhline(val(summ["fmax_N"]), color="tab:red", lw=0.8)
+    ins.set_title("first %.3g mm: F_max/F_D = %s" % (y, fmt(summ["fmax_over_f10"], "%.2f")), fontsize=7)
     ins.tick_params(labelsize=6)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "drag.png"), dpi=120)
@@ -70,19 +89,19 @@ def plot_sweep(d):
 
     fig, ax = plt.subplots(figsize=(5, 4))  # Fig. 3
     ax.plot(phi0, dphi, "o")
-    ax.plot(xs, [fit["dphi_fit"]["a"] + fit["dphi_fit"]["b"] * x for x in xs], "--")
+    ax.plot(xs, [val(fit["dphi_fit"]["a"]) + val(fit["dphi_fit"]["b"]) * x for x in xs], "--")
     ax.axhline(0, color="gray", lw=0.5)
-    ax.axvline(fit["phi_c"], color="tab:red", lw=0.8)
+    ax.axvline(val(fit["phi_c"]), color="tab:red", lw=0.8)
     ax.set_xlabel("phi_0")
     ax.set_ylabel("phi_f - phi_0")
-    ax.set_title("phi_c = %.4f +- %.4f" % (fit["phi_c"], fit["phi_c_err"]))
+    ax.set_title("phi_c = %s +- %s" % (fmt(fit["phi_c"], "%.4f"), fmt(fit["phi_c_err"], "%.4f")))
     fig.tight_layout()
     fig.savefig(os.path.join(d, "fig3_phi_f.png"), dpi=120)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(5, 4))  # Fig. 5
     ax.plot(phi0, s["mean_drag_N"], "o", label="<F_D>")
-    ax.plot(xs, [fit["drag_fit"]["a"] + fit["drag_fit"]["b"] * x for x in xs], "--")
+    ax.plot(xs, [val(fit["drag_fit"]["a"]) + val(fit["drag_fit"]["b"]) * x for x in xs], "--")
     ax.set_xlabel("phi_0")
     ax.set_ylabel("<F_D> (N)")
     ax2 = ax.twinx()
@@ -93,7 +112,7 @@ def plot_sweep(d):
     plt.close(fig)
 
     fig, axs = plt.subplots(1, 2, figsize=(8, 3.5))  # Fig. 6
-    x = [p - fit["phi_c"] for p in phi0]
+    x = [p - val(fit["phi_c"]) for p in phi0]
     axs[0].plot(x, s["sigma_over_mean"], "o")
     axs[0].set_xlabel("phi_0 - phi_c")
     axs[0].set_ylabel("sigma_F / <F_D>")

@@ -65,14 +65,23 @@ inline bool jsonValue(const std::string& text, const std::string& key, std::stri
   const std::size_t at = text.find(k);
   if (at == std::string::npos) return false;
   const std::size_t b = at + k.size();
+  if (text[b] == '"') {  // a string, which may hold commas: to its closing quote, unescaped
+    out.clear();
+    for (std::size_t i = b + 1; i < text.size() && text[i] != '"'; ++i) {
+      if (text[i] == '\\' && i + 1 < text.size()) ++i;
+      out += text[i];
+    }
+    return true;
+  }
   const std::size_t e = text[b] == '[' ? text.find(']', b) + 1 : text.find_first_of(",\n}", b);
   out = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
-  if (out.size() >= 2 && out.front() == '"') out = out.substr(1, out.size() - 2);
   return true;
 }
+// A number; null (a measure that could not be computed) reads as NaN, never as 0.
 inline double jsonNumber(const std::string& text, const std::string& key, double fallback = 0.0) {
   std::string v;
-  return jsonValue(text, key, v) ? std::strtod(v.c_str(), nullptr) : fallback;
+  if (!jsonValue(text, key, v)) return fallback;
+  return v == "null" ? std::nan("") : std::strtod(v.c_str(), nullptr);
 }
 
 }  // namespace dem::io

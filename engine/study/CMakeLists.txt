@@ -13,6 +13,7 @@ add_library(dem_studies
   plate_drag_files.cpp
   plate_drag_sweep.cpp
   plate_drag_config.cpp
+  plate_drag_checks.cpp
   plate_drag_estimate.cpp
   process_usage.cpp
   accuracy_settings.cpp

@@ -11,6 +11,7 @@
 #include "io/binary_io.hpp"
 #include "io/yaml_reader.hpp"
 #include "study/accuracy_settings.hpp"
+#include "study/plate_drag_checks.hpp"
 
 namespace dem {
 
@@ -91,8 +92,14 @@ Result<AccuracyStudy> loadAccuracyStudy(const std::string& path) {
     if (auto v = root.find("reuse_bed")) st.reuseBed = v->asBool();
     if (auto v = root.find("fields")) st.fields = v->asBool();
     st.errorThreshold = root.number("error_threshold", 2.0, Range::positive("noise spreads"));
-    if (auto d = root.find("drag")) parseDragOverride(d->asMap(), st.base.drag);
+    if (auto d = root.find("drag")) {
+      parseDragOverride(d->asMap(), st.base.drag);
+      notePlateDragKeys(d->asMap(), st.base.keys);
+    }
     if (!st.fields) st.base.drag.fields.reset();
+    // the study's drag must give its measures as the scene's must (study/plate_drag_checks.hpp)
+    if (const PlateDragFindings f = checkPlateDragConfig(st.base); !f.ok())
+      throw ErrorException(f.message());
     if (st.base.model->bed.source != BedSpec::Source::Falling)
       sceneKey.fail("the study needs a scene with a falling bed (bed seeds, size scaling)");
     st.reference = settingsOf(*st.base.model);

@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
+#include "study/plate_drag_checks.hpp"
 #include "study/plate_drag_phases.hpp"
 #include "study/process_usage.hpp"
 
@@ -35,6 +38,10 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
     done.alreadyFinished = true;
     return done;
   }
+  // the drag must be able to give its measures (a caller may have changed cfg.drag since it
+  // was loaded: the accuracy study's drag); nothing runs otherwise
+  const PlateDragFindings found = checkPlateDragConfig(cfg);
+  if (found.refuses(opt.warningsAreErrors)) return Error{found.message(opt.warningsAreErrors)};
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 
   // 1. the bed, prepared once without the plate and reused
@@ -48,9 +55,18 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   res.phi0 = bed->phi0;
   res.Z = bed->coordination;
   res.bedEngineVersion = bed->bedEngineVersion;
+  if (!(res.phi0 >= kMinPacking && res.phi0 <= kMaxPacking)) {
+    char why[200];
+    std::snprintf(why, sizeof why, "the bed's packing measure gives %.4g, not a packing fraction "
+                  "a bed can have (%.4g to %.4g): the bed is too thin or too sparse to measure",
+                  res.phi0, kMinPacking, kMaxPacking);
+    res.invalid["phi0"] = why;
+    res.phi0 = std::nan("");
+  }
 
   // 2. the plate inserted into the bed, or the stopped drag taken up
   PlateDragRun run(cfg.file, scene, cfg.drag, opt, res.outDir, t0);
+  run.keys = cfg.keys;
   const Status ready = hasStoppedDrag(run) ? resumePlateDrag(run, *bed)
                                            : insertPlate(run, *bed, !opt.bedDir.empty());
   if (!ready) return ready.error();
@@ -87,15 +103,29 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
   res.fmaxOverF10 = measures.drag.fmaxOverF10;
   res.phiF = measures.phiF;
   res.phiFCounted = measures.phiFCounted;
+  res.invalid.insert(measures.invalid.begin(), measures.invalid.end());
   // and the cost of this call
   res.wallTime = std::chrono::duration<double>(PlateDragRun::Clock::now() - t0).count() +
                  std::max(0.0, run.stepping.wallBefore);
   const double particleSteps = double(res.particles) * double(res.stepsThisCall);
-  res.particleStepsPerSecond = dragged->seconds > 0.0 ? particleSteps / dragged->seconds : 0.0;
+  const double nan = std::nan("");
+  res.particleStepsPerSecond =
+      dragged->seconds > 0.0 && particleSteps > 0.0 ? particleSteps / dragged->seconds : nan;
   res.threads = omp_get_max_threads();
   res.particleStepsPerCpuSecond =
-      dragged->cpuSeconds > 0.0 ? particleSteps / dragged->cpuSeconds : 0.0;
+      dragged->cpuSeconds > 0.0 && particleSteps > 0.0 ? particleSteps / dragged->cpuSeconds : nan;
+  const std::string noRate = particleSteps > 0.0
+                                 ? "the clock measured no time for this call's drag steps"
+                                 : "no drag step ran in this call";
+  if (!std::isfinite(res.particleStepsPerSecond)) res.invalid["particle_steps_per_s"] = noRate;
+  if (!std::isfinite(res.particleStepsPerCpuSecond))
+    res.invalid["particle_steps_per_cpu_s"] =
+        particleSteps > 0.0 ? "the process's CPU time was not measurable" : noRate;
   res.peakMemoryBytes = peakMemoryBytes();
+  if (!(res.peakMemoryBytes > 0.0)) {
+    res.peakMemoryBytes = nan;
+    res.invalid["peak_memory_bytes"] = "the process's peak memory (VmHWM, /proc/self/status) was not readable";
+  }
 
   // 6. the outputs; summary.json last
   if (Status s = writePlateDragOutputs(run, res, measures, bed->outDir); !s) return s.error();

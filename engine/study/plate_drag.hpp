@@ -15,6 +15,7 @@
 //   summary.json    written last: its presence marks a finished run (keys: see docs)
 #include <array>
 #include <functional>
+#include <map>
 #include <optional>
 #include <memory>
 #include <string>
@@ -52,14 +53,31 @@ struct Packing {
   std::optional<Aabb> region;
 };
 
+// Where a plate_drag key was written, for the checks' messages (study/plate_drag_checks.hpp):
+// "file:line: plate_drag.depth_mm", and whether its lengths were written in mm.
+struct PlateDragKeyOrigin {
+  std::string where;
+  bool mm = false;
+};
+// By the key's name without _mm: "depth", "steady_window", "phi_f_ranges[1]",
+// "fields.window", and "tool.position" for the dragged tool's position in tools:. A key not
+// here (a config made in code) is named "file: plate_drag.key".
+using PlateDragKeys = std::map<std::string, PlateDragKeyOrigin>;
+
 struct PlateDragConfig {
   std::string file;
   std::shared_ptr<const Model> model;
   PlateDragSpec drag;
   std::vector<Packing> sweep;   // empty: the model's own packing only
+  PlateDragKeys keys;
+  // what checkPlateDragConfig warned of at loading (a fast drag, a window in the ramp), each a
+  // whole message; printed by the program, refused with PlateDragOptions::warningsAreErrors
+  std::vector<std::string> warnings;
 };
 
-// Reads a scene YAML with its plate_drag: (and optional sweep:) section.
+// Reads a scene YAML with its plate_drag: (and optional sweep:) section, and refuses one
+// whose drag cannot give its measures (checkPlateDragConfig's errors, every one in the message,
+// one per line).
 Result<PlateDragConfig> loadPlateDragConfig(const std::string& path);
 
 struct PlateDragOptions {
@@ -95,6 +113,9 @@ struct PlateDragOptions {
   // Sweep only: run nothing; fit the packings that have finished (summary.json) and list the
   // others as missing in sweep_fit.json (a sweep still running elsewhere, or cut short).
   bool collectOnly = false;
+  // Refuse a run the checks only warn of (study/plate_drag_checks.hpp: a drag faster than
+  // quasi-static, a steady window inside the ramp): dem_plate_drag --warnings-as-errors.
+  bool warningsAreErrors = false;
 };
 
 struct PlateDragResult {
@@ -132,6 +153,10 @@ struct PlateDragResult {
   // kOverlapEvery steps) over the mean particle diameter.
   double maxOverlapOverD = 0.0;
   double peakMemoryBytes = 0.0;    // peak resident memory of the process (VmHWM) at the end
+  // The measures that could not be computed (NaN above, null in summary.json), by their
+  // summary.json key ("mean_drag_N", "phi_f_2"), each with why: summary.json writes it as
+  // <key>_invalid_reason and the program prints "n/a (reason)". Never a 0 for a missing value.
+  std::map<std::string, std::string> invalid;
 };
 
 // One drag of one packing (the model's, or `packing` when given): the sequence of the phases
@@ -143,7 +168,8 @@ struct SweepResult {
   std::vector<PlateDragResult> runs;
   bool interrupted = false;  // the last run stopped (wall limit, stop request); no fit
   std::vector<int> missing;  // collectOnly: packings without a finished run
-  double phiC = 0.0, phiCErr = 0.0;
+  double phiC = 0.0, phiCErr = 0.0;  // NaN where n/a: phiCInvalid says why
+  std::string phiCInvalid;  // why phi_c (or, with two packings, its error) is n/a; "" when both are numbers
 };
 
 // Every packing of cfg.sweep (or opt.packings), each in <outDir>/packing_<k>, then sweep.csv and

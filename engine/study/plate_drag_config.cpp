@@ -7,6 +7,7 @@
 #include "io/binary_io.hpp"
 #include "io/yaml_reader.hpp"
 #include "study/plate_drag.hpp"
+#include "study/plate_drag_checks.hpp"
 
 namespace dem {
 
@@ -42,6 +43,49 @@ FieldSpec parseFields(const YamlMap& f) {
   }
   if (Status v = validateFieldSpec(s); !v) f.fail(v.error().message);
   return s;
+}
+
+// Where a value was written, "file:line: plate_drag.depth_mm", for the checks' messages.
+PlateDragKeyOrigin originOf(const YamlValue& v, bool mm) {
+  std::string w = v.where();
+  if (w.size() >= 2 && w.compare(w.size() - 2, 2, ": ") == 0) w.resize(w.size() - 2);
+  return {w, mm};
+}
+
+}  // namespace
+
+void notePlateDragKeys(const YamlMap& d, PlateDragKeys& keys) {
+  for (const char* k : {"depth", "distance", "steady_window", "yield_distance", "profile_bin"}) {
+    double div = 1.0;
+    if (auto v = d.findLength(k, div)) keys[k] = originOf(*v, div != 1.0);
+  }
+  for (const char* k : {"speed", "ramp_time", "average_rate", "relax_time"})
+    if (auto v = d.find(k)) keys[k] = originOf(*v, false);
+  double div = 1.0;
+  if (auto r = d.findLength("phi_f_ranges", div)) {
+    const auto list = r->asList();
+    for (std::size_t k = 0; k < list.size(); ++k)
+      keys["phi_f_ranges[" + std::to_string(k) + "]"] = originOf(list[k], div != 1.0);
+  }
+  if (auto f = d.find("fields"); f && f->isMap())
+    if (auto w = f->asMap().findLength("window", div)) keys["fields.window"] = originOf(*w, div != 1.0);
+}
+
+namespace {
+
+// The dragged tool's position in tools:, where the checks name the tool's placement.
+void noteToolKey(const YamlMap& root, const std::string& tool, PlateDragKeys& keys) {
+  auto tools = root.find("tools");
+  if (!tools || !tools->isList()) return;
+  for (const YamlValue& t : tools->asList()) {
+    if (!t.isMap()) continue;
+    const YamlMap m = t.asMap();
+    auto name = m.find("name");
+    if (!name || !name->isScalar() || name->node().Scalar() != tool) continue;
+    double div = 1.0;
+    auto p = m.findLength("position", div);
+    keys["tool.position"] = p ? originOf(*p, div != 1.0) : originOf(t, false);
+  }
 }
 
 void parseDrag(const YamlMap& d, PlateDragSpec& s) {
@@ -118,7 +162,10 @@ Result<PlateDragConfig> loadPlateDragConfig(const std::string& path) {
   if (!text) return text.error();
   try {
     const YamlMap root = io::parseYaml(*text, path).asMap();
-    parseDrag(root.require("plate_drag", "the plate-drag section").asMap(), cfg.drag);
+    const YamlMap drag = root.require("plate_drag", "the plate-drag section").asMap();
+    parseDrag(drag, cfg.drag);
+    notePlateDragKeys(drag, cfg.keys);
+    noteToolKey(root, cfg.drag.tool, cfg.keys);
     if (auto sw = root.find("sweep")) parseSweep(sw->asMap(), *cfg.model, cfg.sweep);
     bool found = false;
     for (const ToolSpec& t : cfg.model->tools) found |= t.name == cfg.drag.tool;
@@ -130,6 +177,10 @@ Result<PlateDragConfig> loadPlateDragConfig(const std::string& path) {
   } catch (const ErrorException& e) {
     return Error{e.what()};
   }
+  // valid YAML, but can the drag give its measures? (issue 41)
+  const PlateDragFindings found = checkPlateDragConfig(cfg);
+  if (!found.ok()) return Error{found.message()};
+  cfg.warnings = found.warnings;
   return cfg;
 }
 

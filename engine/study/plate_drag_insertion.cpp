@@ -5,6 +5,7 @@
 
 #include "io/binary_io.hpp"
 #include "io/mesh/mesh_loader.hpp"
+#include "study/plate_drag_checks.hpp"
 #include "study/plate_drag_phases.hpp"
 #include "study/process_usage.hpp"
 #include "tool/tool_effect.hpp"
@@ -181,6 +182,13 @@ Status insertPlate(PlateDragRun& run, const RunReport& bed, bool atOtherSettings
   if (atOtherSettings)
     if (Status ts = w.resolveTimeStep(); !ts) return ts.error();
   const ParticleState& p = w.particles();
+  // the plate against the bed as it is, before anything changes it (issue 41)
+  const PlateDragFindings found =
+      checkPlateOnBed(run.sceneFile, run.keys, m, d, bed.surface, p.meanDiameter());
+  if (found.refuses(run.options.warningsAreErrors))
+    return Error{found.message(run.options.warningsAreErrors)};
+  if (!run.options.quiet)
+    for (const std::string& wmsg : found.warnings) std::fprintf(stderr, "dem: warning: %s\n", wmsg.c_str());
   // the plate's lowest point d below the measured free surface
   ToolSpec& spec = run.plate;
   const Aabb lb = worldBounds(run.plateLocalBounds, Vec3::Zero(), spec.orientation);

@@ -1,6 +1,9 @@
 // Phase 6 of the plate drag (study/plate_drag_phases.hpp): the files a finished drag leaves,
 // summary.json last, and the result read back from a finished run's summary.
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <map>
 
 #include "dem/version.hpp"
 #include "io/binary_io.hpp"
@@ -13,13 +16,61 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using Reasons = std::map<std::string, std::string>;
+
+// The shear band's measures that the probe found no value for (NaN), with why.
+Reasons shearBandReasons(const ShearBand& b) {
+  Reasons r;
+  const std::string none =
+      "no shear band in the window-averaged shear-rate profile: no peak with both half-maximum "
+      "crossings inside the search range (docs/fields.md)";
+  for (const char* k : {"shear_band_position_m", "shear_band_fwhm_m", "shear_band_fwhm_d50"})
+    r[k] = b.found ? "the band's half-maximum crossings were not both found" : none;
+  r["shear_band_phi_local"] = b.found ? "no phi_local sample inside the band" : none;
+  r["flow_region_extent_m"] =
+      "|v|/V does not fall below fields.flow_threshold inside the profile, or there is no speed profile";
+  return r;
+}
+
+// Writes summary.json's measures: a number, or null with <key>_invalid_reason beside it.
+class SummaryWriter {
+ public:
+  SummaryWriter(io::JsonWriter& j, const Reasons& a, const Reasons& b) : j_(j), a_(a), b_(b) {}
+  void measure(const std::string& key, double v) {
+    j_.number(key.c_str(), v);
+    if (!std::isfinite(v)) reason(key);
+  }
+  void measures(const std::string& key, const std::vector<double>& v) {
+    j_.numbers(key.c_str(), v);
+    for (double x : v)
+      if (!std::isfinite(x)) return reason(key);
+  }
+  Reasons extra;  // reasons the writer itself knows (the shear band's)
+
+ private:
+  void reason(const std::string& key) {
+    std::string why = "not computed";
+    for (const Reasons* r : std::initializer_list<const Reasons*>{&a_, &b_, &extra})
+      if (auto it = r->find(key); it != r->end()) {
+        why = it->second;
+        break;
+      }
+    j_.string((key + "_invalid_reason").c_str(), why);
+  }
+  io::JsonWriter& j_;
+  const Reasons &a_, &b_;
+};
+
+}  // namespace
+
 // summary.json: the keys docs/config.md lists ("Outputs of one drag"), which the sweep and the
 // accuracy study read back
-std::string summaryJson(const PlateDragRun& run, const PlateDragResult& res,
-                        const PlateDragMeasures& measures, const std::string& bedFolder) {
+std::string plateDragSummaryJson(const PlateDragRun& run, const PlateDragResult& res,
+                                 const PlateDragMeasures& measures, const std::string& bedFolder) {
   const PlateDragSpec& d = run.drag;
   const Model& m = *run.scene;
   io::JsonWriter j;
+  SummaryWriter w(j, res.invalid, measures.invalid);
   // the builds that ran the drag and prepared its bed (dem/version.hpp)
   j.string("engine_version", sourceVersion());
   j.string("bed_engine_version", res.bedEngineVersion.empty() ? "not recorded" : res.bedEngineVersion);
@@ -27,56 +78,62 @@ std::string summaryJson(const PlateDragRun& run, const PlateDragResult& res,
   j.number("dt_s", res.dt);
   j.string("pair_results", pairResultPrecisionName(m.precision.resolvedPairResults()));
   j.integer("steps", res.steps);
-  j.number("phi0", res.phi0);
-  j.number("Z", res.Z);
-  j.number("mean_drag_N", res.meanDrag);
-  j.number("sigma_drag_N", res.sigmaDrag);
-  j.number("sigma_over_mean", res.sigmaOverMean);
-  j.number("fmax_N", res.fmax);
-  j.number("f10_N", res.f10);
-  j.number("fmax_over_f10", res.fmaxOverF10);
+  w.measure("phi0", res.phi0);
+  w.measure("Z", res.Z);
+  w.measure("mean_drag_N", res.meanDrag);
+  w.measure("sigma_drag_N", res.sigmaDrag);
+  w.measure("sigma_over_mean", res.sigmaOverMean);
+  w.measure("fmax_N", res.fmax);
+  w.measure("f10_N", res.f10);
+  w.measure("fmax_over_f10", res.fmaxOverF10);
   j.numbers("steady_window_m", {d.steadyFrom, d.steadyTo});
   j.numbers("phi_f", res.phiF);
-  for (std::size_t k = 0; k < res.phiF.size(); ++k)
-    j.number(("phi_f_" + std::to_string(k)).c_str(), res.phiF[k]);
+  for (std::size_t k = 0; k < res.phiF.size(); ++k) w.measure("phi_f_" + std::to_string(k), res.phiF[k]);
   if (!res.phiFCounted.empty()) {  // absent where the run resumed from older files
     j.numbers("phi_f_counted", res.phiFCounted);
     for (std::size_t k = 0; k < res.phiFCounted.size(); ++k)
-      j.number(("phi_f_counted_" + std::to_string(k)).c_str(), res.phiFCounted[k]);
+      w.measure("phi_f_counted_" + std::to_string(k), res.phiFCounted[k]);
   }
   j.number("wall_time_s", res.wallTime);
-  j.number("particle_steps_per_s", res.particleStepsPerSecond);
-  j.number("particle_steps_per_cpu_s", res.particleStepsPerCpuSecond);
+  w.measure("particle_steps_per_s", res.particleStepsPerSecond);
+  w.measure("particle_steps_per_cpu_s", res.particleStepsPerCpuSecond);
   j.integer("threads", res.threads);
   j.integer("drag_steps_this_call", res.stepsThisCall);
   j.integer("drag_steps_begun_ahead", res.stepsBegunAhead);
   j.number("yield_distance_m", d.yieldDistance);
   j.number("tip_depth_m", d.depth);
   j.number("speed_m_per_s", d.speed);
-  j.number("mu_s0", m.bed.falling.muS0);
-  j.number("mu_r0", m.bed.falling.muR0);
-  j.integer("layers", m.bed.falling.layers);
+  // the falling bed's settings; a bed read from a file has none
+  const bool falling = m.bed.source == BedSpec::Source::Falling;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const char* k : {"mu_s0", "mu_r0", "layers", "bed_region_m"})
+    w.extra[k] = "the bed is not a falling bed (bed.file): it has no packing friction, layers or insertion region";
+  w.measure("mu_s0", falling ? m.bed.falling.muS0 : nan);
+  w.measure("mu_r0", falling ? m.bed.falling.muR0 : nan);
+  w.measure("layers", falling ? double(m.bed.falling.layers) : nan);
   {
     const Aabb& r = m.bed.falling.region;
-    j.numbers("bed_region_m", {r.lo.x(), r.lo.y(), r.lo.z(), r.hi.x(), r.hi.y(), r.hi.z()});
+    const std::vector<double> region = {r.lo.x(), r.lo.y(), r.lo.z(), r.hi.x(), r.hi.y(), r.hi.z()};
+    w.measures("bed_region_m", falling ? region : std::vector<double>(6, nan));
   }
   j.integer("removed_for_insertion", res.removedForInsertion);
   j.integer("steady_samples", measures.drag.steadySamples);
   if (run.probe) {  // the window-averaged shear band (analysis/shear_band.hpp); NaN: none found
     const ShearBand& b = run.probe->windowBand();
+    for (const auto& [k, why] : shearBandReasons(b)) w.extra[k] = why;
     j.boolean("shear_band_found", b.found);
-    j.number("shear_band_position_m", b.position);
-    j.number("shear_band_fwhm_m", b.fwhm);
-    j.number("shear_band_fwhm_d50", b.fwhmD50);
-    j.number("shear_band_phi_local", b.phiBand);
-    j.number("flow_region_extent_m", b.flowExtent);
+    w.measure("shear_band_position_m", b.position);
+    w.measure("shear_band_fwhm_m", b.fwhm);
+    w.measure("shear_band_fwhm_d50", b.fwhmD50);
+    w.measure("shear_band_phi_local", b.phiBand);
+    w.measure("flow_region_extent_m", b.flowExtent);
   }
   std::vector<double> ranges;
   for (const auto& r : d.phiRanges) ranges.insert(ranges.end(), {r[0], r[1]});
   j.numbers("phi_f_ranges_m", ranges);
   // cost and resolution (the accuracy study, docs/accuracy.md)
-  j.number("max_overlap_over_d", res.maxOverlapOverD);
-  j.number("peak_memory_bytes", res.peakMemoryBytes);
+  w.measure("max_overlap_over_d", res.maxOverlapOverD);
+  w.measure("peak_memory_bytes", res.peakMemoryBytes);
   j.number("drag_wall_time_s", res.dragWallTime);
   j.number("bed_wall_time_s", res.bedWallTime);
   // false: resumed from a checkpoint that did not record the earlier calls' wall time, so
@@ -86,8 +143,6 @@ std::string summaryJson(const PlateDragRun& run, const PlateDragResult& res,
   return j.text();
 }
 
-}  // namespace
-
 Status writePlateDragOutputs(const PlateDragRun& run, const PlateDragResult& result,
                              const PlateDragMeasures& measures, const std::string& bedFolder) {
   if (Status s = io::writeFileAtomic(run.file("drag.csv"), dragCsv(run.series.samples())); !s)
@@ -95,7 +150,7 @@ Status writePlateDragOutputs(const PlateDragRun& run, const PlateDragResult& res
   if (Status s = io::writeFileAtomic(run.file("surface_after.csv"), profileCsv(measures.after)); !s)
     return s;
   if (Status s = io::writeFileAtomic(run.file("summary.json"),
-                                     summaryJson(run, result, measures, bedFolder));
+                                     plateDragSummaryJson(run, result, measures, bedFolder));
       !s)
     return s;
   std::error_code ec;
@@ -129,6 +184,16 @@ PlateDragResult readFinishedPlateDrag(const std::string& summaryPath, const Plat
   res.maxOverlapOverD = io::jsonNumber(*t, "max_overlap_over_d");
   res.peakMemoryBytes = io::jsonNumber(*t, "peak_memory_bytes");
   res.dragWallTime = io::jsonNumber(*t, "drag_wall_time_s");
+  // the reasons beside the measures that are null (NaN above)
+  const std::string tail = "_invalid_reason";
+  std::size_t at = 0;
+  while ((at = t->find(tail + "\": ", at)) != std::string::npos) {
+    const std::size_t open = t->rfind('"', at);
+    const std::string key = t->substr(open + 1, at - open - 1);
+    std::string why;
+    if (io::jsonValue(*t, key + tail, why)) res.invalid[key] = why;
+    at += tail.size();
+  }
   return res;
 }
 

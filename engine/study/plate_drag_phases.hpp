@@ -11,6 +11,7 @@
 // A PlateDragRun carries one run from the insertion to the outputs.
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -77,6 +78,7 @@ struct PlateDragRun {
   std::string outDir;
   Clock::time_point callStart;
   Progress progress;
+  PlateDragKeys keys;                   // where the scene's keys were written (the checks')
 
   // what the insertion (or the resume) sets up
   ToolSpec plate;        // the plate as added: its position at the insertion, its rest and ramp
@@ -115,6 +117,9 @@ Aabb plateStartBounds(const PlateDragRun& run);
 // around it, minus the particles in its volume) and the particle volume counted; the plate
 // added, at rest for drag.relaxTime and then ramping to drag.speed; the field probe and the
 // drag recorder attached; surface_before.csv written. Any earlier drag.ckpt is removed.
+// Before any of it changes the bed, the plate is checked against the bed's measured surface
+// (checkPlateOnBed, study/plate_drag_checks.hpp): an error, naming the key, when the tip
+// would be at or below the floor, and with run.options.warningsAreErrors on a warning.
 Status insertPlate(PlateDragRun& run, const RunReport& bed, bool atOtherSettings);
 
 // Whether the run's folder holds a stopped drag to take up (drag.ckpt and drag_state.json).
@@ -175,6 +180,11 @@ struct PlateDragMeasures {
   // the same balance with the particle volume each section gained or lost counted; empty
   // when `before` has no volume (a run resumed from files written without it)
   std::vector<double> phiFCounted;
+  // The measures above that could not be computed, NaN there, by their summary.json key
+  // ("mean_drag_N", "fmax_over_f10", "phi_f_1", "phi_f_counted_0"), each with why: a window
+  // without samples, a range without bins, a ratio over 0, a phi_f outside the packing
+  // fractions a bed can have (kMinPacking-kMaxPacking, study/plate_drag_checks.hpp).
+  std::map<std::string, std::string> invalid;
 };
 
 // The measures of a drag series and its surface change. The force measures are
@@ -200,6 +210,11 @@ PlateDragMeasures measurePlateDrag(const PlateDragRun& run, double phi0);
 // summary reports; `bedFolder` is where the bed is.
 Status writePlateDragOutputs(const PlateDragRun& run, const PlateDragResult& result,
                              const PlateDragMeasures& measures, const std::string& bedFolder);
+
+// The text of summary.json (docs/config.md, "Outputs of one drag"). A measure that is NaN in
+// `result` is null, with <key>_invalid_reason beside it from result.invalid.
+std::string plateDragSummaryJson(const PlateDragRun& run, const PlateDragResult& result,
+                                 const PlateDragMeasures& measures, const std::string& bedFolder);
 
 // The result of a finished run, read back from its summary.json (what the sweep and the
 // accuracy study read of it); `drag` says how many phi_f ranges there are.

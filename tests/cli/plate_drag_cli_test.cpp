@@ -102,9 +102,14 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
     fs::remove_all(ref);
     REQUIRE(run("--packings 1 --out " + ref.string(), ref.string() + ".log") == 0);
     const std::string s = slurp((ref / "packing_1/summary.json").string());
+    // (as written: a measure that is n/a is null in both, with the same reason)
     for (const char* key : {"steps", "mean_drag_N", "sigma_drag_N", "fmax_N", "f10_N", "phi_f_2",
-                            "phi_f_counted_2"})
-      CHECK(jsonNumber(firstHalf, key) == jsonNumber(s, key));
+                            "phi_f_counted_2", "phi_f_2_invalid_reason"}) {
+      std::string a, b;
+      INFO(key);
+      CHECK(jsonValue(firstHalf, key, a) == jsonValue(s, key, b));
+      CHECK(a == b);
+    }
     CHECK(slurp((ref / "packing_1/drag.csv").string()) ==
           slurp((out / "packing_1/drag.csv").string()));
     // the resumed bed is the uninterrupted one too
@@ -165,11 +170,23 @@ TEST_CASE("the plate-drag CLI sweeps two packings end to end", "[cli][plate_drag
     CHECK(jsonNumber(s, "Z") > 3.0);
     CHECK(jsonNumber(s, "fmax_N") >= jsonNumber(s, "f10_N"));
     CHECK(jsonNumber(s, "particle_steps_per_s") > 0.0);
-    // phi_f must be a number; its value means little here: a 24 mm drag never reaches the
-    // steady state whose mass balance phi_f rests on (the pile in front is still growing)
-    for (int r = 0; r < 3; ++r) CHECK(std::isfinite(jsonNumber(s, "phi_f_" + std::to_string(r))));
-    for (int r = 0; r < 3; ++r)
-      CHECK(std::isfinite(jsonNumber(s, "phi_f_counted_" + std::to_string(r))));
+    // phi_f means little here: a 24 mm drag never reaches the steady state whose mass balance
+    // phi_f rests on (the pile in front is still growing), so its balance may give no packing
+    // fraction at all: then it is null with the reason (issue 41), else a packing fraction
+    for (const char* name : {"phi_f_", "phi_f_counted_"})
+      for (int r = 0; r < 3; ++r) {
+        const std::string key = name + std::to_string(r);
+        std::string v, why;
+        INFO(key);
+        REQUIRE(jsonValue(s, key, v));
+        if (v == "null") {
+          CHECK(jsonValue(s, key + "_invalid_reason", why));
+          CHECK(why.size() > 10);
+        } else {
+          CHECK(jsonNumber(s, key) > 0.3);
+          CHECK(jsonNumber(s, key) < 0.7405);
+        }
+      }
     // 24 mm at 0.2 m/s with a 0.02 s ramp is 0.13 s: about 52 rows at 400 Hz
     CHECK(csvRows((d / "drag.csv").string()) > 40);
     CHECK(csvRows((d / "surface_after.csv").string()) > 5);

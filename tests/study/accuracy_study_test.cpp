@@ -128,9 +128,26 @@ TEST_CASE("the accuracy study runs two settings and its noise repeats end to end
     for (const char* c : {"wall_s", "drag_wall_s", "estimated_s", "particle_steps_per_s",
                           "particle_steps_per_cpu_s", "threads",
                           "peak_memory_bytes", "max_overlap_over_d", "mean_drag_N", "sigma_drag_N",
-                          "fmax_over_f10", "phi_f", "dev_mean_drag_N", "z_mean_drag_N",
-                          "z_sigma_drag_N", "z_fmax_over_f10", "z_phi_f"})
+                          "fmax_over_f10", "dev_mean_drag_N", "z_mean_drag_N",
+                          "z_sigma_drag_N", "z_fmax_over_f10"})
       CHECK_FALSE(r.at(c).empty());
+    // phi_f, the mean over the ranges, is empty exactly where a range's is n/a in the point's
+    // summary.json (null with its reason: this 15 mm drag's surface can fall by more than the
+    // swept section, issue 41), and its z only where phi_f is a number
+    {
+      const std::string s = slurp((out / r.at("point") / "summary.json").string());
+      bool na = false;
+      for (const char* k : {"phi_f_0", "phi_f_1"}) {
+        std::string v, why;
+        REQUIRE(jsonValue(s, k, v));
+        if (v == "null") {
+          na = true;
+          CHECK(jsonValue(s, std::string(k) + "_invalid_reason", why));
+        }
+      }
+      CHECK(r.at("phi_f").empty() == na);
+      if (!r.at("z_phi_f").empty()) CHECK_FALSE(r.at("phi_f").empty());
+    }
     CHECK(std::strtod(r.at("mean_drag_N").c_str(), nullptr) > 0.0);
     // the estimate printed before the point ran, and the point's wall time over it: the
     // row's own wall time over its own estimate (to the csv's digits)

@@ -160,7 +160,7 @@ TEST_CASE("the measures of a drag series and surfaces made by hand are the hand-
   section.x0 = 0.004;
   section.width = 0.005;
   section.containerWidth = 0.02;
-  const double phi0 = 0.6, bin = 0.002;
+  const double phi0 = 0.5, bin = 0.002;
 
   const dem::PlateDragMeasures m =
       dem::measurePlateDrag(d, phi0, series, before, after, bin, section);
@@ -173,15 +173,16 @@ TEST_CASE("the measures of a drag series and surfaces made by hand are the hand-
   CHECK(m.drag.f10 == Approx(0.45).epsilon(1e-12));
   CHECK(m.drag.fmaxOverF10 == Approx(0.5 / 0.45).epsilon(1e-12));
   // phi_f (w d + W dh) = phi_0 w d, w d = 5e-5 m^2: range 0, W dh = 0.02 x -0.0005 = -1e-5,
-  // so phi_f = 0.6 x 5e-5 / 4e-5 = 0.75; range 1 keeps phi_0
+  // so phi_f = 0.5 x 5e-5 / 4e-5 = 0.625; range 1 keeps phi_0
   REQUIRE(m.phiF.size() == 2);
-  CHECK(m.phiF[0] == Approx(0.75).epsilon(1e-9));
-  CHECK(m.phiF[1] == Approx(0.6).epsilon(1e-9));
+  CHECK(m.phiF[0] == Approx(0.625).epsilon(1e-9));
+  CHECK(m.phiF[1] == Approx(0.5).epsilon(1e-9));
   // counted: the particle area change dv / (n bin) = -2e-8 / 0.004 = -5e-6 m^2 adds to the
-  // right: (3e-5 - 5e-6) / 4e-5 = 0.625
+  // right: (2.5e-5 - 5e-6) / 4e-5 = 0.5
   REQUIRE(m.phiFCounted.size() == 2);
-  CHECK(m.phiFCounted[0] == Approx(0.625).epsilon(1e-9));
-  CHECK(m.phiFCounted[1] == Approx(0.6).epsilon(1e-9));
+  CHECK(m.phiFCounted[0] == Approx(0.5).epsilon(1e-9));
+  CHECK(m.phiFCounted[1] == Approx(0.5).epsilon(1e-9));
+  CHECK(m.invalid.empty());  // every measure a number
   CHECK(m.after.hFull == after.hFull);
 
   // a surface before without the particle volume (an older run's file): no counted phi_f
