@@ -4,12 +4,15 @@
 // uninterrupted result; a tool variant drags through another run's bed (--bed).
 #include <catch2/catch.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -30,6 +33,7 @@ int runScene(const std::string& scene, const std::string& args, const std::strin
   return std::system(cmd.c_str());
 }
 int run(const std::string& args, const std::string& log) { return runScene(kScene, args, log); }
+std::string logFile(const fs::path& root, const std::string& name) { return (root / (name + ".log")).string(); }
 
 std::string slurp(const std::string& p) {
   auto t = dem::io::readFile(p);
@@ -244,6 +248,13 @@ TEST_CASE("a tool variant drags through another run's prepared bed, and only a s
   const long long bedParticles =
       std::llround(jsonNumber(slurp((root / "flat/bed/bed.json").string()), "particles"));
   CHECK(printed.find("particles    " + std::to_string(bedParticles) + "\n") != std::string::npos);
+  // each phi_f printed: a number, or n/a with its reason (issue 41)
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t at = printed.find("phi_f[" + std::to_string(k) + "]     ");
+    REQUIRE(at != std::string::npos);
+    const char next = printed[at + 13];
+    CHECK((std::isdigit(static_cast<unsigned char>(next)) || printed.compare(at + 13, 5, "n/a (") == 0));
+  }
   CHECK_FALSE(fs::exists(root / "turned/bed"));  // nothing prepared
   std::string folder;
   REQUIRE(jsonValue(t, "bed_folder", folder));
@@ -274,4 +285,70 @@ TEST_CASE("a tool variant drags through another run's prepared bed, and only a s
   CHECK(runScene(turnedScene, "--bed " + (root / "none").string() + " --out " +
                  (root / "n").string(), log + "5") != 0);
   CHECK(slurp(log + "5").find("expected a prepared bed") != std::string::npos);
+}
+
+TEST_CASE("the program refuses issue 41's scenes before anything runs, naming the key, and "
+          "makes warnings errors on request", "[cli][plate_drag]") {
+  const fs::path root = fs::path(DEM_BINARY_DIR) / "cli_plate_drag_refused";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  std::string text = slurp(kScene);
+  const std::string meshLine = "mesh: ../../meshes/plate_small.stl";
+  REQUIRE(text.find(meshLine) != std::string::npos);
+  text.replace(text.find(meshLine), meshLine.size(),
+               "mesh: " + std::string(DEM_SOURCE_DIR) + "/meshes/plate_small.stl");
+  // the scene with some of its plate_drag lines replaced
+  auto variant = [&](const std::string& name,
+                     const std::vector<std::pair<std::string, std::string>>& lines) {
+    std::string t = text;
+    for (const auto& [from, to] : lines) {
+      REQUIRE(t.find(from) != std::string::npos);
+      t.replace(t.find(from), from.size(), to);
+    }
+    const std::string path = (root / (name + ".yaml")).string();
+    std::ofstream(path) << t;
+    return path;
+  };
+  struct Case {
+    std::string name;
+    std::vector<std::pair<std::string, std::string>> lines;
+    std::string key;
+  };
+  const std::vector<Case> cases = {
+      // a plate deeper than the bed: its tip would be below the floor
+      {"deep", {{"depth_mm: 12", "depth_mm: 200"}}, "plate_drag.depth_mm: 200 mm: "},
+      // at 3 m/s one 5 ms average spans 15 mm: the steady window holds no sample
+      {"fast",
+       {{"speed: 0.2", "speed: 3.0"}, {"ramp_time: 0.02", "ramp_time: 0.005"},
+        {"distance_mm: 24", "distance_mm: 30"}, {"steady_window_mm: [14, 24]", "steady_window_mm: [20, 30]"},
+        {"average_rate: 400", "average_rate: 200"}},
+       "plate_drag.steady_window_mm: [20, 30] mm holds "}};
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const std::string scene = variant(c.name, c.lines);
+    const fs::path out = root / c.name;
+    const int rc = runScene(scene, "--out " + out.string(), logFile(root, c.name));
+    const std::string printed = slurp(logFile(root, c.name));
+    INFO(printed);
+    REQUIRE(WIFEXITED(rc));
+    CHECK(WEXITSTATUS(rc) == 1);
+    CHECK(printed.find(scene + ":") != std::string::npos);  // the file and its line
+    CHECK(printed.find(c.key) != std::string::npos);
+    CHECK(printed.find("projected") == std::string::npos);  // refused before the estimate
+    CHECK_FALSE(fs::exists(out));                           // and before any bed
+  }
+  // the tiny scene drags at Froude 0.34: a warning, which --warnings-as-errors refuses
+  const fs::path out = root / "strict";
+  const int rc = runScene(kScene, "--estimate --warnings-as-errors --out " + out.string(),
+                          logFile(root, "strict"));
+  const std::string printed = slurp(logFile(root, "strict"));
+  INFO(printed);
+  REQUIRE(WIFEXITED(rc));
+  CHECK(WEXITSTATUS(rc) == 1);
+  CHECK(printed.find("warning: " + kScene) != std::string::npos);
+  CHECK(printed.find("plate_drag.speed: 0.2 m/s: Froude number") != std::string::npos);
+  CHECK(printed.find("--warnings-as-errors") != std::string::npos);
+  CHECK(runScene(kScene, "--estimate --out " + out.string(), logFile(root, "lax")) == 0);
+  CHECK(slurp(logFile(root, "lax")).find("plate_drag.speed: 0.2 m/s: Froude number") != std::string::npos);
+  fs::remove_all(root);
 }
