@@ -300,6 +300,9 @@ PlateDragFindings checkPlateDragConfig(const PlateDragConfig& cfg) {
   // the tool's placement: inside the walls, and the whole drag path short of the end wall
   const Aabb& c = m.container;
   const auto box = plateStartBox(m, d.tool);
+  if (!hasBox(c))  // walls listed one by one: nothing to place the plate against
+    f.warning("tool.position", "the scene has no container box: the plate's placement against "
+                               "its walls and floor, and the depth against the bed, are not checked");
   if (hasBox(c) && box) {
     const std::string pos = "tool.position";
     if (box->lo.y() < c.lo.y() || box->hi.y() > c.hi.y() || box->lo.x() < c.lo.x())

@@ -321,3 +321,21 @@ TEST_CASE("a null in a summary reads as NaN, and a string with commas whole",
   REQUIRE(dem::io::jsonValue(t, "d", v));
   CHECK(v == "[1, null]");
 }
+
+TEST_CASE("the drag's CSVs hold no made-up rows: an empty series is drag.csv's header alone, "
+          "and a surface without particles stands at the floor", "[study][plate_drag][invalid]") {
+  CHECK(dem::dragCsv({}) == "t_s,X_m,Fx_N,Fy_N,Fz_N\n");
+  // a column without particles: the surface is the container's floor (nothing above it), a
+  // height, not a missing value; and no particle volume
+  dem::ParticleState none;
+  dem::Aabb box{dem::Vec3(0, 0, 0.001), dem::Vec3(0.02, 0.01, 0.05)};
+  dem::SurfaceProfile p = dem::surfaceProfile(none, box, 0.005, 0.005, 0.002);
+  dem::countParticleVolume(none, box, p);
+  REQUIRE(p.x.size() == 10);
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    CHECK(p.h[i] == 0.001);
+    CHECK(p.hFull[i] == 0.001);
+    CHECK(p.volume[i] == 0.0);
+  }
+  CHECK(dem::profileCsv(p).find("nan") == std::string::npos);
+}
