@@ -162,8 +162,9 @@ std::string PlateDragFindings::message(bool warningsAreErrors) const {
   std::string s;
   auto add = [&](const std::string& m) { s += (s.empty() ? "" : "\n") + m; };
   for (const std::string& e : errors) add(e);
-  if (warningsAreErrors)
-    for (const std::string& w : warnings) add(w + " (a warning, refused with --warnings-as-errors)");
+  // the warnings too: refused with the flag, else beside the errors that refused the drag
+  for (const std::string& w : warnings)
+    add(warningsAreErrors ? w + " (a warning, refused with --warnings-as-errors)" : "warning: " + w);
   return s;
 }
 
@@ -212,6 +213,28 @@ PlateDragFindings checkPlateDragConfig(const PlateDragConfig& cfg) {
                          " s) and average_rate " + g(d.averageRate) + " Hz, " +
                          g(s.travelPerSample * 1e3) + " mm of travel per sample";
 
+  const Aabb& c = m.container;
+  // the size distribution's mean d and d^3: the highest bed below, and the bins' estimate
+  double meanD = 0.0, meanD3 = 0.0;
+  const bool falling = m.bed.source == BedSpec::Source::Falling;
+  if (falling) diameterMoments(m.bed.falling.sizes, meanD, meanD3);
+
+  // the depth against the highest bed the falling bed's particles can make
+  if (falling && hasBox(c)) {
+    const double area = (c.hi.x() - c.lo.x()) * (c.hi.y() - c.lo.y());
+    const double solid = double(m.bed.falling.count) * M_PI / 6.0 * meanD3 / area;
+    const double highest = solid / kLoosestBedPacking + m.bed.falling.sizes.maxDiameter();
+    const double most = highest - meanD;
+    if (d.depth >= most)
+      f.error("depth", f.len("depth", d.depth) + ": deeper than any bed of bed.falling's " +
+                           std::to_string(m.bed.falling.count) + " particles in this container: "
+                           "at a packing of " + g(kLoosestBedPacking) + ", looser than any poured "
+                           "bed, they would stand " + g(highest * 1e3) + " mm over the " +
+                           g((c.hi.x() - c.lo.x()) * 1e3) + " x " + g((c.hi.y() - c.lo.y()) * 1e3) +
+                           " mm floor, and the plate's tip would be below the floor; expected a "
+                           "depth below " + f.len("depth", most) +
+                           " (the bed's measured height less a mean diameter is checked once it is prepared)");
+  }
   // the sampling: each force window holds enough averaged samples to be a measure
   if (s.steady < kMinWindowSamples)
     f.error("steady_window", f.range("steady_window", d.steadyFrom, d.steadyTo) + " holds " +
@@ -291,14 +314,10 @@ PlateDragFindings checkPlateDragConfig(const PlateDragConfig& cfg) {
   }
   // the bins: of profile_bin, or two mean diameters of the size distribution (an estimate of
   // the bed's, which checkPlateOnBed uses)
-  double meanD = 0.0, meanD3 = 0.0;
-  const bool falling = m.bed.source == BedSpec::Source::Falling;
-  if (falling) diameterMoments(m.bed.falling.sizes, meanD, meanD3);
   if (d.profileBin > 0.0) checkPhiBins(f, m, d, d.profileBin, false);
   else if (falling) checkPhiBins(f, m, d, 2.0 * meanD, true);
 
   // the tool's placement: inside the walls, and the whole drag path short of the end wall
-  const Aabb& c = m.container;
   const auto box = plateStartBox(m, d.tool);
   if (!hasBox(c))  // walls listed one by one: nothing to place the plate against
     f.warning("tool.position", "the scene has no container box: the plate's placement against "
@@ -322,22 +341,6 @@ PlateDragFindings checkPlateDragConfig(const PlateDragConfig& cfg) {
                               " tip depth (" + g(need * 1e3) + " mm), the heap ahead of the "
                               "plate: a distance up to " +
                               f.len("distance", std::max(0.0, c.hi.x() - need - box->hi.x())));
-  }
-  // the depth against the highest bed the falling bed's particles can make
-  if (falling && hasBox(c)) {
-    const double area = (c.hi.x() - c.lo.x()) * (c.hi.y() - c.lo.y());
-    const double solid = double(m.bed.falling.count) * M_PI / 6.0 * meanD3 / area;
-    const double highest = solid / kLoosestBedPacking + m.bed.falling.sizes.maxDiameter();
-    const double most = highest - meanD;
-    if (d.depth >= most)
-      f.error("depth", f.len("depth", d.depth) + ": deeper than any bed of bed.falling's " +
-                           std::to_string(m.bed.falling.count) + " particles in this container: "
-                           "at a packing of " + g(kLoosestBedPacking) + ", looser than any poured "
-                           "bed, they would stand " + g(highest * 1e3) + " mm over the " +
-                           g((c.hi.x() - c.lo.x()) * 1e3) + " x " + g((c.hi.y() - c.lo.y()) * 1e3) +
-                           " mm floor, and the plate's tip would be below the floor; expected a "
-                           "depth below " + f.len("depth", most) +
-                           " (the bed's measured height less a mean diameter is checked once it is prepared)");
   }
   return f.out;
 }

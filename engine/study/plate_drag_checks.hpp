@@ -52,7 +52,8 @@ inline constexpr double kEndWallClearanceDepths = 1.0;
 struct PlateDragFindings {
   std::vector<std::string> errors, warnings;  // whole messages: file:line: key: ...
   bool ok() const { return errors.empty(); }
-  // the errors (and with warningsAreErrors the warnings), one per line
+  // the errors, then the warnings ("warning: ..."; with warningsAreErrors as refusals), one
+  // per line
   std::string message(bool warningsAreErrors = false) const;
   bool refuses(bool warningsAreErrors) const {
     return !errors.empty() || (warningsAreErrors && !warnings.empty());

@@ -145,7 +145,9 @@ TEST_CASE("the drag path, the ranges and the bins are checked against the contai
   auto refusedFor = [&](dem::PlateDragSpec d) {
     dem::PlateDragConfig c = *base;
     c.drag = d;
-    return dem::checkPlateDragConfig(c).message();
+    std::string errors;  // (the tiny scene's Froude warning aside)
+    for (const std::string& e : dem::checkPlateDragConfig(c).errors) errors += e + "\n";
+    return errors;
   };
   const dem::PlateDragSpec d = base->drag;
   // the tiny scene: a 50 mm container, the plate's front at 12.5 mm, 8 mm deep: a drag up to
