@@ -17,6 +17,12 @@ def load_json(p):
         return json.load(f)
 
 
+def num(fmt, v):
+    """A measure as the page prints it: the number, or n/a where summary.json has it null
+    (its reason beside it) or a CSV cell is empty."""
+    return fmt % float(v) if v not in (None, "") else "n/a"
+
+
 def rows(p):
     with open(p, newline="") as f:
         return list(csv.DictReader(f))
@@ -28,15 +34,15 @@ def run_section(name, d, figdir):
     out.append("| quantity | this scene | paper |")
     out.append("|---|---|---|")
     out.append("| particles | %d | 33,312,117 (largest run) |" % s["particles"])
-    out.append("| phi_0 | %.4f | 0.586-0.638 |" % s["phi0"])
-    out.append("| Z | %.2f | rises with phi_0 |" % s["Z"])
-    out.append("| <F_D> (N) | %.4g | (depends on scale) |" % s["mean_drag_N"])
-    out.append("| sigma_F/<F_D> | %.3f | jumps for phi_0 - phi_c > 0.03 |" % s["sigma_over_mean"])
-    out.append("| F_max/F_D(yield) | %.3f | 1 below phi_c, > 1 above |" % s["fmax_over_f10"])
+    out.append("| phi_0 | %s | 0.586-0.638 |" % num("%.4f", s["phi0"]))
+    out.append("| Z | %s | rises with phi_0 |" % num("%.2f", s["Z"]))
+    out.append("| <F_D> (N) | %s | (depends on scale) |" % num("%.4g", s["mean_drag_N"]))
+    out.append("| sigma_F/<F_D> | %s | jumps for phi_0 - phi_c > 0.03 |" % num("%.3f", s["sigma_over_mean"]))
+    out.append("| F_max/F_D(yield) | %s | 1 below phi_c, > 1 above |" % num("%.3f", s["fmax_over_f10"]))
     out.append("| phi_f (three x ranges) | %s | compaction below phi_c, dilation above |"
-               % ", ".join("%.4f" % v for v in s["phi_f"]))
+               % ", ".join(num("%.4f", v) for v in s["phi_f"]))
     out.append("| wall time (s) | %.0f | 10 days on 1296 cores |" % s["wall_time_s"])
-    out.append("| particle-steps/s (drag) | %.3g | about 1.1e5 per core |" % s["particle_steps_per_s"])
+    out.append("| particle-steps/s (drag) | %s | about 1.1e5 per core |" % num("%.3g", s["particle_steps_per_s"]))
     out.append("")
     for png in ("drag.png", "surface.png"):
         if os.path.exists(os.path.join(d, png)):
@@ -64,10 +70,11 @@ def sweep_section(name, d, figdir):
     out.append(head)
     out.append("|---" * (head.count("|") - 1) + "|")
     for x in r:
-        line = "| %s | %s | %.4f | %.2f | %.4g | %.3f | %.3f | %+.4f |" % (
-            x["mu_s0"], x["mu_r0"], float(x["phi0"]), float(x["Z"]), float(x["mean_drag_N"]),
-            float(x["sigma_over_mean"]), float(x["fmax_over_f10"]),
-            float(x["phi_f_fit"]) - float(x["phi0"]))
+        dphi = (float(x["phi_f_fit"]) - float(x["phi0"])) if x["phi_f_fit"] and x["phi0"] else None
+        line = "| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            x["mu_s0"], x["mu_r0"], num("%.4f", x["phi0"]), num("%.2f", x["Z"]),
+            num("%.4g", x["mean_drag_N"]), num("%.3f", x["sigma_over_mean"]),
+            num("%.3f", x["fmax_over_f10"]), num("%+.4f", dphi))
         if has_counted:
             line += (" %+.4f |" % (float(counted(x)) - float(x["phi0"]))) if counted(x) else " (not counted) |"
         if has_direct:
@@ -80,18 +87,22 @@ def sweep_section(name, d, figdir):
         out.append("- Packings %s of the scene's sweep had not finished when this page was made; "
                    "the fits use the %d that had (`dem_plate_drag --collect`)." % (
                        ", ".join(str(k) for k in fit["missing_packings"]), len(r)))
-    phi = [float(x["phi0"]) for x in r]
-    drag = [float(x["mean_drag_N"]) for x in r]
+    # the packings with both measured (an n/a cell is empty)
+    both = [x for x in r if x["phi0"] and x["mean_drag_N"]] or r[:1]
+    phi = [float(x["phi0"] or "nan") for x in both]
+    drag = [float(x["mean_drag_N"] or "nan") for x in both]
     lo, hi = min(range(len(phi)), key=lambda i: phi[i]), max(range(len(phi)), key=lambda i: phi[i])
     rise_phi = (phi[hi] - phi[lo]) / phi[lo] * 100
     rise_drag = (drag[hi] - drag[lo]) / drag[lo] * 100 if drag[lo] else float("nan")
-    err = ("+- %.4f" % fit["phi_c_err"]) if fit["dphi_fit"]["n"] > 2 else "(two beds: no error estimate)"
-    out.append("- phi_c (zero crossing of the fit of phi_f - phi_0 against phi_0): **%.4f %s** "
-               "(paper DEM 0.593 +- 0.001, experiments 0.603)." % (fit["phi_c"], err))
+    err = ("+- " + num("%.4f", fit["phi_c_err"])) if fit["dphi_fit"]["n"] > 2 else "(two beds: no error estimate)"
+    out.append("- phi_c (zero crossing of the fit of phi_f - phi_0 against phi_0): **%s %s** "
+               "(paper DEM 0.593 +- 0.001, experiments 0.603)." % (num("%.4f", fit["phi_c"]), err))
+    if fit.get("phi_c_invalid_reason"):
+        out.append("  phi_c is n/a: %s." % fit["phi_c_invalid_reason"])
     if "phi_c_counted" in fit:
         out.append("- phi_c from phi_f counted (the same balance with each section's particle "
-                   "volume counted before and after, `phi_f_counted`): **%.4f %s**." % (
-                       fit["phi_c_counted"], ("+- %.4f" % fit["phi_c_counted_err"])
+                   "volume counted before and after, `phi_f_counted`): **%s %s**." % (
+                       num("%.4f", fit["phi_c_counted"]), ("+- " + num("%.4f", fit["phi_c_counted_err"]))
                        if fit["dphi_counted_fit"]["n"] > 2 else "(two beds: no error estimate)"))
     elif has_counted:
         out.append("- phi_f counted (`phi_f_counted`: the balance with each section's particle "
