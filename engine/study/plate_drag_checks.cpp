@@ -29,12 +29,17 @@ class Findings {
   Findings(const std::string& file, const PlateDragKeys& keys) : file_(file), keys_(keys) {}
   // "file:line: plate_drag.depth_mm" (or "file: plate_drag.depth" where the line is unknown)
   std::string where(const std::string& key) const {
-    auto it = keys_.find(key);
-    return it != keys_.end() ? it->second.where : file_ + ": plate_drag." + key;
+    if (const PlateDragKeyOrigin* o = origin(key)) {
+      // a list element past the written list (a drag changed in code): the list's first
+      // element's place, with this index
+      if (keys_.count(key) == 0 && o->where.size() > 3) return o->where.substr(0, o->where.size() - 3) + key.substr(key.find('['));
+      return o->where;
+    }
+    return file_ + ": plate_drag." + key;
   }
   bool mm(const std::string& key) const {
-    auto it = keys_.find(key);
-    return it != keys_.end() && it->second.mm;
+    const PlateDragKeyOrigin* o = origin(key);
+    return o && o->mm;
   }
   // a length in the key's unit: "200 mm" or "0.2 m"
   std::string len(const std::string& key, double v) const {
@@ -53,6 +58,17 @@ class Findings {
   PlateDragFindings out;
 
  private:
+  // the key's origin, or for "list[k]" not written that of "list[0]"
+  const PlateDragKeyOrigin* origin(const std::string& key) const {
+    if (auto it = keys_.find(key); it != keys_.end()) return &it->second;
+    const std::size_t b = key.find('[');
+    if (b == std::string::npos) return nullptr;
+    auto first = keys_.find(key.substr(0, b) + "[0]");
+    return first != keys_.end() && first->second.where.size() > 3 &&
+                   first->second.where.compare(first->second.where.size() - 3, 3, "[0]") == 0
+               ? &first->second
+               : nullptr;
+  }
   const std::string& file_;
   const PlateDragKeys& keys_;
 };

@@ -177,6 +177,13 @@ TEST_CASE("the drag path, the ranges and the bins are checked against the contai
     INFO(m);
     CHECK(m.find("plate_drag.phi_f_ranges_mm[0]: [2, 2.5] mm holds no profile bin") != std::string::npos);
   }
+  {
+    dem::PlateDragSpec r = d;  // a third range, past the two the file lists: named like them
+    r.phiRanges.push_back({0.0020, 0.0025});
+    const std::string m = refusedFor(r);
+    INFO(m);
+    CHECK(m.find("plate_drag.phi_f_ranges_mm[2]: [2, 2.5] mm holds no profile bin") != std::string::npos);
+  }
   CHECK(refusedFor(d).empty());
 }
 
