@@ -3,7 +3,8 @@
 # Builds the Debian package dem_<version>_<arch>.deb: configures BUILD_DIR (default build-deb/
 # in the checkout) as a Release build for the install prefix /usr with DEM_NATIVE=OFF (no
 # -march=native: a package runs on other CPUs) and without the tests, builds the library and
-# programs, and packs them with cpack -G DEB (cmake/DemPackaging.cmake) into BUILD_DIR. The
+# programs (not the Python module, which a python3-dem package would carry: docs/python.md),
+# and packs them with cpack -G DEB (cmake/DemPackaging.cmake) into BUILD_DIR. The
 # .deb's path is the last line printed. Install it with apt-get install ./dem_*.deb. Needs
 # the build dependencies (tools/install_deps.sh) and dpkg-shlibdeps (Debian's dpkg-dev).
 set -euo pipefail
@@ -27,7 +28,7 @@ step() {  # a step's output goes to the log, shown when it fails
 }
 : > "$log"
 step cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr \
-  -DDEM_NATIVE=OFF -DDEM_BUILD_TESTS=OFF -DDEM_BUILD_TOOLS=ON
+  -DDEM_NATIVE=OFF -DDEM_BUILD_TESTS=OFF -DDEM_BUILD_TOOLS=ON -DDEM_BUILD_PYTHON=OFF
 step cmake --build "$build" -j"$(nproc)"
 rm -f "$build"/dem_*.deb
 step cpack -G DEB --config "$build/CPackConfig.cmake" -B "$build"
