@@ -55,8 +55,10 @@ void bindModelScene(py::module_& m) {
       .def(py::init<>())
       .def(py::init([](const Vec3& lo, const Vec3& hi) { return Aabb{lo, hi}; }),
            py::arg("lo"), py::arg("hi"))
-      .def_readwrite("lo", &Aabb::lo)
-      .def_readwrite("hi", &Aabb::hi)
+      .def_property("lo", [](const Aabb& o) { return Vec3(o.lo); },
+                    [](Aabb& o, const Vec3& v) { o.lo = v; })
+      .def_property("hi", [](const Aabb& o) { return Vec3(o.hi); },
+                    [](Aabb& o, const Vec3& v) { o.hi = v; })
       .def("size", &Aabb::size)
       .def("__repr__", [](const Aabb& b) {
         return "Aabb(lo=[" + std::to_string(b.lo.x()) + ", " + std::to_string(b.lo.y()) + ", " +

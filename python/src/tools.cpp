@@ -1,7 +1,8 @@
 // Mesh tools (dem/tool.hpp): their specs, adding them, driving them (prescribed motion or
 // host targets with substeps), and what they report: the wrench, its impulse-consistent mean,
 // the contacts and the per-triangle loads as arrays. Free functions taking the World first,
-// as in C++.
+// as in C++. Vec3 members are properties that return copies (writable arrays the caller owns:
+// pybind11's default, a read-only view of the member, would refuse `pose.position[2] = z`).
 #include <string>
 
 #include "bindings.hpp"
@@ -56,11 +57,14 @@ void bindTools(py::module_& m) {
       "A rigid pose and twist, world frame: position (m), orientation (w, x, y, z), velocity "
       "(m/s), angular_velocity (rad/s).")
       .def(py::init<>())
-      .def_readwrite("position", &ToolPose::position)
+      .def_property("position", [](const ToolPose& o) { return Vec3(o.position); },
+                    [](ToolPose& o, const Vec3& v) { o.position = v; })
       .def_property("orientation", [](const ToolPose& p) { return fromQuat(p.orientation); },
                     [](ToolPose& p, const py::object& q) { p.orientation = toQuat(q); })
-      .def_readwrite("velocity", &ToolPose::velocity)
-      .def_readwrite("angular_velocity", &ToolPose::angularVelocity);
+      .def_property("velocity", [](const ToolPose& o) { return Vec3(o.velocity); },
+                    [](ToolPose& o, const Vec3& v) { o.velocity = v; })
+      .def_property("angular_velocity", [](const ToolPose& o) { return Vec3(o.angularVelocity); },
+                    [](ToolPose& o, const Vec3& v) { o.angularVelocity = v; });
 
   py::class_<ToolWaypoint>(m, "ToolWaypoint")
       .def(py::init<>())
@@ -68,7 +72,8 @@ void bindTools(py::module_& m) {
              return ToolWaypoint{t, x, q.is_none() ? Quat::Identity() : toQuat(q)};
            }), py::arg("time"), py::arg("position"), py::arg("orientation") = py::none())
       .def_readwrite("time", &ToolWaypoint::time)
-      .def_readwrite("position", &ToolWaypoint::position)
+      .def_property("position", [](const ToolWaypoint& o) { return Vec3(o.position); },
+                    [](ToolWaypoint& o, const Vec3& v) { o.position = v; })
       .def_property("orientation", [](const ToolWaypoint& w) { return fromQuat(w.orientation); },
                     [](ToolWaypoint& w, const py::object& q) { w.orientation = toQuat(q); });
 
@@ -81,13 +86,15 @@ void bindTools(py::module_& m) {
   motion.def(py::init<>())
       .def_readwrite("kind", &ToolMotionSpec::kind)
       .def_readwrite("delay", &ToolMotionSpec::delay)
-      .def_readwrite("velocity", &ToolMotionSpec::velocity)
+      .def_property("velocity", [](const ToolMotionSpec& o) { return Vec3(o.velocity); },
+                    [](ToolMotionSpec& o, const Vec3& v) { o.velocity = v; })
       .def_readwrite("accel_time", &ToolMotionSpec::accelTime)
       .def_readwrite("waypoints", &ToolMotionSpec::waypoints);
 
   py::class_<ToolReportSpec>(m, "ToolReportSpec")
       .def(py::init<>())
-      .def_readwrite("point", &ToolReportSpec::point)
+      .def_property("point", [](const ToolReportSpec& o) { return Vec3(o.point); },
+                    [](ToolReportSpec& o, const Vec3& v) { o.point = v; })
       .def_readwrite("csv", &ToolReportSpec::csv)
       .def_readwrite("rate", &ToolReportSpec::rate);
 
@@ -132,7 +139,8 @@ void bindTools(py::module_& m) {
               s.meshData.triangles.push_back({v(i, 0), v(i, 1), v(i, 2)});
           }, "(M, 3) vertex indices (the mesh checks refuse indices out of range).")
       .def_readwrite("scale", &ToolSpec::scale)
-      .def_readwrite("position", &ToolSpec::position)
+      .def_property("position", [](const ToolSpec& o) { return Vec3(o.position); },
+                    [](ToolSpec& o, const Vec3& v) { o.position = v; })
       .def_property("orientation", [](const ToolSpec& s) { return fromQuat(s.orientation); },
                     [](ToolSpec& s, const py::object& q) { s.orientation = toQuat(q); })
       .def_readwrite("material", &ToolSpec::material)
