@@ -4,7 +4,9 @@
 #     the ctest regex given as SAN_TESTS, except two that run in the main build only: the
 #     install test (its outside project links the installed library without the sanitizer
 #     runtime) and the 1e6-triangle mesh load (it bounds the process's peak memory, which the
-#     sanitizer's shadow memory inflates, and a sanitizer makes it 20x slower);
+#     sanitizer's shadow memory inflates, and a sanitizer makes it 20x slower); the Python
+#     module is not built there (DEM_BUILD_PYTHON=OFF: an instrumented module cannot load
+#     into an uninstrumented python3, whose runtime comes first), its tests run in the main build;
 #  2. ThreadSanitizer for the threaded kernels (clang, LLVM's libomp with its Archer tool, so
 #     TSan sees OpenMP's barriers and tasks): the tests that run 2 threads and compare with 1
 #     (world_reproducibility_test, world_owned_forces_test, world_fused_steps_test,
@@ -20,7 +22,7 @@ status=0
 
 if [ "$what" = asan ] || [ "$what" = all ]; then
   t0=$(date +%s)
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEM_WITH_BULLET=ON \
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEM_WITH_BULLET=ON -DDEM_BUILD_PYTHON=OFF \
     -DCMAKE_CXX_FLAGS="-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" > build-asan.log 2>&1 \
