@@ -3,6 +3,8 @@ project(dem VERSION 0.1.0 LANGUAGES CXX)
 
 # Terramechanics DEM engine: soft-sphere particles, plane walls and mesh tools.
 option(DEM_WITH_BULLET "Build the optional Bullet coupling library (dem::bullet)" ON)
+# dem::mpi (dem/mpi.hpp), a World over the ranks of an MPI job: built when MPI is found
+option(DEM_WITH_MPI "Build the MPI domain decomposition (dem::mpi) when MPI is found" ON)
 option(DEM_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL})
 option(DEM_BUILD_TOOLS "Build the command-line programs in tools/" ${PROJECT_IS_TOP_LEVEL})
 # On by default: the contact loop vectorises with the CPU's widest gathers (2.2x on AVX-512).

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sanitizer builds, separate from the main build:
 #  1. AddressSanitizer + UndefinedBehaviorSanitizer (g++, libgomp): the whole test suite, or
-#     the ctest regex given as SAN_TESTS, except two that run in the main build only: the
+#     the ctest regex given as SAN_TESTS (the MPI tests without the leak check: Open MPI's
+#     own), except two that run in the main build only: the
 #     install test (its outside project links the installed library without the sanitizer
 #     runtime) and the 1e6-triangle mesh load (it bounds the process's peak memory, which the
 #     sanitizer's shadow memory inflates, and a sanitizer makes it 20x slower);
@@ -32,9 +33,16 @@ if [ "$what" = asan ] || [ "$what" = all ]; then
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   # assimp 5.2 leaks on some malformed meshes (the bad-input tests feed it some)
   export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp"
-  sel=(-E "^install|1e6 triangles loads whole")
+  sel=(-E "^install|1e6 triangles loads whole|^parallel_")
   [ -n "${SAN_TESTS:-}" ] && sel=(-R "$SAN_TESTS")
   (cd build-asan && ctest --output-on-failure -j"$jobs" "${sel[@]}") || status=1
+  # the MPI tests (tests/parallel/) without the leak check: Open MPI 4.1 keeps what MPI_Init
+  # allocates past MPI_Finalize, much of it in plugins it has unloaded by then, which no
+  # suppression can name; every other check of both sanitizers stays on
+  if [ -z "${SAN_TESTS:-}" ]; then
+    (cd build-asan && ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
+      ctest --output-on-failure -R "^parallel_") || status=1
+  fi
   echo "sanitize: asan tests $(( $(date +%s) - t1 )) s"
 fi
 

@@ -23,6 +23,13 @@ if(DEM_WITH_BULLET)
   find_package(Bullet QUIET)  # module mode: Debian's BulletConfig.cmake is broken
   dem_require(BULLET libbullet-dev)
 endif()
+if(DEM_WITH_MPI)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "dem: MPI not found: dem::mpi is not built (install libopenmpi-dev and "
+                   "openmpi-bin for it)")
+  endif()
+endif()
 if(DEM_BUILD_TESTS)
   find_package(Catch2 2 QUIET)
   dem_require(Catch2 catch2)

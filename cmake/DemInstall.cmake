@@ -1,5 +1,5 @@
 # Installs the engine library, its public headers and a CMake package so that an outside
-# project can `find_package(dem)` and link `dem::engine` (and `dem::studies`, `dem::bullet`),
+# project can `find_package(dem)` and link `dem::engine` (and `dem::studies`, `dem::bullet`, `dem::mpi`),
 # each with its public headers (dem/*, dem/studies/*, dem/bullet_coupling.hpp).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -7,6 +7,12 @@ set(DEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dem)
 set(_dem_targets dem_engine dem_studies)
 if(TARGET dem_bullet)
   list(APPEND _dem_targets dem_bullet)
+endif()
+if(TARGET dem_mpi)
+  list(APPEND _dem_targets dem_mpi)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/parallel/include/dem
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(DEM_CONFIG_MPI "find_dependency(MPI COMPONENTS CXX)")
 endif()
 install(TARGETS ${_dem_targets} EXPORT demTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -79,6 +79,10 @@ endif()
 # the studies: a library of their own on top of the engine (dem::studies)
 add_subdirectory(study)
 
+if(DEM_WITH_MPI AND MPI_CXX_FOUND)
+  add_subdirectory(parallel)
+endif()
+
 if(DEM_WITH_BULLET AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/bullet/CMakeLists.txt)
   add_subdirectory(coupling/bullet)
 endif()

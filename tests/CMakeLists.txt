@@ -14,7 +14,7 @@ function(dem_add_test name)
                        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
 
-foreach(area core contact integrate neighbor world prepare analysis io output run tool coupling cli study install hard)
+foreach(area core contact integrate neighbor world prepare analysis io output run tool coupling cli study install hard parallel)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/tests.cmake)
   endif()

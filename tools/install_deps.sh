@@ -9,7 +9,8 @@ for p in "$@"; do
   case "$p" in -*) dem_usage_error "unknown option '$p'" ;; esac
 done
 pkgs=(build-essential cmake libeigen3-dev libyaml-cpp-dev catch2 libassimp-dev libfcl-dev
-      libbullet-dev libomp-dev python3 python3-matplotlib python3-numpy "$@")
+      libbullet-dev libomp-dev libopenmpi-dev openmpi-bin python3 python3-matplotlib
+      python3-numpy "$@")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,14 +1,14 @@
 // The step, phase by phase. Velocity Verlet, kick-drift-kick (integrate/verlet.hpp):
 //
 //   1. beginStep effects (kPhaseBeginStep): prescribed tools move
-//   2. half-kick and drift, with the largest displacement since the list was built
-//        (migration goes here: with MPI, particles that left this rank's domain move to
-//        their new rank before the list is rebuilt, issue 35)
+//   2. half-kick and drift, with the largest displacement since the list was built;
+//        decomposed (world/domain.hpp), the ghosts' state from their owners and the
+//        displacement agreed by every rank (the pair sums need nothing back: each rank sums
+//        its own particles' contacts in id order, its ghosts' included)
 //   3. rebuild, when a particle moved half the skin (WorldCore::rebuild): the list, the
-//      history carried by ids, the re-sort, the kPhaseRebuild effects (candidates)
-//        (ghost exchange goes here: the positions and velocities of the ghosts a rank's
-//        pairs read, before the pair forces, every step; the pair sums need nothing back,
-//        as each rank sums its own particles' contacts in id order, ghosts included)
+//      history carried by ids, the re-sort, the kPhaseRebuild effects (candidates);
+//        decomposed, first the migration (particles that left a rank's part move to their
+//        owner with their contacts' history) and the new ghosts
 //   4. the forces, in one parallel region (forcesRegion), each thread over its own chunks:
 //        the owned effects (kPhaseOwnedForces: walls, tools) evaluate their contacts;
 //        chunk by chunk, the pair forces (contact/pair_forces.hpp) and, after the chunk that
@@ -98,6 +98,8 @@ StepPipeline::StepPipeline(WorldCore& world) : w_(world) {
 }
 
 Status StepPipeline::steps(int64_t n) {
+  if (w_.domain)
+    if (Status s = w_.domain->supports(w_); !s) return s;
   for (int64_t k = 0; k < n;) {
     bool fuse = false;
     if (chainBegun_) {  // phases 1-3 done by the last region's chainStep
@@ -143,6 +145,10 @@ Status StepPipeline::beginStep(bool fuseNext, bool& fuse) {
     kick_(p, 0.5 * dt, g, w_.pairBuffer.plan.split);
     drift(p, dt);
   }
+  if (w_.domain) {
+    w_.domain->updateGhosts(w_);
+    moved2 = w_.domain->agreeOnDisplacement(moved2);
+  }
   if (std::isnan(moved2)) {  // stop before binning non-finite positions into the grid
     std::ostringstream s;
     s << w_.model().sourceFile << ": the particle state is no longer finite at step "
@@ -155,7 +161,8 @@ Status StepPipeline::beginStep(bool fuseNext, bool& fuse) {
   // rounding); the rebuild itself runs before the forces (forcesThenKick)
   const double half = w_.list.rebuildDisplacement();
   if (moved2 > half * half) w_.listValid = false;
-  fuse = fuseNext && !touchedBetweenSteps();
+  // (a decomposed step never fuses: its ghosts take their owners' drift between the steps)
+  fuse = fuseNext && !w_.domain && !touchedBetweenSteps();
   return {};
 }
 

@@ -64,12 +64,18 @@ void WorldCore::rebuild() {
   // the cell grid is the build's scratch, freed after it (8 bytes per particle and a count
   // per cell that nothing reads between builds)
   CellGrid grid;
-  grid.build(particles, cutoff);
   // re-sort every sortEvery builds, for cache locality (in slabs or along the Morton curve)
   const int every = model_->neighbor.sortEvery;
-  if (every > 0 && list.builds % every == 0 && particles.size() > 1) {
-    particles.permute(spatialOrder(particles, grid));
+  const bool sort = every > 0 && list.builds % every == 0;
+  if (domain) {  // (a rank sorts its own particles; the ghosts follow them)
+    domain->redistribute(*this, carried, sort);
     grid.build(particles, cutoff);
+  } else {
+    grid.build(particles, cutoff);
+    if (sort && particles.size() > 1) {
+      particles.permute(spatialOrder(particles, grid));
+      grid.build(particles, cutoff);
+    }
   }
   list.build(particles, grid, skin);
   resizePairBuffer(pairBuffer, list.pairs());
@@ -120,6 +126,7 @@ int64_t World::addParticle(const Vec3& x, double radius, int material, const Vec
 }
 
 std::size_t World::particleCount() const { return core_->particles.size(); }
+std::size_t World::ownedCount() const { return core_->ownedCount(); }
 const ParticleState& World::particles() const { return core_->particles; }
 ParticleState& World::editParticles() {
   core_->invalidate();

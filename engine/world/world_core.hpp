@@ -12,6 +12,7 @@
 #include "integrate/time_step.hpp"
 #include "neighbor/cell_grid.hpp"
 #include "neighbor/neighbor_list.hpp"
+#include "world/domain.hpp"
 #include "world/step_pipeline.hpp"
 
 namespace dem {
@@ -50,6 +51,12 @@ class WorldCore : public StepContext {
   TimeStepLimits limits;
   bool forcesValid = false;  // particle forces belong to the current positions
   bool listValid = false;
+  // this rank's part of a decomposed domain (null: the World is the whole domain) and its
+  // particles: slots [0, owned) are this rank's, the rest ghosts (copies of particles other
+  // ranks own, which this rank's pairs read); without a domain every particle is owned
+  std::unique_ptr<Domain> domain;
+  std::size_t ownedCount() const { return domain ? owned : particles.size(); }
+  std::size_t owned = 0;
 
   // the step (world/step_pipeline.hpp)
   StepPipeline& pipeline() { return pipeline_; }

@@ -49,6 +49,10 @@ class World {
   int64_t addParticle(const Vec3& position, double radius, int material,
                       const Vec3& velocity = Vec3::Zero());
   std::size_t particleCount() const;
+  // This rank's particles: slots [0, ownedCount()) of particles(); the rest are ghosts,
+  // copies of particles other ranks own (a World decomposed over MPI ranks, dem/mpi.hpp).
+  // Without a decomposition, every particle.
+  std::size_t ownedCount() const;
   // Read-only view of the particle arrays, in the engine's current slot order (it changes
   // when particles are re-sorted; use id[] to follow a particle). Valid until the next call
   // that steps or adds particles.
