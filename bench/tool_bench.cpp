@@ -135,12 +135,17 @@ void run(const char* meshName, const std::string& mesh, long n, int steps, bool 
   }
   const auto t6 = Clock::now();
   std::size_t hitsH = 0;
+  std::vector<int32_t> near;
   for (std::size_t k = 0; k < nc; ++k) {
     const int32_t i = e->slot[k];
     const Vec3 ct = R.transpose() * (Vec3(c.particles.x[i], c.particles.y[i], c.particles.z[i]) - Xt);
+    // the triangles closer than r through the tree, as the tool's kernel finds them
+    near.clear();
+    e->bvh().within(tm.v, tm.tri, ct, kR, near);
+    std::sort(near.begin(), near.end());
     MeshContact mc[8];
-    hitsH += findMeshContacts(tm, e->solid(), ct, kR, e->tris.data() + e->triStart[k],
-                              e->triStart[k + 1] - e->triStart[k], false, mc, 8);
+    if (!near.empty())
+      hitsH += findMeshContacts(tm, e->solid(), ct, kR, near.data(), int(near.size()), false, mc, 8);
   }
   const auto t7 = Clock::now();
   std::printf("        per sphere: FCL collide (OBBRSS) %.3f us (%zu raw contacts), hand-written "

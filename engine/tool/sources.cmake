@@ -2,6 +2,7 @@
 # motion. Listed explicitly.
 list(APPEND DEM_ENGINE_SOURCES
   tool/tool_mesh.cpp
+  tool/triangle_bvh.cpp
   tool/mesh_contact.cpp
   tool/tool_motion.cpp
   tool/tool_effect.cpp

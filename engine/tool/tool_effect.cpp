@@ -35,6 +35,9 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const ParticleState& p = w.particles;
   const ToolMesh& mesh = c.mesh();
+  const TriangleBvh& bvh = c.bvh();
+  // the triangles near one candidate: reused, so a step allocates nothing once it has grown
+  thread_local std::vector<int32_t> near;
   const bool solid = c.solid();
   const PairTableView t = w.tableView();
   const int toolMat = c.spec().material;
@@ -50,10 +53,17 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
     const Vec3 cw(p.x[i], p.y[i], p.z[i]);
     const Vec3 ct = R.transpose() * (cw - X);  // centre in the tool frame
     const bool deep = c.deep[k] != 0;
-    const int32_t* tl = deep ? c.allTris.data() : c.tris.data() + c.triStart[k];
-    const int nt = deep ? int(c.allTris.size()) : c.triStart[k + 1] - c.triStart[k];
+    // the triangles closer than r, in ascending index: the hits a scan of every triangle
+    // finds, in its order (so the contacts, and their sums, are those of that scan); a deep
+    // candidate with none gets its nearest triangle, which is all a scan would use
+    near.clear();
+    bvh.within(mesh.v, mesh.tri, ct, r, near);
+    std::sort(near.begin(), near.end());
+    if (near.empty() && deep) near.push_back(bvh.nearest(mesh.v, mesh.tri, ct));
     MeshContact mc[K];
-    const int nc = findMeshContacts(mesh, solid, ct, r, tl, nt, deep, mc, K);
+    const int nc = near.empty() ? 0
+                                : findMeshContacts(mesh, solid, ct, r, near.data(),
+                                                   int(near.size()), deep, mc, K);
     // the previous step's contacts of this particle
     const std::size_t base = std::size_t(k) * K;
     const int oc = c.count[k];
@@ -234,8 +244,11 @@ ToolEffect::ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMe
   add_ = e.rotation ? &addToolForces<true> : &addToolForces<false>;
   solid_ = spec_.sides == ToolSpec::Sides::Solid ||
            (spec_.sides == ToolSpec::Sides::Auto && mesh_->closed);
-  allTris.resize(mesh_->triangles());
-  for (std::size_t t = 0; t < allTris.size(); ++t) allTris[t] = int32_t(t);
+  bvh_ = &mesh_->bvh;
+  if (!bvh_->built()) {  // a mesh assembled by hand rather than by buildToolMesh
+    ownBvh_.build(mesh_->v, mesh_->tri);
+    bvh_ = &ownBvh_;
+  }
   start_.position = spec_.position;
   start_.orientation = spec_.orientation.normalized();
   t0_ = w.time + spec_.motion.delay;
@@ -372,22 +385,27 @@ void ToolEffect::onRebuild(StepContext& ctx) {
       knMax_ = std::max(knMax_, w.table.pair(a, spec_.material).kn);
   const double skin = w.skin;
   cullReach_ = rMax + skin;
-  if (!grid_.built() && np > 0) {
-    // cells of about two reaches, or the mean triangle size when triangles are larger
-    double edge = 0.0;
-    for (const auto& t : m.tri) edge += (m.v[t[1]] - m.v[t[0]]).norm();
-    edge /= double(m.tri.size());
-    grid_.build(m.v, m.tri, m.bounds, std::max(2.0 * cullReach_, 0.5 * edge));
-  }
   cullX_ = pose_.position;
   cullQ_ = pose_.orientation;
   const Mat3 R = rot;
   const Vec3 X = pose_.position;
+  // inside a solid, for a particle with nothing in reach: a closed manifold mesh asks the
+  // side of its nearest feature (the pseudo-normal test of the narrow phase, exact there, as
+  // the particle is farther than r + skin from the surface); any other solid the winding
+  // number (O(triangles))
+  const bool bySide = m.closed && m.report.nonManifoldEdges == 0;
+  const TriangleBvh& bvh = *bvh_;
+  auto inside = [&](const Vec3& c) {
+    if (!bySide) return m.windingNumber(c) >= 0.5;
+    const int32_t t = bvh.nearest(m.v, m.tri, c);
+    MeshContact mc[1];
+    return t >= 0 && findMeshContacts(m, true, c, 0.0, &t, 1, true, mc, 1) == 1;
+  };
   // candidates, in fixed blocks of slots (the same whatever the thread count)
   constexpr std::size_t kBlock = 2048;
   const std::size_t nb = (np + kBlock - 1) / kBlock;
   struct Block {
-    std::vector<int32_t> slot, start, tris;
+    std::vector<int32_t> slot;
     std::vector<uint8_t> deep;
   };
   std::vector<Block> blocks(nb);
@@ -395,65 +413,45 @@ void ToolEffect::onRebuild(StepContext& ctx) {
 #pragma omp parallel for schedule(dynamic, 1) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
     Block& B = blocks[b];
-    std::vector<int32_t> cand;
     const std::size_t i1 = std::min(np, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < i1; ++i) {
       const Vec3 c = R.transpose() * (Vec3(p.x[i], p.y[i], p.z[i]) - X);
       const double reach = p.radius[i] + skin;
       if ((c.array() < box.lo.array() - reach).any() || (c.array() > box.hi.array() + reach).any())
         continue;
-      cand.clear();
-      grid_.query((c.array() - reach).matrix(), (c.array() + reach).matrix(), cand);
-      std::sort(cand.begin(), cand.end());
-      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      const std::size_t before = B.tris.size();
-      for (int32_t t : cand) {
-        const auto& tv = m.tri[t];
-        const TrianglePoint q = closestPointOnTriangle(c, m.v[tv[0]], m.v[tv[1]], m.v[tv[2]]);
-        if ((c - q.q).squaredNorm() < reach * reach) B.tris.push_back(t);
-      }
+      // a candidate: some triangle within r + skin (it may touch before the next rebuild),
+      // or, in a solid, wholly inside
       bool isDeep = false;
-      if (B.tris.size() == before) {
-        // nothing within reach: only a particle wholly inside a solid still matters
+      if (!bvh.anyWithin(m.v, m.tri, c, reach)) {
         if (!solid_ || (c.array() < box.lo.array()).any() || (c.array() > box.hi.array()).any() ||
-            m.windingNumber(c) < 0.5)
+            !inside(c))
           continue;
         isDeep = true;
       }
       B.slot.push_back(int32_t(i));
-      B.start.push_back(int32_t(before));
       B.deep.push_back(isDeep);
     }
   }
   // gather, then order by particle id
-  std::vector<int32_t> nslot, nstart, ntris;
+  std::vector<int32_t> nslot;
   std::vector<uint8_t> ndeep;
-  std::vector<int32_t> nlen;
-  for (Block& B : blocks)
-    for (std::size_t k = 0; k < B.slot.size(); ++k) {
-      nslot.push_back(B.slot[k]);
-      ndeep.push_back(B.deep[k]);
-      const int32_t e = k + 1 < B.slot.size() ? B.start[k + 1] : int32_t(B.tris.size());
-      nstart.push_back(int32_t(ntris.size()));
-      nlen.push_back(e - B.start[k]);
-      ntris.insert(ntris.end(), B.tris.begin() + B.start[k], B.tris.begin() + e);
-    }
+  for (Block& B : blocks) {
+    nslot.insert(nslot.end(), B.slot.begin(), B.slot.end());
+    ndeep.insert(ndeep.end(), B.deep.begin(), B.deep.end());
+  }
   const std::size_t nc = nslot.size();
   std::vector<int32_t> order(nc);
   for (std::size_t k = 0; k < nc; ++k) order[k] = int32_t(k);
   std::sort(order.begin(), order.end(),
             [&](int32_t a, int32_t b) { return p.id[nslot[a]] < p.id[nslot[b]]; });
-  std::vector<int32_t> oslot(nc), otriStart(nc + 1, 0), otris;
+  std::vector<int32_t> oslot(nc);
   std::vector<int64_t> opid(nc);
   std::vector<uint8_t> odeep(nc);
-  otris.reserve(ntris.size());
   for (std::size_t k = 0; k < nc; ++k) {
     const int32_t s = order[k];
     oslot[k] = nslot[s];
     opid[k] = p.id[nslot[s]];
     odeep[k] = ndeep[s];
-    otris.insert(otris.end(), ntris.begin() + nstart[s], ntris.begin() + nstart[s] + nlen[s]);
-    otriStart[k + 1] = int32_t(otris.size());
   }
   // carry contact records by particle id (both lists are sorted by id)
   const int W = width;
@@ -481,8 +479,6 @@ void ToolEffect::onRebuild(StepContext& ctx) {
             [&](int32_t a, int32_t b) { return slot[a] < slot[b]; });
   pid.swap(opid);
   deep.swap(odeep);
-  triStart.swap(otriStart);
-  tris.swap(otris);
   count.swap(ncount);
   cq.swap(ncq);
   cn.swap(ncn);
@@ -735,8 +731,6 @@ bool ToolEffect::restoreState(const std::string& bytes) {
   bySlot.clear();  // (no candidate has a slot before the rebuild)
   pid = ids;
   deep.assign(nc, 0);
-  triStart.assign(nc + 1, 0);
-  tris.clear();
   count = cnt;
   cq = q;
   cn = n;

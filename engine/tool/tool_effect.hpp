@@ -3,10 +3,12 @@
 //  - beginStep: move the tool to its pose at the end of the step (prescribed or host-driven),
 //    invalidate the neighbour list when it moved more than skin/2 since its last cull, and
 //    warn once when it moves too fast for the particles (tunnelling);
-//  - onRebuild: cull candidate particles (within r + skin of the mesh, in the tool frame,
-//    through the tool's triangle grid), each with its candidate triangles, and carry the
-//    contact records (history, side) by particle id;
-//  - prepareOwnedForces: per candidate, the contacts of mesh_contact.hpp, matched to the
+//  - onRebuild: cull candidate particles (within r + skin of the mesh, in the tool frame:
+//    what can touch before the next rebuild), through the mesh's triangle tree
+//    (triangle_bvh.hpp), and carry the contact records (history, side) by particle id;
+//  - prepareOwnedForces: per candidate, the triangles closer than r, asked of the tree each
+//    step (O(log n): the cost does not grow with the tessellation), then the contacts of
+//    mesh_contact.hpp over them in ascending index (as a scan of every triangle), matched to the
 //    previous step's contacts of that particle (nearest contact point, in the tool frame,
 //    within r: so history follows a contact sliding from one triangle to the next), the
 //    contact law of contact_law.hpp for each, summed per particle into buffers, by the
@@ -62,6 +64,7 @@ class ToolEffect : public Effect {
   // host interface (dem/tool.hpp)
   const ToolSpec& spec() const { return spec_; }
   const ToolMesh& mesh() const { return *mesh_; }
+  const TriangleBvh& bvh() const { return *bvh_; }
   bool solid() const { return solid_; }
   const ToolPose& pose() const { return pose_; }
   void setPose(WorldCore& w, const ToolPose& p);
@@ -83,8 +86,6 @@ class ToolEffect : public Effect {
   std::vector<int32_t> bySlot;  // the candidates in ascending slot: a run's are consecutive
   std::vector<int64_t> pid;
   std::vector<uint8_t> deep;                 // may be wholly inside a solid
-  std::vector<int32_t> triStart, tris;       // CSR: candidate triangles
-  std::vector<int32_t> allTris;              // 0..n-1, for deep candidates
   // contact records, kSlots per candidate
   std::vector<int32_t> count;
   std::vector<double> cq, cn, cf, cover, hist;  // tool-frame point, world normal, force on
@@ -110,7 +111,8 @@ class ToolEffect : public Effect {
   bool solid_ = false;
   Kernel kernel_ = nullptr;
   AddKernel add_ = nullptr;
-  TriangleGrid grid_;
+  const TriangleBvh* bvh_ = nullptr;  // the mesh's tree, or ownBvh_ for a mesh built without
+  TriangleBvh ownBvh_;
 
   // motion
   ToolPose start_;       // spec pose

@@ -420,6 +420,8 @@ Result<ToolMesh> buildToolMesh(const std::vector<Vec3>& vin,
     m.bounds.hi = m.bounds.hi.cwiseMax(p);
     m.maxRadius = std::max(m.maxRadius, p.norm());
   }
+  // the tree the contact queries (once per mesh: every World of a model shares it)
+  m.bvh.build(m.v, m.tri);
   return m;
 }
 

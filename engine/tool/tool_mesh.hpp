@@ -12,6 +12,7 @@
 #include "dem/error.hpp"
 #include "dem/math.hpp"
 #include "dem/tool.hpp"
+#include "tool/triangle_bvh.hpp"
 
 namespace dem {
 
@@ -67,6 +68,7 @@ struct ToolMesh {
   bool closed = false;
   Aabb bounds;
   double maxRadius = 0.0;                      // largest |vertex|: rotation lever
+  TriangleBvh bvh;                             // over tri (buildToolMesh builds it)
   MeshReport report;
 
   std::size_t triangles() const { return tri.size(); }
@@ -74,7 +76,8 @@ struct ToolMesh {
     return edgeKind[e] == EdgeKind::Boundary || edgeKind[e] == EdgeKind::NonManifold;
   }
   // Generalised winding number of p (Jacobson et al. 2013): 1 inside a closed outward mesh,
-  // 0 outside. O(triangles); used only for particles found deep inside a solid.
+  // 0 outside. O(triangles): the cull uses it only for a solid that is not a closed manifold
+  // (ToolEffect::onRebuild; a closed one asks its nearest feature, through the tree).
   double windingNumber(const Vec3& p) const;
 };
 

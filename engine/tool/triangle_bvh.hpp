@@ -1,0 +1,71 @@
+#pragma once
+// A bounding volume hierarchy over a tool's triangles, in the tool frame: a binary tree of
+// axis-aligned boxes, split at the median centroid along the longest axis, four triangles or
+// fewer per leaf. It answers the three questions the tool contact asks, each in O(log n) for a
+// sphere near a surface of n triangles, instead of O(triangles within the skin):
+//  - within: every triangle closer than a distance (the narrow phase's hits, each step);
+//  - anyWithin: is any triangle closer than a distance (the cull, at a rebuild);
+//  - nearest: the nearest triangle (a particle wholly inside a solid, and its inside test).
+// Distances are the exact closest-point distances of mesh_contact.hpp (Ericson §5.1.5), the
+// same expressions the narrow phase evaluates, so a query finds exactly the triangles a scan
+// over every triangle would. Boxes are stored as floats rounded outward and padded by 1e-9 of
+// the mesh's extent, so a box never excludes a triangle the exact test would keep.
+// Our own rather than FCL's: FCL 0.7 answers a sphere-mesh query through collide() with its
+// per-query setup (3-15 us per sphere, docs/tools.md), returns duplicated contacts without the
+// triangle's feature, and has no within-distance query that lists triangles; this tree costs
+// about 0.1-0.3 us per query (bench/tool_tessellation_bench.cpp). Immutable once built;
+// queries are read-only and thread-safe. No allocation except into the caller's vector.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "dem/math.hpp"
+
+namespace dem {
+
+class TriangleBvh {
+ public:
+  // Builds the tree over `tri` (indices into `v`). Deterministic: the same mesh gives the same
+  // tree on every platform (ties in the split broken by triangle index).
+  void build(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri);
+  bool built() const { return !nodes_.empty(); }
+  std::size_t nodes() const { return nodes_.size(); }
+  std::size_t bytes() const { return nodes_.size() * sizeof(Node) + order_.size() * sizeof(int32_t); }
+
+  // Appends to `out` every triangle whose closest point to p is closer than `dist`
+  // (|p - q|^2 < dist^2), in the tree's order (callers sort when order matters). `v` and
+  // `tri` must be the arrays the tree was built from.
+  void within(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri,
+              const Vec3& p, double dist, std::vector<int32_t>& out) const;
+  // Whether any triangle is closer than `dist` to p (stops at the first).
+  bool anyWithin(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri,
+                 const Vec3& p, double dist) const;
+  // The triangle nearest p: the smallest |p - q|^2, the lowest index among equal ones (what a
+  // scan in ascending index with a strict < keeps); -1 for an empty tree.
+  int32_t nearest(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri,
+                  const Vec3& p) const;
+
+ private:
+  // 32 bytes. Inner node: its left child follows it, `link` is the right child. Leaf
+  // (count > 0): order_[link, link + count) are its triangles.
+  struct Node {
+    float lo[3];
+    int32_t link;
+    float hi[3];
+    int32_t count;
+  };
+  static double boxDistance2(const Node& n, const Vec3& p) {
+    double d2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double e = std::max(std::max(double(n.lo[a]) - p[a], p[a] - double(n.hi[a])), 0.0);
+      d2 += e * e;
+    }
+    return d2;
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<int32_t> order_;  // triangles in leaf order
+};
+
+}  // namespace dem
