@@ -57,9 +57,12 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
     // finds, in its order (so the contacts, and their sums, are those of that scan); a deep
     // candidate with none gets its nearest triangle, which is all a scan would use
     near.clear();
-    bvh.within(mesh.v, mesh.tri, ct, r, near);
-    std::sort(near.begin(), near.end());
-    if (near.empty() && deep) near.push_back(bvh.nearest(mesh.v, mesh.tri, ct));
+    const Vec3 moved = ct - Vec3(c.cullC[3 * k], c.cullC[3 * k + 1], c.cullC[3 * k + 2]);
+    if (deep || c.cullDist[k] - moved.norm() <= r * (1.0 + 1e-9)) {  // (margin: round-off)
+      bvh.within(ct, r, near);
+      std::sort(near.begin(), near.end());
+      if (near.empty() && deep) near.push_back(bvh.nearest(ct));
+    }
     MeshContact mc[K];
     const int nc = near.empty() ? 0
                                 : findMeshContacts(mesh, solid, ct, r, near.data(),
@@ -389,15 +392,17 @@ void ToolEffect::onRebuild(StepContext& ctx) {
   cullQ_ = pose_.orientation;
   const Mat3 R = rot;
   const Vec3 X = pose_.position;
-  // inside a solid, for a particle with nothing in reach: a closed manifold mesh asks the
-  // side of its nearest feature (the pseudo-normal test of the narrow phase, exact there, as
-  // the particle is farther than r + skin from the surface); any other solid the winding
-  // number (O(triangles))
+  // inside a solid, for a particle with nothing in reach: a closed manifold mesh counts a
+  // ray's crossings (O(log n)), or where the ray passes too near an edge to tell, asks the
+  // side of the nearest feature (the narrow phase's pseudo-normal test); both are exact this
+  // far (r + skin) from the surface, as the winding number is, which any other solid uses
+  // (O(triangles))
   const bool bySide = m.closed && m.report.nonManifoldEdges == 0;
   const TriangleBvh& bvh = *bvh_;
   auto inside = [&](const Vec3& c) {
     if (!bySide) return m.windingNumber(c) >= 0.5;
-    const int32_t t = bvh.nearest(m.v, m.tri, c);
+    if (const int ray = bvh.insideByRay(c); ray >= 0) return ray == 1;
+    const int32_t t = bvh.nearest(c);
     MeshContact mc[1];
     return t >= 0 && findMeshContacts(m, true, c, 0.0, &t, 1, true, mc, 1) == 1;
   };
@@ -407,6 +412,7 @@ void ToolEffect::onRebuild(StepContext& ctx) {
   struct Block {
     std::vector<int32_t> slot;
     std::vector<uint8_t> deep;
+    std::vector<double> c, dist;  // tool-frame centre, distance to the mesh (within reach)
   };
   std::vector<Block> blocks(nb);
   const Aabb box = m.bounds;
@@ -422,7 +428,8 @@ void ToolEffect::onRebuild(StepContext& ctx) {
       // a candidate: some triangle within r + skin (it may touch before the next rebuild),
       // or, in a solid, wholly inside
       bool isDeep = false;
-      if (!bvh.anyWithin(m.v, m.tri, c, reach)) {
+      const double d2 = bvh.distance2Below(c, reach * reach);
+      if (!(d2 < reach * reach)) {
         if (!solid_ || (c.array() < box.lo.array()).any() || (c.array() > box.hi.array()).any() ||
             !inside(c))
           continue;
@@ -430,14 +437,19 @@ void ToolEffect::onRebuild(StepContext& ctx) {
       }
       B.slot.push_back(int32_t(i));
       B.deep.push_back(isDeep);
+      B.c.insert(B.c.end(), {c.x(), c.y(), c.z()});
+      B.dist.push_back(std::sqrt(d2));
     }
   }
   // gather, then order by particle id
   std::vector<int32_t> nslot;
   std::vector<uint8_t> ndeep;
+  std::vector<double> nc3, ndist;
   for (Block& B : blocks) {
     nslot.insert(nslot.end(), B.slot.begin(), B.slot.end());
     ndeep.insert(ndeep.end(), B.deep.begin(), B.deep.end());
+    nc3.insert(nc3.end(), B.c.begin(), B.c.end());
+    ndist.insert(ndist.end(), B.dist.begin(), B.dist.end());
   }
   const std::size_t nc = nslot.size();
   std::vector<int32_t> order(nc);
@@ -447,11 +459,14 @@ void ToolEffect::onRebuild(StepContext& ctx) {
   std::vector<int32_t> oslot(nc);
   std::vector<int64_t> opid(nc);
   std::vector<uint8_t> odeep(nc);
+  std::vector<double> oc3(3 * nc), odist(nc);
   for (std::size_t k = 0; k < nc; ++k) {
     const int32_t s = order[k];
     oslot[k] = nslot[s];
     opid[k] = p.id[nslot[s]];
     odeep[k] = ndeep[s];
+    for (int a = 0; a < 3; ++a) oc3[3 * k + a] = nc3[3 * s + a];
+    odist[k] = ndist[s];
   }
   // carry contact records by particle id (both lists are sorted by id)
   const int W = width;
@@ -479,6 +494,8 @@ void ToolEffect::onRebuild(StepContext& ctx) {
             [&](int32_t a, int32_t b) { return slot[a] < slot[b]; });
   pid.swap(opid);
   deep.swap(odeep);
+  cullC.swap(oc3);
+  cullDist.swap(odist);
   count.swap(ncount);
   cq.swap(ncq);
   cn.swap(ncn);
@@ -731,6 +748,8 @@ bool ToolEffect::restoreState(const std::string& bytes) {
   bySlot.clear();  // (no candidate has a slot before the rebuild)
   pid = ids;
   deep.assign(nc, 0);
+  cullC.assign(3 * nc, 0.0);
+  cullDist.assign(nc, 0.0);
   count = cnt;
   cq = q;
   cn = n;

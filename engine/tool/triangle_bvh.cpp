@@ -1,4 +1,4 @@
-// The tool's triangle tree (triangle_bvh.hpp): median-split build and three queries.
+// The tool's triangle tree (triangle_bvh.hpp): median-split build and its queries.
 #include "tool/triangle_bvh.hpp"
 
 #include <cmath>
@@ -11,8 +11,8 @@ namespace dem {
 
 namespace {
 
-constexpr int kLeaf = 4;      // triangles per leaf at most
-constexpr int kStack = 64;    // a median split of 2^31 triangles is 30 levels deep
+constexpr int kLeaf = 4;    // triangles per leaf at most
+constexpr int kStack = 64;  // a median split of 2^31 triangles is 30 levels deep
 
 // a float not above (below) x, so the stored box contains the double one
 float floatDown(double x) {
@@ -26,16 +26,15 @@ float floatUp(double x) {
   return f;
 }
 
-double distance2(const std::vector<Vec3>& v, const std::array<int32_t, 3>& t, const Vec3& p) {
-  const TrianglePoint q = closestPointOnTriangle(p, v[t[0]], v[t[1]], v[t[2]]);
-  return (p - q.q).squaredNorm();
-}
+// a fixed direction in no plane or line a mesh is likely to be built along
+const Vec3 kRay = Vec3(0.5773502691896257, 0.5800276898, 0.5745).normalized();
 
 }  // namespace
 
 void TriangleBvh::build(const std::vector<Vec3>& v,
                         const std::vector<std::array<int32_t, 3>>& tri) {
   nodes_.clear();
+  corners_.clear();
   order_.resize(tri.size());
   std::iota(order_.begin(), order_.end(), 0);
   if (tri.empty()) return;
@@ -53,10 +52,7 @@ void TriangleBvh::build(const std::vector<Vec3>& v,
     all1 = all1.cwiseMax(hi[t]);
   }
   const double pad = 1e-9 * std::max((all1 - all0).maxCoeff(), 1e-12);
-  nodes_.reserve(2 * (tri.size() / kLeaf + 1));
-  // depth first: a node's left child follows it, its right child is linked; a median split
-  // keeps the recursion about log2(n / kLeaf) deep
-  auto node = [&](auto&& self, int32_t b, int32_t e) -> int32_t {
+  auto boxOf = [&](int32_t b, int32_t e) {
     Vec3 l = lo[order_[b]], h = hi[order_[b]];
     for (int32_t k = b + 1; k < e; ++k) {
       l = l.cwiseMin(lo[order_[k]]);
@@ -67,14 +63,19 @@ void TriangleBvh::build(const std::vector<Vec3>& v,
       n.lo[a] = floatDown(l[a] - pad);
       n.hi[a] = floatUp(h[a] + pad);
     }
-    const int32_t idx = int32_t(nodes_.size());
-    nodes_.push_back(n);
+    return n;
+  };
+  nodes_.reserve(2 * (tri.size() / kLeaf + 1));
+  nodes_.push_back(boxOf(0, int32_t(tri.size())));
+  // node idx holds order_[b, e): a leaf, or split at the median centroid along the longest
+  // axis of the centroids' box into two children stored side by side; the recursion is about
+  // log2(n / kLeaf) deep
+  auto split = [&](auto&& self, int32_t idx, int32_t b, int32_t e) -> void {
     if (e - b <= kLeaf) {
       nodes_[idx].link = b;
       nodes_[idx].count = e - b;
-      return idx;
+      return;
     }
-    // split at the median centroid along the longest axis of the centroids' box
     Vec3 c0 = mid[order_[b]], c1 = c0;
     for (int32_t k = b + 1; k < e; ++k) {
       c0 = c0.cwiseMin(mid[order_[k]]);
@@ -88,34 +89,48 @@ void TriangleBvh::build(const std::vector<Vec3>& v,
                      [&](int32_t x, int32_t y) {
                        return mid[x][axis] < mid[y][axis] || (mid[x][axis] == mid[y][axis] && x < y);
                      });
-    self(self, b, m);
-    const int32_t right = self(self, m, e);
-    nodes_[idx].link = right;
+    const int32_t child = int32_t(nodes_.size());
+    nodes_.push_back(boxOf(b, m));
+    nodes_.push_back(boxOf(m, e));
+    nodes_[idx].link = child;
     nodes_[idx].count = 0;
-    return idx;
+    self(self, child, b, m);
+    self(self, child + 1, m, e);
   };
-  node(node, 0, int32_t(tri.size()));
+  split(split, 0, 0, int32_t(tri.size()));
+  // the corners in leaf order
+  corners_.resize(9 * tri.size());
+  for (std::size_t k = 0; k < tri.size(); ++k)
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a) corners_[9 * k + 3 * c + a] = v[tri[order_[k]][c]][a];
 }
 
-void TriangleBvh::within(const std::vector<Vec3>& v,
-                         const std::vector<std::array<int32_t, 3>>& tri, const Vec3& p,
-                         double dist, std::vector<int32_t>& out) const {
+double TriangleBvh::distance2(int32_t k, const Vec3& p) const {
+  const double* c = corners_.data() + 9 * std::size_t(k);
+  const TrianglePoint q = closestPointOnTriangle(p, Vec3(c[0], c[1], c[2]), Vec3(c[3], c[4], c[5]),
+                                                 Vec3(c[6], c[7], c[8]));
+  return (p - q.q).squaredNorm();
+}
+
+void TriangleBvh::within(const Vec3& p, double dist, std::vector<int32_t>& out) const {
   if (nodes_.empty()) return;
   const double r2 = dist * dist;
+  if (!(boxDistance2(nodes_[0], p) < r2)) return;
   int32_t stack[kStack];
   int sp = 0;
   int32_t n = 0;
   for (;;) {
     const Node& nd = nodes_[n];
-    if (boxDistance2(nd, p) < r2) {
-      if (nd.count == 0) {
-        stack[sp++] = nd.link;
-        n = n + 1;
+    if (nd.count > 0) {
+      for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
+        if (distance2(k, p) < r2) out.push_back(order_[k]);
+    } else {
+      const bool a = boxDistance2(nodes_[nd.link], p) < r2;
+      const bool b = boxDistance2(nodes_[nd.link + 1], p) < r2;
+      if (a || b) {
+        if (a && b) stack[sp++] = nd.link + 1;
+        n = a ? nd.link : nd.link + 1;
         continue;
-      }
-      for (int32_t k = nd.link; k < nd.link + nd.count; ++k) {
-        const int32_t t = order_[k];
-        if (distance2(v, tri[t], p) < r2) out.push_back(t);
       }
     }
     if (sp == 0) return;
@@ -123,58 +138,159 @@ void TriangleBvh::within(const std::vector<Vec3>& v,
   }
 }
 
-bool TriangleBvh::anyWithin(const std::vector<Vec3>& v,
-                            const std::vector<std::array<int32_t, 3>>& tri, const Vec3& p,
-                            double dist) const {
+bool TriangleBvh::anyWithin(const Vec3& p, double dist) const {
   if (nodes_.empty()) return false;
   const double r2 = dist * dist;
+  if (!(boxDistance2(nodes_[0], p) < r2)) return false;
   int32_t stack[kStack];
   int sp = 0;
   int32_t n = 0;
   for (;;) {
     const Node& nd = nodes_[n];
-    if (boxDistance2(nd, p) < r2) {
-      if (nd.count == 0) {
-        stack[sp++] = nd.link;
-        n = n + 1;
+    if (nd.count > 0) {
+      for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
+        if (distance2(k, p) < r2) return true;
+    } else {
+      // the nearer child first: a hit, if any, is likelier there
+      const double da = boxDistance2(nodes_[nd.link], p), db = boxDistance2(nodes_[nd.link + 1], p);
+      const bool a = da < r2, b = db < r2;
+      if (a || b) {
+        const int32_t first = (a && (!b || da <= db)) ? nd.link : nd.link + 1;
+        if (a && b) stack[sp++] = first == nd.link ? nd.link + 1 : nd.link;
+        n = first;
         continue;
       }
-      for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
-        if (distance2(v, tri[order_[k]], p) < r2) return true;
     }
     if (sp == 0) return false;
     n = stack[--sp];
   }
 }
 
-int32_t TriangleBvh::nearest(const std::vector<Vec3>& v,
-                             const std::vector<std::array<int32_t, 3>>& tri,
-                             const Vec3& p) const {
+double TriangleBvh::distance2Below(const Vec3& p, double bound2) const {
+  if (nodes_.empty()) return bound2;
+  double best = bound2;
+  struct Entry {
+    int32_t node;
+    double d2;
+  };
+  Entry stack[kStack];
+  int sp = 0;
+  Entry e{0, boxDistance2(nodes_[0], p)};
+  for (;;) {
+    if (e.d2 < best) {
+      const Node& nd = nodes_[e.node];
+      if (nd.count > 0) {
+        for (int32_t k = nd.link; k < nd.link + nd.count; ++k) best = std::min(best, distance2(k, p));
+      } else {
+        // the nearer child first, so the bound shrinks early
+        Entry a{nd.link, boxDistance2(nodes_[nd.link], p)};
+        Entry b{nd.link + 1, boxDistance2(nodes_[nd.link + 1], p)};
+        if (b.d2 < a.d2) std::swap(a, b);
+        if (b.d2 < best) stack[sp++] = b;
+        e = a;
+        continue;
+      }
+    }
+    if (sp == 0) return best;
+    e = stack[--sp];
+  }
+}
+
+int32_t TriangleBvh::nearest(const Vec3& p) const {
   if (nodes_.empty()) return -1;
   double best = std::numeric_limits<double>::infinity();
   int32_t bestTri = -1;
-  int32_t stack[kStack];
+  struct Entry {
+    int32_t node;
+    double d2;
+  };
+  Entry stack[kStack];
   int sp = 0;
-  int32_t n = 0;
+  Entry e{0, boxDistance2(nodes_[0], p)};
   for (;;) {
-    const Node& nd = nodes_[n];
     // a box at exactly the best distance may hold an equal triangle of lower index
-    if (boxDistance2(nd, p) <= best) {
-      if (nd.count == 0) {
+    if (e.d2 <= best) {
+      const Node& nd = nodes_[e.node];
+      if (nd.count > 0) {
+        for (int32_t k = nd.link; k < nd.link + nd.count; ++k) {
+          const double d2 = distance2(k, p);
+          const int32_t t = order_[k];
+          if (d2 < best || (d2 == best && t < bestTri)) best = d2, bestTri = t;
+        }
+      } else {
         // the nearer child first, so the best distance shrinks early
-        const int32_t a = n + 1, b = nd.link;
-        const bool swap = boxDistance2(nodes_[b], p) < boxDistance2(nodes_[a], p);
-        stack[sp++] = swap ? a : b;
-        n = swap ? b : a;
+        Entry a{nd.link, boxDistance2(nodes_[nd.link], p)};
+        Entry b{nd.link + 1, boxDistance2(nodes_[nd.link + 1], p)};
+        if (b.d2 < a.d2) std::swap(a, b);
+        stack[sp++] = b;
+        e = a;
         continue;
-      }
-      for (int32_t k = nd.link; k < nd.link + nd.count; ++k) {
-        const int32_t t = order_[k];
-        const double d2 = distance2(v, tri[t], p);
-        if (d2 < best || (d2 == best && t < bestTri)) best = d2, bestTri = t;
       }
     }
     if (sp == 0) return bestTri;
+    e = stack[--sp];
+  }
+}
+
+int TriangleBvh::insideByRay(const Vec3& p) const {
+  if (nodes_.empty()) return 0;
+  const Vec3 inv(1.0 / kRay.x(), 1.0 / kRay.y(), 1.0 / kRay.z());
+  // the ray p + t kRay, t > 0, against a box (slabs; kRay has no zero component)
+  auto hitsBox = [&](const Node& n) {
+    double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      double u = (double(n.lo[a]) - p[a]) * inv[a], w = (double(n.hi[a]) - p[a]) * inv[a];
+      if (u > w) std::swap(u, w);
+      t0 = std::max(t0, u);
+      t1 = std::min(t1, w);
+    }
+    return t0 <= t1;
+  };
+  const double extent = double(nodes_[0].hi[0] - nodes_[0].lo[0]) +
+                        double(nodes_[0].hi[1] - nodes_[0].lo[1]) +
+                        double(nodes_[0].hi[2] - nodes_[0].lo[2]);
+  const double eps = 1e-9;  // barycentric margin, and the plane margin in units of extent
+  int crossings = 0;
+  int32_t stack[kStack];
+  int sp = 0;
+  int32_t n = 0;
+  if (!hitsBox(nodes_[0])) return 0;
+  for (;;) {
+    const Node& nd = nodes_[n];
+    if (nd.count > 0) {
+      // Moller-Trumbore; a crossing near an edge, a vertex or the start cannot be counted
+      // for sure, nor a ray nearly in the triangle's plane
+      for (int32_t k = nd.link; k < nd.link + nd.count; ++k) {
+        const double* c = corners_.data() + 9 * std::size_t(k);
+        const Vec3 a(c[0], c[1], c[2]), e1 = Vec3(c[3], c[4], c[5]) - a, e2 = Vec3(c[6], c[7], c[8]) - a;
+        const Vec3 h = kRay.cross(e2);
+        const double det = e1.dot(h);
+        const double scale = e1.norm() * e2.norm();
+        if (std::fabs(det) <= eps * scale) {
+          // parallel: harmless unless the ray runs in the triangle's plane through it
+          const Vec3 nrm = e1.cross(e2);
+          if (std::fabs((p - a).dot(nrm)) <= eps * extent * nrm.norm()) return -1;
+          continue;
+        }
+        const double f = 1.0 / det;
+        const Vec3 s = p - a;
+        const double u = f * s.dot(h);
+        const Vec3 q = s.cross(e1);
+        const double w = f * kRay.dot(q);
+        const double t = f * e2.dot(q);
+        if (u < -eps || w < -eps || u + w > 1.0 + eps || t < -eps * extent) continue;  // missed
+        if (u <= eps || w <= eps || u + w >= 1.0 - eps || t <= eps * extent) return -1;
+        ++crossings;
+      }
+    } else {
+      const bool a = hitsBox(nodes_[nd.link]), b = hitsBox(nodes_[nd.link + 1]);
+      if (a || b) {
+        if (a && b) stack[sp++] = nd.link + 1;
+        n = a ? nd.link : nd.link + 1;
+        continue;
+      }
+    }
+    if (sp == 0) return crossings & 1;
     n = stack[--sp];
   }
 }

@@ -7,8 +7,8 @@
 //  - anyWithin: is any triangle closer than a distance (the cull, at a rebuild);
 //  - nearest: the nearest triangle (a particle wholly inside a solid, and its inside test).
 // Distances are the exact closest-point distances of mesh_contact.hpp (Ericson §5.1.5), the
-// same expressions the narrow phase evaluates, so a query finds exactly the triangles a scan
-// over every triangle would. Boxes are stored as floats rounded outward and padded by 1e-9 of
+// same expressions on the same coordinates (copied in leaf order) as the narrow phase's, so a
+// query finds exactly the triangles a scan over every triangle would. Boxes are stored as floats rounded outward and padded by 1e-9 of
 // the mesh's extent, so a box never excludes a triangle the exact test would keep.
 // Our own rather than FCL's: FCL 0.7 answers a sphere-mesh query through collide() with its
 // per-query setup (3-15 us per sphere, docs/tools.md), returns duplicated contacts without the
@@ -31,24 +31,33 @@ class TriangleBvh {
   void build(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri);
   bool built() const { return !nodes_.empty(); }
   std::size_t nodes() const { return nodes_.size(); }
-  std::size_t bytes() const { return nodes_.size() * sizeof(Node) + order_.size() * sizeof(int32_t); }
+  std::size_t bytes() const {
+    return nodes_.size() * sizeof(Node) + order_.size() * sizeof(int32_t) +
+           corners_.size() * sizeof(double);
+  }
 
   // Appends to `out` every triangle whose closest point to p is closer than `dist`
-  // (|p - q|^2 < dist^2), in the tree's order (callers sort when order matters). `v` and
-  // `tri` must be the arrays the tree was built from.
-  void within(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri,
-              const Vec3& p, double dist, std::vector<int32_t>& out) const;
+  // (|p - q|^2 < dist^2), in the tree's order (callers sort when order matters).
+  void within(const Vec3& p, double dist, std::vector<int32_t>& out) const;
   // Whether any triangle is closer than `dist` to p (stops at the first).
-  bool anyWithin(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri,
-                 const Vec3& p, double dist) const;
+  bool anyWithin(const Vec3& p, double dist) const;
+  // The smallest |p - q|^2 over the triangles when it is below `bound2`, else bound2: the
+  // distance to the mesh, looked for only within sqrt(bound2) (so a far point costs what
+  // anyWithin costs). Some triangle is closer than d exactly when the result is below d^2.
+  double distance2Below(const Vec3& p, double bound2) const;
   // The triangle nearest p: the smallest |p - q|^2, the lowest index among equal ones (what a
-  // scan in ascending index with a strict < keeps); -1 for an empty tree.
-  int32_t nearest(const std::vector<Vec3>& v, const std::vector<std::array<int32_t, 3>>& tri,
-                  const Vec3& p) const;
+  // scan in ascending index with a strict < keeps); -1 for an empty tree. Costs more than the
+  // others far from a curved surface (every box within the distance is opened).
+  int32_t nearest(const Vec3& p) const;
+  // Inside a closed, consistently wound mesh, by the parity of a ray's crossings: 1 inside,
+  // 0 outside, -1 when the ray passes too near an edge, a vertex or a face's plane to tell
+  // (the caller then asks the nearest feature's side). O(log n) nodes.
+  int insideByRay(const Vec3& p) const;
 
  private:
-  // 32 bytes. Inner node: its left child follows it, `link` is the right child. Leaf
-  // (count > 0): order_[link, link + count) are its triangles.
+  // 32 bytes. Inner node (count 0): its two children are nodes_[link] and nodes_[link + 1],
+  // side by side, so one fetch brings both boxes. Leaf (count > 0): its triangles are
+  // order_[link, link + count), their corners corners_[9 link, 9 (link + count)).
   struct Node {
     float lo[3];
     int32_t link;
@@ -63,9 +72,13 @@ class TriangleBvh {
     }
     return d2;
   }
+  // |p - q|^2 to the closest point of leaf slot k's triangle
+  double distance2(int32_t k, const Vec3& p) const;
 
   std::vector<Node> nodes_;
-  std::vector<int32_t> order_;  // triangles in leaf order
+  std::vector<int32_t> order_;    // triangles in leaf order
+  std::vector<double> corners_;   // their corners in leaf order, 9 per triangle: a leaf's
+                                  // triangles are tested without a lookup into the mesh
 };
 
 }  // namespace dem
