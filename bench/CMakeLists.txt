@@ -16,3 +16,7 @@ dem_add_bench(tool_bench tool_bench.cpp)
 target_link_libraries(tool_bench PRIVATE fcl)
 # the field probe's cost in a resting bed of 30,000 spheres (docs/fields.md quotes it)
 dem_add_bench(fields_bench fields_bench.cpp)
+# a tool's cost against its tessellation: one sphere at 80 to 1.3e6 triangles through one bed,
+# the tree's narrow phase against the old per-particle lists and FCL (docs/tools.md, issue 39)
+dem_add_bench(tool_tessellation_bench tool_tessellation_bench.cpp)
+target_link_libraries(tool_tessellation_bench PRIVATE fcl)

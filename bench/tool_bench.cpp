@@ -141,7 +141,7 @@ void run(const char* meshName, const std::string& mesh, long n, int steps, bool 
     const Vec3 ct = R.transpose() * (Vec3(c.particles.x[i], c.particles.y[i], c.particles.z[i]) - Xt);
     // the triangles closer than r through the tree, as the tool's kernel finds them
     near.clear();
-    e->bvh().within(tm.v, tm.tri, ct, kR, near);
+    e->bvh().within(ct, kR, near);
     std::sort(near.begin(), near.end());
     MeshContact mc[8];
     if (!near.empty())
