@@ -23,6 +23,7 @@
 // preparing one: the scene must be the bed's own but for its tools and drag (bed.json's
 // fingerprint), so the variants of a tool-shape study all meet the same packing.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -258,6 +259,27 @@ int main(int argc, char** argv) {
     // a regular lattice's neighbours (plate_drag_estimate.cpp, bench/estimate_check.sh)
     std::printf("projected    %.3g s (%.3g h) of wall time; the block runs faster than a real "
                 "drag, which can take up to about 1.7 times this\n", projected, projected / 3600);
+    // the tool: its share of the projection, timed on its own mesh, and its fineness
+    const dem::ToolCostEstimate& t = e.tool;
+    if (t.calibrated)
+      std::printf("tool         '%s', %zu triangles (mean edge %.3g mm): %.3g s of it (%.2g ms per "
+                  "drag step, timed on its own mesh in a block of %lld particles%s)\n",
+                  t.name.c_str(), t.triangles, t.meanEdge * 1e3, e.toolSeconds, t.secondsPerStep * 1e3,
+                  (long long)t.blockParticles,
+                  t.widthScale > 1.0 ? ", a slice of its width, scaled up" : "");
+    if (t.tooFine) {
+      std::printf("warning      tool '%s': %.0f triangles per particle footprint (pi r^2, median "
+                  "r %.3g mm): finer than the particles can feel, this tessellation changes "
+                  "nothing but the cost; ",
+                  t.name.c_str(), t.perFootprint, 0.5 * e.bed.dMedian * 1e3);
+      if (std::isfinite(t.sameForcesEdge))
+        std::printf("triangles of about %.3g mm (about %.0f of them) give the same forces (their "
+                    "facets depart less than 1e-3 d from its %.3g mm curvature)\n",
+                    t.sameForcesEdge * 1e3, t.sameForcesTriangles, t.curvatureRadius * 1e3);
+      else
+        std::printf("its faces are flat: any triangles that keep its edges give the same forces "
+                    "(two per rectangular face)\n");
+    }
     placeOnStudy(*cfg, e.bed, studyFiles(accuracy));
   }
   std::fflush(stdout);

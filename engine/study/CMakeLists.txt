@@ -14,6 +14,7 @@ add_library(dem_studies
   plate_drag_sweep.cpp
   plate_drag_config.cpp
   plate_drag_estimate.cpp
+  plate_drag_tool_cost.cpp
   process_usage.cpp
   accuracy_settings.cpp
   accuracy_study_load.cpp

@@ -150,8 +150,31 @@ struct SweepResult {
 // sweep_fit.json when all of them ran.
 Result<SweepResult> runPlateDragSweep(const PlateDragConfig& cfg, const PlateDragOptions& opt);
 
+// The dragged tool's cost, measured on the scene's own mesh (plate_drag_tool_cost.cpp): a
+// lattice block of the bed's median particles around the tool's submerged part, timed with
+// and without the tool moving at the drag speed (its contact pass, its culls and the
+// neighbour rebuilds its motion forces); and the mesh's fineness against the particles.
+struct ToolCostEstimate {
+  std::string name;
+  std::size_t triangles = 0;
+  double meanEdge = 0.0;            // m
+  double perFootprint = 0.0;        // triangles per pi r^2 of the median particle
+  double curvatureRadius = 0.0;     // m, median over the smoothly curved edges; inf: flat
+  // the triangle edge whose facets sag 1e-3 d from the curved surface, m (inf: flat, any
+  // size), and about how many triangles of it the surface takes (0: flat)
+  double sameForcesEdge = 0.0, sameForcesTriangles = 0.0;
+  bool tooFine = false;             // > 4 triangles per footprint and edges < half of that
+  bool calibrated = false;          // the block ran
+  int64_t blockParticles = 0;
+  double widthScale = 1.0;          // a wide tool's block is a slice of it, scaled up by this
+  double secondsPerStep = 0.0;      // the tool's cost per drag step
+};
+ToolCostEstimate estimateToolCost(const Model& scene, const PlateDragSpec& drag,
+                                  const BedSizes& bed, double dt);
+
 // Cost of the scene before running: particles, steps, memory, projected wall time at the
-// measured speed of this machine (a short calibration run of the scene's own contact model).
+// measured speed of this machine (a short calibration run of the scene's own contact model,
+// and one of its tool).
 // A bed file is read for it (errors name the file and line, before anything runs).
 struct PlateDragEstimate {
   int64_t particles = 0;
@@ -160,7 +183,9 @@ struct PlateDragEstimate {
   double particleSteps = 0.0;
   double memoryBytes = 0.0;
   double measuredParticleStepsPerSecond = 0.0;
-  double projectedSeconds = 0.0;
+  double projectedSeconds = 0.0;   // with the tool's share (toolSeconds)
+  ToolCostEstimate tool;
+  double toolSeconds = 0.0;        // the tool's share of the projection
   // the calibration block (a bed at rest; plate_drag_estimate.cpp): its particles and its
   // touching pairs after the warm-up and after the timed steps (they should not change)
   int64_t calibrationParticles = 0;

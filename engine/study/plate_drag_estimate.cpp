@@ -1,6 +1,6 @@
 // The cost of a plate-drag scene before it runs (the --estimate option): particles, steps,
 // memory, and the projected wall time at the speed this machine measures on a short
-// calibration run of the scene's own contact model.
+// calibration run of the scene's own contact model, plus its tool's (plate_drag_tool_cost.cpp).
 #include <omp.h>
 
 #include <algorithm>
@@ -113,6 +113,10 @@ Result<PlateDragEstimate> estimatePlateDrag(const PlateDragConfig& cfg, int thre
   e.projectedSeconds = e.measuredParticleStepsPerSecond > 0.0
                            ? e.particleSteps / e.measuredParticleStepsPerSecond
                            : 0.0;
+  // the tool, on its own mesh: every drag step pays it
+  e.tool = estimateToolCost(*cfg.model, d, c->sizes, c->dt);
+  e.toolSeconds = e.tool.secondsPerStep * double(e.dragSteps) * runs;
+  e.projectedSeconds += e.toolSeconds;
   return e;
 }
 
