@@ -1,21 +1,20 @@
 // A tool's cost against its tessellation (not a test; issue 39): the same sphere, 25 mm across,
 // as an icosphere of 80, 1,280, 20,480, 327,680 and 1,310,720 triangles, dragged at 0.1 m/s
 // through one lattice bed of d = 3 mm particles (the small plate-drag scene's size and k_n),
-// wholly buried. Every mesh gets the same bed (the particles within R + r of the sphere's
+// wholly buried, under gravity. Every mesh gets the same bed (the particles within R + r of the sphere's
 // centre are left out, whatever the facets), so only the tessellation changes.
-// Per mesh: the whole step (median of interleaved blocks) against the same bed without the
-// tool (the tool's share in the run: its pass, its culls and the rebuilds its motion
-// forces), the tool's contact pass per step and its cull per rebuild (each timed on its own,
-// medians), the rebuild rate, and per
+// Per mesh: the whole step (median of interleaved blocks), the tool's contact pass per step
+// and its cull per rebuild (each timed on its own, medians), the rebuild rate, and per
 // candidate particle the narrow phase three ways on the same particles: through the tree
 // (what the tool does), over the per-particle list the cull used to keep (every triangle
 // within r + skin), and FCL's collide (OBBRSS) against the same mesh.
-// Prints CSV on stdout (bench/tool_tessellation.sh writes it to bench/results/).
+// Times are the thread's CPU time; run it on one thread (OMP_NUM_THREADS=1). Prints CSV on
+// stdout (bench/tool_tessellation.sh writes it to bench/results/).
 //   build/bench/tool_tessellation_bench [repeats=5] [steps=200] [levels=1,3,5,7,8]
 #include <fcl/fcl.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -24,6 +23,7 @@
 
 #include "dem/tool.hpp"
 #include "dem/world.hpp"
+#include "scenes/materials.hpp"
 #include "scenes/tool_meshes.hpp"
 #include "scenes/tool_scenes.hpp"
 #include "tool/mesh_contact.hpp"
@@ -31,7 +31,16 @@
 #include "world/world_core.hpp"
 
 using namespace dem;
-using Clock = std::chrono::steady_clock;
+// CPU time of this thread (the benchmark runs on one): another process on a shared core
+// then slows the run without adding to what is measured (it still shares the caches)
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  }
+};
 
 namespace {
 
@@ -40,15 +49,16 @@ constexpr double kSphere = 0.0125;  // tool radius
 constexpr double kDt = 1.5e-5;     // 0.16 t_c for k_n = 2e4 N/m, as the small scene
 const Vec3 kStart(0.03, 0.0225, 0.03);
 
-double since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+double since(Clock::time_point a) { return Clock::now() - a; }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-// 50 x 15 x 20 lattice sites 2r apart (150 x 45 x 60 mm), touching, at rest, no gravity,
-// without the sites within R + r of the sphere's start
+// 50 x 15 x 20 lattice sites 2r apart (150 x 45 x 60 mm) in a box, touching, at rest under
+// gravity (simple cubic columns), without the sites within R + r of the sphere's start (the
+// columns above it settle on it during the warm-up)
 void fillBed(World& w) {
   for (int i = 0; i < 50; ++i)
     for (int j = 0; j < 15; ++j)
@@ -69,9 +79,17 @@ struct Case {
   int64_t steps = 0, rebuilds = 0;
 };
 
+// friction, rolling, gravity; a floor and four side walls around the lattice
 std::shared_ptr<Model> model() {
-  auto m = scenes::toolModel(true, true, false, 2e4);
+  auto m = scenes::toolModel(true, true, true, 2e4);
   m->timeStep.dt = kDt;
+  m->effects.walls = true;
+  const int steel = scenes::kWallMaterial;
+  m->walls = {Wall{"z-", Vec3::Zero(), Vec3::UnitZ(), steel},
+              Wall{"x-", Vec3::Zero(), Vec3::UnitX(), steel},
+              Wall{"x+", Vec3(100 * kR, 0, 0), -Vec3::UnitX(), steel},
+              Wall{"y-", Vec3::Zero(), Vec3::UnitY(), steel},
+              Wall{"y+", Vec3(0, 30 * kR, 0), -Vec3::UnitY(), steel}};
   return m;
 }
 
@@ -176,28 +194,21 @@ int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 5;
   const int steps = argc > 2 ? std::atoi(argv[2]) : 200;
   const std::vector<int> levels = parseLevels(argc > 3 ? argv[3] : "1,3,5,7,8");
-  // the bed alone, for the tool's share
-  World bare(model());
-  fillBed(bare);
-  if (!bare.setTimeStep(kDt).ok() || !bare.step(50).ok()) return 1;
   std::vector<Case> cases(levels.size());
   for (std::size_t k = 0; k < levels.size(); ++k) {
     cases[k].level = levels[k];
     setUp(cases[k]);
     std::fprintf(stderr, "level %d: %zu triangles, built in %.2f s\n", levels[k],
                  cases[k].triangles, cases[k].buildSeconds);
-    // warm up: the sphere reaches the particles it was carved from (1.5 mm)
-    if (!cases[k].world->step(1000).ok()) return 1;
+    // warm up: the columns above settle on the sphere, and it moves 3 mm into the particles
+    // it was carved from
+    if (!cases[k].world->step(2000).ok()) return 1;
   }
   // whole steps, interleaved so that the machine's load falls on every mesh alike
-  std::vector<double> bareStep;
   for (int r = 0; r < repeats; ++r) {
-    auto t0 = Clock::now();
-    if (!bare.step(steps).ok()) return 1;
-    bareStep.push_back(since(t0) / steps);
     for (Case& c : cases) {
       const int64_t b0 = coreOf(*c.world).list.builds;
-      t0 = Clock::now();
+      const auto t0 = Clock::now();
       if (!c.world->step(steps).ok()) return 1;
       c.step.push_back(since(t0) / steps);
       c.rebuilds += coreOf(*c.world).list.builds - b0;
@@ -221,7 +232,7 @@ int main(int argc, char** argv) {
       c.cull.push_back(since(t0) / 3);
     }
   std::printf("level,triangles,edge_mm,particles,candidates,contacts,build_s,tree_mb,step_ms,"
-              "bed_step_ms,tool_ms,cull_ms,rebuilds_per_1000,tool_share,tool_share_in_run,old_list_per_candidate,"
+              "tool_ms,cull_ms,rebuilds_per_1000,tool_share,old_list_per_candidate,"
               "near_per_candidate,near_max,tree_us,old_list_us,fcl_us\n");
   for (Case& c : cases) {
     const ToolMesh& m = c.tool->mesh();
@@ -238,11 +249,10 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < c.tool->candidates(); ++k) contacts += c.tool->count[k];
     const double step = median(c.step), pass = median(c.pass), cull = median(c.cull);
     const double perStep = double(c.rebuilds) / double(c.steps);
-    std::printf("%d,%zu,%.4f,%zu,%zu,%zu,%.3f,%.1f,%.4f,%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.1f,%.2f,%zu,%.4f,%.4f,%.4f\n",
+    std::printf("%d,%zu,%.4f,%zu,%zu,%zu,%.3f,%.1f,%.4f,%.4f,%.4f,%.2f,%.4f,%.1f,%.2f,%zu,%.4f,%.4f,%.4f\n",
                 c.level, c.triangles, 1e3 * c.edge, c.world->particleCount(), c.tool->candidates(),
                 contacts, c.buildSeconds, double(c.tool->bvh().bytes()) / 1048576.0, 1e3 * step,
-                1e3 * median(bareStep), 1e3 * pass, 1e3 * cull, 1e3 * perStep,
-                (pass + cull * perStep) / step, (step - median(bareStep)) / step, n.listSize, n.near, n.nearMax, n.tree, n.list, n.fcl);
+                1e3 * pass, 1e3 * cull, 1e3 * perStep, (pass + cull * perStep) / step, n.listSize, n.near, n.nearMax, n.tree, n.list, n.fcl);
     std::fflush(stdout);
     c.fcl.reset();
   }

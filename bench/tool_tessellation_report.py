@@ -29,14 +29,13 @@ def main():
         out.append("| {:,} | {:.3f} | {:,} | {:,} | {:.3f} | {:.2f}x | {:.1f}% | {:.4f} | {:.2f} | {:.1f} | {:,.0f} | {:.2f}, {} "
                    "| {:.2f} | {:.2f} | {:.1f} | {:.2f} | {:.1f} |".format(
             int(r["triangles"]), f(r, "edge_mm"), int(r["candidates"]), int(r["contacts"]),
-            f(r, "step_ms"), f(r, "step_ms") / f(base, "step_ms"), 100 * f(r, "tool_share_in_run"),
+            f(r, "step_ms"), f(r, "step_ms") / f(base, "step_ms"), 100 * f(r, "tool_share"),
             f(r, "tool_ms"), f(r, "cull_ms"), f(r, "rebuilds_per_1000"), f(r, "old_list_per_candidate"),
             f(r, "near_per_candidate"), r["near_max"], f(r, "tree_us"), f(r, "old_list_us"), f(r, "fcl_us"),
             f(r, "build_s"), f(r, "tree_mb")))
     out.append("")
-    out.append("The bed alone (the same particles, no tool): %.3f ms per step; the tool's share of the step is "
-               "(step - bed) / step, which counts its pass, its culls and the neighbour rebuilds its motion forces."
-               % f(base, "bed_step_ms"))
+    out.append("Tool share: (tool pass + cull x rebuild rate) / step, each timed on its own; the pass half "
+               "a rebuild interval after a cull, as a run meets it on average.")
     text = open(doc).read()
     begin, end = "<!-- tessellation-table:begin -->", "<!-- tessellation-table:end -->"
     a, b = text.index(begin) + len(begin), text.index(end)

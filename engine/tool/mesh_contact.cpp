@@ -8,7 +8,12 @@ namespace dem {
 
 namespace {
 
-constexpr int kMaxHits = 96;
+// Hits one sphere may have. A contact's footprint (radius about sqrt(2 r overlap)) holds this
+// many triangles only on a mesh far finer than the particles (1,024 at 0.1 mm triangles is an
+// overlap of r/10 on r = 1.5 mm); beyond it hits are dropped, and with them the contact. (At
+// 96, a 1.3e6-triangle sphere of 25 mm lost the contacts of overlaps of 1% of r: the particle
+// sank into it; bench/tool_tessellation_bench.)
+constexpr int kMaxHits = 1024;
 
 // The oriented direction u and signed distance sd of a hit (see the header).
 void orient(const ToolMesh& m, const Vec3& c, const MeshHit& h, Vec3& u, double& sd,
@@ -42,8 +47,14 @@ void orient(const ToolMesh& m, const Vec3& c, const MeshHit& h, Vec3& u, double&
   sd = sg * dist;
 }
 
-// the hit of triangle t, or null
-const MeshHit* hitOf(const MeshHit* hits, int n, int32_t t) {
+// the hit of triangle t, or null; by bisection when the hits are in ascending triangle order
+// (the tool's are: its lists are sorted), which keeps many hits from costing n^2
+const MeshHit* hitOf(const MeshHit* hits, int n, bool ascending, int32_t t) {
+  if (ascending) {
+    const MeshHit* h = std::lower_bound(hits, hits + n, t,
+                                        [](const MeshHit& a, int32_t b) { return a.tri < b; });
+    return h != hits + n && h->tri == t ? h : nullptr;
+  }
   for (int k = 0; k < n; ++k)
     if (hits[k].tri == t) return &hits[k];
   return nullptr;
@@ -89,6 +100,8 @@ int findMeshContacts(const ToolMesh& m, bool solid, const Vec3& c, double r,
     return 1;
   }
   const double eps2 = 1e-18 * r * r;  // (1e-9 r)^2: coincident points
+  bool ascending = true;
+  for (int k = 1; k < nh && ascending; ++k) ascending = hits[k - 1].tri < hits[k].tri;
   // step 2: keep the local minima of the distance over the surface
   int keep[kMaxHits];
   int nk = 0;
@@ -100,7 +113,7 @@ int findMeshContacts(const ToolMesh& m, bool solid, const Vec3& c, double r,
       for (int32_t u = m.edgeTriStart[e]; u < m.edgeTriStart[e + 1] && ok; ++u) {
         const int32_t t2 = m.edgeTris[u];
         if (t2 == h.tri) continue;
-        const MeshHit* o = hitOf(hits, nh, t2);
+        const MeshHit* o = hitOf(hits, nh, ascending, t2);
         ok = o && (o->q - h.q).squaredNorm() <= eps2;
       }
     } else if (h.feature == Feature::Vertex) {
@@ -108,7 +121,7 @@ int findMeshContacts(const ToolMesh& m, bool solid, const Vec3& c, double r,
       for (int32_t u = m.vertTriStart[vi]; u < m.vertTriStart[vi + 1] && ok; ++u) {
         const int32_t t2 = m.vertTris[u];
         if (t2 == h.tri) continue;
-        const MeshHit* o = hitOf(hits, nh, t2);
+        const MeshHit* o = hitOf(hits, nh, ascending, t2);
         ok = o && (o->q - h.q).squaredNorm() <= eps2;
       }
     }

@@ -45,10 +45,15 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   const Vec3 X = c.pose().position, V = c.pose().velocity, W = c.pose().angularVelocity;
   const Vec3 P = c.refPoint;
   const double dt = w.dt;
-  const int64_t n = int64_t(c.slot.size());
-  for (int64_t k = 0; k < n; ++k) {
+  // this thread's candidates in slot order: neighbours in memory are neighbours in space
+  // (the re-sort's curve), so consecutive queries share the tree's paths in cache; each
+  // candidate's results go to its own entries, so the order changes no bit
+  const int32_t* by = c.bySlot.data();
+  const int32_t* end = by + c.bySlot.size();
+  const int32_t* q0 = std::partition_point(by, end, [&](int32_t k) { return c.slot[k] < i0; });
+  for (const int32_t* q = q0; q < end && c.slot[*q] < i1; ++q) {
+    const int32_t k = *q;
     const int32_t i = c.slot[k];
-    if (i < i0 || i >= i1) continue;  // another thread's
     const double r = p.radius[i];
     const Vec3 cw(p.x[i], p.y[i], p.z[i]);
     const Vec3 ct = R.transpose() * (cw - X);  // centre in the tool frame
@@ -62,6 +67,16 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
       bvh.within(ct, r, near);
       std::sort(near.begin(), near.end());
       if (near.empty() && deep) near.push_back(bvh.nearest(ct));
+      if (near.empty()) {
+        // short of contact: its distance from here is the new reference, so the next
+        // steps ask nothing until it has moved that much less r
+        const double reach = r + w.skin;
+        const double d2 = bvh.distance2Below(ct, reach * reach);
+        c.cullC[3 * k] = ct.x();
+        c.cullC[3 * k + 1] = ct.y();
+        c.cullC[3 * k + 2] = ct.z();
+        c.cullDist[k] = std::sqrt(d2);
+      }
     }
     MeshContact mc[K];
     const int nc = near.empty() ? 0

@@ -86,9 +86,11 @@ class ToolEffect : public Effect {
   std::vector<int32_t> bySlot;  // the candidates in ascending slot: a run's are consecutive
   std::vector<int64_t> pid;
   std::vector<uint8_t> deep;                 // may be wholly inside a solid
-  // where each candidate was at the cull (tool frame) and how far from the mesh: while it
-  // has moved less than (distance - r) since, no triangle is within r (the distance to a
-  // surface changes no faster than the point moves), and the step asks the tree nothing
+  // where each candidate was at the cull, or at its last query that found it short of
+  // contact (tool frame), and how far from the mesh: while it has moved less than
+  // (distance - r) since, no triangle is within r (the distance to a surface changes no
+  // faster than the point moves), and the step asks the tree nothing. Speed only: the
+  // contacts are the same whenever the tree is asked
   std::vector<double> cullC, cullDist;
   // contact records, kSlots per candidate
   std::vector<int32_t> count;

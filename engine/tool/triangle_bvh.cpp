@@ -103,6 +103,51 @@ void TriangleBvh::build(const std::vector<Vec3>& v,
   for (std::size_t k = 0; k < tri.size(); ++k)
     for (int c = 0; c < 3; ++c)
       for (int a = 0; a < 3; ++a) corners_[9 * k + 3 * c + a] = v[tri[order_[k]][c]][a];
+  // the leaves' slabs and cylinders, computed from the stored (float) normal and centre so
+  // that the query's arithmetic bounds what was built; padded outward
+  shape_.assign(9 * nodes_.size(), 0.0f);
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    const Node& nd = nodes_[n];
+    if (nd.count == 0) continue;
+    Vec3 sum = Vec3::Zero(), mean = Vec3::Zero();
+    for (int32_t k = nd.link; k < nd.link + nd.count; ++k) {
+      const double* c = corners_.data() + 9 * std::size_t(k);
+      const Vec3 a(c[0], c[1], c[2]), b(c[3], c[4], c[5]), d(c[6], c[7], c[8]);
+      sum += (b - a).cross(d - a);  // area-weighted normal
+      mean += (a + b + d) / (3.0 * nd.count);
+    }
+    float* L = shape_.data() + 9 * n;
+    const Vec3 u0 = sum.norm() > 0.0 ? Vec3(sum / sum.norm()) : Vec3::UnitZ();
+    for (int a = 0; a < 3; ++a) L[a] = float(u0[a]), L[5 + a] = float(mean[a]);
+    const Vec3 nf(L[0], L[1], L[2]), cf(L[5], L[6], L[7]);
+    const Vec3 u = nf / nf.norm();
+    double o1 = 1e300, o2 = -1e300, rho = 0.0;
+    for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
+      for (int c = 0; c < 3; ++c) {
+        const double* x = corners_.data() + 9 * std::size_t(k) + 3 * c;
+        const Vec3 q = Vec3(x[0], x[1], x[2]) - cf;
+        const double along = u.dot(q);
+        o1 = std::min(o1, along);
+        o2 = std::max(o2, along);
+        rho = std::max(rho, std::sqrt(std::max(q.squaredNorm() - along * along, 0.0)));
+      }
+    L[3] = floatDown(o1 - pad);
+    L[4] = floatUp(o2 + pad);
+    L[8] = floatUp(rho + pad);
+  }
+}
+
+double TriangleBvh::leafBound2(int32_t node, const Vec3& p) const {
+  const float* L = shape_.data() + 9 * std::size_t(node);
+  const Vec3 nf(L[0], L[1], L[2]), cf(L[5], L[6], L[7]);
+  const Vec3 u = nf / nf.norm();
+  const Vec3 q = p - cf;
+  const double along = u.dot(q);
+  const double gn = std::max(std::max(double(L[3]) - along, along - double(L[4])), 0.0);
+  const double lat = std::sqrt(std::max(q.squaredNorm() - along * along, 0.0));
+  const double gl = std::max(lat - double(L[8]), 0.0);
+  // (1 - 1e-9: the query's own rounding, far inside the padding)
+  return (gn * gn + gl * gl) * (1.0 - 1e-9);
 }
 
 double TriangleBvh::distance2(int32_t k, const Vec3& p) const {
@@ -122,8 +167,9 @@ void TriangleBvh::within(const Vec3& p, double dist, std::vector<int32_t>& out) 
   for (;;) {
     const Node& nd = nodes_[n];
     if (nd.count > 0) {
-      for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
-        if (distance2(k, p) < r2) out.push_back(order_[k]);
+      if (leafBound2(n, p) < r2)
+        for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
+          if (distance2(k, p) < r2) out.push_back(order_[k]);
     } else {
       const bool a = boxDistance2(nodes_[nd.link], p) < r2;
       const bool b = boxDistance2(nodes_[nd.link + 1], p) < r2;
@@ -148,8 +194,9 @@ bool TriangleBvh::anyWithin(const Vec3& p, double dist) const {
   for (;;) {
     const Node& nd = nodes_[n];
     if (nd.count > 0) {
-      for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
-        if (distance2(k, p) < r2) return true;
+      if (leafBound2(n, p) < r2)
+        for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
+          if (distance2(k, p) < r2) return true;
     } else {
       // the nearer child first: a hit, if any, is likelier there
       const double da = boxDistance2(nodes_[nd.link], p), db = boxDistance2(nodes_[nd.link + 1], p);
@@ -180,7 +227,8 @@ double TriangleBvh::distance2Below(const Vec3& p, double bound2) const {
     if (e.d2 < best) {
       const Node& nd = nodes_[e.node];
       if (nd.count > 0) {
-        for (int32_t k = nd.link; k < nd.link + nd.count; ++k) best = std::min(best, distance2(k, p));
+        if (leafBound2(e.node, p) < best)
+          for (int32_t k = nd.link; k < nd.link + nd.count; ++k) best = std::min(best, distance2(k, p));
       } else {
         // the nearer child first, so the bound shrinks early
         Entry a{nd.link, boxDistance2(nodes_[nd.link], p)};
@@ -212,6 +260,7 @@ int32_t TriangleBvh::nearest(const Vec3& p) const {
     if (e.d2 <= best) {
       const Node& nd = nodes_[e.node];
       if (nd.count > 0) {
+        if (leafBound2(e.node, p) <= best)
         for (int32_t k = nd.link; k < nd.link + nd.count; ++k) {
           const double d2 = distance2(k, p);
           const int32_t t = order_[k];

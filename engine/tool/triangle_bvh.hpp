@@ -33,7 +33,7 @@ class TriangleBvh {
   std::size_t nodes() const { return nodes_.size(); }
   std::size_t bytes() const {
     return nodes_.size() * sizeof(Node) + order_.size() * sizeof(int32_t) +
-           corners_.size() * sizeof(double);
+           corners_.size() * sizeof(double) + shape_.size() * sizeof(float);
   }
 
   // Appends to `out` every triangle whose closest point to p is closer than `dist`
@@ -74,11 +74,21 @@ class TriangleBvh {
   }
   // |p - q|^2 to the closest point of leaf slot k's triangle
   double distance2(int32_t k, const Vec3& p) const;
+  // A lower bound of |p - q|^2 over leaf `node`'s triangles, tighter than its box on a
+  // curved surface: a leaf lies in the slab of its mean normal between its vertices'
+  // offsets and in the cylinder of its lateral extent about that normal, and the distance to
+  // their intersection is sqrt(gap along the normal^2 + gap across it^2). (An axis-aligned box
+  // of a tilted patch stands off the surface by the patch's size, and lets every leaf within
+  // that of a sphere's reach be opened: on a fine mesh, several times the triangles a
+  // contact's footprint holds.)
+  double leafBound2(int32_t node, const Vec3& p) const;
 
   std::vector<Node> nodes_;
   std::vector<int32_t> order_;    // triangles in leaf order
   std::vector<double> corners_;   // their corners in leaf order, 9 per triangle: a leaf's
                                   // triangles are tested without a lookup into the mesh
+  std::vector<float> shape_;      // per node (leaves only): normal (3), offsets along it
+                                  // (2), lateral centre (3) and radius (1), padded outward
 };
 
 }  // namespace dem

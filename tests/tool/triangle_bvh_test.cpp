@@ -1,6 +1,6 @@
 // The triangle tree (engine/tool/triangle_bvh.hpp) finds exactly what a scan of every triangle
 // finds: the triangles within a distance, whether there is one, the nearest (lowest index among
-// equals), and inside or outside a closed mesh, on a sphere, a tessellated box and a plane.
+// equals) and its distance, and inside or outside a closed mesh, on a sphere, a tessellated box and a plane.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -43,6 +43,7 @@ void checkAgainstScan(const ToolMesh& m, double size, uint64_t seed) {
     CHECK(got == want);
     CHECK(m.bvh.anyWithin(p, r) == !want.empty());
     CHECK(m.bvh.nearest(p) == best);
+    CHECK(m.bvh.distance2Below(p, r * r) == std::min(bestD, r * r));
     // farther than 1e-3 of the size from the surface, the ray's parity is the winding number's
     if (m.closed && bestD > 1e-6 * size * size) {
       const int ray = m.bvh.insideByRay(p);
