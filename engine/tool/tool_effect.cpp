@@ -50,9 +50,9 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   // candidate's results go to its own entries, so the order changes no bit
   const int32_t* by = c.bySlot.data();
   const int32_t* end = by + c.bySlot.size();
-  const int32_t* q0 = std::partition_point(by, end, [&](int32_t k) { return c.slot[k] < i0; });
-  for (const int32_t* q = q0; q < end && c.slot[*q] < i1; ++q) {
-    const int32_t k = *q;
+  const int32_t* first = std::partition_point(by, end, [&](int32_t k) { return c.slot[k] < i0; });
+  for (const int32_t* it = first; it < end && c.slot[*it] < i1; ++it) {
+    const int32_t k = *it;
     const int32_t i = c.slot[k];
     const double r = p.radius[i];
     const Vec3 cw(p.x[i], p.y[i], p.z[i]);

@@ -1,20 +1,24 @@
 #pragma once
 // A bounding volume hierarchy over a tool's triangles, in the tool frame: a binary tree of
 // axis-aligned boxes, split at the median centroid along the longest axis, four triangles or
-// fewer per leaf. It answers the three questions the tool contact asks, each in O(log n) for a
-// sphere near a surface of n triangles, instead of O(triangles within the skin):
+// fewer per leaf. It answers the questions the tool contact asks, in O(log n) for a sphere
+// near a surface of n triangles, instead of O(triangles within the skin):
 //  - within: every triangle closer than a distance (the narrow phase's hits, each step);
-//  - anyWithin: is any triangle closer than a distance (the cull, at a rebuild);
-//  - nearest: the nearest triangle (a particle wholly inside a solid, and its inside test).
+//  - anyWithin, distance2Below: is any triangle closer than a distance, how close is the
+//    nearest (the cull at a rebuild, and a candidate's distance reference);
+//  - nearest, insideByRay: the nearest triangle, inside or outside (a particle wholly inside
+//    a solid).
 // Distances are the exact closest-point distances of mesh_contact.hpp (Ericson §5.1.5), the
 // same expressions on the same coordinates (copied in leaf order) as the narrow phase's, so a
-// query finds exactly the triangles a scan over every triangle would. Boxes are stored as floats rounded outward and padded by 1e-9 of
-// the mesh's extent, so a box never excludes a triangle the exact test would keep.
-// Our own rather than FCL's: FCL 0.7 answers a sphere-mesh query through collide() with its
-// per-query setup (3-15 us per sphere, docs/tools.md), returns duplicated contacts without the
-// triangle's feature, and has no within-distance query that lists triangles; this tree costs
-// about 0.1-0.3 us per query (bench/tool_tessellation_bench.cpp). Immutable once built;
-// queries are read-only and thread-safe. No allocation except into the caller's vector.
+// query finds exactly the triangles a scan over every triangle would. Boxes are floats
+// rounded outward and padded by 1e-9 of the mesh's extent (leaves also keep a slab and a
+// cylinder, padded alike), so no bound excludes a triangle the exact test would keep.
+// Our own rather than FCL's: FCL 0.7 answers a sphere-mesh query only through collide(), which
+// returns each hit once per triangle with duplicates and no face/edge/vertex, has no query that
+// lists the triangles within a distance, and measured 6 us per sphere on an 80-triangle sphere
+// and 1.2 ms on a 1.3e6-triangle one, against 0.6 and 13 us for this tree with cold caches
+// (bench/tool_tessellation_bench.cpp, docs/tools.md). Immutable once built; queries are
+// read-only and thread-safe, and allocate nothing but the caller's vector's growth.
 #include <algorithm>
 #include <array>
 #include <cstdint>
