@@ -64,14 +64,19 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
     near.clear();
     const Vec3 moved = ct - Vec3(c.cullC[3 * k], c.cullC[3 * k + 1], c.cullC[3 * k + 2]);
     if (deep || c.cullDist[k] - moved.norm() <= r * (1.0 + 1e-9)) {  // (margin: round-off)
-      bvh.within(ct, r, near);
+      // short of contact at the last step: the same walk gives its distance (looked for
+      // within r + skin/4), which becomes the new reference if it is still short, so the
+      // next steps ask nothing until it has moved that much less r; in contact, only the
+      // hits (a wider walk would open every triangle of a wider footprint)
+      const bool touched = c.count[k] > 0;
+      const double reach = r + 0.25 * w.skin;
+      double d2 = reach * reach;
+      if (touched) bvh.within(ct, r, near);
+      else d2 = bvh.withinAndDistance2(ct, r, reach, near);
       std::sort(near.begin(), near.end());
       if (near.empty() && deep) near.push_back(bvh.nearest(ct));
       if (near.empty()) {
-        // short of contact: its distance from here is the new reference, so the next
-        // steps ask nothing until it has moved that much less r
-        const double reach = r + w.skin;
-        const double d2 = bvh.distance2Below(ct, reach * reach);
+        if (touched) d2 = bvh.distance2Below(ct, reach * reach);
         c.cullC[3 * k] = ct.x();
         c.cullC[3 * k + 1] = ct.y();
         c.cullC[3 * k + 2] = ct.z();

@@ -184,6 +184,41 @@ void TriangleBvh::within(const Vec3& p, double dist, std::vector<int32_t>& out) 
   }
 }
 
+double TriangleBvh::withinAndDistance2(const Vec3& p, double dist, double reach,
+                                       std::vector<int32_t>& out) const {
+  double best = reach * reach;
+  if (nodes_.empty()) return best;
+  const double r2 = dist * dist;
+  if (!(boxDistance2(nodes_[0], p) < best)) return best;
+  int32_t stack[kStack];
+  int sp = 0;
+  int32_t n = 0;
+  for (;;) {
+    const Node& nd = nodes_[n];
+    if (nd.count > 0) {
+      // a box farther than both the hits' distance and the nearest so far holds nothing
+      // either answer needs
+      if (leafBound2(n, p) < std::max(best, r2))
+        for (int32_t k = nd.link; k < nd.link + nd.count; ++k) {
+          const double d2 = distance2(k, p);
+          if (d2 < r2) out.push_back(order_[k]);
+          best = std::min(best, d2);
+        }
+    } else {
+      const double lim = std::max(best, r2);
+      const bool a = boxDistance2(nodes_[nd.link], p) < lim;
+      const bool b = boxDistance2(nodes_[nd.link + 1], p) < lim;
+      if (a || b) {
+        if (a && b) stack[sp++] = nd.link + 1;
+        n = a ? nd.link : nd.link + 1;
+        continue;
+      }
+    }
+    if (sp == 0) return best;
+    n = stack[--sp];
+  }
+}
+
 bool TriangleBvh::anyWithin(const Vec3& p, double dist) const {
   if (nodes_.empty()) return false;
   const double r2 = dist * dist;

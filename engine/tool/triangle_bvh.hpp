@@ -43,6 +43,10 @@ class TriangleBvh {
   // Appends to `out` every triangle whose closest point to p is closer than `dist`
   // (|p - q|^2 < dist^2), in the tree's order (callers sort when order matters).
   void within(const Vec3& p, double dist, std::vector<int32_t>& out) const;
+  // within(p, dist, out) and the distance to the mesh looked for within `reach` (>= dist) in
+  // the same walk: returns min(reach^2, the smallest |p - q|^2).
+  double withinAndDistance2(const Vec3& p, double dist, double reach,
+                            std::vector<int32_t>& out) const;
   // Whether any triangle is closer than `dist` to p (stops at the first).
   bool anyWithin(const Vec3& p, double dist) const;
   // The smallest |p - q|^2 over the triangles when it is below `bound2`, else bound2: the

@@ -44,6 +44,10 @@ void checkAgainstScan(const ToolMesh& m, double size, uint64_t seed) {
     CHECK(m.bvh.anyWithin(p, r) == !want.empty());
     CHECK(m.bvh.nearest(p) == best);
     CHECK(m.bvh.distance2Below(p, r * r) == std::min(bestD, r * r));
+    std::vector<int32_t> both;
+    CHECK(m.bvh.withinAndDistance2(p, r, 2.0 * r, both) == std::min(bestD, 4.0 * r * r));
+    std::sort(both.begin(), both.end());
+    CHECK(both == want);
     // farther than 1e-3 of the size from the surface, the ray's parity is the winding number's
     if (m.closed && bestD > 1e-6 * size * size) {
       const int ray = m.bvh.insideByRay(p);
