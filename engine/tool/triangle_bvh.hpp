@@ -4,8 +4,8 @@
 // fewer per leaf. It answers the questions the tool contact asks, in O(log n) for a sphere
 // near a surface of n triangles, instead of O(triangles within the skin):
 //  - within: every triangle closer than a distance (the narrow phase's hits, each step);
-//  - anyWithin, distance2Below: is any triangle closer than a distance, how close is the
-//    nearest (the cull at a rebuild, and a candidate's distance reference);
+//  - anyWithin, distance2Below, withinAndDistance2: is any triangle closer than a distance,
+//    how close is the nearest (the cull at a rebuild, and a candidate's distance reference);
 //  - nearest, insideByRay: the nearest triangle, inside or outside (a particle wholly inside
 //    a solid).
 // Distances are the exact closest-point distances of mesh_contact.hpp (Ericson §5.1.5), the
