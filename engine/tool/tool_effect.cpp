@@ -35,6 +35,9 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   constexpr int kW = (kFriction ? 3 : 0) + (kRolling ? 3 : 0);
   const ParticleState& p = w.particles;
   const ToolMesh& mesh = c.mesh();
+  const TriangleBvh& bvh = c.bvh();
+  // the triangles near one candidate: reused, so a step allocates nothing once it has grown
+  thread_local std::vector<int32_t> near;
   const bool solid = c.solid();
   const PairTableView t = w.tableView();
   const int toolMat = c.spec().material;
@@ -42,18 +45,48 @@ void toolKernel(ToolEffect& c, WorldCore& w, int64_t i0, int64_t i1) {
   const Vec3 X = c.pose().position, V = c.pose().velocity, W = c.pose().angularVelocity;
   const Vec3 P = c.refPoint;
   const double dt = w.dt;
-  const int64_t n = int64_t(c.slot.size());
-  for (int64_t k = 0; k < n; ++k) {
+  // this thread's candidates in slot order: neighbours in memory are neighbours in space
+  // (the re-sort's curve), so consecutive queries share the tree's paths in cache; each
+  // candidate's results go to its own entries, so the order changes no bit
+  const int32_t* by = c.bySlot.data();
+  const int32_t* end = by + c.bySlot.size();
+  const int32_t* first = std::partition_point(by, end, [&](int32_t k) { return c.slot[k] < i0; });
+  for (const int32_t* it = first; it < end && c.slot[*it] < i1; ++it) {
+    const int32_t k = *it;
     const int32_t i = c.slot[k];
-    if (i < i0 || i >= i1) continue;  // another thread's
     const double r = p.radius[i];
     const Vec3 cw(p.x[i], p.y[i], p.z[i]);
     const Vec3 ct = R.transpose() * (cw - X);  // centre in the tool frame
     const bool deep = c.deep[k] != 0;
-    const int32_t* tl = deep ? c.allTris.data() : c.tris.data() + c.triStart[k];
-    const int nt = deep ? int(c.allTris.size()) : c.triStart[k + 1] - c.triStart[k];
+    // the triangles closer than r, in ascending index: the hits a scan of every triangle
+    // finds, in its order (so the contacts, and their sums, are those of that scan); a deep
+    // candidate with none gets its nearest triangle, which is all a scan would use
+    near.clear();
+    const Vec3 moved = ct - Vec3(c.cullC[3 * k], c.cullC[3 * k + 1], c.cullC[3 * k + 2]);
+    if (deep || c.cullDist[k] - moved.norm() <= r * (1.0 + 1e-9)) {  // (margin: round-off)
+      // short of contact at the last step: the same walk gives its distance (looked for
+      // within r + skin/4), which becomes the new reference if it is still short, so the
+      // next steps ask nothing until it has moved that much less r; in contact, only the
+      // hits (a wider walk would open every triangle of a wider footprint)
+      const bool touched = c.count[k] > 0;
+      const double reach = r + 0.25 * w.skin;
+      double d2 = reach * reach;
+      if (touched) bvh.within(ct, r, near);
+      else d2 = bvh.withinAndDistance2(ct, r, reach, near);
+      std::sort(near.begin(), near.end());
+      if (near.empty() && deep) near.push_back(bvh.nearest(ct));
+      if (near.empty()) {
+        if (touched) d2 = bvh.distance2Below(ct, reach * reach);
+        c.cullC[3 * k] = ct.x();
+        c.cullC[3 * k + 1] = ct.y();
+        c.cullC[3 * k + 2] = ct.z();
+        c.cullDist[k] = std::sqrt(d2);
+      }
+    }
     MeshContact mc[K];
-    const int nc = findMeshContacts(mesh, solid, ct, r, tl, nt, deep, mc, K);
+    const int nc = near.empty() ? 0
+                                : findMeshContacts(mesh, solid, ct, r, near.data(),
+                                                   int(near.size()), deep, mc, K);
     // the previous step's contacts of this particle
     const std::size_t base = std::size_t(k) * K;
     const int oc = c.count[k];
@@ -234,8 +267,11 @@ ToolEffect::ToolEffect(WorldCore& w, ToolSpec spec, std::shared_ptr<const ToolMe
   add_ = e.rotation ? &addToolForces<true> : &addToolForces<false>;
   solid_ = spec_.sides == ToolSpec::Sides::Solid ||
            (spec_.sides == ToolSpec::Sides::Auto && mesh_->closed);
-  allTris.resize(mesh_->triangles());
-  for (std::size_t t = 0; t < allTris.size(); ++t) allTris[t] = int32_t(t);
+  bvh_ = &mesh_->bvh;
+  if (!bvh_->built()) {  // a mesh assembled by hand rather than by buildToolMesh
+    ownBvh_.build(mesh_->v, mesh_->tri);
+    bvh_ = &ownBvh_;
+  }
   start_.position = spec_.position;
   start_.orientation = spec_.orientation.normalized();
   t0_ = w.time + spec_.motion.delay;
@@ -373,88 +409,85 @@ void ToolEffect::onRebuild(StepContext& ctx) {
       knMax_ = std::max(knMax_, mt.pair(a, spec_.material).kn);
   const double skin = w.skin;
   cullReach_ = rMax + skin;
-  if (!grid_.built() && np > 0) {
-    // cells of about two reaches, or the mean triangle size when triangles are larger
-    double edge = 0.0;
-    for (const auto& t : m.tri) edge += (m.v[t[1]] - m.v[t[0]]).norm();
-    edge /= double(m.tri.size());
-    grid_.build(m.v, m.tri, m.bounds, std::max(2.0 * cullReach_, 0.5 * edge));
-  }
   cullX_ = pose_.position;
   cullQ_ = pose_.orientation;
   const Mat3 R = rot;
   const Vec3 X = pose_.position;
+  // inside a solid, for a particle with nothing in reach: a closed manifold mesh counts a
+  // ray's crossings (O(log n)), or where the ray passes too near an edge to tell, asks the
+  // side of the nearest feature (the narrow phase's pseudo-normal test); both are exact this
+  // far (r + skin) from the surface, as the winding number is, which any other solid uses
+  // (O(triangles))
+  const bool bySide = m.closed && m.report.nonManifoldEdges == 0;
+  const TriangleBvh& bvh = *bvh_;
+  auto inside = [&](const Vec3& c) {
+    if (!bySide) return m.windingNumber(c) >= 0.5;
+    if (const int ray = bvh.insideByRay(c); ray >= 0) return ray == 1;
+    const int32_t t = bvh.nearest(c);
+    MeshContact mc[1];
+    return t >= 0 && findMeshContacts(m, true, c, 0.0, &t, 1, true, mc, 1) == 1;
+  };
   // candidates, in fixed blocks of slots (the same whatever the thread count)
   constexpr std::size_t kBlock = 2048;
   const std::size_t nb = (np + kBlock - 1) / kBlock;
   struct Block {
-    std::vector<int32_t> slot, start, tris;
+    std::vector<int32_t> slot;
     std::vector<uint8_t> deep;
+    std::vector<double> c, dist;  // tool-frame centre, distance to the mesh (within reach)
   };
   std::vector<Block> blocks(nb);
   const Aabb box = m.bounds;
 #pragma omp parallel for schedule(dynamic, 1) if (nb > 1)
   for (std::size_t b = 0; b < nb; ++b) {
     Block& B = blocks[b];
-    std::vector<int32_t> cand;
     const std::size_t i1 = std::min(np, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < i1; ++i) {
       const Vec3 c = R.transpose() * (Vec3(p.x[i], p.y[i], p.z[i]) - X);
       const double reach = p.radius[i] + skin;
       if ((c.array() < box.lo.array() - reach).any() || (c.array() > box.hi.array() + reach).any())
         continue;
-      cand.clear();
-      grid_.query((c.array() - reach).matrix(), (c.array() + reach).matrix(), cand);
-      std::sort(cand.begin(), cand.end());
-      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      const std::size_t before = B.tris.size();
-      for (int32_t t : cand) {
-        const auto& tv = m.tri[t];
-        const TrianglePoint q = closestPointOnTriangle(c, m.v[tv[0]], m.v[tv[1]], m.v[tv[2]]);
-        if ((c - q.q).squaredNorm() < reach * reach) B.tris.push_back(t);
-      }
+      // a candidate: some triangle within r + skin (it may touch before the next rebuild),
+      // or, in a solid, wholly inside
       bool isDeep = false;
-      if (B.tris.size() == before) {
-        // nothing within reach: only a particle wholly inside a solid still matters
+      const double d2 = bvh.distance2Below(c, reach * reach);
+      if (!(d2 < reach * reach)) {
         if (!solid_ || (c.array() < box.lo.array()).any() || (c.array() > box.hi.array()).any() ||
-            m.windingNumber(c) < 0.5)
+            !inside(c))
           continue;
         isDeep = true;
       }
       B.slot.push_back(int32_t(i));
-      B.start.push_back(int32_t(before));
       B.deep.push_back(isDeep);
+      B.c.insert(B.c.end(), {c.x(), c.y(), c.z()});
+      B.dist.push_back(std::sqrt(d2));
     }
   }
   // gather, then order by particle id
-  std::vector<int32_t> nslot, nstart, ntris;
+  std::vector<int32_t> nslot;
   std::vector<uint8_t> ndeep;
-  std::vector<int32_t> nlen;
-  for (Block& B : blocks)
-    for (std::size_t k = 0; k < B.slot.size(); ++k) {
-      nslot.push_back(B.slot[k]);
-      ndeep.push_back(B.deep[k]);
-      const int32_t e = k + 1 < B.slot.size() ? B.start[k + 1] : int32_t(B.tris.size());
-      nstart.push_back(int32_t(ntris.size()));
-      nlen.push_back(e - B.start[k]);
-      ntris.insert(ntris.end(), B.tris.begin() + B.start[k], B.tris.begin() + e);
-    }
+  std::vector<double> nc3, ndist;
+  for (Block& B : blocks) {
+    nslot.insert(nslot.end(), B.slot.begin(), B.slot.end());
+    ndeep.insert(ndeep.end(), B.deep.begin(), B.deep.end());
+    nc3.insert(nc3.end(), B.c.begin(), B.c.end());
+    ndist.insert(ndist.end(), B.dist.begin(), B.dist.end());
+  }
   const std::size_t nc = nslot.size();
   std::vector<int32_t> order(nc);
   for (std::size_t k = 0; k < nc; ++k) order[k] = int32_t(k);
   std::sort(order.begin(), order.end(),
             [&](int32_t a, int32_t b) { return p.id[nslot[a]] < p.id[nslot[b]]; });
-  std::vector<int32_t> oslot(nc), otriStart(nc + 1, 0), otris;
+  std::vector<int32_t> oslot(nc);
   std::vector<int64_t> opid(nc);
   std::vector<uint8_t> odeep(nc);
-  otris.reserve(ntris.size());
+  std::vector<double> oc3(3 * nc), odist(nc);
   for (std::size_t k = 0; k < nc; ++k) {
     const int32_t s = order[k];
     oslot[k] = nslot[s];
     opid[k] = p.id[nslot[s]];
     odeep[k] = ndeep[s];
-    otris.insert(otris.end(), ntris.begin() + nstart[s], ntris.begin() + nstart[s] + nlen[s]);
-    otriStart[k + 1] = int32_t(otris.size());
+    for (int a = 0; a < 3; ++a) oc3[3 * k + a] = nc3[3 * s + a];
+    odist[k] = ndist[s];
   }
   // carry contact records by particle id (both lists are sorted by id)
   const int W = width;
@@ -482,8 +515,8 @@ void ToolEffect::onRebuild(StepContext& ctx) {
             [&](int32_t a, int32_t b) { return slot[a] < slot[b]; });
   pid.swap(opid);
   deep.swap(odeep);
-  triStart.swap(otriStart);
-  tris.swap(otris);
+  cullC.swap(oc3);
+  cullDist.swap(odist);
   count.swap(ncount);
   cq.swap(ncq);
   cn.swap(ncn);
@@ -736,8 +769,8 @@ bool ToolEffect::restoreState(const std::string& bytes) {
   bySlot.clear();  // (no candidate has a slot before the rebuild)
   pid = ids;
   deep.assign(nc, 0);
-  triStart.assign(nc + 1, 0);
-  tris.clear();
+  cullC.assign(3 * nc, 0.0);
+  cullDist.assign(nc, 0.0);
   count = cnt;
   cq = q;
   cn = n;

@@ -14,3 +14,4 @@ dem_add_study_test(study_plate_drag_phases_test study/plate_drag_phases_test.cpp
 dem_add_study_test(study_plate_drag_checks_test study/plate_drag_checks_test.cpp)
 dem_add_study_test(study_plate_drag_invalid_test study/plate_drag_invalid_test.cpp)
 dem_add_study_test(study_plate_drag_property_test study/plate_drag_property_test.cpp)
+dem_add_study_test(study_plate_drag_tool_cost_test study/plate_drag_tool_cost_test.cpp)
