@@ -339,6 +339,7 @@ void SlabDomain::makeGhosts(WorldCore& w, double h) {
 Status decompose(World& world, MPI_Comm comm) {
   WorldCore& c = coreOf(world);
   const Model& m = c.model();
+  if (c.domain) return Error{m.sourceFile + ": the World is decomposed already"};
   int size = 1;
   MPI_Comm_size(comm, &size);
   const double lo = m.container.lo.x(), hi = m.container.hi.x();

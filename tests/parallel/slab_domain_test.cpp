@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
       ++failures;
       break;
     }
+    if (decompose(split, MPI_COMM_WORLD).ok()) {  // a second time: refused, nothing changed
+      if (rank == 0) std::printf("a World decomposed twice was not refused\n");
+      ++failures;
+    }
     const std::vector<int> startSlab = slabsOf(serial.particles(), ranks);  // (before a step)
     int crossed = 0;
     // 2,000 steps on one thread a rank, 1,000 on two (hybrid)
