@@ -219,35 +219,6 @@ double TriangleBvh::withinAndDistance2(const Vec3& p, double dist, double reach,
   }
 }
 
-bool TriangleBvh::anyWithin(const Vec3& p, double dist) const {
-  if (nodes_.empty()) return false;
-  const double r2 = dist * dist;
-  if (!(boxDistance2(nodes_[0], p) < r2)) return false;
-  int32_t stack[kStack];
-  int sp = 0;
-  int32_t n = 0;
-  for (;;) {
-    const Node& nd = nodes_[n];
-    if (nd.count > 0) {
-      if (leafBound2(n, p) < r2)
-        for (int32_t k = nd.link; k < nd.link + nd.count; ++k)
-          if (distance2(k, p) < r2) return true;
-    } else {
-      // the nearer child first: a hit, if any, is likelier there
-      const double da = boxDistance2(nodes_[nd.link], p), db = boxDistance2(nodes_[nd.link + 1], p);
-      const bool a = da < r2, b = db < r2;
-      if (a || b) {
-        const int32_t first = (a && (!b || da <= db)) ? nd.link : nd.link + 1;
-        if (a && b) stack[sp++] = first == nd.link ? nd.link + 1 : nd.link;
-        n = first;
-        continue;
-      }
-    }
-    if (sp == 0) return false;
-    n = stack[--sp];
-  }
-}
-
 double TriangleBvh::distance2Below(const Vec3& p, double bound2) const {
   if (nodes_.empty()) return bound2;
   double best = bound2;

@@ -4,8 +4,8 @@
 // fewer per leaf. It answers the questions the tool contact asks, in O(log n) for a sphere
 // near a surface of n triangles, instead of O(triangles within the skin):
 //  - within: every triangle closer than a distance (the narrow phase's hits, each step);
-//  - anyWithin, distance2Below, withinAndDistance2: is any triangle closer than a distance,
-//    how close is the nearest (the cull at a rebuild, and a candidate's distance reference);
+//  - distance2Below, withinAndDistance2: how close the nearest triangle is, looked for within
+//    a distance (the cull at a rebuild, and a candidate's distance reference);
 //  - nearest, insideByRay: the nearest triangle, inside or outside (a particle wholly inside
 //    a solid).
 // Distances are the exact closest-point distances of mesh_contact.hpp (Ericson §5.1.5), the
@@ -47,11 +47,9 @@ class TriangleBvh {
   // the same walk: returns min(reach^2, the smallest |p - q|^2).
   double withinAndDistance2(const Vec3& p, double dist, double reach,
                             std::vector<int32_t>& out) const;
-  // Whether any triangle is closer than `dist` to p (stops at the first).
-  bool anyWithin(const Vec3& p, double dist) const;
   // The smallest |p - q|^2 over the triangles when it is below `bound2`, else bound2: the
-  // distance to the mesh, looked for only within sqrt(bound2) (so a far point costs what
-  // anyWithin costs). Some triangle is closer than d exactly when the result is below d^2.
+  // distance to the mesh, looked for only within sqrt(bound2) (so a far point costs little).
+  // Some triangle is closer than d exactly when the result is below d^2.
   double distance2Below(const Vec3& p, double bound2) const;
   // The triangle nearest p: the smallest |p - q|^2, the lowest index among equal ones (what a
   // scan in ascending index with a strict < keeps); -1 for an empty tree. Costs more than the

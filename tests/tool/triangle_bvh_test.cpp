@@ -41,7 +41,7 @@ void checkAgainstScan(const ToolMesh& m, double size, uint64_t seed) {
     m.bvh.within(p, r, got);
     std::sort(got.begin(), got.end());
     CHECK(got == want);
-    CHECK(m.bvh.anyWithin(p, r) == !want.empty());
+    CHECK((m.bvh.distance2Below(p, r * r) < r * r) == !want.empty());
     CHECK(m.bvh.nearest(p) == best);
     CHECK(m.bvh.distance2Below(p, r * r) == std::min(bestD, r * r));
     std::vector<int32_t> both;
