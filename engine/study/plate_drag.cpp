@@ -95,15 +95,7 @@ Result<PlateDragResult> runPlateDrag(const PlateDragConfig& cfg, const PlateDrag
 
   // 5. the measures
   const PlateDragMeasures measures = measurePlateDrag(run, res.phi0);
-  res.meanDrag = measures.drag.meanDrag;
-  res.sigmaDrag = measures.drag.sigmaDrag;
-  res.sigmaOverMean = measures.drag.sigmaOverMean;
-  res.fmax = measures.drag.fmax;
-  res.f10 = measures.drag.f10;
-  res.fmaxOverF10 = measures.drag.fmaxOverF10;
-  res.phiF = measures.phiF;
-  res.phiFCounted = measures.phiFCounted;
-  res.invalid.insert(measures.invalid.begin(), measures.invalid.end());
+  takeMeasures(measures, res);
   // and the cost of this call
   res.wallTime = std::chrono::duration<double>(PlateDragRun::Clock::now() - t0).count() +
                  std::max(0.0, run.stepping.wallBefore);

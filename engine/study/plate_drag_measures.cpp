@@ -131,6 +131,18 @@ PlateDragMeasures measurePlateDrag(const PlateDragSpec& d, double phi0,
   return out;
 }
 
+void takeMeasures(const PlateDragMeasures& m, PlateDragResult& res) {
+  res.meanDrag = m.drag.meanDrag;
+  res.sigmaDrag = m.drag.sigmaDrag;
+  res.sigmaOverMean = m.drag.sigmaOverMean;
+  res.fmax = m.drag.fmax;
+  res.f10 = m.drag.f10;
+  res.fmaxOverF10 = m.drag.fmaxOverF10;
+  res.phiF = m.phiF;
+  res.phiFCounted = m.phiFCounted;
+  res.invalid.insert(m.invalid.begin(), m.invalid.end());
+}
+
 PlateDragMeasures measurePlateDrag(const PlateDragRun& run, double phi0) {
   const ParticleState& p = run.world->particles();
   const Aabb& container = run.scene.model->container;

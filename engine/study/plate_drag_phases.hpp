@@ -203,6 +203,10 @@ PlateDragMeasures measurePlateDrag(const PlateDragSpec& drag, double phi0,
 // bins of the surface before, then the measures above.
 PlateDragMeasures measurePlateDrag(const PlateDragRun& run, double phi0);
 
+// The measures into the result that summary.json reports: the force measures, phi_f (both
+// ways) and why any of them could not be computed.
+void takeMeasures(const PlateDragMeasures& measures, PlateDragResult& result);
+
 // ---------------------------------------------------------------- 6. the outputs
 
 // Writes drag.csv and surface_after.csv, then summary.json (its presence marks a finished

@@ -200,14 +200,7 @@ TEST_CASE("summary.json writes every n/a measure as null with its reason, and re
   res.phi0 = kNaN;
   res.invalid["phi0"] = "the bed's packing measure gives 0";
   res.Z = 4.0;
-  res.meanDrag = m.drag.meanDrag;
-  res.sigmaDrag = m.drag.sigmaDrag;
-  res.sigmaOverMean = m.drag.sigmaOverMean;
-  res.fmax = m.drag.fmax;
-  res.f10 = m.drag.f10;
-  res.fmaxOverF10 = m.drag.fmaxOverF10;
-  res.phiF = m.phiF;
-  res.phiFCounted = m.phiFCounted;
+  dem::takeMeasures(m, res);
   res.particleStepsPerSecond = res.particleStepsPerCpuSecond = kNaN;
   res.invalid["particle_steps_per_s"] = res.invalid["particle_steps_per_cpu_s"] = "no drag step ran in this call";
   res.peakMemoryBytes = kNaN;
