@@ -135,6 +135,13 @@ class SlabDomain : public Domain {
     return int(it - (cuts_.begin() + 1));
   }
   double cutoff(const WorldCore& w) const;
+  // An exchange in two phases, 0: to the right neighbour, from the left; 1: to the left, from
+  // the right. What a rank sends in phase k is for its side kSends[k] (0: left, 1: right) and
+  // what it receives comes from its side kFills[k].
+  static constexpr int kSends[2] = {1, 0}, kFills[2] = {0, 1};
+  std::vector<double> shift(int phase, const std::vector<double>& out) const {
+    return phase == 0 ? sendRecv(comm_, right_, out, left_) : sendRecv(comm_, left_, out, right_);
+  }
   void migrate(WorldCore& w, CarriedHistory& carried);
   void makeGhosts(WorldCore& w, double h);
 
@@ -174,18 +181,15 @@ double SlabDomain::agreeOnDisplacement(double moved2) {
 void SlabDomain::updateGhosts(WorldCore& w) {
   if (!distributed_) return;
   ParticleState& p = w.particles;
-  // to the right, from the left; then to the left, from the right
-  const int to[2] = {right_, left_}, from[2] = {left_, right_};
-  const int sendSide[2] = {1, 0}, fillSide[2] = {0, 1};
   for (int phase = 0; phase < 2; ++phase) {
     std::vector<double> out;
-    out.reserve(sendSlots_[sendSide[phase]].size() * kMotion);
-    for (const int32_t s : sendSlots_[sendSide[phase]])
+    out.reserve(sendSlots_[kSends[phase]].size() * kMotion);
+    for (const int32_t s : sendSlots_[kSends[phase]])
       for (const auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz})
         out.push_back((*a)[std::size_t(s)]);
-    const std::vector<double> in = sendRecv(comm_, to[phase], out, from[phase]);
-    const std::size_t g0 = ghostStart_[fillSide[phase]];
-    for (std::size_t k = 0; k < ghostCount_[fillSide[phase]]; ++k) {
+    const std::vector<double> in = shift(phase, out);
+    const std::size_t g0 = ghostStart_[kFills[phase]];
+    for (std::size_t k = 0; k < ghostCount_[kFills[phase]]; ++k) {
       const double* r = in.data() + k * kMotion;
       int q = 0;
       for (auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz})
@@ -257,24 +261,22 @@ void SlabDomain::migrate(WorldCore& w, CarriedHistory& carried) {
                           wallRecs[sideOf(d)]);
     }
   p.removeIf(leave);
-  // to the right, from the left; then to the left, from the right
   std::vector<int64_t> arrived;
   std::vector<double> wallsIn;
-  const int to[2] = {right_, left_}, from[2] = {left_, right_}, side[2] = {1, 0};
   for (int phase = 0; phase < 2; ++phase) {
-    const std::vector<double> in = sendRecv(comm_, to[phase], parts[side[phase]], from[phase]);
+    const std::vector<double> in = shift(phase, parts[kSends[phase]]);
     for (std::size_t k = 0; k + kRecord <= in.size(); k += kRecord) {
       appendParticle(p, in.data() + k);
       arrived.push_back(p.id.back());
     }
-    const std::vector<double> hin = sendRecv(comm_, to[phase], pairs[side[phase]], from[phase]);
+    const std::vector<double> hin = shift(phase, pairs[kSends[phase]]);
     for (std::size_t k = 0; k + 2 + hw <= hin.size(); k += std::size_t(2 + hw)) {
       kept.ownerId.push_back(idAt(&hin[k]));
       kept.partnerId.push_back(idAt(&hin[k + 1]));
       kept.data.insert(kept.data.end(), hin.begin() + std::ptrdiff_t(k + 2),
                        hin.begin() + std::ptrdiff_t(k + 2 + hw));
     }
-    const std::vector<double> win = sendRecv(comm_, to[phase], wallRecs[side[phase]], from[phase]);
+    const std::vector<double> win = shift(phase, wallRecs[kSends[phase]]);
     wallsIn.insert(wallsIn.end(), win.begin(), win.end());
   }
   sortUnique(kept, hw);
@@ -322,14 +324,12 @@ void SlabDomain::makeGhosts(WorldCore& w, double h) {
     if (right_ != MPI_PROC_NULL && p.x[s] >= cuts_[std::size_t(rank_) + 1] - h)
       sendSlots_[1].push_back(int32_t(s));
   }
-  const int to[2] = {right_, left_}, from[2] = {left_, right_};
-  const int sendSide[2] = {1, 0}, fillSide[2] = {0, 1};
   for (int phase = 0; phase < 2; ++phase) {
     std::vector<double> out;
-    for (const int32_t s : sendSlots_[sendSide[phase]]) packParticle(p, std::size_t(s), out);
-    const std::vector<double> in = sendRecv(comm_, to[phase], out, from[phase]);
-    ghostStart_[fillSide[phase]] = p.size();
-    ghostCount_[fillSide[phase]] = in.size() / kRecord;
+    for (const int32_t s : sendSlots_[kSends[phase]]) packParticle(p, std::size_t(s), out);
+    const std::vector<double> in = shift(phase, out);
+    ghostStart_[kFills[phase]] = p.size();
+    ghostCount_[kFills[phase]] = in.size() / kRecord;
     for (std::size_t k = 0; k + kRecord <= in.size(); k += kRecord) appendParticle(p, in.data() + k);
   }
 }
